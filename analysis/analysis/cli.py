@@ -1,0 +1,61 @@
+"""``filament-lab reprocess`` and ``compare``, registered through the filament_lab.commands group."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from bags.cli import add_stub
+
+from .clusters import DEFAULT_LINK_FACTOR
+
+
+def register_reprocess(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``reprocess BAG --out DIR``."""
+    parser = subparsers.add_parser(
+        "reprocess",
+        help="all metrics of a bag: timeseries.csv, summary.json and the report",
+        description=(
+            "Reprocess a rosbag2 MCAP directory or .mcap file that follows the topic contract "
+            "(/chain, /tracers, /arena). Writes DIR/timeseries.csv (t in s since the first "
+            "frame, counts, ⟨s⟩, ⟨r⟩ in m), DIR/summary.json (s_L, k_eff in 1/s, t_star in s, "
+            "lp_m, lc_m, lp_over_lc, W_m, W_over_D, s_norm_L …; null where the bag cannot tell) "
+            "and one PNG per paper panel with report.html. A truncated bag is read as far as "
+            "it goes, with a warning."
+        ),
+    )
+    parser.add_argument("bag", type=Path, help="bag directory or .mcap file")
+    parser.add_argument("--out", type=Path, required=True, help="output directory")
+    parser.add_argument("--force", action="store_true", help="replace an existing --out")
+    parser.add_argument("--link-factor", type=float, default=DEFAULT_LINK_FACTOR,
+                        help="tracers closer than this many tracer diameters are linked "
+                             "(default %(default)s)")
+    parser.add_argument("--no-report", action="store_true", help="skip the figures")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar or summary line")
+    parser.set_defaults(func=_reprocess)
+
+
+def _reprocess(args: argparse.Namespace) -> int:
+    from bags.errors import FilamentLabError
+
+    from .reprocess import reprocess
+
+    if not args.link_factor > 0:
+        raise FilamentLabError(f"--link-factor must be positive, got {args.link_factor}")
+    summary = reprocess(args.bag, args.out, force=args.force, link_factor=args.link_factor,
+                        progress=not args.quiet, report=not args.no_report)
+    if not args.quiet:
+        print(f"{summary['n_frames']} frames, ⟨s⟩_L − 1 = s_L = {_f(summary['s_L'])}, "
+              f"t* = {_f(summary['t_star'])} s, ℓ_p/ℓ_c = {_f(summary['lp_over_lc'])}, "
+              f"W = {_f(summary['W_m'])} m -> {args.out}")
+    return 0
+
+
+def _f(value: float | None) -> str:
+    return "null" if value is None else f"{value:.4g}"
+
+
+def register_compare(subparsers: argparse._SubParsersAction) -> None:
+    """``compare`` needs the Brownian-dynamics simulator."""
+    add_stub(subparsers, "compare", help="reprocess a bag and overlay the simulator at matched "
+             "ℓ_p/ℓ_c, ℓ_c/D and N_t", issue=3, title="the Brownian-dynamics engine")

@@ -1,0 +1,117 @@
+"""Filament conformation: tangent–tangent correlation along the contour and ℓ_p.
+
+Pinned convention (design): ⟨t̂(u)·t̂(u+s)⟩ = exp(−s/ℓ_p), averaged over u and frames, 2D, no
+factor 2. In the κ/kT convention of a 2D worm-like chain the same curve reads
+exp(−s/(2ℓ_p^κ)), so ``lp_kappa_m = ℓ_p / 2`` is reported beside it under its own name.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numba
+import numpy as np
+from scipy.optimize import OptimizeWarning, curve_fit
+
+
+@numba.njit(cache=True)
+def _accumulate(beads: np.ndarray, sums: np.ndarray, counts: np.ndarray) -> float:
+    """Add one frame's ⟨t̂_i·t̂_{i+k}⟩ sums per lag k; return the summed bond length."""
+    m = beads.shape[0] - 1
+    if m < 1:
+        return 0.0
+    tx = np.empty(m)
+    ty = np.empty(m)
+    total = 0.0
+    for i in range(m):
+        dx = beads[i + 1, 0] - beads[i, 0]
+        dy = beads[i + 1, 1] - beads[i, 1]
+        length = np.sqrt(dx * dx + dy * dy)
+        total += length
+        tx[i] = dx / length if length > 0 else 0.0
+        ty[i] = dy / length if length > 0 else 0.0
+    for k in range(min(m, sums.shape[0])):
+        acc = 0.0
+        for i in range(m - k):
+            acc += tx[i] * tx[i + k] + ty[i] * ty[i + k]
+        sums[k] += acc
+        counts[k] += m - k
+    return total
+
+
+class TangentCorrelation:
+    """Running ⟨t̂(u)·t̂(u+s)⟩ over frames and the fitted decay length ℓ_p.
+
+    Args:
+        n_beads: Beads per chain N (lags 0…N−2).
+    """
+
+    def __init__(self, n_beads: int):
+        self.n_beads = int(n_beads)
+        lags = max(self.n_beads - 1, 1)
+        self._sums = np.zeros(lags)
+        self._counts = np.zeros(lags, dtype=np.int64)
+        self._bond_sum = 0.0
+        self._bonds = 0
+        self.n_frames = 0
+
+    def __repr__(self) -> str:
+        return f"TangentCorrelation(n_beads={self.n_beads!r})"
+
+    def push(self, beads_m: np.ndarray) -> None:
+        """Add one chain conformation, shape (N, 2), m (head first; order does not matter)."""
+        if len(beads_m) < 2:
+            return
+        self._bond_sum += _accumulate(beads_m, self._sums, self._counts)
+        self._bonds += len(beads_m) - 1
+        self.n_frames += 1
+
+    def compute(self, beads_m: np.ndarray) -> TangentCorrelation:
+        """Accumulate frames, shape (n_frames, N, 2) or (N, 2); returns ``self``."""
+        beads = np.asarray(beads_m, dtype=np.float64)
+        for frame in beads.reshape(-1, beads.shape[-2], 2):
+            self.push(frame)
+        return self
+
+    @property
+    def bond_length_m(self) -> float:
+        """Mean bond length b (m); NaN before any frame."""
+        return self._bond_sum / self._bonds if self._bonds else float("nan")
+
+    @property
+    def s_m(self) -> np.ndarray:
+        """Contour separations s = k·b of the lags with data, shape (n_lags,), m."""
+        return np.nonzero(self._counts)[0] * self.bond_length_m
+
+    @property
+    def correlation(self) -> np.ndarray:
+        """⟨t̂(u)·t̂(u+s)⟩ at :attr:`s_m`, shape (n_lags,), dimensionless."""
+        keep = self._counts > 0
+        return self._sums[keep] / self._counts[keep]
+
+    @property
+    def lp_m(self) -> float | None:
+        """Decay length ℓ_p of the correlation (m); None if it does not decay (a rigid rod)."""
+        s, c = self.s_m, self.correlation
+        if len(s) < 2:
+            return None
+        positive = np.nonzero(c <= 0)[0]
+        end = positive[0] if len(positive) else len(c)
+        s, c = s[:end], c[:end]
+        if len(s) < 2 or c[-1] >= 1.0 - 1e-9:
+            return None
+        guess = -s[-1] / np.log(c[-1])
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", OptimizeWarning)
+                (lp,), _ = curve_fit(lambda x, lp: np.exp(-x / lp), s, c, p0=(guess,),
+                                     bounds=(1e-12 * guess, np.inf))
+        except (RuntimeError, ValueError):
+            return None
+        return float(lp) if np.isfinite(lp) and lp < 1e6 * s[-1] else None
+
+    @property
+    def lp_kappa_m(self) -> float | None:
+        """ℓ_p in the κ/kT convention of a 2D worm-like chain, ℓ_p / 2 (m)."""
+        lp = self.lp_m
+        return None if lp is None else lp / 2

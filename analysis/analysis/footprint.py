@@ -1,0 +1,131 @@
+"""The sweep width W: the widest circle inscribed in a filament's footprint.
+
+Pinned definition (design): rasterise the filament, its midline thickened to its width, over
+consecutive frames until its centre of mass has travelled one contour length; W is the diameter
+of the largest circle inscribed in that footprint (scipy's Euclidean distance transform);
+report the median over all such windows. Windows follow one another without overlap. Frames
+are rasterised as they arrive (Numba), so memory is one grid whatever the window length.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+from scipy import ndimage
+
+PIXELS_PER_WIDTH = 16
+
+
+@numba.njit(cache=True)
+def _rasterise(grid: np.ndarray, beads: np.ndarray, x0: float, y0: float, pixel: float,
+               radius: float, bbox: np.ndarray) -> None:
+    """Set every pixel whose centre lies within ``radius`` of the chain's polyline."""
+    ny, nx = grid.shape
+    r2 = radius * radius
+    m = beads.shape[0]
+    for seg in range(max(m - 1, 1)):
+        ax, ay = beads[seg, 0], beads[seg, 1]
+        bx, by = (beads[seg + 1, 0], beads[seg + 1, 1]) if m > 1 else (ax, ay)
+        ex, ey = bx - ax, by - ay
+        e2 = ex * ex + ey * ey
+        i0 = max(int((min(ax, bx) - radius - x0) / pixel), 0)
+        i1 = min(int((max(ax, bx) + radius - x0) / pixel) + 1, nx - 1)
+        j0 = max(int((min(ay, by) - radius - y0) / pixel), 0)
+        j1 = min(int((max(ay, by) + radius - y0) / pixel) + 1, ny - 1)
+        for j in range(j0, j1 + 1):
+            py = y0 + (j + 0.5) * pixel
+            for i in range(i0, i1 + 1):
+                px = x0 + (i + 0.5) * pixel
+                u = ((px - ax) * ex + (py - ay) * ey) / e2 if e2 > 0 else 0.0
+                u = min(max(u, 0.0), 1.0)
+                dx = px - ax - u * ex
+                dy = py - ay - u * ey
+                if dx * dx + dy * dy <= r2:
+                    grid[j, i] = 1
+                    bbox[0] = min(bbox[0], i)
+                    bbox[1] = max(bbox[1], i)
+                    bbox[2] = min(bbox[2], j)
+                    bbox[3] = max(bbox[3], j)
+
+
+def inscribed_diameter(mask: np.ndarray, pixel_m: float) -> float:
+    """Diameter (m) of the largest disc inside a binary mask, from the distance transform.
+
+    A pixel's transform is the distance from its centre to the nearest empty pixel's centre,
+    half a pixel beyond the true edge, hence the −0.5.
+    """
+    if not mask.any():
+        return 0.0
+    padded = np.pad(mask, 1)
+    return float(2.0 * (ndimage.distance_transform_edt(padded).max() - 0.5) * pixel_m)
+
+
+class SweepWidth:
+    """Footprint widths W over windows of one contour length of centre-of-mass travel.
+
+    Args:
+        bead_diameter_m: Filament width (m).
+        contour_length_m: ℓ_c (m): the travel that closes a window.
+        extent_m: Half-size of the square grid around the arena centre (m); positions beyond
+            it are clipped out of the footprint.
+        pixel_m: Raster pixel (m); the width over 16 by default.
+    """
+
+    def __init__(self, bead_diameter_m: float, contour_length_m: float, extent_m: float, *,
+                 pixel_m: float | None = None):
+        self.bead_diameter_m = float(bead_diameter_m)
+        self.contour_length_m = float(contour_length_m)
+        self.extent_m = float(extent_m)
+        self.pixel_m = float(pixel_m or bead_diameter_m / PIXELS_PER_WIDTH)
+        n = int(np.ceil(2 * (self.extent_m + self.bead_diameter_m) / self.pixel_m)) + 2
+        self._origin = -(self.extent_m + self.bead_diameter_m) - self.pixel_m
+        self._grid = np.zeros((n, n), dtype=np.uint8)
+        self._bbox = np.array([n, -1, n, -1], dtype=np.int64)
+        self._travel = 0.0
+        self._last_com: np.ndarray | None = None
+        self.widths_m: list[float] = []
+
+    def __repr__(self) -> str:
+        return (
+            f"SweepWidth(bead_diameter_m={self.bead_diameter_m!r}, "
+            f"contour_length_m={self.contour_length_m!r}, extent_m={self.extent_m!r}, "
+            f"pixel_m={self.pixel_m!r})"
+        )
+
+    def push(self, beads_m: np.ndarray) -> None:
+        """Add one frame's chain, shape (N, 2), m."""
+        if len(beads_m) == 0:
+            return
+        com = beads_m.mean(axis=0)
+        if self._last_com is not None:
+            self._travel += float(np.hypot(*(com - self._last_com)))
+        self._last_com = com
+        _rasterise(self._grid, beads_m, self._origin, self._origin, self.pixel_m,
+                   self.bead_diameter_m / 2, self._bbox)
+        if self._travel >= self.contour_length_m > 0:
+            self._close_window()
+            _rasterise(self._grid, beads_m, self._origin, self._origin, self.pixel_m,
+                       self.bead_diameter_m / 2, self._bbox)
+
+    def compute(self, beads_m: np.ndarray) -> SweepWidth:
+        """Push frames, shape (n_frames, N, 2), m; returns ``self``."""
+        for frame in np.asarray(beads_m, dtype=np.float64):
+            self.push(frame)
+        return self
+
+    def _close_window(self) -> None:
+        i0, i1, j0, j1 = self._bbox
+        window = self._grid[j0 : j1 + 1, i0 : i1 + 1]
+        self.widths_m.append(inscribed_diameter(window, self.pixel_m))
+        window[:] = 0
+        self._bbox[:] = (self._grid.shape[1], -1, self._grid.shape[0], -1)
+        self._travel = 0.0
+
+    def footprint(self) -> np.ndarray:
+        """The footprint of the open window, a binary image (rows = y), for plots."""
+        return self._grid.copy()
+
+    @property
+    def median_m(self) -> float | None:
+        """Median W over the closed windows (m); None if no window closed."""
+        return float(np.median(self.widths_m)) if self.widths_m else None

@@ -1,0 +1,266 @@
+"""Frames → time series and summary: the one object used online, on bags and in-process.
+
+:class:`Pipeline` consumes :class:`~bags.frames.Frame` objects one at a time with bounded work
+per frame (clusters, ⟨r⟩, running tangent correlation, footprint raster, centre-of-mass travel)
+and keeps only per-frame scalars and pooled cluster-size histograms of short blocks of frames,
+so memory stays small for hours of data. :meth:`Pipeline.summary` performs the fits.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from bags.contract import Arena
+from bags.frames import Frame
+
+from .clusters import DEFAULT_LINK_FACTOR, Clusters
+from .conformation import TangentCorrelation
+from .distribution import fit_power_law_cutoff
+from .footprint import SweepWidth
+from .growth import fit_growth, fit_smoluchowski
+from .spatial import CentreOfMassSpeed, centralised_radius_m, mean_radius, uniform_radius_m
+
+TIMESERIES_COLUMNS = (
+    "t",
+    "n_tracers",
+    "n_clusters",
+    "mean_cluster_size",
+    "mean_radius_m",
+    "max_cluster_size",
+    "n_s1",
+    "n_s2",
+    "n_s3",
+    "n_s4",
+    "com_x_m",
+    "com_y_m",
+)
+PSD_WINDOWS = ("start", "15 t*", "late")
+BLOCK_FRAMES = 8
+
+
+@dataclass
+class _Block:
+    t_first_s: float
+    t_last_s: float
+    counts: np.ndarray = field(default_factory=lambda: np.zeros(2, dtype=np.int64))
+
+    def add(self, counts: np.ndarray) -> None:
+        if len(counts) > len(self.counts):
+            self.counts = np.pad(self.counts, (0, len(counts) - len(self.counts)))
+        self.counts[: len(counts)] += counts
+
+
+class Pipeline:
+    """The paper's quantities from a stream of frames of one experiment.
+
+    Args:
+        arena: The experiment description (from /arena).
+        link_factor: Cluster link rule, in tracer diameters.
+    """
+
+    def __init__(self, arena: Arena, *, link_factor: float = DEFAULT_LINK_FACTOR):
+        self.arena = arena
+        self.link_factor = link_factor
+        self._clusters = Clusters(arena.tracer_diameter_m, link_factor=link_factor)
+        self._tangents = TangentCorrelation(arena.n_beads)
+        self._sweep = SweepWidth(arena.bead_diameter_m, arena.contour_length_m,
+                                 arena.arena_radius_m + arena.contour_length_m)
+        self._speed = CentreOfMassSpeed()
+        self._rows: list[tuple[float, ...]] = []
+        self._blocks: list[tuple[float, float, np.ndarray]] = []
+        self._block: _Block | None = None
+        self._block_frames = 0
+        self._t0_ns: int | None = None
+        self.dropped_nonfinite = 0
+
+    def __repr__(self) -> str:
+        return f"Pipeline(arena={self.arena!r}, link_factor={self.link_factor!r})"
+
+    @property
+    def n_frames(self) -> int:
+        """Frames pushed so far."""
+        return len(self._rows)
+
+    def push(self, frame: Frame) -> tuple[float, ...]:
+        """Analyse one frame; returns its time-series row (see ``TIMESERIES_COLUMNS``)."""
+        if self._t0_ns is None:
+            self._t0_ns = frame.stamp_ns
+        t = (frame.stamp_ns - self._t0_ns) * 1e-9
+        tracers = self._finite(frame.tracers)
+        beads = self._finite(frame.beads)
+        clusters = self._clusters.compute(tracers)
+        counts = np.bincount(clusters.sizes) if clusters.n_clusters else np.zeros(1, np.int64)
+        small = np.zeros(5, dtype=np.int64)
+        small[: min(len(counts), 5)] = counts[:5]
+        if len(beads):
+            self._tangents.push(beads)
+            self._sweep.push(beads)
+            self._speed.push(t, beads)
+            com = beads.mean(axis=0)
+        else:
+            com = (math.nan, math.nan)
+        self._add_to_block(t, counts)
+        row = (
+            t,
+            float(len(tracers)),
+            float(clusters.n_clusters),
+            clusters.mean_size,
+            mean_radius(tracers),
+            float(len(counts) - 1),
+            *map(float, small[1:]),
+            float(com[0]),
+            float(com[1]),
+        )
+        self._rows.append(row)
+        return row
+
+    def _finite(self, xy: np.ndarray) -> np.ndarray:
+        xy = np.ascontiguousarray(xy, dtype=np.float64).reshape(-1, 2)
+        ok = np.isfinite(xy).all(axis=1)
+        if not ok.all():
+            self.dropped_nonfinite += int((~ok).sum())
+            xy = np.ascontiguousarray(xy[ok])
+        return xy
+
+    def _add_to_block(self, t: float, counts: np.ndarray) -> None:
+        if self._block is None:
+            self._block = _Block(t, t)
+        self._block.t_last_s = t
+        self._block.add(counts)
+        self._block_frames += 1
+        if self._block_frames == BLOCK_FRAMES:
+            self._flush_block()
+
+    def _flush_block(self) -> None:
+        if self._block is not None:
+            self._blocks.append((self._block.t_first_s, self._block.t_last_s, self._block.counts))
+        self._block, self._block_frames = None, 0
+
+    def timeseries(self) -> dict[str, np.ndarray]:
+        """Per-frame columns, each shape (n_frames,): t (s since the first frame), counts, ⟨s⟩,
+        ⟨r⟩ (m), the largest cluster, numbers of clusters of sizes 1…4, centre of mass (m)."""
+        table = np.array(self._rows, dtype=np.float64).reshape(-1, len(TIMESERIES_COLUMNS))
+        return {name: table[:, i] for i, name in enumerate(TIMESERIES_COLUMNS)}
+
+    def psd_windows(self, t_star_s: float | None) -> dict[str, dict[str, Any] | None]:
+        """Pooled cluster counts (index = size) in the paper's three P(s) windows.
+
+        start: t ≤ t*/2; "15 t*": 14.5 t* ≤ t ≤ 15.5 t* (None if the run is shorter);
+        late: the last fifth of the run. Without t*: the first 5 % and the last fifth. Counts
+        are pooled in blocks of 8 frames; a block overlapping a window counts in it.
+        """
+        self._flush_block()
+        if not self._blocks:
+            return dict.fromkeys(PSD_WINDOWS)
+        t_end = self._rows[-1][0]
+        start_end = 0.5 * t_star_s if t_star_s else 0.05 * t_end
+        spans: dict[str, tuple[float, float] | None] = {
+            "start": (0.0, start_end),
+            "15 t*": (14.5 * t_star_s, 15.5 * t_star_s)
+            if t_star_s and t_end >= 15.5 * t_star_s else None,
+            "late": (0.8 * t_end, t_end),
+        }
+        out: dict[str, dict[str, Any] | None] = {}
+        for name, span in spans.items():
+            if span is None:
+                out[name] = None
+                continue
+            picked = [c for t0, t1, c in self._blocks if t0 <= span[1] and t1 >= span[0]]
+            if not picked:
+                out[name] = None
+                continue
+            size = max(len(c) for c in picked)
+            counts = np.sum([np.pad(c, (0, size - len(c))) for c in picked], axis=0)
+            out[name] = {"t_from_s": span[0], "t_to_s": span[1], "counts": counts}
+        return out
+
+    def summary(self) -> dict[str, Any]:
+        """Fits and scalars of the whole stream (JSON-ready; unknowns are None)."""
+        arena = self.arena
+        ts = self.timeseries()
+        t_star = self._speed.t_star_s(arena.arena_diameter_m)
+        growth = fit_growth(ts["t"], ts["mean_cluster_size"]) if arena.n_tracers else None
+        lp = self._tangents.lp_m
+        lc = arena.contour_length_m
+        w = self._sweep.median_m
+        windows = self.psd_windows(t_star)
+        psd = {}
+        for name, window in windows.items():
+            fit = fit_power_law_cutoff(window["counts"]) if window else None
+            psd[name] = None if window is None else {
+                "t_from_s": window["t_from_s"], "t_to_s": window["t_to_s"],
+                "fit": None if fit is None else fit.to_dict(),
+            }
+        smol = None
+        if growth is not None and len(ts["t"]):
+            half = np.nonzero(ts["mean_cluster_size"] - 1 >= 0.5 * growth.s_L)[0]
+            t_max = ts["t"][half[0]] if len(half) else ts["t"][-1]
+            counts = np.column_stack([ts[f"n_s{n}"] for n in range(1, 5)])
+            fit = fit_smoluchowski(ts["t"], counts, t_max_s=t_max)
+            if fit is not None:
+                smol = {"n_tot": fit.n_tot, "tau_s": fit.tau_s, "tau_err_s": fit.tau_err_s,
+                        "t0_s": fit.t0_s, "k_per_s": fit.k, "t_max_s": fit.t_max_s}
+        radius = ts["mean_radius_m"]
+        summary = {
+            "system": arena.system,
+            "n_frames": self.n_frames,
+            "duration_s": float(ts["t"][-1]) if self.n_frames else 0.0,
+            "n_tracers": arena.n_tracers,
+            "n_beads": arena.n_beads,
+            "arena_diameter_m": arena.arena_diameter_m,
+            "link_factor": self.link_factor,
+            "s_L": growth.s_L if growth else None,
+            "s_L_err": growth.s_L_err if growth else None,
+            "s_norm_L": growth.s_L / arena.n_tracers if growth else None,
+            "k_eff": growth.k_eff if growth else None,
+            "k_eff_err": growth.k_eff_err if growth else None,
+            "tau_s": growth.tau_s if growth else None,
+            "t_star": t_star,
+            "tau_over_t_star": growth.tau_s / t_star if growth and t_star else None,
+            "com_speed_m_s": self._speed.speed_m_s,
+            "lp_m": lp,
+            "lp_kappa_m": self._tangents.lp_kappa_m,
+            "lc_m": lc,
+            "lp_over_lc": lp / lc if lp is not None and lc > 0 else None,
+            "bond_length_m": _none_if_nan(self._tangents.bond_length_m),
+            "W_m": w,
+            "W_over_D": w / arena.arena_diameter_m if w is not None else None,
+            "n_W_windows": len(self._sweep.widths_m),
+            "mean_radius_start_m": _none_if_nan(float(radius[0])) if len(radius) else None,
+            "mean_radius_end_m": _none_if_nan(float(radius[-1])) if len(radius) else None,
+            "r_uniform_m": uniform_radius_m(arena.arena_radius_m),
+            "r_centralised_m": centralised_radius_m(arena.tracer_diameter_m, arena.n_tracers),
+            "psd": psd,
+            "smoluchowski": smol,
+            "dropped_nonfinite_positions": self.dropped_nonfinite,
+        }
+        return _json_ready(summary)
+
+    def details(self) -> dict[str, Any]:
+        """Curves behind the summary, for the report: P(s) windows, C(s), W distribution."""
+        t_star = self._speed.t_star_s(self.arena.arena_diameter_m)
+        return {
+            "psd_windows": self.psd_windows(t_star),
+            "tangent_s_m": self._tangents.s_m,
+            "tangent_correlation": self._tangents.correlation,
+            "W_distribution_m": np.array(self._sweep.widths_m),
+        }
+
+
+def _none_if_nan(value: float) -> float | None:
+    return None if value is None or not math.isfinite(value) else value
+
+
+def _json_ready(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _json_ready(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_ready(v) for v in value]
+    if isinstance(value, (np.floating, float)):
+        return _none_if_nan(float(value))
+    if isinstance(value, np.integer):
+        return int(value)
+    return value

@@ -1,0 +1,104 @@
+"""Offline reprocessing: a contract bag in, timeseries.csv, summary.json and the report out.
+
+The bag streams through :class:`bags.reader.BagFrames` into the same :class:`Pipeline` the
+online node uses. Output is written to a temporary sibling directory and renamed at the end, so
+a failure never leaves a half-written ``--out`` and an existing one is untouched without
+``force``.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from bags.errors import ContractError
+from bags.reader import BagFrames
+from bags.writer import prepare_output
+from tqdm import tqdm
+
+from .clusters import DEFAULT_LINK_FACTOR
+from .pipeline import TIMESERIES_COLUMNS, Pipeline
+
+
+def reprocess(
+    bag: Path | str,
+    out: Path | str,
+    *,
+    force: bool = False,
+    link_factor: float = DEFAULT_LINK_FACTOR,
+    progress: bool = True,
+    report: bool = True,
+) -> dict[str, Any]:
+    """Compute every metric of a bag and write them to ``out``.
+
+    Args:
+        bag: rosbag2 MCAP directory or ``.mcap`` file following the topic contract.
+        out: Output directory (created; must not exist unless ``force``).
+        force: Replace an existing ``out``.
+        link_factor: Cluster link rule in tracer diameters.
+        progress: Show a progress bar on stderr when reading takes more than two seconds.
+        report: Also draw the figures and report.html.
+
+    Returns:
+        The summary written to ``summary.json``.
+
+    Raises:
+        BagError: The bag is missing or unreadable.
+        ContractError: The bag breaks the topic contract.
+        OutputExistsError: ``out`` exists and ``force`` is false.
+    """
+    out = Path(out)
+    frames = BagFrames(bag)
+    if out.exists() and not force:
+        prepare_output(out, force=False)
+    bar = tqdm(total=frames.total_bytes, unit="B", unit_scale=True, delay=2.0, leave=False,
+               disable=not progress, desc="reprocess", file=sys.stderr)
+    frames.on_bytes = bar.update
+    pipeline: Pipeline | None = None
+    try:
+        for frame in frames:
+            if pipeline is None:
+                pipeline = Pipeline(frames.arena, link_factor=link_factor)
+            pipeline.push(frame)
+    finally:
+        bar.close()
+    if pipeline is None:
+        raise ContractError(f"{Path(bag).name}: no complete /chain + /tracers frame in the bag")
+    summary = pipeline.summary()
+    warnings = [w for w in (frames.warning,) if w]
+    if frames.foreign_frame_ids:
+        warnings.append(f"messages in frame(s) {sorted(frames.foreign_frame_ids)}, not 'arena'")
+    summary.update(bag=str(bag), arena=frames.arena.to_dict(), warnings=warnings)
+    for text in warnings:
+        print(f"filament-lab reprocess: warning: {text}", file=sys.stderr)
+
+    out.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    try:
+        ts = pipeline.timeseries()
+        write_timeseries(staging / "timeseries.csv", ts)
+        (staging / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+        if report:
+            from .report import write_report
+
+            write_report(staging, ts, summary, pipeline.details())
+        prepare_output(out, force=force)
+        staging.rename(out)
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise
+    return summary
+
+
+def write_timeseries(path: Path, ts: dict[str, np.ndarray]) -> None:
+    """Write the per-frame columns as CSV (header row; empty field for an undefined value)."""
+    table = np.column_stack([ts[name] for name in TIMESERIES_COLUMNS])
+    with path.open("w") as stream:
+        stream.write(",".join(TIMESERIES_COLUMNS) + "\n")
+        for row in table:
+            stream.write(",".join("" if not np.isfinite(v) else f"{v:.9g}" for v in row) + "\n")

@@ -1,0 +1,28 @@
+"""ament_python package analysis; also installed by pip into .venv/ (see the Makefile)."""
+
+from setuptools import find_packages, setup
+
+PACKAGE = 'analysis'
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(include=[PACKAGE, PACKAGE + ".*"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
+        ("share/" + PACKAGE, ["package.xml"]),
+    ],
+    install_requires=['bags', 'numpy', 'numba', 'scipy', 'matplotlib', 'tqdm'],
+    zip_safe=True,
+    maintainer="filament-lab maintainers",
+    maintainer_email="maintainers@filament-lab.org",
+    description='Cluster statistics, P(s), growth fits, persistence length, sweep width W and offline reprocessing of filament-lab bags.',
+    license="Apache-2.0",
+    python_requires=">=3.10",
+    entry_points={
+        'filament_lab.commands': [
+            'reprocess = analysis.cli:register_reprocess',
+            'compare = analysis.cli:register_compare',
+        ],
+    },
+)

@@ -1,0 +1,8 @@
+"""The filament-lab topic contract and MCAP bag I/O.
+
+Every other package reads and writes through this one: topic names and types, the /arena
+description and its validation, the Frame that analysis consumes, the rosbag2 MCAP writer and the
+streaming reader with its fast PoseArray path. Imports no ROS.
+"""
+
+__version__ = "0.1.0"

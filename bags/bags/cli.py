@@ -1,0 +1,91 @@
+"""The ``filament-lab`` command line.
+
+Following ros2cli, each package registers its subcommands through the entry-point group
+``filament_lab.commands`` (a callable taking the argparse subparsers), so this dispatcher imports
+none of them. Every :class:`~bags.errors.FilamentLabError` becomes one line on stderr and exit 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable, Sequence
+from importlib.metadata import entry_points
+
+from .errors import FilamentLabError
+
+GROUP = "filament_lab.commands"
+ORDER = ("sim", "toy", "track", "reprocess", "compare", "sweep")
+
+DESCRIPTION = """\
+filament-lab: active filaments collecting particles (simulation, tracking, analysis).
+
+Units: bags and reports are SI (metres, seconds). The Brownian-dynamics simulator works in
+bead diameters σ and Brownian times τ̃ = σ²γ/kT and converts through length_unit_m and
+time_unit_s; the sweeping model works in grid cells and sweeps.
+"""
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """argparse with a one-line error (no usage dump) and exit status 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
+class NotYetError(FilamentLabError):
+    """A subcommand whose capability is not built yet."""
+
+
+def not_yet(issue: int, title: str) -> Callable[[argparse.Namespace], int]:
+    """A command body for a subcommand that a later issue brings."""
+
+    def run(args: argparse.Namespace) -> int:
+        raise NotYetError(f"not implemented yet: it arrives with issue {issue} ({title})")
+
+    return run
+
+
+def add_stub(
+    subparsers: argparse._SubParsersAction, name: str, *, help: str, issue: int, title: str
+) -> None:
+    """Register a subcommand that exits non-zero, naming the issue that brings it."""
+    parser = subparsers.add_parser(name, help=f"{help} [issue {issue}, not yet built]")
+    parser.add_argument("rest", nargs=argparse.REMAINDER, help=argparse.SUPPRESS)
+    parser.set_defaults(func=not_yet(issue, title))
+
+
+def build_parser() -> ArgumentParser:
+    """The parser with every registered subcommand."""
+    parser = ArgumentParser(
+        prog="filament-lab",
+        description=DESCRIPTION,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    from . import __version__
+
+    parser.add_argument("--version", action="version", version=f"filament-lab {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=ArgumentParser)
+    sub.required = True
+    found = {ep.name: ep for ep in entry_points(group=GROUP)}
+    for name in sorted(found, key=lambda n: (ORDER.index(n) if n in ORDER else len(ORDER), n)):
+        found[name].load()(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``filament-lab``; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except FilamentLabError as err:
+        print(f"filament-lab {args.command}: error: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"filament-lab {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,179 @@
+"""Streaming reader of contract bags: rosbag2 MCAP directories and bare ``.mcap`` files.
+
+Records are streamed with mcap's :class:`~mcap.stream_reader.StreamReader` (chunks are
+decompressed one at a time, so memory does not grow with bag length) and PoseArrays decoded
+through the numpy fast path of :mod:`bags.cdr`. A bag cut short by a crash (no footer, a torn
+chunk, no metadata.yaml) is read as far as it is readable and :attr:`BagFrames.warning` says how
+much that was.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import IO
+
+from mcap.stream_reader import Channel, Message, StreamReader
+
+from . import cdr
+from .contract import (
+    ARENA_TOPIC,
+    CHAIN_TOPIC,
+    FRAME_ID,
+    STRING,
+    TRACERS_TOPIC,
+    Arena,
+)
+from .errors import BagError, ContractError
+from .frames import Frame, FrameAssembler
+
+_MCAP_MAGIC = b"\x89MCAP"
+
+
+def bag_files(path: Path | str) -> list[Path]:
+    """The MCAP files of a bag: the file itself, or those of a rosbag2 directory in order.
+
+    Raises:
+        BagError: The path is missing or holds no MCAP data.
+    """
+    path = Path(path)
+    if not path.exists():
+        raise BagError(f"{path}: no such file or directory")
+    if path.is_dir():
+        files = _files_from_metadata(path) or sorted(path.glob("*.mcap"))
+        if not files:
+            raise BagError(f"{path}: not a bag (no .mcap file in the directory)")
+    else:
+        files = [path]
+    for file in files:
+        with file.open("rb") as stream:
+            if stream.read(5) != _MCAP_MAGIC:
+                raise BagError(f"{file}: not an MCAP file")
+    return files
+
+
+def _files_from_metadata(path: Path) -> list[Path]:
+    meta = path / "metadata.yaml"
+    if not meta.is_file():
+        return []
+    import yaml
+
+    try:
+        info = yaml.safe_load(meta.read_text()) or {}
+        names = info["rosbag2_bagfile_information"]["relative_file_paths"]
+    except (yaml.YAMLError, KeyError, TypeError):
+        return []
+    return [path / name for name in names if (path / name).is_file()]
+
+
+class _CountingStream:
+    """File wrapper that reports how many bytes have been read (for progress and warnings)."""
+
+    def __init__(self, raw: IO[bytes], on_read: Callable[[int], None]):
+        self._raw = raw
+        self._on_read = on_read
+
+    def read(self, size: int = -1) -> bytes:
+        data = self._raw.read(size)
+        self._on_read(len(data))
+        return data
+
+    def readable(self) -> bool:
+        return True
+
+
+class BagFrames:
+    """Iterate the :class:`~bags.frames.Frame` objects of a contract bag, in stamp order.
+
+    :attr:`arena` is set before the first frame is yielded (frames that precede /arena in the
+    file are held until it arrives).
+
+    Args:
+        path: rosbag2 directory or ``.mcap`` file.
+        on_bytes: Called with the number of bytes read, for progress bars.
+    """
+
+    def __init__(self, path: Path | str, *, on_bytes: Callable[[int], None] | None = None):
+        self.path = Path(path)
+        self.files = bag_files(self.path)
+        self.total_bytes = sum(f.stat().st_size for f in self.files)
+        self.bytes_read = 0
+        self.arena: Arena | None = None
+        self.n_frames = 0
+        self.warning: str | None = None
+        self.foreign_frame_ids: set[str] = set()
+        self.on_bytes = on_bytes
+        self._seen = {CHAIN_TOPIC: 0, TRACERS_TOPIC: 0}
+
+    def _count(self, n: int) -> None:
+        self.bytes_read += n
+        if self.on_bytes is not None:
+            self.on_bytes(n)
+
+    def messages(self) -> Iterator[tuple[str, bytes]]:
+        """Yield ``(topic, data)`` for every message of every file, stopping at a torn end."""
+        for file in self.files:
+            with file.open("rb") as raw:
+                topics: dict[int, str] = {}
+                reader = StreamReader(_CountingStream(raw, self._count), record_size_limit=None)
+                try:
+                    for record in reader.records:
+                        if isinstance(record, Message):
+                            topic = topics.get(record.channel_id)
+                            if topic is not None:
+                                yield topic, record.data
+                        elif isinstance(record, Channel):
+                            topics[record.id] = record.topic
+                except Exception as err:  # noqa: BLE001 - any failure past this point is a torn file
+                    self.warning = (
+                        f"{file.name} is truncated or damaged ({type(err).__name__}); "
+                        f"read {self.bytes_read / 1e6:.1f} of {self.total_bytes / 1e6:.1f} MB, "
+                        f"{self.n_frames} frames"
+                    )
+                    return
+
+    def __iter__(self) -> Iterator[Frame]:
+        assembler = FrameAssembler()
+        held: list[Frame] = []
+        for topic, data in self.messages():
+            if topic == ARENA_TOPIC:
+                if self.arena is None:
+                    self.arena = Arena.from_json(cdr.deserialize(data, STRING).data)
+                    yield from self._release(held)
+                    held = []
+                continue
+            if topic not in self._seen:
+                continue
+            stamp, frame_id, xy = cdr.pose_array_xy(data)
+            self._seen[topic] += 1
+            if frame_id != FRAME_ID:
+                self.foreign_frame_ids.add(frame_id)
+            push = assembler.push_chain if topic == CHAIN_TOPIC else assembler.push_tracers
+            for frame in push(stamp, xy):
+                if self.arena is None:
+                    held.append(frame)
+                else:
+                    yield self._counted(frame)
+        for frame in assembler.finish():
+            if self.arena is None:
+                held.append(frame)
+            else:
+                yield self._counted(frame)
+        self._check_complete()
+        yield from self._release(held)
+
+    def _release(self, frames: list[Frame]) -> Iterator[Frame]:
+        for frame in frames:
+            yield self._counted(frame)
+
+    def _counted(self, frame: Frame) -> Frame:
+        self.n_frames += 1
+        return frame
+
+    def _check_complete(self) -> None:
+        name = self.path.name
+        if self.arena is None:
+            raise ContractError(f"{name}: the bag has no /arena message")
+        for topic, count in self._seen.items():
+            if count == 0:
+                raise ContractError(f"{name}: the bag has no {topic} messages")

@@ -1,0 +1,151 @@
+"""Writing contract topics to a rosbag2 MCAP directory through rosbags (Jazzy typestore, v9).
+
+Every source (the sweeping model now, the simulator and the tracker later) records through
+:class:`BagWriter`, so every bag carries /arena and plays back with ``ros2 bag play``.
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+from types import TracebackType
+
+import numpy as np
+from rosbags.interfaces import (
+    Qos,
+    QosDurability,
+    QosHistory,
+    QosLiveliness,
+    QosReliability,
+    QosTime,
+)
+from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
+
+from . import cdr
+from .contract import ARENA_TOPIC, CHAIN_TOPIC, CLOCK_TOPIC, TOPIC_TYPES, TRACERS_TOPIC, Arena
+from .errors import OutputExistsError
+
+_NEVER = QosTime(sec=0x7FFFFFFF, nsec=0xFFFFFFFF)
+_ZERO = QosTime(sec=0, nsec=0)
+
+
+def qos(*, latched: bool) -> Qos:
+    """The offered QoS stored with a connection: transient-local for /arena, else volatile."""
+    return Qos(
+        history=QosHistory.KEEP_LAST,
+        depth=1 if latched else 10,
+        reliability=QosReliability.RELIABLE,
+        durability=QosDurability.TRANSIENT_LOCAL if latched else QosDurability.VOLATILE,
+        deadline=_NEVER,
+        lifespan=_NEVER,
+        liveliness=QosLiveliness.AUTOMATIC,
+        liveliness_lease_duration=_NEVER,
+        avoid_ros_namespace_conventions=False,
+    )
+
+
+def prepare_output(path: Path, *, force: bool) -> None:
+    """Refuse an existing output unless ``force``; with ``force`` remove it.
+
+    Raises:
+        OutputExistsError: ``path`` exists and ``force`` is false.
+    """
+    if path.exists() or path.is_symlink():
+        if not force:
+            raise OutputExistsError(f"{path} exists; pass --force to overwrite it")
+        if path.is_dir() and not path.is_symlink():
+            shutil.rmtree(path)
+        else:
+            path.unlink()
+
+
+class BagWriter:
+    """Context manager writing /arena, /chain, /tracers and /clock to a rosbag2 MCAP directory.
+
+    Args:
+        path: Bag directory to create (must not exist unless ``force``).
+        arena: The experiment description, written first as the latched /arena message.
+        force: Replace an existing ``path``.
+        compress: zstd-compress chunks (smaller files, slower writing).
+    """
+
+    def __init__(self, path: Path | str, *, arena: Arena, force: bool = False, compress: bool = True):
+        self.path = Path(path)
+        self.arena = arena
+        prepare_output(self.path, force=force)
+        self._writer = Writer(self.path, version=9, storage_plugin=StoragePlugin.MCAP)
+        if compress:
+            self._writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
+        self._connections: dict = {}
+        self._arena_written = False
+
+    def __enter__(self) -> BagWriter:
+        self._writer.open()
+        store = cdr.typestore()
+        for topic, msgtype in TOPIC_TYPES.items():
+            self._connections[topic] = self._writer.add_connection(
+                topic,
+                msgtype,
+                typestore=store,
+                offered_qos_profiles=[qos(latched=topic == ARENA_TOPIC)],
+            )
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self._writer.close()
+
+    def write_frame(
+        self,
+        stamp_ns: int,
+        *,
+        tracers_m: np.ndarray,
+        beads_m: np.ndarray,
+        bead_yaw_rad: np.ndarray | None = None,
+        clock: bool = True,
+    ) -> None:
+        """Write one instant: /clock (optional), /chain and /tracers, all stamped ``stamp_ns``.
+
+        Args:
+            stamp_ns: Header stamp and log time (ns).
+            tracers_m: Tracer centres, shape (N_t, 2), m.
+            beads_m: Bead centres head first, shape (N, 2), m.
+            bead_yaw_rad: Local tangent of each bead, shape (N,), rad; from the chain if omitted.
+            clock: Also write /clock.
+        """
+        if not self._arena_written:
+            self._write(ARENA_TOPIC, stamp_ns, cdr.serialize_string(self.arena.to_json()))
+            self._arena_written = True
+        if clock:
+            self._write(CLOCK_TOPIC, stamp_ns, cdr.serialize_clock(stamp_ns))
+        if bead_yaw_rad is None:
+            bead_yaw_rad = chain_yaw(beads_m)
+        self._write(CHAIN_TOPIC, stamp_ns, cdr.serialize_pose_array(stamp_ns, beads_m, bead_yaw_rad))
+        self._write(TRACERS_TOPIC, stamp_ns, cdr.serialize_pose_array(stamp_ns, tracers_m))
+
+    def write_raw(self, topic: str, stamp_ns: int, data: bytes) -> None:
+        """Write already serialised bytes on a contract topic."""
+        self._write(topic, stamp_ns, data)
+
+    def _write(self, topic: str, stamp_ns: int, data: bytes) -> None:
+        self._writer.write(self._connections[topic], int(stamp_ns), data)
+
+
+def chain_yaw(beads_m: np.ndarray) -> np.ndarray:
+    """Local tangent angle of each bead of a head-first chain, pointing towards the head (rad).
+
+    Interior beads take the direction of the chord between their neighbours; a single bead 0.
+    """
+    beads = np.asarray(beads_m, dtype=np.float64).reshape(-1, 2)
+    if len(beads) < 2:
+        return np.zeros(len(beads))
+    forward = np.empty_like(beads)
+    forward[1:-1] = beads[:-2] - beads[2:]
+    forward[0] = beads[0] - beads[1]
+    forward[-1] = beads[-2] - beads[-1]
+    return np.arctan2(forward[:, 1], forward[:, 0])

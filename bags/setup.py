@@ -1,0 +1,27 @@
+"""ament_python package bags; also installed by pip into .venv/ (see the Makefile)."""
+
+from setuptools import find_packages, setup
+
+PACKAGE = 'bags'
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(include=[PACKAGE, PACKAGE + ".*"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
+        ("share/" + PACKAGE, ["package.xml"]),
+    ],
+    install_requires=['numpy', 'rosbags>=0.10', 'mcap>=1.1', 'pyyaml'],
+    zip_safe=True,
+    maintainer="filament-lab maintainers",
+    maintainer_email="maintainers@filament-lab.org",
+    description='The filament-lab topic contract, MCAP bag writing and streaming reading, the filament-lab command line.',
+    license="Apache-2.0",
+    python_requires=">=3.10",
+    entry_points={
+        'console_scripts': [
+            'filament-lab = bags.cli:main',
+        ],
+    },
+)

@@ -1,0 +1,29 @@
+"""ament_python package sim_node; also installed by pip into .venv/ (see the Makefile)."""
+
+from setuptools import find_packages, setup
+
+PACKAGE = 'sim_node'
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(include=[PACKAGE, PACKAGE + ".*"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
+        ("share/" + PACKAGE, ["package.xml"]),
+    ],
+    install_requires=['bags', 'numpy', 'numba', 'tqdm'],
+    zip_safe=True,
+    maintainer="filament-lab maintainers",
+    maintainer_email="maintainers@filament-lab.org",
+    description="Simulated sources for filament-lab: the paper's sweeping model (and the Brownian-dynamics engine).",
+    license="Apache-2.0",
+    python_requires=">=3.10",
+    entry_points={
+        'filament_lab.commands': [
+            'sim = sim_node.cli:register_sim',
+            'toy = sim_node.cli:register_toy',
+            'sweep = sim_node.cli:register_sweep',
+        ],
+    },
+)

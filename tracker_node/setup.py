@@ -1,0 +1,27 @@
+"""ament_python package tracker_node; also installed by pip into .venv/ (see the Makefile)."""
+
+from setuptools import find_packages, setup
+
+PACKAGE = 'tracker_node'
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(include=[PACKAGE, PACKAGE + ".*"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
+        ("share/" + PACKAGE, ["package.xml"]),
+    ],
+    install_requires=['bags', 'numpy'],
+    zip_safe=True,
+    maintainer="filament-lab maintainers",
+    maintainer_email="maintainers@filament-lab.org",
+    description='Camera tracking of filaments and tracers into the filament-lab topics.',
+    license="Apache-2.0",
+    python_requires=">=3.10",
+    entry_points={
+        'filament_lab.commands': [
+            'track = tracker_node.cli:register_track',
+        ],
+    },
+)
