@@ -51,13 +51,14 @@ def _rasterise(grid: np.ndarray, beads: np.ndarray, x0: float, y0: float, pixel:
 def inscribed_diameter(mask: np.ndarray, pixel_m: float) -> float:
     """Diameter (m) of the largest disc inside a binary mask, from the distance transform.
 
-    A pixel's transform is the distance from its centre to the nearest empty pixel's centre,
-    half a pixel beyond the true edge, hence the −0.5.
+    The transform is the distance from a pixel centre to the nearest empty pixel centre: across
+    a band n pixels wide it peaks at n/2 (n even) or (n + 1)/2 (n odd); taking 2·(peak − ¼)
+    pixels centres the error on ±½ pixel.
     """
     if not mask.any():
         return 0.0
     padded = np.pad(mask, 1)
-    return float(2.0 * (ndimage.distance_transform_edt(padded).max() - 0.5) * pixel_m)
+    return float(2.0 * (ndimage.distance_transform_edt(padded).max() - 0.25) * pixel_m)
 
 
 class SweepWidth:

@@ -86,7 +86,7 @@ def fit_growth(t_s: np.ndarray, mean_size: np.ndarray) -> GrowthFit | None:
 def smoluchowski(t: np.ndarray, n: int, n_tot: float, tau: float, t0: float = 0.0) -> np.ndarray:
     """Number of clusters of size n at time t for the constant kernel (no fragmentation)."""
     x = (np.asarray(t, dtype=np.float64) + t0) / tau
-    return n_tot * x ** (n - 1) / (1 + x) ** (n + 1)
+    return n_tot * (x / (1 + x)) ** (n - 1) / (1 + x) ** 2
 
 
 @dataclass(frozen=True)
@@ -117,7 +117,7 @@ class SmoluchowskiFit:
 def fit_smoluchowski(
     t_s: np.ndarray, counts_1to4: np.ndarray, *, t_max_s: float | None = None
 ) -> SmoluchowskiFit | None:
-    """Fit s_1…s_4 jointly with the constant-kernel solution.
+    """Fit s_1…s_4 jointly with the constant-kernel solution (Poisson weights).
 
     Args:
         t_s: Times (s), shape (n,).
@@ -140,7 +140,7 @@ def fit_smoluchowski(
 
     def model(_x: np.ndarray, n_tot: float, tau: float, t0: float) -> np.ndarray:
         x = (times + t0) / tau
-        return n_tot * x ** (sizes - 1) / (1 + x) ** (sizes + 1)
+        return n_tot * (x / (1 + x)) ** (sizes - 1) / (1 + x) ** 2
 
     n0 = c[0].sum() + c[0, 1:].sum()
     x0 = max(c[0, 1] / max(c[0, 0], 1.0), 1e-3)
@@ -151,6 +151,7 @@ def fit_smoluchowski(
             warnings.simplefilter("ignore", (OptimizeWarning, RuntimeWarning))
             popt, pcov = curve_fit(
                 model, times, c.ravel(), p0=(n0, tau0, x0 * tau0),
+                sigma=np.sqrt(np.maximum(c.ravel(), 1.0)),
                 bounds=([0, 1e-12, 0], [np.inf, np.inf, np.inf]), maxfev=20000,
             )
     except (RuntimeError, ValueError):

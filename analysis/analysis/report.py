@@ -105,6 +105,7 @@ def _smoluchowski(ax: Any, t: np.ndarray, ts: dict[str, np.ndarray],
         ax.plot(t[early], smoluchowski(t[early], n, fit["n_tot"], fit["tau_s"], fit["t0_s"]),
                 "-", color=f"C{n}", lw=1)
     ax.set_yscale("log")
+    ax.set_ylim(bottom=0.5)
     ax.set_xlabel("t (s)")
     ax.set_ylabel("number of clusters")
     ax.set_title(f"τ_s = {fit['tau_s']:.3g} s", fontsize=8)

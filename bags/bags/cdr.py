@@ -108,7 +108,8 @@ def pose_array_xy(data: bytes | memoryview) -> tuple[int, str, np.ndarray]:
         offset += -(offset - 4) % 4
         (count,) = _U32.unpack_from(buf, offset)
         offset += 4
-        offset += -(offset - 4) % 8
+        if count:
+            offset += -(offset - 4) % 8
         if len(buf) < offset + 56 * count:
             raise ContractError("PoseArray payload is shorter than its pose count")
         poses = np.frombuffer(buf, dtype="<f8", count=7 * count, offset=offset)

@@ -76,6 +76,36 @@ def _slide(grid: np.ndarray, px: np.ndarray, py: np.ndarray, movers: np.ndarray,
 
 
 @numba.njit(cache=True)
+def _sweep_once(grid: np.ndarray, px: np.ndarray, py: np.ndarray, vertical: bool, x: int, w: int,
+                left: np.ndarray, right: np.ndarray) -> int:
+    """Apply one sweep in place; returns −1, or the line on which no free site was left."""
+    size = grid.shape[0]
+    span = size - (2 * w + 1)
+    for line in range(size):
+        n_left, n_right = 0, 0
+        for d in range(-(w - 1), w):
+            c = (x + d) % size
+            i = grid[c, line] if vertical else grid[line, c]
+            if i >= 0:
+                if d < 0:
+                    left[n_left] = i
+                    n_left += 1
+                else:
+                    right[n_right] = i
+                    n_right += 1
+                if vertical:
+                    grid[c, line] = -1
+                else:
+                    grid[line, c] = -1
+        if n_left and not _slide(grid, px, py, left, n_left, line, x - w - 1, -1, span, vertical):
+            return line
+        if n_right and not _slide(grid, px, py, right, n_right, line, x + w + 1, 1, span,
+                                  vertical):
+            return line
+    return -1
+
+
+@numba.njit(cache=True)
 def _run(size: int, n_tracers: int, w: int, n_sweeps: int, seed: int, record_every: int,
          records: np.ndarray, bands: np.ndarray, n_clusters: np.ndarray) -> tuple[int, int]:
     """Run the model; returns (sweeps done, halting line or −1)."""
@@ -90,7 +120,6 @@ def _run(size: int, n_tracers: int, w: int, n_sweeps: int, seed: int, record_eve
     parent = np.empty(n_tracers, dtype=np.int64)
     left = np.empty(w, dtype=np.int64)
     right = np.empty(w, dtype=np.int64)
-    span = size - (2 * w + 1)
     n_clusters[0] = _count_clusters(grid, px, py, parent)
     n_rec = 0
     if record_every > 0:
@@ -100,28 +129,9 @@ def _run(size: int, n_tracers: int, w: int, n_sweeps: int, seed: int, record_eve
         vertical = np.random.randint(0, 2) == 0
         x = np.random.randint(0, size)
         bands[sweep, 0], bands[sweep, 1] = 0 if vertical else 1, x
-        for line in range(size):
-            n_left, n_right = 0, 0
-            for d in range(-(w - 1), w):
-                c = (x + d) % size
-                i = grid[c, line] if vertical else grid[line, c]
-                if i >= 0:
-                    if d < 0:
-                        left[n_left] = i
-                        n_left += 1
-                    else:
-                        right[n_right] = i
-                        n_right += 1
-                    if vertical:
-                        grid[c, line] = -1
-                    else:
-                        grid[line, c] = -1
-            if n_left and not _slide(grid, px, py, left, n_left, line, x - w - 1, -1, span,
-                                     vertical):
-                return sweep, line
-            if n_right and not _slide(grid, px, py, right, n_right, line, x + w + 1, 1, span,
-                                      vertical):
-                return sweep, line
+        line = _sweep_once(grid, px, py, vertical, x, w, left, right)
+        if line >= 0:
+            return sweep, line
         n_clusters[sweep + 1] = _count_clusters(grid, px, py, parent)
         if record_every > 0 and (sweep + 1) % record_every == 0:
             records[n_rec, :, 0], records[n_rec, :, 1] = px, py
@@ -188,3 +198,29 @@ def run_sweeping(*, L: int, n_tracers: int, w: int, n_sweeps: int, seed: int = 0
         record_every=record_every,
         halted_at=done if done < n_sweeps else None,
     )
+
+
+def sweep_once(cells: np.ndarray, *, L: int, w: int, vertical: bool, x: int) -> np.ndarray:
+    """Apply one sweep to tracer cells, shape (N_t, 2) as (x, y); returns the new cells.
+
+    Raises:
+        SweepHalted: No free site was left along the sweep direction.
+    """
+    cells = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
+    grid = -np.ones((L, L), dtype=np.int64)
+    grid[cells[:, 0], cells[:, 1]] = np.arange(len(cells))
+    px, py = cells[:, 0].copy(), cells[:, 1].copy()
+    line = _sweep_once(grid, px, py, vertical, x % L, w, np.empty(w, np.int64),
+                       np.empty(w, np.int64))
+    if line >= 0:
+        raise SweepHalted(f"no free site left along the sweep on line {line}")
+    return np.column_stack([px, py])
+
+
+def count_clusters(cells: np.ndarray, *, L: int) -> int:
+    """Number of 4-connected clusters of occupied cells on the periodic L × L grid."""
+    cells = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
+    grid = -np.ones((L, L), dtype=np.int64)
+    grid[cells[:, 0], cells[:, 1]] = np.arange(len(cells))
+    return int(_count_clusters(grid, cells[:, 0].copy(), cells[:, 1].copy(),
+                               np.empty(len(cells), np.int64)))

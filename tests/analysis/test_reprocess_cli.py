@@ -1,0 +1,94 @@
+"""Bad input to `filament-lab reprocess`: one clear line, non-zero exit, nothing overwritten."""
+
+import json
+
+import pytest
+from bags.contract import Arena
+from bags.reader import BagFrames
+from bags.writer import BagWriter
+from support import REFERENCE
+
+
+def _one_line_error(proc, words):
+    assert proc.returncode != 0
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert "Traceback" not in proc.stderr and words in lines[0]
+
+
+def test_missing_and_not_a_bag(cli, tmp_path):
+    _one_line_error(cli("reprocess", tmp_path / "nope", "--out", tmp_path / "o"), "no such file")
+    (tmp_path / "x.mcap").write_text("not an mcap")
+    _one_line_error(cli("reprocess", tmp_path / "x.mcap", "--out", tmp_path / "o"),
+                    "not an MCAP file")
+    assert not (tmp_path / "o").exists()
+
+
+def test_existing_out_needs_force(cli, tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "keep.txt").write_text("mine")
+    _one_line_error(cli("reprocess", REFERENCE / "glide", "--out", out), "--force")
+    assert (out / "keep.txt").read_text() == "mine"
+    proc = cli("reprocess", REFERENCE / "glide", "--out", out, "--force", "--no-report")
+    assert proc.returncode == 0, proc.stderr
+    assert not (out / "keep.txt").exists() and (out / "summary.json").exists()
+
+
+def _rewrite(src, dst, *, drop=None, arena_json=None):
+    arena = Arena(system="sim", arena_diameter_m=1, tracer_diameter_m=1, n_tracers=1,
+                  bead_diameter_m=1, n_beads=1, contour_length_m=0)
+    from bags import cdr
+
+    with BagWriter(dst, arena=arena) as bag:
+        for topic, data in BagFrames(src).messages():
+            if topic == drop:
+                continue
+            if topic == "/arena" and arena_json is not None:
+                data = cdr.serialize_string(arena_json)
+            bag.write_raw(topic, 0, data)
+
+
+@pytest.mark.parametrize("drop", ["/chain", "/tracers", "/arena"])
+def test_bag_without_a_topic(cli, tmp_path, drop):
+    _rewrite(REFERENCE / "glide", tmp_path / "bag", drop=drop)
+    _one_line_error(cli("reprocess", tmp_path / "bag", "--out", tmp_path / "o"), f"no {drop}")
+
+
+@pytest.mark.parametrize("change, words", [
+    ({"n_beads": 0}, "n_beads"), ({"tracer_diameter_m": -0.01}, "tracer_diameter_m"),
+    ({"n_tracers": -3}, "n_tracers"), ({"arena_diameter_m": None}, "lacks"),
+])
+def test_bad_arena(cli, tmp_path, change, words):
+    data = json.loads(next(d for t, d in _arena_of(REFERENCE / "glide")))
+    data.update(change)
+    data = {k: v for k, v in data.items() if v is not None}
+    _rewrite(REFERENCE / "glide", tmp_path / "bag", arena_json=json.dumps(data))
+    _one_line_error(cli("reprocess", tmp_path / "bag", "--out", tmp_path / "o"), words)
+
+
+def _arena_of(path):
+    from bags import cdr
+
+    for topic, data in BagFrames(path).messages():
+        if topic == "/arena":
+            yield topic, cdr.deserialize(data, "std_msgs/msg/String").data
+
+
+def test_truncated_bag_warns_once_and_succeeds(cli, tmp_path):
+    proc = cli("toy", "--nt", "2000", "--sweeps", "150", "--out", tmp_path / "toy.csv",
+               "--bag", tmp_path / "bag")
+    assert proc.returncode == 0, proc.stderr
+    src = tmp_path / "bag" / "bag.mcap"
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(src.read_bytes()[: src.stat().st_size // 2])
+    proc = cli("reprocess", cut, "--out", tmp_path / "o", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr.count("warning") == 1 and "truncated" in proc.stderr
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert 20 < summary["n_frames"] < 151 and "truncated" in summary["warnings"][0]
+
+
+def test_bad_link_factor(cli, tmp_path):
+    _one_line_error(cli("reprocess", REFERENCE / "glide", "--out", tmp_path / "o",
+                        "--link-factor", "-1"), "link-factor")

@@ -1,0 +1,31 @@
+"""The filament-lab command line: every design subcommand exists, --help explains units."""
+
+import pytest
+
+COMMANDS = ("sim", "toy", "track", "reprocess", "compare", "sweep")
+
+
+def test_help_lists_every_command_and_units(cli):
+    proc = cli("--help")
+    assert proc.returncode == 0
+    for name in COMMANDS:
+        assert name in proc.stdout
+    assert "metres" in proc.stdout and "τ̃" in proc.stdout
+
+
+@pytest.mark.parametrize("name, issue", [("sim", 3), ("compare", 3), ("sweep", 3), ("track", 5)])
+def test_unbuilt_commands_name_their_issue(cli, name, issue):
+    proc = cli(name, "whatever", "--duration", "3")
+    assert proc.returncode != 0
+    assert f"issue {issue}" in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_subcommand_help_explains_units(cli):
+    assert "cells" in cli("toy", "--help").stdout
+    assert "1/s" in cli("reprocess", "--help").stdout
+
+
+def test_unknown_arguments_are_one_line(cli):
+    proc = cli("toy", "--bogus")
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
+    assert "Traceback" not in proc.stderr

@@ -1,0 +1,58 @@
+"""ros_ws/ is a colcon workspace of ament_python packages, and .venv/ is an ament prefix."""
+
+import os
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+from support import ROOT
+
+PACKAGES = ("bags", "analysis", "sim_node", "tracker_node")
+BIN = Path(sys.executable).parent
+
+
+def _env():
+    return dict(os.environ, PATH=f"{BIN}:{os.environ['PATH']}", PYTHONWARNINGS="ignore")
+
+
+@pytest.mark.parametrize("name", PACKAGES)
+def test_package_xml_is_format_3_ament_python(name):
+    from catkin_pkg.package import parse_package
+
+    pkg = parse_package(ROOT / name / "package.xml")
+    assert pkg.package_format == 3 and pkg.name == name
+    root = ET.parse(ROOT / name / "package.xml").getroot()
+    assert root.find("buildtool_depend").text == "ament_python"
+    assert root.find("export/build_type").text == "ament_python"
+    assert (ROOT / name / "resource" / name).is_file()
+    assert "script_dir=$base/lib/" + name in (ROOT / name / "setup.cfg").read_text()
+
+
+def test_colcon_sees_ament_python_packages():
+    out = subprocess.run([str(BIN / "colcon"), "list"], cwd=ROOT / "ros_ws", env=_env(),
+                         capture_output=True, text=True, check=True).stdout
+    for name in PACKAGES:
+        assert f"{name}\tsrc/{name}\t(ros.ament_python)" in out, out
+
+
+def test_colcon_build(tmp_path):
+    proc = subprocess.run(
+        [str(BIN / "colcon"), "--log-base", str(tmp_path / "log"), "build",
+         "--build-base", str(tmp_path / "build"), "--install-base", str(tmp_path / "install")],
+        cwd=ROOT / "ros_ws", env=_env(), capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    for name in PACKAGES:
+        prefix = tmp_path / "install" / name
+        assert (prefix / "share/ament_index/resource_index/packages" / name).is_file()
+        assert (prefix / "share" / name / "package.xml").is_file()
+        assert list(prefix.glob(f"lib/python3*/site-packages/{name}/__init__.py"))
+    assert (tmp_path / "install" / "bags" / "lib" / "bags" / "filament-lab").is_file()
+
+
+def test_venv_is_an_ament_prefix():
+    prefix = Path(sys.prefix)
+    for name in PACKAGES:
+        assert (prefix / "share/ament_index/resource_index/packages" / name).is_file()
+    assert (BIN / "filament-lab").is_file()
