@@ -2,16 +2,17 @@
 
 Pinned definition (design): rasterise the filament, its midline thickened to its width, over
 consecutive frames until its centre of mass has travelled one contour length; W is the diameter
-of the largest circle inscribed in that footprint (scipy's Euclidean distance transform);
+of the largest circle inscribed in that footprint (OpenCV's exact Euclidean distance
+transform);
 report the median over all such windows. Windows follow one another without overlap. Frames
 are rasterised as they arrive (Numba), so memory is one grid whatever the window length.
 """
 
 from __future__ import annotations
 
+import cv2
 import numba
 import numpy as np
-from scipy import ndimage
 
 PIXELS_PER_WIDTH = 16
 
@@ -19,33 +20,56 @@ PIXELS_PER_WIDTH = 16
 @numba.njit(cache=True)
 def _rasterise(grid: np.ndarray, beads: np.ndarray, x0: float, y0: float, pixel: float,
                radius: float, bbox: np.ndarray) -> None:
-    """Set every pixel whose centre lies within ``radius`` of the chain's polyline."""
+    """Set every pixel whose centre lies within ``radius`` of the chain's polyline.
+
+    Each segment thickened by ``radius`` is a convex capsule, so a pixel row meets it in one
+    interval: the union of the rows' intervals through the two end discs and the rectangle.
+    """
     ny, nx = grid.shape
-    r2 = radius * radius
     m = beads.shape[0]
     for seg in range(max(m - 1, 1)):
         ax, ay = beads[seg, 0], beads[seg, 1]
         bx, by = (beads[seg + 1, 0], beads[seg + 1, 1]) if m > 1 else (ax, ay)
         ex, ey = bx - ax, by - ay
-        e2 = ex * ex + ey * ey
-        i0 = max(int((min(ax, bx) - radius - x0) / pixel), 0)
-        i1 = min(int((max(ax, bx) + radius - x0) / pixel) + 1, nx - 1)
-        j0 = max(int((min(ay, by) - radius - y0) / pixel), 0)
-        j1 = min(int((max(ay, by) + radius - y0) / pixel) + 1, ny - 1)
+        length = np.sqrt(ex * ex + ey * ey)
+        j0 = max(int(np.ceil((min(ay, by) - radius - y0) / pixel - 0.5)), 0)
+        j1 = min(int(np.floor((max(ay, by) + radius - y0) / pixel - 0.5)), ny - 1)
         for j in range(j0, j1 + 1):
             py = y0 + (j + 0.5) * pixel
-            for i in range(i0, i1 + 1):
-                px = x0 + (i + 0.5) * pixel
-                u = ((px - ax) * ex + (py - ay) * ey) / e2 if e2 > 0 else 0.0
-                u = min(max(u, 0.0), 1.0)
-                dx = px - ax - u * ex
-                dy = py - ay - u * ey
-                if dx * dx + dy * dy <= r2:
-                    grid[j, i] = 1
-                    bbox[0] = min(bbox[0], i)
-                    bbox[1] = max(bbox[1], i)
-                    bbox[2] = min(bbox[2], j)
-                    bbox[3] = max(bbox[3], j)
+            lo, hi = np.inf, -np.inf
+            for cx, cy in ((ax, ay), (bx, by)):
+                h2 = radius * radius - (py - cy) * (py - cy)
+                if h2 >= 0:
+                    h = np.sqrt(h2)
+                    lo, hi = min(lo, cx - h), max(hi, cx + h)
+            if length > 0:
+                ux, uy = ex / length, ey / length
+                # Along the segment: 0 ≤ (x − ax)·ux + (py − ay)·uy ≤ length.
+                # Across it: |(x − ax)·uy − (py − ay)·ux| ≤ radius.
+                r_lo, r_hi = -np.inf, np.inf
+                for coef, const, low, high in ((ux, (py - ay) * uy, 0.0, length),
+                                               (uy, -(py - ay) * ux, -radius, radius)):
+                    if abs(coef) < 1e-15:
+                        if not low <= const <= high:
+                            r_lo, r_hi = np.inf, -np.inf
+                    else:
+                        t0 = (low - const) / coef
+                        t1 = (high - const) / coef
+                        r_lo = max(r_lo, min(t0, t1))
+                        r_hi = min(r_hi, max(t0, t1))
+                if r_lo <= r_hi:
+                    lo, hi = min(lo, ax + r_lo), max(hi, ax + r_hi)
+            if lo > hi:
+                continue
+            i0 = max(int(np.ceil((lo - x0) / pixel - 0.5)), 0)
+            i1 = min(int(np.floor((hi - x0) / pixel - 0.5)), nx - 1)
+            if i0 > i1:
+                continue
+            grid[j, i0 : i1 + 1] = 1
+            bbox[0] = min(bbox[0], i0)
+            bbox[1] = max(bbox[1], i1)
+            bbox[2] = min(bbox[2], j)
+            bbox[3] = max(bbox[3], j)
 
 
 def inscribed_diameter(mask: np.ndarray, pixel_m: float) -> float:
@@ -57,8 +81,9 @@ def inscribed_diameter(mask: np.ndarray, pixel_m: float) -> float:
     """
     if not mask.any():
         return 0.0
-    padded = np.pad(mask, 1)
-    return float(2.0 * (ndimage.distance_transform_edt(padded).max() - 0.25) * pixel_m)
+    padded = np.pad(mask.astype(np.uint8), 1)
+    peak = cv2.distanceTransform(padded, cv2.DIST_L2, cv2.DIST_MASK_PRECISE).max()
+    return float(2.0 * (peak - 0.25) * pixel_m)
 
 
 class SweepWidth:
@@ -93,11 +118,11 @@ class SweepWidth:
             f"pixel_m={self.pixel_m!r})"
         )
 
-    def push(self, beads_m: np.ndarray) -> None:
-        """Add one frame's chain, shape (N, 2), m."""
+    def push(self, beads_m: np.ndarray, com_m: np.ndarray | None = None) -> None:
+        """Add one frame's chain, shape (N, 2), m (``com_m``: its centre of mass, if known)."""
         if len(beads_m) == 0:
             return
-        com = beads_m.mean(axis=0)
+        com = beads_m.mean(axis=0) if com_m is None else com_m
         if self._last_com is not None:
             self._travel += float(np.hypot(*(com - self._last_com)))
         self._last_com = com

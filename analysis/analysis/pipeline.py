@@ -96,10 +96,10 @@ class Pipeline:
         small = np.zeros(5, dtype=np.int64)
         small[: min(len(counts), 5)] = counts[:5]
         if len(beads):
-            self._tangents.push(beads)
-            self._sweep.push(beads)
-            self._speed.push(t, beads)
             com = beads.mean(axis=0)
+            self._tangents.push(beads)
+            self._sweep.push(beads, com)
+            self._speed.push(t, beads, com)
         else:
             com = (math.nan, math.nan)
         self._add_to_block(t, counts)

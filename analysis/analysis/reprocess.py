@@ -8,7 +8,9 @@ a failure never leaves a half-written ``--out`` and an existing one is untouched
 
 from __future__ import annotations
 
+import io
 import json
+import re
 import shutil
 import sys
 import tempfile
@@ -23,6 +25,8 @@ from tqdm import tqdm
 
 from .clusters import DEFAULT_LINK_FACTOR
 from .pipeline import TIMESERIES_COLUMNS, Pipeline
+
+_NAN = re.compile(r"(?<![\w.])-?nan(?![\w.])")
 
 
 def reprocess(
@@ -98,7 +102,7 @@ def reprocess(
 def write_timeseries(path: Path, ts: dict[str, np.ndarray]) -> None:
     """Write the per-frame columns as CSV (header row; empty field for an undefined value)."""
     table = np.column_stack([ts[name] for name in TIMESERIES_COLUMNS])
-    with path.open("w") as stream:
-        stream.write(",".join(TIMESERIES_COLUMNS) + "\n")
-        for row in table:
-            stream.write(",".join("" if not np.isfinite(v) else f"{v:.9g}" for v in row) + "\n")
+    text = io.StringIO()
+    np.savetxt(text, table, fmt="%.9g", delimiter=",", header=",".join(TIMESERIES_COLUMNS),
+               comments="")
+    path.write_text(_NAN.sub("", text.getvalue()))

@@ -7,14 +7,23 @@ centre-of-mass speed of the filament (total path over total time of consecutive 
 
 from __future__ import annotations
 
+import numba
 import numpy as np
+
+
+@numba.njit(cache=True)
+def _mean_radius(xy: np.ndarray) -> float:
+    total = 0.0
+    for i in range(xy.shape[0]):
+        total += np.sqrt(xy[i, 0] * xy[i, 0] + xy[i, 1] * xy[i, 1])
+    return total / xy.shape[0]
 
 
 def mean_radius(tracers_m: np.ndarray) -> float:
     """⟨r⟩ (m): mean distance of the tracers, shape (N_t, 2), from the origin; NaN if none."""
     if len(tracers_m) == 0:
         return float("nan")
-    return float(np.sqrt(tracers_m[:, 0] ** 2 + tracers_m[:, 1] ** 2).mean())
+    return float(_mean_radius(np.ascontiguousarray(tracers_m, dtype=np.float64)))
 
 
 def uniform_radius_m(arena_radius_m: float) -> float:
@@ -38,11 +47,11 @@ class CentreOfMassSpeed:
     def __repr__(self) -> str:
         return "CentreOfMassSpeed()"
 
-    def push(self, t_s: float, beads_m: np.ndarray) -> None:
-        """Add the chain, shape (N, 2), m, at time ``t_s`` (s)."""
+    def push(self, t_s: float, beads_m: np.ndarray, com_m: np.ndarray | None = None) -> None:
+        """Add the chain, shape (N, 2), m, at time ``t_s`` (s); ``com_m`` if already known."""
         if len(beads_m) == 0:
             return
-        com = beads_m.mean(axis=0)
+        com = beads_m.mean(axis=0) if com_m is None else com_m
         if self._last is not None and t_s > self._last[0]:
             self._path_m += float(np.hypot(*(com - self._last[1])))
             self._time_s += t_s - self._last[0]
