@@ -27,8 +27,17 @@ $(VENV)/.packages: $(VENV)/.requirements $(PACKAGE_FILES)
 	$(BIN)/pip install --quiet --no-deps --no-build-isolation --force-reinstall $(addprefix ./,$(PACKAGES))
 	touch $@
 
+# Until the Brownian-dynamics engine lands (issue 3) the demo runs the sweeping model into a bag,
+# reprocesses it, and reprocesses a reference recording.
 demo: setup
-	$(BIN)/python -m bags.demo --runs $(RUNS)
+	@set -e; out=$(RUNS)/demo-$$(date +%Y%m%d-%H%M%S); \
+	$(BIN)/filament-lab toy --L 100 --nt 800 --w 5 --sweeps 400 --seed 0 \
+		--out $$out/toy.csv --bag $$out/toy_bag; \
+	$(BIN)/filament-lab reprocess $$out/toy_bag --out $$out/toy_report; \
+	$(BIN)/filament-lab reprocess bags/reference/growth.mcap --out $$out/reference_report; \
+	echo; echo "demo finished:"; \
+	echo "  bag:     $$out/toy_bag"; \
+	echo "  reports: $$out/toy_report/report.html, $$out/reference_report/report.html"
 
 test: setup
 	$(BIN)/python -m pytest

@@ -46,11 +46,12 @@ def qos(*, latched: bool) -> Qos:
 
 
 def prepare_output(path: Path, *, force: bool) -> None:
-    """Refuse an existing output unless ``force``; with ``force`` remove it.
+    """Refuse an existing output unless ``force``; with ``force`` remove it. Creates parents.
 
     Raises:
         OutputExistsError: ``path`` exists and ``force`` is false.
     """
+    path.parent.mkdir(parents=True, exist_ok=True)
     if path.exists() or path.is_symlink():
         if not force:
             raise OutputExistsError(f"{path} exists; pass --force to overwrite it")

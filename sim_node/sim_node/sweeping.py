@@ -110,7 +110,7 @@ def _run(size: int, n_tracers: int, w: int, n_sweeps: int, seed: int, record_eve
          records: np.ndarray, bands: np.ndarray, n_clusters: np.ndarray) -> tuple[int, int]:
     """Run the model; returns (sweeps done, halting line or −1)."""
     np.random.seed(seed)
-    grid = -np.ones((size, size), dtype=np.int64)
+    grid = -np.ones((size, size), dtype=np.int32)
     sites = np.random.permutation(size * size)[:n_tracers]
     px = np.empty(n_tracers, dtype=np.int64)
     py = np.empty(n_tracers, dtype=np.int64)
@@ -207,7 +207,7 @@ def sweep_once(cells: np.ndarray, *, L: int, w: int, vertical: bool, x: int) -> 
         SweepHalted: No free site was left along the sweep direction.
     """
     cells = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
-    grid = -np.ones((L, L), dtype=np.int64)
+    grid = -np.ones((L, L), dtype=np.int32)
     grid[cells[:, 0], cells[:, 1]] = np.arange(len(cells))
     px, py = cells[:, 0].copy(), cells[:, 1].copy()
     line = _sweep_once(grid, px, py, vertical, x % L, w, np.empty(w, np.int64),
@@ -220,7 +220,7 @@ def sweep_once(cells: np.ndarray, *, L: int, w: int, vertical: bool, x: int) -> 
 def count_clusters(cells: np.ndarray, *, L: int) -> int:
     """Number of 4-connected clusters of occupied cells on the periodic L × L grid."""
     cells = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
-    grid = -np.ones((L, L), dtype=np.int64)
+    grid = -np.ones((L, L), dtype=np.int32)
     grid[cells[:, 0], cells[:, 1]] = np.arange(len(cells))
     return int(_count_clusters(grid, cells[:, 0].copy(), cells[:, 1].copy(),
                                np.empty(len(cells), np.int64)))

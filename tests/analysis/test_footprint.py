@@ -46,3 +46,12 @@ def test_a_filament_that_never_moves_has_no_W():
         sw.push(_rod(10, 0.05, np.zeros(2)))
     assert sw.median_m is None and sw.widths_m == []
     assert sw.footprint().any()
+
+
+def test_opencv_transform_agrees_with_scipy():
+    from scipy import ndimage
+
+    rng = np.random.default_rng(2)
+    mask = ndimage.binary_dilation(rng.uniform(size=(120, 150)) > 0.97, iterations=6)
+    expected = 2 * (ndimage.distance_transform_edt(np.pad(mask, 1)).max() - 0.25) * 0.01
+    assert inscribed_diameter(mask, 0.01) == pytest.approx(expected, abs=1e-6)
