@@ -17,3 +17,22 @@ def run_cli(*args: object, cwd: Path | None = None) -> subprocess.CompletedProce
     env = dict(os.environ, PYTHONWARNINGS="ignore")
     return subprocess.run([str(CLI), *map(str, args)], capture_output=True, text=True, cwd=cwd,
                           env=env, timeout=600)
+
+
+def copy_bag(src: Path, dst: Path, *, drop: str | None = None,
+             arena_json: str | None = None) -> None:
+    """Copy a bag message by message, leaving out topic ``drop`` or replacing /arena's JSON."""
+    from bags import cdr
+    from bags.contract import Arena
+    from bags.reader import BagFrames
+    from bags.writer import BagWriter
+
+    unused = Arena(system="sim", arena_diameter_m=1, tracer_diameter_m=1, n_tracers=1,
+                   bead_diameter_m=1, n_beads=1, contour_length_m=0)
+    with BagWriter(dst, arena=unused) as bag:
+        for topic, data in BagFrames(src).messages():
+            if topic == drop:
+                continue
+            if topic == "/arena" and arena_json is not None:
+                data = cdr.serialize_string(arena_json)
+            bag.write_raw(topic, 0, data)

@@ -3,10 +3,8 @@
 import json
 
 import pytest
-from bags.contract import Arena
 from bags.reader import BagFrames
-from bags.writer import BagWriter
-from support import REFERENCE
+from support import REFERENCE, copy_bag
 
 
 def _one_line_error(proc, words):
@@ -35,23 +33,9 @@ def test_existing_out_needs_force(cli, tmp_path):
     assert not (out / "keep.txt").exists() and (out / "summary.json").exists()
 
 
-def _rewrite(src, dst, *, drop=None, arena_json=None):
-    arena = Arena(system="sim", arena_diameter_m=1, tracer_diameter_m=1, n_tracers=1,
-                  bead_diameter_m=1, n_beads=1, contour_length_m=0)
-    from bags import cdr
-
-    with BagWriter(dst, arena=arena) as bag:
-        for topic, data in BagFrames(src).messages():
-            if topic == drop:
-                continue
-            if topic == "/arena" and arena_json is not None:
-                data = cdr.serialize_string(arena_json)
-            bag.write_raw(topic, 0, data)
-
-
 @pytest.mark.parametrize("drop", ["/chain", "/tracers", "/arena"])
 def test_bag_without_a_topic(cli, tmp_path, drop):
-    _rewrite(REFERENCE / "glide", tmp_path / "bag", drop=drop)
+    copy_bag(REFERENCE / "glide", tmp_path / "bag", drop=drop)
     _one_line_error(cli("reprocess", tmp_path / "bag", "--out", tmp_path / "o"), f"no {drop}")
 
 
@@ -63,7 +47,7 @@ def test_bad_arena(cli, tmp_path, change, words):
     data = json.loads(next(d for t, d in _arena_of(REFERENCE / "glide")))
     data.update(change)
     data = {k: v for k, v in data.items() if v is not None}
-    _rewrite(REFERENCE / "glide", tmp_path / "bag", arena_json=json.dumps(data))
+    copy_bag(REFERENCE / "glide", tmp_path / "bag", arena_json=json.dumps(data))
     _one_line_error(cli("reprocess", tmp_path / "bag", "--out", tmp_path / "o"), words)
 
 

@@ -6,6 +6,7 @@ from bags.contract import Arena
 from bags.errors import BagError, ContractError, OutputExistsError
 from bags.reader import BagFrames, bag_files
 from bags.writer import BagWriter, chain_yaw
+from support import copy_bag
 
 ARENA = Arena(system="sim", arena_diameter_m=1.0, tracer_diameter_m=0.01, n_tracers=3,
               bead_diameter_m=0.02, n_beads=4, contour_length_m=0.06)
@@ -73,18 +74,10 @@ def test_not_bags(tmp_path):
 
 def test_bag_without_a_contract_topic(tmp_path):
     _write(tmp_path / "bag")
-    with BagWriter(tmp_path / "no_tracers", arena=ARENA) as bag:
-        for topic, data in BagFrames(tmp_path / "bag").messages():
-            if topic != "/tracers":
-                bag.write_raw(topic, 0, data)
-    with pytest.raises(ContractError, match="no /tracers"):
-        list(BagFrames(tmp_path / "no_tracers"))
-    with BagWriter(tmp_path / "no_arena", arena=ARENA) as bag:
-        for topic, data in BagFrames(tmp_path / "bag").messages():
-            if topic != "/arena":
-                bag.write_raw(topic, 0, data)
-    with pytest.raises(ContractError, match="no /arena"):
-        list(BagFrames(tmp_path / "no_arena"))
+    for topic in ("/tracers", "/chain", "/arena"):
+        copy_bag(tmp_path / "bag", tmp_path / topic[1:], drop=topic)
+        with pytest.raises(ContractError, match=f"no {topic}"):
+            list(BagFrames(tmp_path / topic[1:]))
 
 
 def test_chain_yaw_points_to_the_head():
