@@ -14,9 +14,90 @@ if TYPE_CHECKING:
 
 
 def register_sim(subparsers: argparse._SubParsersAction) -> None:
-    """``sim`` arrives with the Brownian-dynamics engine."""
-    add_stub(subparsers, "sim", help="Brownian-dynamics run recorded to MCAP (T in τ̃)", issue=3,
-             title="the Brownian-dynamics engine")
+    """Add ``sim``: a Brownian-dynamics run recorded to a rosbag2 MCAP directory."""
+    from .presets import PRESETS
+
+    parser = subparsers.add_parser(
+        "sim",
+        help="Brownian-dynamics run of an active filament and tracers, recorded to MCAP",
+        description=(
+            "Brownian-dynamics simulation of the paper (Methods, SI section 2). The simulator "
+            "works in σ (bead diameter), τ̃ = σ²γ/kT and kT; the bag is in metres and seconds "
+            "through length_unit_m and time_unit_s. --duration is in τ̃ (dt = 1e-4 τ̃: the "
+            "paper's steady state needs about 2 500 τ̃, 25 million steps). Keys for --set: "
+            "n_beads, n_tracers, kappa (kT), f_p (kT/σ), arena_diameter (σ), n_reinjectors, "
+            "seed, record_every (τ̃), length_unit_m, time_unit_s, dt, tracer_diameter (σ), "
+            "tracer_gamma, k_bond, kT, skin (σ), topology, topology_args (JSON)."
+        ),
+    )
+    parser.add_argument("--preset", default="paper", help="one of: " + ", ".join(PRESETS))
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a parameter (repeatable)")
+    parser.add_argument("--duration", type=float, required=True, help="simulated time T in τ̃")
+    parser.add_argument("--out", type=Path, required=True, help="bag directory to write")
+    parser.add_argument("--force", action="store_true", help="replace an existing --out")
+    parser.add_argument("--checkpoint", type=Path,
+                        help="checkpoint file (.npz), written every --checkpoint-every steps "
+                             "and at the end")
+    parser.add_argument("--checkpoint-every", type=int, default=1_000_000,
+                        help="steps between checkpoints (default 1e6)")
+    parser.add_argument("--resume", type=Path,
+                        help="continue bit-identically from a checkpoint (parameters come "
+                             "from it; --out is a new bag starting at the resumed time)")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.set_defaults(func=_sim)
+
+
+def _sim(args: argparse.Namespace) -> int:
+    import sys
+
+    from bags.writer import BagWriter, prepare_output
+    from tqdm import tqdm
+
+    from .model import parse_set
+    from .presets import preset
+    from .run import Simulation, record
+
+    if not args.duration > 0:
+        raise FilamentLabError(f"--duration must be positive, got {args.duration}")
+    if args.checkpoint_every < 1:
+        raise FilamentLabError("--checkpoint-every must be at least 1")
+    if args.out.exists() and not args.force:
+        prepare_output(args.out, force=False)
+    if args.resume is not None:
+        if args.set:
+            raise FilamentLabError("--set cannot change a resumed run")
+        if not args.resume.is_file():
+            raise FilamentLabError(f"{args.resume}: no such checkpoint")
+        sim = Simulation.resume(args.resume)
+    else:
+        base = preset(args.preset)
+        sim = Simulation(base.with_updates(parse_set(args.set, base)))
+    steps = int(round(args.duration / sim.params.dt))
+    bar = tqdm(total=steps, unit="step", unit_scale=True, disable=args.quiet, file=sys.stderr,
+               desc=f"sim {sim.params.preset}", smoothing=0.1)
+    with BagWriter(args.out, arena=sim.arena(), force=args.force) as bag:
+        try:
+            timing = record(sim, bag, duration=args.duration, checkpoint=args.checkpoint,
+                            checkpoint_every=args.checkpoint_every,
+                            progress=_Progress(bar, sim))
+        finally:
+            bar.close()
+    if not args.quiet:
+        print(f"{timing['steps']} steps, t = {sim.time:.1f} τ̃, {timing['steps_per_s']:.0f} "
+              f"steps/s -> {args.out}")
+    return 0
+
+
+class _Progress:
+    """tqdm updates with the simulated time in τ̃."""
+
+    def __init__(self, bar, sim) -> None:  # noqa: ANN001
+        self.bar, self.sim = bar, sim
+
+    def update(self, steps: int) -> None:
+        self.bar.set_postfix_str(f"t = {self.sim.time:.1f} τ̃", refresh=False)
+        self.bar.update(steps)
 
 
 def register_sweep(subparsers: argparse._SubParsersAction) -> None:

@@ -1,0 +1,258 @@
+"""Numba kernels of the Brownian-dynamics engine (paper Methods, SI section 2; design card).
+
+Overdamped Euler–Maruyama: x ← x + (dt/γ) F + √(2 kT dt/γ) ξ, with ξ on beads only (tracers are
+athermal). Forces:
+
+- WCA between all pairs, σ_ij the arithmetic mean, cut at 2^(1/6) σ_ij, ε = 1; directly bonded
+  beads excluded. Stationary wall and re-injector beads interact with everything that moves.
+- Harmonic bonds U = (k_b/2)(r − 1)², k_b = 4000 (the design's force-constant reading).
+- Bending U = (κ/2)(ψ − ψ₀)² per triplet, ψ the signed turning angle between consecutive bonds
+  (ψ = π − θ for the paper's bond angle θ, so ψ₀ = 0 is the paper's θ₀ = π).
+- Active force: each bond (tail → head) pushes both its beads along its unit vector with
+  f_p,i / (number of bonds of bead i); for a linear chain f_p/2 (t̂_{i−1,i} + t̂_{i,i+1}) inside
+  and f_p t̂ at the ends.
+
+Pairs come from a Verlet list (skin) built over a cell grid that holds the static beads too,
+rebuilt when any particle has moved more than half the skin. Arrays are struct-of-arrays and
+preallocated; the step loop allocates nothing.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+WCA_CUT = 2.0 ** (1.0 / 6.0)
+
+OK, NONFINITE, OVERLAP, ESCAPED, LIST_FULL = 0, 1, 2, 3, 4
+STATUS_TEXT = {
+    NONFINITE: "a position became NaN or infinite",
+    OVERLAP: "a blown-up overlap (a particle jumped more than 0.25 σ in one step)",
+    ESCAPED: "a particle left the arena through the wall",
+}
+MAX_STEP = 0.25
+
+
+@numba.njit(cache=True)
+def build_neighbours(pos: np.ndarray, sig: np.ndarray, static: np.ndarray, static_sig: np.ndarray,
+                     excl_start: np.ndarray, excl: np.ndarray, skin: float, half_box: float,
+                     nbr_start: np.ndarray, nbr: np.ndarray, wnbr_start: np.ndarray,
+                     wnbr: np.ndarray, cell_head: np.ndarray, cell_next: np.ndarray,
+                     scell_head: np.ndarray, scell_next: np.ndarray) -> bool:
+    """Fill the half list (mobile j > i) and the static list; False if a list overflowed."""
+    n = pos.shape[0]
+    ns = static.shape[0]
+    side = int(np.sqrt(cell_head.shape[0]))
+    cell = 2.0 * half_box / side
+    cell_head[:] = -1
+    scell_head[:] = -1
+    for i in range(n):
+        cx = min(max(int((pos[i, 0] + half_box) / cell), 0), side - 1)
+        cy = min(max(int((pos[i, 1] + half_box) / cell), 0), side - 1)
+        c = cx * side + cy
+        cell_next[i] = cell_head[c]
+        cell_head[c] = i
+    for k in range(ns):
+        cx = min(max(int((static[k, 0] + half_box) / cell), 0), side - 1)
+        cy = min(max(int((static[k, 1] + half_box) / cell), 0), side - 1)
+        c = cx * side + cy
+        scell_next[k] = scell_head[c]
+        scell_head[c] = k
+    count = 0
+    wcount = 0
+    for i in range(n):
+        nbr_start[i] = count
+        wnbr_start[i] = wcount
+        cx = min(max(int((pos[i, 0] + half_box) / cell), 0), side - 1)
+        cy = min(max(int((pos[i, 1] + half_box) / cell), 0), side - 1)
+        for ox in range(max(cx - 1, 0), min(cx + 2, side)):
+            for oy in range(max(cy - 1, 0), min(cy + 2, side)):
+                c = ox * side + oy
+                j = cell_head[c]
+                while j >= 0:
+                    if j > i:
+                        reach = WCA_CUT * 0.5 * (sig[i] + sig[j]) + skin
+                        dx = pos[i, 0] - pos[j, 0]
+                        dy = pos[i, 1] - pos[j, 1]
+                        if dx * dx + dy * dy < reach * reach:
+                            excluded = False
+                            for e in range(excl_start[i], excl_start[i + 1]):
+                                if excl[e] == j:
+                                    excluded = True
+                            if not excluded:
+                                if count >= nbr.shape[0]:
+                                    return False
+                                nbr[count] = j
+                                count += 1
+                    j = cell_next[j]
+                k = scell_head[c]
+                while k >= 0:
+                    reach = WCA_CUT * 0.5 * (sig[i] + static_sig[k]) + skin
+                    dx = pos[i, 0] - static[k, 0]
+                    dy = pos[i, 1] - static[k, 1]
+                    if dx * dx + dy * dy < reach * reach:
+                        if wcount >= wnbr.shape[0]:
+                            return False
+                        wnbr[wcount] = k
+                        wcount += 1
+                    k = scell_next[k]
+    nbr_start[n] = count
+    wnbr_start[n] = wcount
+    return True
+
+
+@numba.njit(cache=True, inline="always")
+def _wca(dx: float, dy: float, s: float) -> tuple[float, float]:
+    """WCA force on the first particle of a pair at separation (dx, dy); zero beyond the cut."""
+    r2 = dx * dx + dy * dy
+    cut = WCA_CUT * s
+    if r2 >= cut * cut:
+        return 0.0, 0.0
+    inv6 = (s * s / r2) ** 3
+    scale = 24.0 * inv6 * (2.0 * inv6 - 1.0) / r2
+    return scale * dx, scale * dy
+
+
+@numba.njit(cache=True)
+def compute_forces(pos: np.ndarray, sig: np.ndarray, static: np.ndarray, static_sig: np.ndarray,
+                   nbr_start: np.ndarray, nbr: np.ndarray, wnbr_start: np.ndarray,
+                   wnbr: np.ndarray, bonds: np.ndarray, k_bond: float, triplets: np.ndarray,
+                   kappa: np.ndarray, psi0: np.ndarray, fp_share: np.ndarray,
+                   force: np.ndarray) -> None:
+    """All deterministic forces on the mobile particles into ``force`` (overwritten)."""
+    n = pos.shape[0]
+    force[:] = 0.0
+    for i in range(n):
+        xi, yi = pos[i, 0], pos[i, 1]
+        fx, fy = 0.0, 0.0
+        for e in range(nbr_start[i], nbr_start[i + 1]):
+            j = nbr[e]
+            gx, gy = _wca(xi - pos[j, 0], yi - pos[j, 1], 0.5 * (sig[i] + sig[j]))
+            fx += gx
+            fy += gy
+            force[j, 0] -= gx
+            force[j, 1] -= gy
+        for e in range(wnbr_start[i], wnbr_start[i + 1]):
+            k = wnbr[e]
+            gx, gy = _wca(xi - static[k, 0], yi - static[k, 1], 0.5 * (sig[i] + static_sig[k]))
+            fx += gx
+            fy += gy
+        force[i, 0] += fx
+        force[i, 1] += fy
+    for b in range(bonds.shape[0]):
+        i, j = bonds[b, 0], bonds[b, 1]
+        dx = pos[j, 0] - pos[i, 0]
+        dy = pos[j, 1] - pos[i, 1]
+        r = np.sqrt(dx * dx + dy * dy)
+        ux, uy = dx / r, dy / r
+        pull = k_bond * (r - 1.0)
+        force[i, 0] += pull * ux + fp_share[i] * ux
+        force[i, 1] += pull * uy + fp_share[i] * uy
+        force[j, 0] += -pull * ux + fp_share[j] * ux
+        force[j, 1] += -pull * uy + fp_share[j] * uy
+    for t in range(triplets.shape[0]):
+        if kappa[t] == 0.0:
+            continue
+        i, j, k = triplets[t, 0], triplets[t, 1], triplets[t, 2]
+        ux, uy = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1]
+        vx, vy = pos[k, 0] - pos[j, 0], pos[k, 1] - pos[j, 1]
+        c = ux * vy - uy * vx
+        d = ux * vx + uy * vy
+        psi = np.arctan2(c, d)
+        norm = c * c + d * d
+        torque = -kappa[t] * (psi - psi0[t]) / norm
+        # ∂ψ/∂u = (d (v_y, −v_x) − c v)/|u|²|v|²; ∂ψ/∂v = (d (−u_y, u_x) − c u)/|u|²|v|².
+        gux, guy = d * vy - c * vx, -d * vx - c * vy
+        gvx, gvy = -d * uy - c * ux, d * ux - c * uy
+        force[i, 0] -= torque * gux
+        force[i, 1] -= torque * guy
+        force[j, 0] += torque * (gux - gvx)
+        force[j, 1] += torque * (guy - gvy)
+        force[k, 0] += torque * gvx
+        force[k, 1] += torque * gvy
+
+
+@numba.njit(cache=True)
+def total_energy(pos: np.ndarray, sig: np.ndarray, static: np.ndarray, static_sig: np.ndarray,
+                 excl_start: np.ndarray, excl: np.ndarray, bonds: np.ndarray, k_bond: float,
+                 triplets: np.ndarray, kappa: np.ndarray, psi0: np.ndarray) -> np.ndarray:
+    """(U_WCA, U_bond, U_bend) by direct summation over all pairs (no neighbour list)."""
+    n = pos.shape[0]
+    out = np.zeros(3)
+    for i in range(n):
+        for j in range(i + 1, n + static.shape[0]):
+            if j < n:
+                excluded = False
+                for e in range(excl_start[i], excl_start[i + 1]):
+                    if excl[e] == j:
+                        excluded = True
+                if excluded:
+                    continue
+                dx, dy, s = pos[i, 0] - pos[j, 0], pos[i, 1] - pos[j, 1], 0.5 * (sig[i] + sig[j])
+            else:
+                k = j - n
+                dx, dy = pos[i, 0] - static[k, 0], pos[i, 1] - static[k, 1]
+                s = 0.5 * (sig[i] + static_sig[k])
+            r2 = dx * dx + dy * dy
+            if r2 < (WCA_CUT * s) ** 2:
+                inv6 = (s * s / r2) ** 3
+                out[0] += 4.0 * (inv6 * inv6 - inv6) + 1.0
+    for b in range(bonds.shape[0]):
+        i, j = bonds[b, 0], bonds[b, 1]
+        r = np.sqrt((pos[j, 0] - pos[i, 0]) ** 2 + (pos[j, 1] - pos[i, 1]) ** 2)
+        out[1] += 0.5 * k_bond * (r - 1.0) ** 2
+    for t in range(triplets.shape[0]):
+        i, j, k = triplets[t, 0], triplets[t, 1], triplets[t, 2]
+        ux, uy = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1]
+        vx, vy = pos[k, 0] - pos[j, 0], pos[k, 1] - pos[j, 1]
+        psi = np.arctan2(ux * vy - uy * vx, ux * vx + uy * vy)
+        out[2] += 0.5 * kappa[t] * (psi - psi0[t]) ** 2
+    return out
+
+
+@numba.njit(cache=True)
+def advance(pos: np.ndarray, ref: np.ndarray, sig: np.ndarray, dt_over_gamma: np.ndarray,
+            noise_amp: np.ndarray, static: np.ndarray, static_sig: np.ndarray,
+            excl_start: np.ndarray, excl: np.ndarray, bonds: np.ndarray, k_bond: float,
+            triplets: np.ndarray, kappa: np.ndarray, psi0: np.ndarray, fp_share: np.ndarray,
+            noise: np.ndarray, skin: float, half_box: float, wall_r2: float,
+            nbr_start: np.ndarray, nbr: np.ndarray, wnbr_start: np.ndarray, wnbr: np.ndarray,
+            cell_head: np.ndarray, cell_next: np.ndarray, scell_head: np.ndarray,
+            scell_next: np.ndarray, force: np.ndarray, stats: np.ndarray) -> tuple[int, int, int]:
+    """Take ``noise.shape[0]`` steps in place; ``noise`` holds ξ for the thermal beads.
+
+    ``ref`` holds the positions at the last list build; ``stats[0]`` counts rebuilds.
+    Returns ``(status, step, particle)``; status 0 when every step was taken.
+    """
+    n = pos.shape[0]
+    n_thermal = noise.shape[1]
+    limit = (0.5 * skin) ** 2
+    for step in range(noise.shape[0]):
+        compute_forces(pos, sig, static, static_sig, nbr_start, nbr, wnbr_start, wnbr, bonds,
+                       k_bond, triplets, kappa, psi0, fp_share, force)
+        rebuild = False
+        for i in range(n):
+            dx = dt_over_gamma[i] * force[i, 0]
+            dy = dt_over_gamma[i] * force[i, 1]
+            if i < n_thermal:
+                dx += noise_amp[i] * noise[step, i, 0]
+                dy += noise_amp[i] * noise[step, i, 1]
+            if not (dx * dx + dy * dy <= MAX_STEP * MAX_STEP):
+                return (OVERLAP if np.isfinite(dx + dy) else NONFINITE), step, i
+            x = pos[i, 0] + dx
+            y = pos[i, 1] + dy
+            pos[i, 0] = x
+            pos[i, 1] = y
+            if not (x * x + y * y <= wall_r2):
+                return (ESCAPED if np.isfinite(x + y) else NONFINITE), step, i
+            ex, ey = x - ref[i, 0], y - ref[i, 1]
+            if ex * ex + ey * ey > limit:
+                rebuild = True
+        if rebuild:
+            ref[:] = pos
+            stats[0] += 1
+            if not build_neighbours(pos, sig, static, static_sig, excl_start, excl, skin,
+                                    half_box, nbr_start, nbr, wnbr_start, wnbr, cell_head,
+                                    cell_next, scell_head, scell_next):
+                return LIST_FULL, step, -1
+    return OK, noise.shape[0], -1

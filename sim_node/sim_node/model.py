@@ -1,0 +1,145 @@
+"""Simulation parameters, their units, and the ``--set`` keys of ``filament-lab sim``.
+
+Lengths are in σ (bead diameter), times in τ̃ = σ²γ/kT, energies in kT; ``length_unit_m`` and
+``time_unit_s`` convert to the SI units of the bags.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from dataclasses import dataclass, field
+from typing import Any
+
+from bags.errors import FilamentLabError
+
+TOPOLOGIES = ("linear", "split_tail", "starfish", "snake", "scoop")
+
+
+class ParameterError(FilamentLabError):
+    """A simulation parameter is unknown or out of range."""
+
+
+@dataclass
+class SimParams:
+    """Every parameter of a Brownian-dynamics run (σ, τ̃, kT units unless the name says).
+
+    Attributes:
+        n_beads: Beads N of the filament (of the backbone for branched ones).
+        n_tracers: Tracers N_t (0 allowed: a filament alone).
+        kappa: Bending stiffness κ (kT per rad²).
+        f_p: Active force per bead (kT/σ).
+        arena_diameter: Arena diameter D (σ).
+        n_reinjectors: Triangular re-injectors around the wall.
+        seed: Random seed of the initial state and of the noise.
+        record_every: Time between recorded frames (τ̃).
+        length_unit_m: σ in metres.
+        time_unit_s: τ̃ in seconds.
+        dt: Time step (τ̃).
+        tracer_diameter: Tracer diameter (σ).
+        tracer_gamma: Tracer friction (γ of a bead = 1).
+        k_bond: Bond force constant k_b of U = (k_b/2)(r − 1)² (kT/σ²).
+        kT: Temperature of the beads' noise (tracers are athermal).
+        skin: Verlet-list skin (σ).
+        topology: ``linear``, ``split_tail``, ``starfish``, ``snake`` or ``scoop``.
+        topology_args: Extra arguments of the topology builder (branch, arms, head_f_p, …).
+        preset: Name of the preset these parameters came from.
+    """
+
+    n_beads: int = 37
+    n_tracers: int = 600
+    kappa: float = 1.0
+    f_p: float = 1.0
+    arena_diameter: float = 50.0
+    n_reinjectors: int = 12
+    seed: int = 0
+    record_every: float = 1.0
+    length_unit_m: float = 1e-3
+    time_unit_s: float = 1.0
+    dt: float = 1e-4
+    tracer_diameter: float = 0.5
+    tracer_gamma: float = 10.0
+    k_bond: float = 4000.0
+    kT: float = 1.0
+    skin: float = 0.3
+    topology: str = "linear"
+    topology_args: dict[str, Any] = field(default_factory=dict)
+    preset: str = "custom"
+
+    def validate(self) -> SimParams:
+        """Check ranges; returns ``self``.
+
+        Raises:
+            ParameterError: A value is out of range.
+        """
+        positive = ("arena_diameter", "record_every", "length_unit_m", "time_unit_s", "dt",
+                    "tracer_diameter", "tracer_gamma", "k_bond", "skin")
+        for name in positive:
+            if not getattr(self, name) > 0:
+                raise ParameterError(f"{name} must be positive, got {getattr(self, name)!r}")
+        for name in ("kappa", "f_p", "kT"):
+            if not getattr(self, name) >= 0:
+                raise ParameterError(f"{name} must be non-negative, got {getattr(self, name)!r}")
+        if self.n_beads < 1:
+            raise ParameterError(f"n_beads must be at least 1, got {self.n_beads}")
+        if self.n_tracers < 0 or self.n_reinjectors < 0:
+            raise ParameterError("n_tracers and n_reinjectors must be non-negative")
+        if self.topology not in TOPOLOGIES:
+            raise ParameterError(f"topology must be one of {', '.join(TOPOLOGIES)}")
+        if self.n_beads + 3 > self.arena_diameter:
+            raise ParameterError(f"a filament of {self.n_beads} beads does not fit in an arena "
+                                 f"of diameter {self.arena_diameter} σ")
+        if self.record_every < self.dt:
+            raise ParameterError("record_every must be at least one time step dt")
+        return self
+
+    def with_updates(self, updates: dict[str, Any]) -> SimParams:
+        """A copy with ``updates`` applied (keys must be fields)."""
+        names = {f.name for f in dataclasses.fields(self)}
+        unknown = sorted(set(updates) - names)
+        if unknown:
+            raise ParameterError(f"unknown parameter(s): {', '.join(unknown)}; "
+                                 f"known: {', '.join(sorted(names))}")
+        return dataclasses.replace(self, **updates)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain dictionary (JSON-ready)."""
+        return dataclasses.asdict(self)
+
+
+def parse_set(items: list[str], base: SimParams) -> dict[str, Any]:
+    """Turn ``key=value`` strings into typed updates of ``base``'s fields.
+
+    Integers accept ``600`` or ``6e2``; ``topology_args`` takes JSON.
+
+    Raises:
+        ParameterError: Malformed item, unknown key or a value of the wrong type.
+    """
+    names = {f.name for f in dataclasses.fields(base)}
+    out: dict[str, Any] = {}
+    for item in items:
+        key, sep, text = item.partition("=")
+        key = key.strip().replace("-", "_")
+        if not sep:
+            raise ParameterError(f"--set takes key=value, got {item!r}")
+        if key not in names:
+            raise ParameterError(f"unknown --set key {key!r}; known: {', '.join(sorted(names))}")
+        out[key] = _convert(key, text.strip(), type(getattr(base, key)))
+    return out
+
+
+def _convert(key: str, text: str, kind: type) -> Any:
+    try:
+        if kind is int:
+            value = float(text)
+            if not value.is_integer():
+                raise ValueError
+            return int(value)
+        if kind is dict:
+            value = json.loads(text)
+            if not isinstance(value, dict):
+                raise ValueError
+            return value
+        return kind(text)
+    except (TypeError, ValueError):
+        raise ParameterError(f"--set {key} needs {kind.__name__}, got {text!r}") from None

@@ -1,0 +1,249 @@
+"""Driving the engine: set-up from parameters, blocks of steps, guards, checkpoints, recording.
+
+The noise comes from numpy's PCG64 Generator in blocks (its state is saved in checkpoints), so
+the same seed gives a bit-identical trajectory and a resumed run continues bit-identically. The
+Verlet list is rebuilt from the positions of its last build on resume, so pair sums run in the
+same order.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from bags import __version__ as bags_version
+from bags.contract import Arena
+from bags.errors import FilamentLabError
+from bags.writer import BagWriter
+
+from . import engine, topology as topo
+from .geometry import WALL_SIGMA, layout, place_tracers, reinjectors, wall_beads
+from .model import ParameterError, SimParams
+
+BLOCK_STEPS = 5000
+
+
+class SimulationError(FilamentLabError):
+    """A guard stopped the run (NaN, a blown-up overlap, a particle outside the wall)."""
+
+
+def build_topology(params: SimParams) -> topo.Topology:
+    """The filament of ``params`` (its topology, κ, f_p and extra arguments)."""
+    args = dict(params.topology_args)
+    kw = dict(kappa=params.kappa, f_p=params.f_p)
+    try:
+        if params.topology == "linear":
+            return topo.linear(params.n_beads, **kw)
+        if params.topology == "split_tail":
+            return topo.split_tail(params.n_beads, **kw, **args)
+        if params.topology == "starfish":
+            arms = int(args.pop("arms", 3))
+            arm_beads = int(args.pop("arm_beads", max((params.n_beads - 1) // arms, 1)))
+            return topo.starfish(arms, arm_beads, **kw)
+        if params.topology == "snake":
+            return topo.snake(params.n_beads, **kw, **args)
+        return topo.scoop(params.n_beads, **kw, **args)
+    except TypeError as err:
+        raise ParameterError(f"topology_args for {params.topology}: {err}") from None
+
+
+class Simulation:
+    """One Brownian-dynamics system in σ, τ̃ units.
+
+    Args:
+        params: Validated parameters.
+        filament: A topology to use instead of the one ``params`` describes (tests, sweeps).
+    """
+
+    def __init__(self, params: SimParams, *, filament: topo.Topology | None = None):
+        self.params = params.validate()
+        self.filament = filament or build_topology(params)
+        p, f = self.params, self.filament
+        seeds = np.random.SeedSequence(p.seed).spawn(2)
+        setup_rng = np.random.default_rng(seeds[0])
+        self.noise_rng = np.random.Generator(np.random.PCG64(seeds[1]))
+        self.static = np.vstack([wall_beads(p.arena_diameter),
+                                 reinjectors(p.arena_diameter, p.n_reinjectors)])
+        self.static_sig = np.full(len(self.static), WALL_SIGMA)
+        angle = setup_rng.uniform(0, 2 * np.pi)
+        rot = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
+        beads = layout(f) @ rot.T
+        inner = p.arena_diameter / 2 - 1.0 - (np.sqrt(3) if p.n_reinjectors else 0.0)
+        if np.hypot(beads[:, 0], beads[:, 1]).max() > inner:
+            raise ParameterError("the filament's initial layout does not fit inside the arena")
+        try:
+            tracers = place_tracers(
+                setup_rng, p.n_tracers, radius=p.arena_diameter / 2 - 0.9, sigma=p.tracer_diameter,
+                obstacles=np.vstack([beads, self.static]),
+                obstacle_sigma=np.concatenate([np.ones(len(beads)), self.static_sig]))
+        except ValueError as err:
+            raise ParameterError(str(err)) from None
+        self.n_beads = f.n_beads
+        self.pos = np.ascontiguousarray(np.vstack([beads, tracers]), dtype=np.float64)
+        n = len(self.pos)
+        self.sig = np.concatenate([np.ones(f.n_beads), np.full(p.n_tracers, p.tracer_diameter)])
+        gamma = np.concatenate([f.gamma, np.full(p.n_tracers, p.tracer_gamma)])
+        self.dt_over_gamma = p.dt / gamma
+        self.noise_amp = np.sqrt(2 * p.kT * p.dt / f.gamma)
+        self.fp_share = np.concatenate([f.fp_share(), np.zeros(p.n_tracers)])
+        self.excl_start, self.excl = f.exclusions()
+        self.excl_start = np.concatenate([self.excl_start,
+                                          np.full(p.n_tracers, self.excl_start[-1])])
+        self.bonds, self.triplets = f.bonds, f.triplets
+        self.kappa, self.psi0 = f.kappa.astype(np.float64), f.psi0.astype(np.float64)
+        self.half_box = p.arena_diameter / 2 + 1.5
+        reach = engine.WCA_CUT * max(1.0, 0.5 * (1.0 + p.tracer_diameter), p.tracer_diameter)
+        side = max(int(2 * self.half_box / (reach + p.skin)), 1)
+        self.cell_head = np.empty(side * side, dtype=np.int64)
+        self.cell_next = np.empty(n, dtype=np.int64)
+        self.scell_head = np.empty(side * side, dtype=np.int64)
+        self.scell_next = np.empty(len(self.static), dtype=np.int64)
+        self.nbr_start = np.empty(n + 1, dtype=np.int64)
+        self.wnbr_start = np.empty(n + 1, dtype=np.int64)
+        self.nbr = np.empty(16 * n + 64, dtype=np.int64)
+        self.wnbr = np.empty(8 * n + 64, dtype=np.int64)
+        self.force = np.zeros_like(self.pos)
+        self.stats = np.zeros(1, dtype=np.int64)
+        self.ref = self.pos.copy()
+        self.wall_r2 = (p.arena_diameter / 2) ** 2
+        self.step = 0
+        self._build()
+
+    def _build(self) -> None:
+        while not engine.build_neighbours(
+                self.ref, self.sig, self.static, self.static_sig, self.excl_start, self.excl,
+                self.params.skin, self.half_box, self.nbr_start, self.nbr, self.wnbr_start,
+                self.wnbr, self.cell_head, self.cell_next, self.scell_head, self.scell_next):
+            self.nbr = np.empty(2 * len(self.nbr), dtype=np.int64)
+            self.wnbr = np.empty(2 * len(self.wnbr), dtype=np.int64)
+
+    @property
+    def time(self) -> float:
+        """Simulated time (τ̃)."""
+        return self.step * self.params.dt
+
+    @property
+    def beads(self) -> np.ndarray:
+        """Bead positions in /chain order (head first), shape (N, 2), σ (a copy)."""
+        return self.pos[self.filament.order].copy()
+
+    @property
+    def tracers(self) -> np.ndarray:
+        """Tracer positions, shape (N_t, 2), σ (a copy)."""
+        return self.pos[self.n_beads:].copy()
+
+    def run(self, n_steps: int) -> None:
+        """Advance ``n_steps`` time steps.
+
+        Raises:
+            SimulationError: A guard fired; the state is that of the failing step.
+        """
+        done = 0
+        while done < n_steps:
+            block = min(BLOCK_STEPS, n_steps - done)
+            noise = self.noise_rng.standard_normal((block, self.n_beads, 2))
+            taken = 0
+            while taken < block:
+                status, steps, particle = engine.advance(
+                    self.pos, self.ref, self.sig, self.dt_over_gamma, self.noise_amp,
+                    self.static, self.static_sig, self.excl_start, self.excl, self.bonds,
+                    self.params.k_bond, self.triplets, self.kappa, self.psi0, self.fp_share,
+                    noise[taken:], self.params.skin, self.half_box, self.wall_r2,
+                    self.nbr_start, self.nbr, self.wnbr_start, self.wnbr, self.cell_head,
+                    self.cell_next, self.scell_head, self.scell_next, self.force, self.stats)
+                if status == engine.LIST_FULL:
+                    self._build()
+                    steps += 1
+                elif status != engine.OK:
+                    self.step += taken + steps
+                    raise SimulationError(self._describe(status, particle))
+                taken += steps
+            self.step += block
+            done += block
+
+    def _describe(self, status: int, particle: int) -> str:
+        who = (f"bead {particle}" if particle < self.n_beads
+               else f"tracer {particle - self.n_beads}")
+        x, y = self.pos[particle]
+        return (f"step {self.step} (t = {self.time:.4f} τ̃): {who} at ({x:.3g}, {y:.3g}) σ: "
+                f"{engine.STATUS_TEXT[status]}")
+
+    def checkpoint(self, path: Path | str) -> None:
+        """Save everything a bit-identical resume needs (``.npz``)."""
+        state = json.dumps(self.noise_rng.bit_generator.state)
+        np.savez(Path(path), pos=self.pos, ref=self.ref, step=self.step, rng=state,
+                 params=json.dumps(self.params.to_dict()))
+
+    @classmethod
+    def resume(cls, path: Path | str) -> Simulation:
+        """A simulation continued from a checkpoint written by :meth:`checkpoint`."""
+        try:
+            data = np.load(Path(path), allow_pickle=False)
+            params = SimParams(**json.loads(str(data["params"])))
+        except (OSError, ValueError, KeyError, TypeError) as err:
+            raise FilamentLabError(f"{path}: not a filament-lab checkpoint ({err})") from None
+        sim = cls(params)
+        sim.pos[:] = data["pos"]
+        sim.ref[:] = data["ref"]
+        sim.step = int(data["step"])
+        sim.noise_rng.bit_generator.state = json.loads(str(data["rng"]))
+        sim._build()
+        return sim
+
+    def arena(self) -> Arena:
+        """The /arena description of this run, in SI units."""
+        p = self.params
+        length = p.length_unit_m
+        return Arena(
+            system="sim", arena_diameter_m=p.arena_diameter * length,
+            tracer_diameter_m=p.tracer_diameter * length, n_tracers=p.n_tracers,
+            bead_diameter_m=length, n_beads=len(self.filament.order),
+            contour_length_m=self.filament.contour_length * length,
+            extra={**{k: v for k, v in p.to_dict().items()}, "units": {"sigma_m": length,
+                   "tau_s": p.time_unit_s}, "code_version": bags_version,
+                   "topology_beads": self.filament.n_beads, "engine": "filament-lab numba BD"},
+        )
+
+
+def record(sim: Simulation, bag: BagWriter, *, duration: float,
+           checkpoint: Path | None = None, checkpoint_every: int = 0,
+           progress: Any = None) -> dict[str, float]:
+    """Run for ``duration`` τ̃, writing a frame every ``record_every`` τ̃ (and at the start).
+
+    Returns:
+        Timing figures: ``steps``, ``wall_s``, ``steps_per_s``.
+    """
+    p = sim.params
+    every = max(int(round(p.record_every / p.dt)), 1)
+    total = int(round(duration / p.dt))
+    scale, tscale = p.length_unit_m, p.time_unit_s
+    end = sim.step + total
+    start, t0 = sim.step, time.perf_counter()
+
+    def write() -> None:
+        bag.write_frame(round(sim.time * tscale * 1e9), tracers_m=sim.tracers * scale,
+                        beads_m=sim.beads * scale)
+
+    if sim.step % every == 0:
+        write()
+    try:
+        while sim.step < end:
+            target = min(end, (sim.step // every + 1) * every)
+            if checkpoint_every:
+                target = min(target, (sim.step // checkpoint_every + 1) * checkpoint_every)
+            steps = target - sim.step
+            sim.run(steps)
+            if progress is not None:
+                progress.update(steps)
+            if sim.step % every == 0:
+                write()
+            if checkpoint is not None and checkpoint_every and sim.step % checkpoint_every == 0:
+                sim.checkpoint(checkpoint)
+    finally:
+        if checkpoint is not None:
+            sim.checkpoint(checkpoint)
+    wall = time.perf_counter() - t0
+    return {"steps": sim.step - start, "wall_s": wall, "steps_per_s": (sim.step - start) / wall}

@@ -1,0 +1,205 @@
+"""Physics of the Brownian-dynamics engine (issue 3): exact results, not plumbing."""
+
+import numpy as np
+import pytest
+from scipy import integrate
+from sim_node import engine, topology
+from sim_node.model import SimParams
+from sim_node.run import Simulation, SimulationError
+
+
+def _sim(**kw):
+    filament = kw.pop("filament", None)
+    return Simulation(SimParams(**kw), filament=filament)
+
+
+def _set_positions(sim, pos):
+    sim.pos[:] = pos
+    sim.ref[:] = pos
+    sim._build()
+
+
+def _forces(sim):
+    engine.compute_forces(sim.pos, sim.sig, sim.static, sim.static_sig, sim.nbr_start, sim.nbr,
+                          sim.wnbr_start, sim.wnbr, sim.bonds, sim.params.k_bond, sim.triplets,
+                          sim.kappa, sim.psi0, sim.fp_share, sim.force)
+    return sim.force.copy()
+
+
+def _energy(sim, pos):
+    return engine.total_energy(pos, sim.sig, sim.static, sim.static_sig, sim.excl_start,
+                               sim.excl, sim.bonds, sim.params.k_bond, sim.triplets, sim.kappa,
+                               sim.psi0)
+
+
+@pytest.mark.parametrize("term", [0, 1, 2])
+def test_forces_are_minus_the_energy_gradient(term):
+    """WCA (0), bonds (1) and bending (2, with a pre-curved ψ₀) against central differences."""
+    filament = topology.scoop(6, kappa=2.3, f_p=0.0, curvature_rad=0.4)
+    sim = _sim(n_beads=6, n_tracers=0, arena_diameter=12, n_reinjectors=3, f_p=0.0,
+               filament=filament)
+    rng = np.random.default_rng(term)
+    pos = np.column_stack([np.arange(6) * 0.95, 0.3 * np.sin(np.arange(6))]) - [2.4, 0]
+    pos += rng.normal(0, 0.02, pos.shape)
+    pos[5] = [5.3, 0.2]  # within WCA reach of the wall at radius 6, its bond stretched
+    _set_positions(sim, pos)
+    k_bond, kappa = sim.params.k_bond, sim.kappa.copy()
+    sim.params.k_bond, sim.kappa[:] = 0.0, 0.0
+    wca = _forces(sim)
+    if term == 1:
+        sim.params.k_bond = k_bond
+    if term == 2:
+        sim.kappa[:] = kappa
+    force = _forces(sim) - wca if term else wca
+    h = 1e-6
+    numeric = np.zeros_like(pos)
+    for i in range(len(pos)):
+        for a in range(2):
+            plus, minus = pos.copy(), pos.copy()
+            plus[i, a] += h
+            minus[i, a] -= h
+            numeric[i, a] = -(_energy(sim, plus)[term] - _energy(sim, minus)[term]) / (2 * h)
+    assert np.abs(numeric).max() > 1.0, "the configuration must exercise this term"
+    assert np.allclose(force, numeric, rtol=1e-5, atol=1e-5 * np.abs(numeric).max())
+
+
+def test_active_force_of_a_straight_chain_is_f_p_along_it():
+    sim = _sim(n_beads=5, n_tracers=0, arena_diameter=20, n_reinjectors=0, kappa=0.0, f_p=0.7)
+    _set_positions(sim, np.column_stack([np.arange(5.0) - 2, np.zeros(5)]))
+    sim.params.k_bond = 0.0
+    force = _forces(sim)
+    assert np.allclose(force, [[0.7, 0.0]] * 5)
+
+
+def _exact_cos(kappa):
+    """⟨cos ψ⟩ under exp(−κψ²/2 − U_WCA(r₁₃)): the ends of a trimer repel once |ψ| ≳ 1.95.
+
+    Bond-length fluctuations change this by < 1e-4 (checked by integrating over r₁, r₂).
+    """
+    def weight(psi):
+        r13 = 2 * abs(np.cos(psi / 2))
+        wca = 4 * (r13**-12 - r13**-6) + 1 if r13 < engine.WCA_CUT else 0.0
+        return np.exp(-kappa * psi**2 / 2 - wca)
+
+    num = integrate.quad(lambda p: np.cos(p) * weight(p), -np.pi, np.pi, limit=200)[0]
+    return num / integrate.quad(weight, -np.pi, np.pi, limit=200)[0]
+
+
+@pytest.mark.parametrize("kappa", [2.0, 5.0])
+def test_passive_bond_angles_follow_boltzmann(kappa):
+    """64 passive trimers at kT = 1: ⟨cos(π − θ)⟩ equals the Boltzmann integral within 0.01.
+
+    (At κ = 1 the chain folds into the steep WCA contact of beads i and i+2, where dt = 1e-4
+    leaves a time-step bias of −0.010; see docs/engine.md.)
+    """
+    trimers = topology.many(topology.linear(3, kappa=kappa, f_p=0.0), 64)
+    sim = _sim(n_beads=3, n_tracers=0, arena_diameter=120, n_reinjectors=0, f_p=0.0,
+               kappa=kappa, filament=trimers)
+    sim.run(20_000)  # equilibrate (a trimer relaxes in ~0.1 τ̃)
+    samples = []
+    for _ in range(300):
+        sim.run(2_000)
+        p = sim.pos[: 3 * 64].reshape(64, 3, 2)
+        u, v = p[:, 1] - p[:, 0], p[:, 2] - p[:, 1]
+        samples.append(np.cos(np.arctan2(u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0],
+                                         (u * v).sum(axis=1))))
+    measured = np.mean(samples)
+    assert measured == pytest.approx(_exact_cos(kappa), abs=0.01)
+
+
+def test_free_active_chain_glides_at_f_p_over_gamma():
+    straight = dict(n_beads=10, n_tracers=0, arena_diameter=300, n_reinjectors=0, kappa=50.0)
+    sim = _sim(**straight, kT=0.0)
+    start = sim.pos[:10].mean(axis=0)
+    sim.run(100_000)  # 10 τ̃
+    assert np.hypot(*(sim.pos[:10].mean(axis=0) - start)) / 10.0 == pytest.approx(1.0, rel=1e-3)
+    # With noise: eight stiff chains, the drift along each one's axis averages to f_p/γ.
+    chains = topology.many(topology.linear(10, kappa=50.0), 8)
+    sim = _sim(**straight, filament=chains)
+    drift = []
+    for _ in range(20):
+        p0 = sim.pos[:80].reshape(8, 10, 2).copy()
+        sim.run(5_000)
+        p1 = sim.pos[:80].reshape(8, 10, 2)
+        axis = p0[:, -1] - p0[:, 0]
+        axis /= np.linalg.norm(axis, axis=1)[:, None]
+        drift.append(((p1.mean(1) - p0.mean(1)) * axis).sum(1) / 0.5)
+    assert np.mean(drift) == pytest.approx(1.0, rel=0.05)
+
+
+def test_tracers_do_not_move_unless_touched():
+    sim = _sim(n_beads=8, n_tracers=200, arena_diameter=40, f_p=0.0)
+    before, beads = sim.tracers, sim.beads
+    far = np.hypot(*(before[:, None] - beads[None]).transpose(2, 0, 1)).min(axis=1) > 4.0
+    sim.run(20_000)  # 2 τ̃: the passive chain diffuses well under 4 σ
+    assert far.sum() > 150
+    assert np.array_equal(sim.tracers[far], before[far])  # athermal, untouched: bit for bit
+    pusher = _sim(n_beads=8, n_tracers=1, arena_diameter=40, n_reinjectors=0, kT=0.0,
+                  kappa=50.0)
+    line = np.column_stack([np.arange(8.0) - 10, np.zeros(8)])
+    _set_positions(pusher, np.vstack([line, [[0.0, 0.0]]]))
+    pusher.run(60_000)
+    assert pusher.tracers[0, 0] > 1.0  # pushed ahead of the head
+
+
+def test_reinjectors_deflect_the_filament():
+    """Without re-injectors an active chain spends long stretches glued to the wall."""
+    glued = {}
+    for n_inj in (0, 12):
+        fractions = []
+        for seed in (0, 1):
+            sim = _sim(n_beads=8, n_tracers=0, arena_diameter=30, n_reinjectors=n_inj,
+                       kappa=30.0, seed=seed)
+            radii = []
+            for _ in range(300):
+                sim.run(5_000)
+                radii.append(np.hypot(*sim.pos[:8].mean(axis=0)))
+            fractions.append(np.mean(np.array(radii[40:]) > 15 - 2.5))
+        glued[n_inj] = np.mean(fractions)
+    # Measured: 0.20–0.38 without, 0.03–0.06 with re-injectors.
+    assert glued[12] < 0.5 * glued[0]
+
+
+def test_same_seed_same_trajectory_and_resume(tmp_path):
+    params = dict(n_beads=12, n_tracers=150, arena_diameter=30, seed=3)
+    a, b = _sim(**params), _sim(**params)
+    a.run(30_000)
+    b.run(10_000)
+    b.checkpoint(tmp_path / "ck.npz")
+    c = Simulation.resume(tmp_path / "ck.npz")
+    c.run(20_000)
+    assert np.array_equal(a.pos, c.pos) and c.step == a.step
+    b.run(20_000)
+    assert np.array_equal(a.pos, b.pos)
+    assert not np.array_equal(a.pos, _sim(**{**params, "seed": 4}).pos)
+
+
+def test_guards_name_the_step_and_particle():
+    sim = _sim(n_beads=5, n_tracers=10, arena_diameter=20)
+    pos = sim.pos.copy()
+    pos[5] = pos[2] + [0.05, 0.0]  # a tracer inside a bead
+    _set_positions(sim, pos)
+    with pytest.raises(SimulationError, match=r"step 0 .*(tracer 0|bead 2).*blown-up overlap"):
+        sim.run(10)
+    sim = _sim(n_beads=5, n_tracers=10, arena_diameter=20)
+    sim.pos[7] = np.nan
+    with pytest.raises(SimulationError, match="tracer 2.*NaN"):
+        sim.run(10)
+    sim = _sim(n_beads=5, n_tracers=10, arena_diameter=20)
+    sim.pos[8] = [12.0, 0.0]
+    with pytest.raises(SimulationError, match="tracer 3.*left the arena"):
+        sim.run(10)
+
+
+def test_initial_state_does_not_overlap():
+    sim = _sim(n_tracers=600, seed=11)
+    everything = np.vstack([sim.pos, sim.static])
+    sig = np.concatenate([sim.sig, sim.static_sig])
+    d = np.hypot(*(sim.pos[:, None] - everything[None]).transpose(2, 0, 1))
+    reach = engine.WCA_CUT * 0.5 * (sim.sig[:, None] + sig[None])
+    np.fill_diagonal(d[:, : len(sim.pos)], np.inf)
+    bonded = np.zeros_like(d, dtype=bool)
+    for i, j in sim.bonds:
+        bonded[i, j] = bonded[j, i] = True
+    assert np.all((d >= reach * 0.999) | bonded)
+    assert np.all(np.hypot(*sim.tracers.T) < 25 - 0.5)
