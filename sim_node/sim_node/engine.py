@@ -36,10 +36,14 @@ MAX_STEP = 0.25
 @numba.njit(cache=True)
 def build_neighbours(pos: np.ndarray, sig: np.ndarray, static: np.ndarray, static_sig: np.ndarray,
                      excl_start: np.ndarray, excl: np.ndarray, skin: float, half_box: float,
-                     nbr_start: np.ndarray, nbr: np.ndarray, wnbr_start: np.ndarray,
-                     wnbr: np.ndarray, cell_head: np.ndarray, cell_next: np.ndarray,
-                     scell_head: np.ndarray, scell_next: np.ndarray) -> bool:
-    """Fill the half list (mobile j > i) and the static list; False if a list overflowed."""
+                     first: int, last: int, nbr_start: np.ndarray, nbr: np.ndarray,
+                     wnbr_start: np.ndarray, wnbr: np.ndarray, cell_head: np.ndarray,
+                     cell_next: np.ndarray, scell_head: np.ndarray,
+                     scell_next: np.ndarray) -> bool:
+    """Lists of particles ``first ≤ i < last``: mobile partners j > i and static partners.
+
+    ``nbr_start[i − first]`` indexes ``nbr``; False if a list overflowed.
+    """
     n = pos.shape[0]
     ns = static.shape[0]
     side = int(np.sqrt(cell_head.shape[0]))
@@ -60,9 +64,9 @@ def build_neighbours(pos: np.ndarray, sig: np.ndarray, static: np.ndarray, stati
         scell_head[c] = k
     count = 0
     wcount = 0
-    for i in range(n):
-        nbr_start[i] = count
-        wnbr_start[i] = wcount
+    for i in range(first, last):
+        nbr_start[i - first] = count
+        wnbr_start[i - first] = wcount
         cx = min(max(int((pos[i, 0] + half_box) / cell), 0), side - 1)
         cy = min(max(int((pos[i, 1] + half_box) / cell), 0), side - 1)
         for ox in range(max(cx - 1, 0), min(cx + 2, side)):
@@ -96,8 +100,8 @@ def build_neighbours(pos: np.ndarray, sig: np.ndarray, static: np.ndarray, stati
                         wnbr[wcount] = k
                         wcount += 1
                     k = scell_next[k]
-    nbr_start[n] = count
-    wnbr_start[n] = wcount
+    nbr_start[last - first] = count
+    wnbr_start[last - first] = wcount
     return True
 
 
@@ -108,37 +112,51 @@ def _wca(dx: float, dy: float, s: float) -> tuple[float, float]:
     cut = WCA_CUT * s
     if r2 >= cut * cut:
         return 0.0, 0.0
-    inv6 = (s * s / r2) ** 3
+    inv2 = s * s / r2
+    inv6 = inv2 * inv2 * inv2
     scale = 24.0 * inv6 * (2.0 * inv6 - 1.0) / r2
     return scale * dx, scale * dy
 
 
 @numba.njit(cache=True)
-def compute_forces(pos: np.ndarray, sig: np.ndarray, static: np.ndarray, static_sig: np.ndarray,
-                   nbr_start: np.ndarray, nbr: np.ndarray, wnbr_start: np.ndarray,
-                   wnbr: np.ndarray, bonds: np.ndarray, k_bond: float, triplets: np.ndarray,
-                   kappa: np.ndarray, psi0: np.ndarray, fp_share: np.ndarray,
-                   force: np.ndarray) -> None:
-    """All deterministic forces on the mobile particles into ``force`` (overwritten)."""
-    n = pos.shape[0]
-    force[:] = 0.0
-    for i in range(n):
+def _pair_forces(pos: np.ndarray, sig: np.ndarray, static: np.ndarray, static_sig: np.ndarray,
+                 first: int, last: int, nbr_start: np.ndarray, nbr: np.ndarray,
+                 wnbr_start: np.ndarray, wnbr: np.ndarray, force: np.ndarray) -> None:
+    for i in range(first, last):
         xi, yi = pos[i, 0], pos[i, 1]
         fx, fy = 0.0, 0.0
-        for e in range(nbr_start[i], nbr_start[i + 1]):
+        o = i - first
+        for e in range(nbr_start[o], nbr_start[o + 1]):
             j = nbr[e]
             gx, gy = _wca(xi - pos[j, 0], yi - pos[j, 1], 0.5 * (sig[i] + sig[j]))
             fx += gx
             fy += gy
             force[j, 0] -= gx
             force[j, 1] -= gy
-        for e in range(wnbr_start[i], wnbr_start[i + 1]):
+        for e in range(wnbr_start[o], wnbr_start[o + 1]):
             k = wnbr[e]
             gx, gy = _wca(xi - static[k, 0], yi - static[k, 1], 0.5 * (sig[i] + static_sig[k]))
             fx += gx
             fy += gy
         force[i, 0] += fx
         force[i, 1] += fy
+
+
+@numba.njit(cache=True)
+def compute_forces(pos: np.ndarray, sig: np.ndarray, static: np.ndarray, static_sig: np.ndarray,
+                   lists: tuple, bonds: np.ndarray, k_bond: float, triplets: np.ndarray,
+                   kappa: np.ndarray, psi0: np.ndarray, fp_share: np.ndarray,
+                   force: np.ndarray) -> None:
+    """All deterministic forces on the mobile particles into ``force`` (overwritten).
+
+    ``lists`` is ``(n_beads, bead_lists, tracer_lists)``, each lists tuple being
+    ``(start, partners, static_start, static_partners)``: beads first, then tracers.
+    """
+    n = pos.shape[0]
+    n_beads, bl, tl = lists
+    force[:] = 0.0
+    _pair_forces(pos, sig, static, static_sig, 0, n_beads, bl[0], bl[1], bl[2], bl[3], force)
+    _pair_forces(pos, sig, static, static_sig, n_beads, n, tl[0], tl[1], tl[2], tl[3], force)
     for b in range(bonds.shape[0]):
         i, j = bonds[b, 0], bonds[b, 1]
         dx = pos[j, 0] - pos[i, 0]
@@ -211,32 +229,38 @@ def total_energy(pos: np.ndarray, sig: np.ndarray, static: np.ndarray, static_si
 
 
 @numba.njit(cache=True)
-def advance(pos: np.ndarray, ref: np.ndarray, sig: np.ndarray, dt_over_gamma: np.ndarray,
-            noise_amp: np.ndarray, static: np.ndarray, static_sig: np.ndarray,
-            excl_start: np.ndarray, excl: np.ndarray, bonds: np.ndarray, k_bond: float,
-            triplets: np.ndarray, kappa: np.ndarray, psi0: np.ndarray, fp_share: np.ndarray,
-            noise: np.ndarray, skin: float, half_box: float, wall_r2: float,
-            nbr_start: np.ndarray, nbr: np.ndarray, wnbr_start: np.ndarray, wnbr: np.ndarray,
-            cell_head: np.ndarray, cell_next: np.ndarray, scell_head: np.ndarray,
-            scell_next: np.ndarray, force: np.ndarray, stats: np.ndarray) -> tuple[int, int, int]:
-    """Take ``noise.shape[0]`` steps in place; ``noise`` holds ξ for the thermal beads.
+def advance(pos: np.ndarray, ref_b: np.ndarray, ref_t: np.ndarray, sig: np.ndarray,
+            dt_over_gamma: np.ndarray, noise_amp: np.ndarray, static: np.ndarray,
+            static_sig: np.ndarray, excl_start: np.ndarray, excl: np.ndarray, bonds: np.ndarray,
+            k_bond: float, triplets: np.ndarray, kappa: np.ndarray, psi0: np.ndarray,
+            fp_share: np.ndarray, noise: np.ndarray, skin: float, half_box: float,
+            wall_r2: float, lists: tuple, cells: tuple, force: np.ndarray,
+            stats: np.ndarray) -> tuple[int, int, int]:
+    """Take ``noise.shape[0]`` steps in place; ``noise`` holds ξ for the beads.
 
-    ``ref`` holds the positions at the last list build; ``stats[0]`` counts rebuilds.
+    Two Verlet lists: the beads' (partners j > i among everything) is checked against
+    ``ref_b``, the positions of every particle at its last build; the tracers' (tracer pairs)
+    against ``ref_t``. Only the thermal beads move at every step, so the tracers' list is
+    rebuilt rarely. ``stats`` counts bead and tracer rebuilds.
     Returns ``(status, step, particle)``; status 0 when every step was taken.
     """
     n = pos.shape[0]
-    n_thermal = noise.shape[1]
+    n_beads, bl, tl = lists
+    cell_head, cell_next, scell_head, scell_next = cells
     limit = (0.5 * skin) ** 2
     for step in range(noise.shape[0]):
-        compute_forces(pos, sig, static, static_sig, nbr_start, nbr, wnbr_start, wnbr, bonds,
-                       k_bond, triplets, kappa, psi0, fp_share, force)
-        rebuild = False
+        compute_forces(pos, sig, static, static_sig, lists, bonds, k_bond, triplets, kappa,
+                       psi0, fp_share, force)
+        rebuild_b = False
+        rebuild_t = False
         for i in range(n):
             dx = dt_over_gamma[i] * force[i, 0]
             dy = dt_over_gamma[i] * force[i, 1]
-            if i < n_thermal:
+            if i < n_beads:
                 dx += noise_amp[i] * noise[step, i, 0]
                 dy += noise_amp[i] * noise[step, i, 1]
+            elif dx == 0.0 and dy == 0.0:
+                continue
             if not (dx * dx + dy * dy <= MAX_STEP * MAX_STEP):
                 return (OVERLAP if np.isfinite(dx + dy) else NONFINITE), step, i
             x = pos[i, 0] + dx
@@ -245,14 +269,25 @@ def advance(pos: np.ndarray, ref: np.ndarray, sig: np.ndarray, dt_over_gamma: np
             pos[i, 1] = y
             if not (x * x + y * y <= wall_r2):
                 return (ESCAPED if np.isfinite(x + y) else NONFINITE), step, i
-            ex, ey = x - ref[i, 0], y - ref[i, 1]
+            ex, ey = x - ref_b[i, 0], y - ref_b[i, 1]
             if ex * ex + ey * ey > limit:
-                rebuild = True
-        if rebuild:
-            ref[:] = pos
+                rebuild_b = True
+            if i >= n_beads:
+                ex, ey = x - ref_t[i, 0], y - ref_t[i, 1]
+                if ex * ex + ey * ey > limit:
+                    rebuild_t = True
+        if rebuild_t:
+            ref_t[:] = pos
+            stats[1] += 1
+            if not build_neighbours(pos, sig, static, static_sig, excl_start, excl, skin,
+                                    half_box, n_beads, n, tl[0], tl[1], tl[2], tl[3],
+                                    cell_head, cell_next, scell_head, scell_next):
+                return LIST_FULL, step, -1
+        if rebuild_b or rebuild_t:
+            ref_b[:] = pos
             stats[0] += 1
             if not build_neighbours(pos, sig, static, static_sig, excl_start, excl, skin,
-                                    half_box, nbr_start, nbr, wnbr_start, wnbr, cell_head,
-                                    cell_next, scell_head, scell_next):
+                                    half_box, 0, n_beads, bl[0], bl[1], bl[2], bl[3],
+                                    cell_head, cell_next, scell_head, scell_next):
                 return LIST_FULL, step, -1
     return OK, noise.shape[0], -1

@@ -101,24 +101,36 @@ class Simulation:
         self.cell_next = np.empty(n, dtype=np.int64)
         self.scell_head = np.empty(side * side, dtype=np.int64)
         self.scell_next = np.empty(len(self.static), dtype=np.int64)
-        self.nbr_start = np.empty(n + 1, dtype=np.int64)
-        self.wnbr_start = np.empty(n + 1, dtype=np.int64)
-        self.nbr = np.empty(16 * n + 64, dtype=np.int64)
-        self.wnbr = np.empty(8 * n + 64, dtype=np.int64)
+        self.cells = (self.cell_head, self.cell_next, self.scell_head, self.scell_next)
+        self.capacity = 16 * n + 64
+        self._allocate_lists()
         self.force = np.zeros_like(self.pos)
-        self.stats = np.zeros(1, dtype=np.int64)
-        self.ref = self.pos.copy()
+        self.stats = np.zeros(2, dtype=np.int64)
+        self.ref_b = self.pos.copy()
+        self.ref_t = self.pos.copy()
         self.wall_r2 = (p.arena_diameter / 2) ** 2
         self.step = 0
         self._build()
 
+    def _allocate_lists(self) -> None:
+        def lists(count: int) -> tuple[np.ndarray, ...]:
+            return (np.zeros(count + 1, dtype=np.int64), np.empty(self.capacity, dtype=np.int64),
+                    np.zeros(count + 1, dtype=np.int64), np.empty(self.capacity, dtype=np.int64))
+
+        self.lists = (self.n_beads, lists(self.n_beads), lists(len(self.pos) - self.n_beads))
+
     def _build(self) -> None:
-        while not engine.build_neighbours(
-                self.ref, self.sig, self.static, self.static_sig, self.excl_start, self.excl,
-                self.params.skin, self.half_box, self.nbr_start, self.nbr, self.wnbr_start,
-                self.wnbr, self.cell_head, self.cell_next, self.scell_head, self.scell_next):
-            self.nbr = np.empty(2 * len(self.nbr), dtype=np.int64)
-            self.wnbr = np.empty(2 * len(self.wnbr), dtype=np.int64)
+        """Build both Verlet lists from the positions of their last builds (growing if full)."""
+        n_beads, bead_lists, tracer_lists = self.lists
+        for ref, first, last, lists in ((self.ref_t, n_beads, len(self.pos), tracer_lists),
+                                        (self.ref_b, 0, n_beads, bead_lists)):
+            if not engine.build_neighbours(ref, self.sig, self.static, self.static_sig,
+                                           self.excl_start, self.excl, self.params.skin,
+                                           self.half_box, first, last, *lists, *self.cells):
+                self.capacity *= 2
+                self._allocate_lists()
+                self._build()
+                return
 
     @property
     def time(self) -> float:
@@ -141,6 +153,13 @@ class Simulation:
         Raises:
             SimulationError: A guard fired; the state is that of the failing step.
         """
+        # Positions set from outside; inside the loop only a move can break these.
+        bad = np.nonzero(~np.isfinite(self.pos).all(axis=1))[0]
+        if len(bad):
+            raise SimulationError(self._describe(engine.NONFINITE, int(bad[0])))
+        out = np.nonzero((self.pos**2).sum(axis=1) > self.wall_r2)[0]
+        if len(out):
+            raise SimulationError(self._describe(engine.ESCAPED, int(out[0])))
         done = 0
         while done < n_steps:
             block = min(BLOCK_STEPS, n_steps - done)
@@ -148,13 +167,16 @@ class Simulation:
             taken = 0
             while taken < block:
                 status, steps, particle = engine.advance(
-                    self.pos, self.ref, self.sig, self.dt_over_gamma, self.noise_amp,
-                    self.static, self.static_sig, self.excl_start, self.excl, self.bonds,
-                    self.params.k_bond, self.triplets, self.kappa, self.psi0, self.fp_share,
-                    noise[taken:], self.params.skin, self.half_box, self.wall_r2,
-                    self.nbr_start, self.nbr, self.wnbr_start, self.wnbr, self.cell_head,
-                    self.cell_next, self.scell_head, self.scell_next, self.force, self.stats)
+                    self.pos, self.ref_b, self.ref_t, self.sig, self.dt_over_gamma,
+                    self.noise_amp, self.static, self.static_sig, self.excl_start, self.excl,
+                    self.bonds, self.params.k_bond, self.triplets, self.kappa, self.psi0,
+                    self.fp_share, noise[taken:], self.params.skin, self.half_box,
+                    self.wall_r2, self.lists, self.cells, self.force, self.stats)
                 if status == engine.LIST_FULL:
+                    self.ref_b[:] = self.pos
+                    self.ref_t[:] = self.pos
+                    self.capacity *= 2
+                    self._allocate_lists()
                     self._build()
                     steps += 1
                 elif status != engine.OK:
@@ -174,7 +196,8 @@ class Simulation:
     def checkpoint(self, path: Path | str) -> None:
         """Save everything a bit-identical resume needs (``.npz``)."""
         state = json.dumps(self.noise_rng.bit_generator.state)
-        np.savez(Path(path), pos=self.pos, ref=self.ref, step=self.step, rng=state,
+        np.savez(Path(path), pos=self.pos, ref_b=self.ref_b, ref_t=self.ref_t, step=self.step,
+                 rng=state,
                  params=json.dumps(self.params.to_dict()))
 
     @classmethod
@@ -187,7 +210,8 @@ class Simulation:
             raise FilamentLabError(f"{path}: not a filament-lab checkpoint ({err})") from None
         sim = cls(params)
         sim.pos[:] = data["pos"]
-        sim.ref[:] = data["ref"]
+        sim.ref_b[:] = data["ref_b"]
+        sim.ref_t[:] = data["ref_t"]
         sim.step = int(data["step"])
         sim.noise_rng.bit_generator.state = json.loads(str(data["rng"]))
         sim._build()

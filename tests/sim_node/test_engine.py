@@ -15,14 +15,15 @@ def _sim(**kw):
 
 def _set_positions(sim, pos):
     sim.pos[:] = pos
-    sim.ref[:] = pos
+    sim.ref_b[:] = pos
+    sim.ref_t[:] = pos
     sim._build()
 
 
 def _forces(sim):
-    engine.compute_forces(sim.pos, sim.sig, sim.static, sim.static_sig, sim.nbr_start, sim.nbr,
-                          sim.wnbr_start, sim.wnbr, sim.bonds, sim.params.k_bond, sim.triplets,
-                          sim.kappa, sim.psi0, sim.fp_share, sim.force)
+    engine.compute_forces(sim.pos, sim.sig, sim.static, sim.static_sig, sim.lists, sim.bonds,
+                          sim.params.k_bond, sim.triplets, sim.kappa, sim.psi0, sim.fp_share,
+                          sim.force)
     return sim.force.copy()
 
 
