@@ -45,23 +45,15 @@ def build_neighbours(pos: np.ndarray, sig: np.ndarray, static: np.ndarray, stati
     ``nbr_start[i − first]`` indexes ``nbr``; False if a list overflowed.
     """
     n = pos.shape[0]
-    ns = static.shape[0]
     side = int(np.sqrt(cell_head.shape[0]))
     cell = 2.0 * half_box / side
     cell_head[:] = -1
-    scell_head[:] = -1
     for i in range(n):
         cx = min(max(int((pos[i, 0] + half_box) / cell), 0), side - 1)
         cy = min(max(int((pos[i, 1] + half_box) / cell), 0), side - 1)
         c = cx * side + cy
         cell_next[i] = cell_head[c]
         cell_head[c] = i
-    for k in range(ns):
-        cx = min(max(int((static[k, 0] + half_box) / cell), 0), side - 1)
-        cy = min(max(int((static[k, 1] + half_box) / cell), 0), side - 1)
-        c = cx * side + cy
-        scell_next[k] = scell_head[c]
-        scell_head[c] = k
     count = 0
     wcount = 0
     for i in range(first, last):
@@ -105,6 +97,52 @@ def build_neighbours(pos: np.ndarray, sig: np.ndarray, static: np.ndarray, stati
     return True
 
 
+@numba.njit(cache=True)
+def sort_static(static: np.ndarray, half_box: float, scell_head: np.ndarray,
+                scell_next: np.ndarray) -> None:
+    """Sort the stationary beads into the cell grid (once: they never move)."""
+    side = int(np.sqrt(scell_head.shape[0]))
+    cell = 2.0 * half_box / side
+    scell_head[:] = -1
+    for k in range(static.shape[0]):
+        cx = min(max(int((static[k, 0] + half_box) / cell), 0), side - 1)
+        cy = min(max(int((static[k, 1] + half_box) / cell), 0), side - 1)
+        c = cx * side + cy
+        scell_next[k] = scell_head[c]
+        scell_head[c] = k
+
+
+@numba.njit(cache=True)
+def collect_active(n_beads: int, n: int, bl: tuple, tl: tuple, flag: np.ndarray,
+                   active: np.ndarray, holders: np.ndarray, counts: np.ndarray) -> None:
+    """Particles whose force can be non-zero: the beads, and every tracer in any list.
+
+    A tracer in no list has no partner within reach, so its force is exactly zero and it does
+    not move until a rebuild puts it in a list. ``holders`` are the tracers with partners of
+    their own (the rows of the tracer list worth visiting).
+    """
+    flag[:] = 0
+    n_holders = 0
+    for i in range(n_beads, n):
+        o = i - n_beads
+        if tl[0][o] < tl[0][o + 1] or tl[2][o] < tl[2][o + 1]:
+            flag[i] = 1
+            holders[n_holders] = i
+            n_holders += 1
+            for e in range(tl[0][o], tl[0][o + 1]):
+                flag[tl[1][e]] = 1
+    for e in range(bl[0][n_beads]):
+        if bl[1][e] >= n_beads:
+            flag[bl[1][e]] = 1
+    n_active = 0
+    for i in range(n):
+        if i < n_beads or flag[i]:
+            active[n_active] = i
+            n_active += 1
+    counts[0] = n_active
+    counts[1] = n_holders
+
+
 @numba.njit(cache=True, inline="always")
 def _wca(dx: float, dy: float, s: float) -> tuple[float, float]:
     """WCA force on the first particle of a pair at separation (dx, dy); zero beyond the cut."""
@@ -120,9 +158,11 @@ def _wca(dx: float, dy: float, s: float) -> tuple[float, float]:
 
 @numba.njit(cache=True)
 def _pair_forces(pos: np.ndarray, sig: np.ndarray, static: np.ndarray, static_sig: np.ndarray,
-                 first: int, last: int, nbr_start: np.ndarray, nbr: np.ndarray,
-                 wnbr_start: np.ndarray, wnbr: np.ndarray, force: np.ndarray) -> None:
-    for i in range(first, last):
+                 rows: np.ndarray, n_rows: int, first: int, nbr_start: np.ndarray,
+                 nbr: np.ndarray, wnbr_start: np.ndarray, wnbr: np.ndarray,
+                 force: np.ndarray) -> None:
+    for r in range(n_rows):
+        i = rows[r]
         xi, yi = pos[i, 0], pos[i, 1]
         fx, fy = 0.0, 0.0
         o = i - first
@@ -149,14 +189,19 @@ def compute_forces(pos: np.ndarray, sig: np.ndarray, static: np.ndarray, static_
                    force: np.ndarray) -> None:
     """All deterministic forces on the mobile particles into ``force`` (overwritten).
 
-    ``lists`` is ``(n_beads, bead_lists, tracer_lists)``, each lists tuple being
-    ``(start, partners, static_start, static_partners)``: beads first, then tracers.
+    ``lists`` is ``(n_beads, bead_lists, tracer_lists, (active, holders, counts))``, each
+    lists tuple being ``(start, partners, static_start, static_partners)``: beads first, then
+    tracers; only the active particles (see :func:`collect_active`) are touched.
     """
-    n = pos.shape[0]
-    n_beads, bl, tl = lists
-    force[:] = 0.0
-    _pair_forces(pos, sig, static, static_sig, 0, n_beads, bl[0], bl[1], bl[2], bl[3], force)
-    _pair_forces(pos, sig, static, static_sig, n_beads, n, tl[0], tl[1], tl[2], tl[3], force)
+    n_beads, bl, tl, act = lists
+    active, holders, counts = act
+    for k in range(counts[0]):
+        force[active[k], 0] = 0.0
+        force[active[k], 1] = 0.0
+    _pair_forces(pos, sig, static, static_sig, active, n_beads, 0, bl[0], bl[1], bl[2], bl[3],
+                 force)
+    _pair_forces(pos, sig, static, static_sig, holders, counts[1], n_beads, tl[0], tl[1], tl[2],
+                 tl[3], force)
     for b in range(bonds.shape[0]):
         i, j = bonds[b, 0], bonds[b, 1]
         dx = pos[j, 0] - pos[i, 0]
@@ -245,15 +290,18 @@ def advance(pos: np.ndarray, ref_b: np.ndarray, ref_t: np.ndarray, sig: np.ndarr
     Returns ``(status, step, particle)``; status 0 when every step was taken.
     """
     n = pos.shape[0]
-    n_beads, bl, tl = lists
+    n_beads, bl, tl, act = lists
+    active, holders, counts = act
     cell_head, cell_next, scell_head, scell_next = cells
+    flag = cell_next  # scratch of length n, free outside a build
     limit = (0.5 * skin) ** 2
     for step in range(noise.shape[0]):
         compute_forces(pos, sig, static, static_sig, lists, bonds, k_bond, triplets, kappa,
                        psi0, fp_share, force)
         rebuild_b = False
         rebuild_t = False
-        for i in range(n):
+        for k in range(counts[0]):
+            i = active[k]
             dx = dt_over_gamma[i] * force[i, 0]
             dy = dt_over_gamma[i] * force[i, 1]
             if i < n_beads:
@@ -290,4 +338,5 @@ def advance(pos: np.ndarray, ref_b: np.ndarray, ref_t: np.ndarray, sig: np.ndarr
                                     half_box, 0, n_beads, bl[0], bl[1], bl[2], bl[3],
                                     cell_head, cell_next, scell_head, scell_next):
                 return LIST_FULL, step, -1
+            collect_active(n_beads, n, bl, tl, flag, active, holders, counts)
     return OK, noise.shape[0], -1

@@ -102,6 +102,7 @@ class Simulation:
         self.scell_head = np.empty(side * side, dtype=np.int64)
         self.scell_next = np.empty(len(self.static), dtype=np.int64)
         self.cells = (self.cell_head, self.cell_next, self.scell_head, self.scell_next)
+        engine.sort_static(self.static, self.half_box, self.scell_head, self.scell_next)
         self.capacity = 16 * n + 64
         self._allocate_lists()
         self.force = np.zeros_like(self.pos)
@@ -117,11 +118,14 @@ class Simulation:
             return (np.zeros(count + 1, dtype=np.int64), np.empty(self.capacity, dtype=np.int64),
                     np.zeros(count + 1, dtype=np.int64), np.empty(self.capacity, dtype=np.int64))
 
-        self.lists = (self.n_beads, lists(self.n_beads), lists(len(self.pos) - self.n_beads))
+        n = len(self.pos)
+        act = (np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64),
+               np.zeros(2, dtype=np.int64))
+        self.lists = (self.n_beads, lists(self.n_beads), lists(n - self.n_beads), act)
 
     def _build(self) -> None:
         """Build both Verlet lists from the positions of their last builds (growing if full)."""
-        n_beads, bead_lists, tracer_lists = self.lists
+        n_beads, bead_lists, tracer_lists, act = self.lists
         for ref, first, last, lists in ((self.ref_t, n_beads, len(self.pos), tracer_lists),
                                         (self.ref_b, 0, n_beads, bead_lists)):
             if not engine.build_neighbours(ref, self.sig, self.static, self.static_sig,
@@ -131,6 +135,8 @@ class Simulation:
                 self._allocate_lists()
                 self._build()
                 return
+        engine.collect_active(n_beads, len(self.pos), bead_lists, tracer_lists,
+                              np.zeros(len(self.pos), dtype=np.int64), *act)
 
     @property
     def time(self) -> float:
