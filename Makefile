@@ -43,7 +43,8 @@ test: setup
 	$(BIN)/python -m pytest
 
 bench: setup
-	for b in bench/bench_*.py; do $(BIN)/python $$b || exit 1; done
+	$(BIN)/pip install --quiet -r bench/requirements.txt
+	cd bench && for b in bench_*.py; do ../$(BIN)/python $$b || exit 1; done
 
 clean:
 	rm -rf $(VENV) $(RUNS) ros_ws/build ros_ws/install ros_ws/log

@@ -7,7 +7,8 @@ share dt = 1e-4 and a 0.3 σ bin neighbour skin rebuilt on displacement (`check 
 uses fix brownian, with `rng none` for the athermal tracers. Its build has no fix propel/bond,
 so fix propel/self (velocity mode) stands in as a per-bead active force of the same cost. Sizes
 are N = 37 with N_t = 600, 2 000 and 6 000, the arena scaled to keep the tracer area fraction.
-Target: at least 2× LAMMPS at every size.
+Target: at least 2× LAMMPS at every size. Each engine runs three times, alternating, and its
+best rate counts: the machines are shared and single runs vary by ±30 %.
 
 Needs `pip install -r bench/requirements.txt` (lammps, mpich); without LAMMPS it times filament-lab
 alone. ``--paper-length`` also times a full 25 M-step run (N = 37, N_t = 600).
@@ -33,6 +34,9 @@ SIZES = (600, 2000, 6000)
 
 def params_for(n_tracers: int) -> SimParams:
     return SimParams(n_tracers=n_tracers, arena_diameter=50.0 * np.sqrt(n_tracers / 600), seed=1)
+
+
+REPEATS = 3
 
 
 def time_ours(sim: Simulation, steps: int) -> float:
@@ -139,10 +143,14 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         for n_tracers in SIZES:
             ours_steps = {600: 300_000, 2000: 150_000, 6000: 60_000}[n_tracers]
-            sim = Simulation(params_for(n_tracers))
-            theirs = (time_lammps(lammps, Simulation(params_for(n_tracers)), ours_steps // 10,
-                                  Path(tmp)) if lammps else None)
-            ours = time_ours(sim, ours_steps)
+            # This machine is shared: alternate the two engines and keep each one's best.
+            ours, theirs = 0.0, 0.0
+            for _ in range(REPEATS):
+                if lammps:
+                    theirs = max(theirs, time_lammps(lammps, Simulation(params_for(n_tracers)),
+                                                     ours_steps // 10, Path(tmp)))
+                sim = Simulation(params_for(n_tracers))
+                ours = max(ours, time_ours(sim, ours_steps))
             rates[n_tracers] = ours
             ratio = f"{ours / theirs:5.2f}x" if theirs else "  n/a"
             print(f"N_t = {n_tracers:5d} (D = {sim.params.arena_diameter:5.1f} σ): "
@@ -157,10 +165,15 @@ def main(argv: list[str] | None = None) -> int:
         rates["paper"] = 25e6 / wall
         print(f"paper-length run, 25 M steps: {wall:.0f} s ({25e6 / wall:.0f} steps/s; "
               "target <= 180 s)")
-    per_run = 25e6 / rates.get("paper", rates[600])
-    grid = 4 * 10 * 5 * 5
-    print(f"the paper's sweep ({grid} runs of 25 M steps, N_t <= 600): about "
-          f"{grid * per_run / 3600:.1f} h on one core, {grid * per_run / 7200:.1f} h on two")
+    # Time per step is close to linear in the number of moving particles: fit it on the three
+    # sizes and sum 25 M steps over the paper's grid (4 N × 10 κ × 5 N_t × 5 replicas).
+    sizes = np.array([37 + n for n in SIZES], dtype=float)
+    slope, offset = np.polyfit(sizes, [1 / rates[n] for n in SIZES], 1)
+    grid_s = sum(25e6 * (offset + slope * (n + nt)) * 10 * 5
+                 for n in (9, 18, 28, 37) for nt in (50, 100, 250, 500, 600))
+    print(f"the paper's sweep (1 000 runs of 25 M steps), extrapolated: {grid_s / 3600:.1f} h on "
+          f"one core, {grid_s / 7200:.1f} h on both (one run per core; clustered states run "
+          "about 25 % slower than these fresh ones)")
     return 0
 
 

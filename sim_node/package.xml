@@ -10,6 +10,7 @@
   <buildtool_depend>ament_python</buildtool_depend>
   <exec_depend>bags</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

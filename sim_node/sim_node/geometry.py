@@ -14,6 +14,9 @@ from .topology import Topology
 
 WALL_SPACING = 0.5
 WALL_SIGMA = 1.0
+#: Largest area fraction of tracer exclusion discs (diameter 2^(1/6) d) placed at random:
+#: random sequential adsorption of discs jams near 0.547.
+MAX_PACKING = 0.45
 
 
 def wall_beads(arena_diameter: float) -> np.ndarray:
@@ -87,6 +90,11 @@ def place_tracers(rng: np.random.Generator, count: int, *, radius: float, sigma:
         ValueError: The disc is too crowded to place them.
     """
     cut = 2 ** (1 / 6)
+    fraction = count * (cut * sigma / 2) ** 2 / radius**2
+    if fraction > MAX_PACKING:
+        raise ValueError(f"could not place {count} tracers: they would cover {fraction:.0%} of "
+                         f"the arena (at most {MAX_PACKING:.0%}); use fewer tracers or a larger "
+                         "arena")
     placed = np.zeros((count, 2))
     attempts = 0
     k = 0

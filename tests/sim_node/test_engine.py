@@ -204,3 +204,21 @@ def test_initial_state_does_not_overlap():
         bonded[i, j] = bonded[j, i] = True
     assert np.all((d >= reach * 0.999) | bonded)
     assert np.all(np.hypot(*sim.tracers.T) < 25 - 0.5)
+
+
+def test_default_preset_collects_tracers():
+    """The paper preset (N = 37, N_t = 600, κ = 1): ⟨s⟩ grows over 300 τ̃.
+
+    Measured over a paper-length run (2 500 τ̃): ⟨s⟩ goes 1.04 → 2.2 and is still growing, so
+    saturation is left to the benchmark run, not this test.
+    """
+    from analysis.clusters import Clusters
+
+    sim = Simulation(SimParams(seed=0))
+    clusters = Clusters(sim.params.tracer_diameter)
+    sizes = [clusters.compute(sim.tracers).mean_size]
+    for _ in range(6):
+        sim.run(500_000)
+        sizes.append(clusters.compute(sim.tracers).mean_size)
+    assert sizes[-1] > 1.15 * sizes[0]
+    assert np.mean(sizes[4:]) > np.mean(sizes[1:3])

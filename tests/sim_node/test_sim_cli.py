@@ -1,0 +1,94 @@
+"""`filament-lab sim`: bags that reprocess unchanged, resume, presets, bad input."""
+
+import json
+
+import numpy as np
+import pytest
+from bags.reader import BagFrames
+from sim_node.presets import PRESETS, paper_grid, preset
+from sim_node.run import Simulation
+
+
+def test_sim_bag_is_self_describing_and_reprocesses(cli, tmp_path):
+    proc = cli("sim", "--preset", "paper", "--set", "n_tracers=80", "--set", "record_every=0.5",
+               "--duration", "5", "--out", tmp_path / "bag", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    frames = BagFrames(tmp_path / "bag")
+    got = list(frames)
+    arena = frames.arena
+    assert len(got) == 11 and arena.system == "sim" and arena.n_tracers == 80
+    assert arena.n_beads == 37 and arena.contour_length_m == pytest.approx(36e-3)
+    assert arena.extra["kappa"] == 1.0 and arena.extra["seed"] == 0
+    assert arena.extra["units"] == {"sigma_m": 1e-3, "tau_s": 1.0} and arena.extra["code_version"]
+    assert got[1].stamp_ns - got[0].stamp_ns == 500_000_000
+    assert got[0].beads.shape == (37, 2) and got[0].tracers.shape == (80, 2)
+    # Head first: the active force points from bead i to i+1, so /chain[0] leads.
+    heading = got[-1].beads[0] - got[-1].beads[1]
+    travel = got[-1].beads.mean(axis=0) - got[-3].beads.mean(axis=0)
+    assert np.dot(heading, travel) > 0
+    proc = cli("reprocess", tmp_path / "bag", "--out", tmp_path / "rep", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads((tmp_path / "rep" / "summary.json").read_text())
+    assert summary["lc_m"] == pytest.approx(36e-3) and summary["t_star"] > 0
+
+
+def test_zero_tracers(cli, tmp_path):
+    proc = cli("sim", "--set", "n_tracers=0", "--duration", "2", "--out", tmp_path / "bag",
+               "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    assert {f.tracers.shape for f in BagFrames(tmp_path / "bag")} == {(0, 2)}
+
+
+def test_resume_continues_bit_identically(cli, tmp_path):
+    common = ["--set", "n_tracers=60", "--set", "record_every=1"]
+    assert cli("sim", *common, "--duration", "4", "--out", tmp_path / "full",
+               "--quiet").returncode == 0
+    proc = cli("sim", *common, "--duration", "2", "--out", tmp_path / "first", "--checkpoint",
+               tmp_path / "ck.npz", "--checkpoint-every", "5000", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    proc = cli("sim", "--resume", tmp_path / "ck.npz", "--duration", "2", "--out",
+               tmp_path / "second", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    full, second = list(BagFrames(tmp_path / "full")), list(BagFrames(tmp_path / "second"))
+    assert second[0].stamp_ns == full[2].stamp_ns
+    for a, b in zip(full[2:], second):
+        assert np.array_equal(a.beads, b.beads) and np.array_equal(a.tracers, b.tracers)
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--preset", "nope"], "unknown preset"),
+    (["--set", "colour=3"], "unknown --set key"),
+    (["--set", "arena_diameter=-5"], "arena_diameter must be positive"),
+    (["--set", "n_beads=0"], "n_beads"),
+    (["--set", "n_tracers=2.5"], "n_tracers needs int"),
+    (["--set", "n_tracers=100000"], "could not place"),
+    (["--set", "n_beads"], "key=value"),
+])
+def test_bad_input_is_one_line(cli, tmp_path, args, words):
+    proc = cli("sim", *args, "--duration", "1", "--out", tmp_path / "bag", "--quiet")
+    assert proc.returncode == 2, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1 and words in proc.stderr
+    assert "Traceback" not in proc.stderr and not (tmp_path / "bag").exists()
+
+
+def test_existing_out_is_kept(cli, tmp_path):
+    (tmp_path / "bag").mkdir()
+    proc = cli("sim", "--duration", "1", "--out", tmp_path / "bag", "--quiet")
+    assert proc.returncode == 2 and "--force" in proc.stderr
+    assert list((tmp_path / "bag").iterdir()) == []
+
+
+@pytest.mark.parametrize("name", list(PRESETS))
+def test_every_preset_runs(name):
+    sim = Simulation(preset(name))
+    sim.run(2_000)
+    assert np.isfinite(sim.pos).all() and sim.arena().n_beads >= 2
+
+
+def test_paper_grid_is_the_papers_sweep():
+    grid = paper_grid()
+    assert len(grid) == 4 * 10 * 5 * 5
+    assert {p.n_beads for p in grid} == {9, 18, 28, 37}
+    assert {p.n_tracers for p in grid} == {50, 100, 250, 500, 600}
+    kappas = sorted({p.kappa for p in grid})
+    assert kappas[0] == 0.01 and kappas[-1] == 10.0 and len(kappas) == 10
