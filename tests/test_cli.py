@@ -13,7 +13,7 @@ def test_help_lists_every_command_and_units(cli):
     assert "metres" in proc.stdout and "τ̃" in proc.stdout
 
 
-@pytest.mark.parametrize("name, issue", [("sim", 3), ("compare", 3), ("sweep", 3), ("track", 5)])
+@pytest.mark.parametrize("name, issue", [("compare", 3), ("sweep", 3), ("track", 5)])
 def test_unbuilt_commands_name_their_issue(cli, name, issue):
     proc = cli(name, "whatever", "--duration", "3")
     assert proc.returncode != 0
@@ -22,6 +22,7 @@ def test_unbuilt_commands_name_their_issue(cli, name, issue):
 
 def test_subcommand_help_explains_units(cli):
     assert "cells" in cli("toy", "--help").stdout
+    assert "τ̃" in cli("sim", "--help").stdout and "metres" in cli("sim", "--help").stdout
     assert "1/s" in cli("reprocess", "--help").stdout
 
 
