@@ -27,20 +27,18 @@ $(VENV)/.packages: $(VENV)/.requirements $(PACKAGE_FILES)
 	$(BIN)/pip install --quiet --no-deps --no-build-isolation --force-reinstall $(addprefix ./,$(PACKAGES))
 	touch $@
 
-# Until the Brownian-dynamics engine lands (issue 3) the demo runs the sweeping model into a bag,
-# reprocesses it, and reprocesses a reference recording.
+# A short run of the paper's simulation (150 τ̃), recorded and reprocessed; then the sweeping
+# model into a bag, reprocessed the same way.
 demo: setup
 	@set -e; out=$(RUNS)/demo-$$(date +%Y%m%d-%H%M%S); \
+	$(BIN)/filament-lab sim --preset paper --duration 150 --set record_every=1 --out $$out/sim_bag; \
+	$(BIN)/filament-lab reprocess $$out/sim_bag --out $$out/sim_report; \
 	$(BIN)/filament-lab toy --L 100 --nt 800 --w 5 --sweeps 400 --seed 0 \
 		--out $$out/toy.csv --bag $$out/toy_bag; \
 	$(BIN)/filament-lab reprocess $$out/toy_bag --out $$out/toy_report; \
-	$(BIN)/filament-lab reprocess bags/reference/growth.mcap --out $$out/reference_report; \
 	echo; echo "demo finished:"; \
-	echo "  bag:     $$out/toy_bag"; \
-	echo "  reports: $$out/toy_report/report.html, $$out/reference_report/report.html"
-
-test: setup
-	$(BIN)/python -m pytest
+	echo "  bags:    $$out/sim_bag, $$out/toy_bag"; \
+	echo "  reports: $$out/sim_report/report.html, $$out/toy_report/report.html"
 
 bench: setup
 	$(BIN)/pip install --quiet -r bench/requirements.txt

@@ -7,7 +7,9 @@ the first 500 frames of the same bag in the same run. Target: ≥ 5 000 frames/s
 
 from __future__ import annotations
 
+import resource
 import shutil
+import subprocess
 import sys
 import tempfile
 import time
@@ -25,7 +27,7 @@ from scipy.spatial import cKDTree
 FRAMES, TRACERS, BEADS, BASELINE_FRAMES = 5000, 600, 37, 500
 
 
-def make_bag(path: Path) -> None:
+def make_bag(path: Path, frames: int = FRAMES) -> None:
     rng = np.random.default_rng(0)
     arena = Arena(system="sim", arena_diameter_m=0.5, tracer_diameter_m=0.005,
                   n_tracers=TRACERS, bead_diameter_m=0.01, n_beads=BEADS,
@@ -35,7 +37,7 @@ def make_bag(path: Path) -> None:
     chain = np.vstack([[0, 0], np.cumsum(0.01 * np.column_stack([np.cos(angles),
                                                                   np.sin(angles)]), 0)])
     with BagWriter(path, arena=arena, compress=False) as bag:
-        for k in range(FRAMES):
+        for k in range(frames):
             tracers += rng.normal(0, 1e-4, tracers.shape)
             bag.write_frame(k * 10**8, tracers_m=tracers, beads_m=chain + 1e-3 * k % 0.2)
 
@@ -58,12 +60,25 @@ def baseline(path: Path) -> float:
     return frames / (time.perf_counter() - start)
 
 
+def peak_rss_mb(bag: Path, out: Path) -> float:
+    """Peak resident memory of `filament-lab reprocess` on ``bag`` in a fresh process (MB)."""
+    cli = Path(sys.executable).with_name("filament-lab")
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    subprocess.run([str(cli), "reprocess", str(bag), "--out", str(out), "--quiet",
+                    "--no-report"], check=True)
+    return max(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, before) / 1024
+
+
 def main() -> int:
     work = Path(tempfile.mkdtemp(prefix="bench-reprocess-"))
     try:
         bag = work / "bag"
         print(f"writing a {FRAMES}-frame, {TRACERS}-tracer bag …", flush=True)
         make_bag(bag)
+        short = work / "short"
+        make_bag(short, frames=FRAMES // 5)
+        rss_short = peak_rss_mb(short, work / "rss_short")
+        rss_long = peak_rss_mb(bag, work / "rss_long")
         size = sum(f.stat().st_size for f in bag.iterdir()) / 1e6
         reprocess(bag, work / "warm", progress=False, report=False)  # JIT caches
         start = time.perf_counter()
@@ -80,6 +95,8 @@ def main() -> int:
     print(f"filament-lab reprocess (with report): {with_report:8.0f} frames/s")
     print(f"rosbags + scipy baseline:            {base:8.0f} frames/s")
     print(f"ratio: {ours / base:.1f}x (target >= 5000 frames/s, about 16x)")
+    print(f"peak memory: {rss_short:.0f} MB for {FRAMES // 5} frames, {rss_long:.0f} MB for "
+          f"{FRAMES} frames (streaming: flat in bag length)")
     return 0
 
 

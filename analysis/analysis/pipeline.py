@@ -229,6 +229,7 @@ class Pipeline:
             "W_m": w,
             "W_over_D": w / arena.arena_diameter_m if w is not None else None,
             "n_W_windows": len(self._sweep.widths_m),
+            "W_distribution_m": list(self._sweep.widths_m),
             "mean_radius_start_m": _none_if_nan(float(radius[0])) if len(radius) else None,
             "mean_radius_end_m": _none_if_nan(float(radius[-1])) if len(radius) else None,
             "r_uniform_m": uniform_radius_m(arena.arena_radius_m),
