@@ -101,9 +101,28 @@ class _Progress:
 
 
 def register_sweep(subparsers: argparse._SubParsersAction) -> None:
-    """``sweep`` runs simulator parameter grids on Dask."""
-    add_stub(subparsers, "sweep", help="parameter sweep of the simulator on Dask", issue=3,
-             title="the Brownian-dynamics engine")
+    """Add ``sweep CONFIG``: simulator parameter grids on Dask."""
+    from . import sweep
+
+    parser = subparsers.add_parser(
+        "sweep", help="parameter sweep of the simulator on Dask (one task per run)",
+        description=sweep.__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("config", type=Path, help="sweep YAML file (format above)")
+    parser.add_argument("--scheduler", help="Dask scheduler address (default: a LocalCluster "
+                        "with one worker per core)")
+    parser.add_argument("--force", action="store_true", help="replace an existing out directory")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.set_defaults(func=_sweep)
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from .sweep import expand, load_config, run_sweep
+
+    config = load_config(args.config)
+    path = run_sweep(config, scheduler=args.scheduler, force=args.force, progress=not args.quiet)
+    if not args.quiet:
+        print(f"{len(expand(config))} runs -> {path}")
+    return 0
 
 
 def register_toy(subparsers: argparse._SubParsersAction) -> None:

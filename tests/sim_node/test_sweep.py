@@ -1,0 +1,47 @@
+"""`filament-lab sweep` on a Dask LocalCluster: every grid point runs, is recorded and reprocessed."""
+
+import csv
+
+import pytest
+from sim_node.sweep import SweepConfigError, expand, load_config
+
+CONFIG = """
+preset: paper
+duration: 1
+out: {out}
+replicas: 2
+set:
+  n_tracers: 40
+  record_every: 0.25
+grid:
+  kappa: [0.5, 5.0]
+"""
+
+
+def test_sweep_runs_every_point(cli, tmp_path):
+    (tmp_path / "sweep.yaml").write_text(CONFIG.format(out=tmp_path / "out"))
+    proc = cli("sweep", tmp_path / "sweep.yaml", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    rows = list(csv.DictReader((tmp_path / "out" / "sweep.csv").open()))
+    assert sorted(r["name"] for r in rows) == ["kappa=0.5_seed=0", "kappa=0.5_seed=1",
+                                               "kappa=5.0_seed=0", "kappa=5.0_seed=1"]
+    for row in rows:
+        assert row["n_frames"] == "5" and float(row["steps_per_s"]) > 0
+        assert (tmp_path / "out" / row["name"] / "report" / "summary.json").is_file()
+    again = cli("sweep", tmp_path / "sweep.yaml", "--quiet")
+    assert again.returncode == 2 and "--force" in again.stderr
+
+
+def test_expand_and_bad_configs(tmp_path):
+    path = tmp_path / "s.yaml"
+    path.write_text(CONFIG.format(out=tmp_path / "o"))
+    assert len(expand(load_config(path))) == 4
+    cases = [("duration: 1\n", "missing key 'out'"),
+             ("duration: 1\nout: x\ncolour: 3\n", "unknown keys colour"),
+             ("duration: 1\nout: x\ngrid: {zeta: [1]}\n", "unknown parameters"),
+             ("duration: -1\nout: x\n", "duration must be a positive"),
+             ("duration: [1\n", "not valid YAML")]
+    for text, words in cases:
+        path.write_text(text)
+        with pytest.raises(SweepConfigError, match=words):
+            load_config(path)
