@@ -22,7 +22,6 @@ setup(
     entry_points={
         'filament_lab.commands': [
             'reprocess = analysis.cli:register_reprocess',
-            'compare = analysis.cli:register_compare',
         ],
     },
 )

@@ -24,6 +24,7 @@ setup(
             'sim = sim_node.cli:register_sim',
             'toy = sim_node.cli:register_toy',
             'sweep = sim_node.cli:register_sweep',
+            'compare = sim_node.cli:register_compare',
         ],
     },
 )

@@ -13,7 +13,7 @@ def test_help_lists_every_command_and_units(cli):
     assert "metres" in proc.stdout and "τ̃" in proc.stdout
 
 
-@pytest.mark.parametrize("name, issue", [("compare", 3), ("track", 5)])
+@pytest.mark.parametrize("name, issue", [("track", 5)])
 def test_unbuilt_commands_name_their_issue(cli, name, issue):
     proc = cli(name, "whatever", "--duration", "3")
     assert proc.returncode != 0

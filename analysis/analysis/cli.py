@@ -5,8 +5,6 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from bags.cli import add_stub
-
 from .clusters import DEFAULT_LINK_FACTOR
 
 
@@ -53,9 +51,3 @@ def _reprocess(args: argparse.Namespace) -> int:
 
 def _f(value: float | None) -> str:
     return "null" if value is None else f"{value:.4g}"
-
-
-def register_compare(subparsers: argparse._SubParsersAction) -> None:
-    """``compare`` needs the Brownian-dynamics simulator."""
-    add_stub(subparsers, "compare", help="reprocess a bag and overlay the simulator at matched "
-             "ℓ_p/ℓ_c, ℓ_c/D and N_t", issue=3, title="the Brownian-dynamics engine")

@@ -199,3 +199,34 @@ def write_csv(path: Path, result: SweepResult) -> None:
         stream.write("sweep,mean_cluster_size,n_clusters\n")
         for sweep, (mean, count) in enumerate(zip(result.mean_cluster_size, result.n_clusters)):
             stream.write(f"{sweep},{mean:.9g},{int(count)}\n")
+
+
+def register_compare(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``compare BAG --out DIR``: a recording against the matched simulation."""
+    from . import compare
+
+    parser = subparsers.add_parser(
+        "compare", help="reprocess a bag, simulate at matched ℓ_p/ℓ_c, ℓ_c/D and N_t, overlay",
+        description=compare.__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("bag", type=Path, help="bag directory or .mcap file")
+    parser.add_argument("--out", type=Path, required=True,
+                        help="output directory: measured/, simulated/, simulated_bag/, "
+                             "compare.json, compare.png")
+    parser.add_argument("--max-duration", type=float, default=500.0,
+                        help="longest matched simulation in τ̃ (default 500)")
+    parser.add_argument("--seed", type=int, default=0, help="simulation seed (default 0)")
+    parser.add_argument("--force", action="store_true", help="replace an existing --out")
+    parser.set_defaults(func=_compare)
+
+
+def _compare(args: argparse.Namespace) -> int:
+    from .compare import compare
+
+    if not args.max_duration > 0:
+        raise FilamentLabError("--max-duration must be positive")
+    result = compare(args.bag, args.out, force=args.force, max_duration=args.max_duration,
+                     seed=args.seed)
+    m, s = result["measured"], result["simulated"]
+    print(f"ℓ_p/ℓ_c {m['lp_over_lc']} (bag) vs {s['lp_over_lc']} (sim, κ = "
+          f"{result['matched']['kappa']:.3g}); s_L {m['s_L']} vs {s['s_L']} -> {args.out}")
+    return 0
