@@ -22,7 +22,7 @@ $(VENV)/.requirements: requirements.txt | $(BIN)/python
 	touch $@
 
 # Non-editable installs: pip then ships each package's ament index marker and package.xml into
-# the venv, which makes .venv/ an ament prefix too (see docs/packaging.md).
+# the venv, which makes .venv/ an ament prefix too (README, Layout).
 $(VENV)/.packages: $(VENV)/.requirements $(PACKAGE_FILES)
 	$(BIN)/pip install --quiet --no-deps --no-build-isolation --force-reinstall $(addprefix ./,$(PACKAGES))
 	touch $@
@@ -39,6 +39,9 @@ demo: setup
 	echo; echo "demo finished:"; \
 	echo "  bags:    $$out/sim_bag, $$out/toy_bag"; \
 	echo "  reports: $$out/sim_report/report.html, $$out/toy_report/report.html"
+
+test: setup
+	$(BIN)/python -m pytest
 
 bench: setup
 	$(BIN)/pip install --quiet -r bench/requirements.txt

@@ -12,9 +12,10 @@ athermal). Forces:
   f_p,i / (number of bonds of bead i); for a linear chain f_p/2 (t̂_{i−1,i} + t̂_{i,i+1}) inside
   and f_p t̂ at the ends.
 
-Pairs come from a Verlet list (skin) built over a cell grid that holds the static beads too,
-rebuilt when any particle has moved more than half the skin. Arrays are struct-of-arrays and
-preallocated; the step loop allocates nothing.
+Pairs come from two Verlet lists (skin) built over a cell grid that holds the static beads
+too: the beads' list, rebuilt when anything has moved half a skin since its build, and the
+tracers' list, rebuilt when a tracer has. Only particles in some list (the active set) are
+summed and integrated. Arrays are preallocated; the step loop allocates nothing.
 """
 
 from __future__ import annotations
@@ -42,7 +43,8 @@ def build_neighbours(pos: np.ndarray, sig: np.ndarray, static: np.ndarray, stati
                      scell_next: np.ndarray) -> bool:
     """Lists of particles ``first ≤ i < last``: mobile partners j > i and static partners.
 
-    ``nbr_start[i − first]`` indexes ``nbr``; False if a list overflowed.
+    ``nbr_start[i − first]`` indexes ``nbr``; False if a list overflowed. The static beads must
+    already be in ``scell_head``/``scell_next`` (:func:`sort_static`, once).
     """
     n = pos.shape[0]
     side = int(np.sqrt(cell_head.shape[0]))
