@@ -24,6 +24,7 @@ $(VENV)/.requirements: requirements.txt | $(BIN)/python
 # Non-editable installs: pip then ships each package's ament index marker and package.xml into
 # the venv, which makes .venv/ an ament prefix too (README, Layout).
 $(VENV)/.packages: $(VENV)/.requirements $(PACKAGE_FILES)
+	rm -rf $(addsuffix /build,$(PACKAGES))
 	$(BIN)/pip install --quiet --no-deps --no-build-isolation --force-reinstall $(addprefix ./,$(PACKAGES))
 	touch $@
 

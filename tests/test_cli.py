@@ -13,11 +13,10 @@ def test_help_lists_every_command_and_units(cli):
     assert "metres" in proc.stdout and "τ̃" in proc.stdout
 
 
-@pytest.mark.parametrize("name, issue", [("track", 5)])
-def test_unbuilt_commands_name_their_issue(cli, name, issue):
-    proc = cli(name, "whatever", "--duration", "3")
-    assert proc.returncode != 0
-    assert f"issue {issue}" in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+@pytest.mark.parametrize("name", COMMANDS)
+def test_every_design_command_is_built(cli, name):
+    proc = cli(name, "--help")
+    assert proc.returncode == 0 and "not yet" not in proc.stdout
 
 
 def test_subcommand_help_explains_units(cli):

@@ -10,6 +10,8 @@
   <buildtool_depend>ament_python</buildtool_depend>
   <exec_depend>bags</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-opencv</exec_depend>
+  <exec_depend>python3-skimage</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -12,7 +12,7 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    install_requires=['bags', 'numpy'],
+    install_requires=['bags', 'numpy', 'opencv-python-headless', 'scikit-image', 'scipy', 'pyyaml', 'tqdm'],
     zip_safe=True,
     maintainer="filament-lab maintainers",
     maintainer_email="maintainers@filament-lab.org",

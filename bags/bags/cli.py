@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from importlib.metadata import entry_points
 
 from .errors import FilamentLabError
@@ -31,28 +31,6 @@ class ArgumentParser(argparse.ArgumentParser):
 
     def error(self, message: str) -> None:  # type: ignore[override]
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
-
-
-class NotYetError(FilamentLabError):
-    """A subcommand whose capability is not built yet."""
-
-
-def not_yet(issue: int, title: str) -> Callable[[argparse.Namespace], int]:
-    """A command body for a subcommand that a later issue brings."""
-
-    def run(args: argparse.Namespace) -> int:
-        raise NotYetError(f"not implemented yet: it arrives with issue {issue} ({title})")
-
-    return run
-
-
-def add_stub(
-    subparsers: argparse._SubParsersAction, name: str, *, help: str, issue: int, title: str
-) -> None:
-    """Register a subcommand that exits non-zero, naming the issue that brings it."""
-    parser = subparsers.add_parser(name, help=f"{help} [issue {issue}, not yet built]")
-    parser.add_argument("rest", nargs=argparse.REMAINDER, help=argparse.SUPPRESS)
-    parser.set_defaults(func=not_yet(issue, title))
 
 
 def build_parser() -> ArgumentParser:

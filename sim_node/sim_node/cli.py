@@ -6,7 +6,6 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from bags.cli import add_stub
 from bags.errors import FilamentLabError
 
 if TYPE_CHECKING:

@@ -1,13 +1,45 @@
-"""``filament-lab track``: offline tracking of a video file (issue 5)."""
+"""``filament-lab track VIDEO --config YAML --out BAG``: offline tracking of a video file."""
 
 from __future__ import annotations
 
 import argparse
-
-from bags.cli import add_stub
+from pathlib import Path
 
 
 def register_track(subparsers: argparse._SubParsersAction) -> None:
-    """``track`` arrives with camera tracking."""
-    add_stub(subparsers, "track", help="track a video file into a contract bag (metres, seconds)",
-             issue=5, title="camera tracking of robots and worms")
+    """Add ``track``."""
+    parser = subparsers.add_parser(
+        "track", help="track a video file into a contract bag (metres, seconds)",
+        description=(
+            "Track the filament and the tracers of a top-view video into /chain, /tracers and "
+            "/arena. The arena circle is found in the first frame and sets the centre and the "
+            "metres per pixel from arena_diameter_m; nothing about the camera is typed in. "
+            "Required configuration keys: system, arena_diameter_m, tracer_diameter_m, "
+            "bead_diameter_m (m), n_beads, chain_hsv and tracer_hsv (OpenCV HSV bounds, "
+            "e.g. [[90, 80, 40], [130, 255, 255]]). Optional: tracer_shape (disc or square), "
+            "wall_margin (fraction of the radius, default 0.03), gap_close (fraction of the "
+            "filament width, default 0.6), fps, contour_length_m."
+        ),
+    )
+    parser.add_argument("video", type=Path, help="video file (anything OpenCV decodes)")
+    parser.add_argument("--config", type=Path, required=True, help="tracking YAML")
+    parser.add_argument("--out", type=Path, required=True, help="bag directory to write")
+    parser.add_argument("--force", action="store_true", help="replace an existing --out")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    parser.set_defaults(func=_track)
+
+
+def _track(args: argparse.Namespace) -> int:
+    from bags.errors import BagError
+
+    from .config import load_config
+    from .video import track
+
+    config = load_config(args.config)
+    if not args.video.is_file():
+        raise BagError(f"{args.video}: no such video file")
+    report = track(args.video, config, args.out, force=args.force, progress=not args.quiet)
+    if not args.quiet:
+        print(f"{report['written']} of {report['frames']} frames tracked "
+              f"({report['metres_per_px'] * 1e3:.3f} mm/px) -> {args.out}")
+    return 0

@@ -1,0 +1,99 @@
+"""Synthetic top-view videos of an arena with known truth, for the tracker's tests and benchmark.
+
+The frames show a light floor under uneven light, a dark metal ring as the wall, dark tracers
+(some touching in clusters of known size) and a filament of blue bots with gaps between them
+gliding along an arc, head first. Gaussian sensor noise and a slight blur are added, and MJPG
+compression adds its own artefacts.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+BOT_BGR = (200, 90, 30)      # blue: OpenCV hue ≈ 107
+TRACER_BGR = (35, 35, 35)    # near black
+CHAIN_HSV = [[95, 120, 80], [125, 255, 255]]
+TRACER_HSV = [[0, 0, 0], [179, 255, 90]]
+
+
+@dataclass
+class Truth:
+    """What the video shows, in pixels (column, row) and metres."""
+
+    metres_per_px: float
+    centre_px: tuple[float, float]
+    radius_px: float
+    tracers_px: np.ndarray
+    cluster_sizes: list[int]
+    beads_px: list[np.ndarray]  # per frame, head first
+    config: dict
+
+
+def _cluster_layout(rng: np.random.Generator, sizes: list[int], d: float, centre: np.ndarray,
+                    radius: float, keep_out: tuple[float, float]) -> np.ndarray:
+    """Clusters of touching tracers (rows at spacing d), far from each other and from the band."""
+    points: list[np.ndarray] = []
+    anchors: list[np.ndarray] = []
+    for size in sizes:
+        for _ in range(10_000):
+            r = np.sqrt(rng.uniform(0.05, 0.8)) * radius
+            if keep_out[0] - 3 * d < r < keep_out[1] + 3 * d:
+                continue
+            phi = rng.uniform(0, 2 * np.pi)
+            anchor = centre + r * np.array([np.cos(phi), np.sin(phi)])
+            if all(np.hypot(*(anchor - a)) > 8 * d for a in anchors):
+                break
+        anchors.append(anchor)
+        angle = rng.uniform(0, np.pi)
+        step = d * np.array([np.cos(angle), np.sin(angle)])
+        points += [anchor + k * step for k in range(size)]
+    return np.array(points)
+
+
+def render(path: Path, *, n_frames: int = 40, size: tuple[int, int] = (800, 800), seed: int = 0,
+           n_bots: int = 8, noise: float = 6.0) -> Truth:
+    """Write an MJPG video of a robot arena and return its truth."""
+    rng = np.random.default_rng(seed)
+    width, height = size
+    centre = np.array([width / 2 + 7.0, height / 2 - 5.0])
+    radius = 0.45 * min(size)
+    scale = 0.6 / radius  # a 1.2 m arena
+    bot_px = 0.045 / scale
+    tracer_px = 0.020 / scale
+    orbit = 0.55 * radius
+    sizes = [1] * 14 + [2] * 4 + [3] * 3 + [4] * 2
+    tracers = _cluster_layout(rng, sizes, tracer_px, centre, radius,
+                              (orbit - bot_px, orbit + bot_px))
+    yy, xx = np.mgrid[0:height, 0:width]
+    light = 215 + 30 * (xx / width) - 20 * (yy / height)  # uneven light
+    spacing = bot_px + 0.10 * bot_px  # gaps between bots
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), 20.0, size)
+    beads_per_frame = []
+    for k in range(n_frames):
+        frame = np.repeat(light[:, :, None], 3, axis=2)
+        head_angle = 0.6 + 0.02 * k
+        angles = head_angle - np.arange(n_bots) * spacing / orbit
+        beads = centre + orbit * np.column_stack([np.cos(angles), np.sin(angles)])
+        beads_per_frame.append(beads)
+        img = np.clip(frame, 0, 255).astype(np.uint8)
+        cv2.circle(img, tuple(int(v) for v in centre), int(radius + 9), (60, 60, 60), 18,
+                   lineType=cv2.LINE_AA)
+        for x, y in tracers:
+            cv2.circle(img, (int(round(x * 16)), int(round(y * 16))), int(round(tracer_px / 2 * 16)),
+                       TRACER_BGR, -1, lineType=cv2.LINE_AA, shift=4)
+        for x, y in beads:
+            cv2.circle(img, (int(round(x * 16)), int(round(y * 16))), int(round(bot_px / 2 * 16)),
+                       BOT_BGR, -1, lineType=cv2.LINE_AA, shift=4)
+        noisy = img.astype(np.float64) + rng.normal(0, noise, img.shape)
+        img = cv2.GaussianBlur(np.clip(noisy, 0, 255).astype(np.uint8), (3, 3), 0)
+        writer.write(img)
+    writer.release()
+    config = {"system": "robot", "arena_diameter_m": 1.2, "tracer_diameter_m": 0.020,
+              "bead_diameter_m": 0.045, "n_beads": n_bots, "chain_hsv": CHAIN_HSV,
+              "tracer_hsv": TRACER_HSV}
+    return Truth(scale, (float(centre[0]), float(centre[1])), radius, tracers, sizes,
+                 beads_per_frame, config)

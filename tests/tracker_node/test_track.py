@@ -1,0 +1,108 @@
+"""`filament-lab track` on synthetic videos of known truth (tests/render_arena.py).
+
+Thresholds a user would accept, stated in the README: arena centre within 1 px and scale
+within 1 %; tracer recall ≥ 98 % with mean position error ≤ 10 % of a tracer diameter; cluster
+sizes exact; midline within a quarter of a bot width on average; head first in every frame.
+"""
+
+import json
+
+import cv2
+import numpy as np
+import pytest
+import yaml
+from analysis.clusters import Clusters
+from bags.reader import BagFrames
+from render_arena import render
+from tracker_node.arena import find_arena
+
+
+@pytest.fixture(scope="module")
+def tracked(tmp_path_factory):
+    from support import run_cli
+
+    work = tmp_path_factory.mktemp("track")
+    truth = render(work / "robot.avi", n_frames=40)
+    (work / "robot.yaml").write_text(yaml.safe_dump(truth.config))
+    proc = run_cli("track", work / "robot.avi", "--config", work / "robot.yaml", "--out",
+                   work / "bag", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    return truth, list(BagFrames(work / "bag")), work
+
+
+def _truth_m(truth, points_px):
+    p = np.asarray(points_px, dtype=float)
+    return np.column_stack([(p[:, 0] - truth.centre_px[0]) * truth.metres_per_px,
+                            -(p[:, 1] - truth.centre_px[1]) * truth.metres_per_px])
+
+
+def test_arena_is_found_and_calibrated(tmp_path):
+    truth = render(tmp_path / "v.avi", n_frames=1)
+    frame = cv2.VideoCapture(str(tmp_path / "v.avi")).read()[1]
+    calibration = find_arena(frame, 1.2)
+    assert np.hypot(*(np.array(calibration.centre_px) - truth.centre_px)) < 1.0
+    assert calibration.metres_per_px == pytest.approx(truth.metres_per_px, rel=0.01)
+
+
+def test_tracers_recall_position_and_clusters(tracked):
+    truth, frames, _ = tracked
+    d = 0.020
+    true_m = _truth_m(truth, truth.tracers_px)
+    for frame in frames:
+        dist = np.hypot(*(frame.tracers[:, None] - true_m[None]).transpose(2, 0, 1))
+        recall = (dist.min(axis=0) < d / 2).mean()
+        assert recall >= 0.98
+        assert dist.min(axis=1).mean() <= 0.1 * d
+        sizes = sorted(Clusters(d).compute(frame.tracers).sizes.tolist())
+        assert sizes == sorted(truth.cluster_sizes)
+
+
+def test_midline_error_and_head_first(tracked):
+    truth, frames, _ = tracked
+    assert len(frames) >= len(truth.beads_px) - 1
+    width = 0.045
+    for frame in frames:
+        k = int(round(frame.stamp_ns * 20 / 1e9))
+        true = _truth_m(truth, truth.beads_px[k])
+        assert frame.beads.shape == true.shape
+        assert np.hypot(*(frame.beads - true).T).mean() <= 0.25 * width
+        assert np.hypot(*(frame.beads[0] - true[0])) < np.hypot(*(frame.beads[0] - true[-1]))
+
+
+def test_the_tracked_bag_reprocesses(tracked, cli):
+    truth, _, work = tracked
+    proc = cli("reprocess", work / "bag", "--out", work / "rep", "--quiet", "--no-report")
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads((work / "rep" / "summary.json").read_text())
+    assert summary["system"] == "robot" and summary["n_tracers"] == len(truth.tracers_px)
+    assert summary["arena"]["camera"]["metres_per_px"] == pytest.approx(truth.metres_per_px,
+                                                                        rel=0.01)
+
+
+def _one_line(proc, words):
+    assert proc.returncode == 2, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1 and words in proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+def test_bad_input(cli, tmp_path):
+    good = render(tmp_path / "v.avi", n_frames=2).config
+    (tmp_path / "ok.yaml").write_text(yaml.safe_dump(good))
+    (tmp_path / "bad.yaml").write_text(yaml.safe_dump({k: v for k, v in good.items()
+                                                      if k != "chain_hsv"}))
+    _one_line(cli("track", tmp_path / "v.avi", "--config", tmp_path / "bad.yaml", "--out",
+                  tmp_path / "b"), "missing keys chain_hsv")
+    (tmp_path / "junk.avi").write_text("not a video")
+    _one_line(cli("track", tmp_path / "junk.avi", "--config", tmp_path / "ok.yaml", "--out",
+                  tmp_path / "b"), "junk.avi")
+    _one_line(cli("track", tmp_path / "none.avi", "--config", tmp_path / "ok.yaml", "--out",
+                  tmp_path / "b"), "no such video")
+    blank = cv2.VideoWriter(str(tmp_path / "blank.avi"), cv2.VideoWriter_fourcc(*"MJPG"), 20,
+                            (320, 240))
+    for _ in range(3):
+        blank.write(np.full((240, 320, 3), 200, np.uint8))
+    blank.release()
+    proc = cli("track", tmp_path / "blank.avi", "--config", tmp_path / "ok.yaml", "--out",
+               tmp_path / "b")
+    _one_line(proc, "no arena circle")
+    assert (tmp_path / "b.arena-detection.png").is_file() and not (tmp_path / "b").exists()

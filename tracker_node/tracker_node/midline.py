@@ -1,0 +1,72 @@
+"""The filament's midline: skeleton of its mask, longest path end to end, resampled to N points.
+
+Gaps between separate bots are closed first (a morphological closing of about half the width);
+the skeleton (scikit-image; ``cv2.ximgproc`` is absent here) becomes a pixel graph whose longest
+geodesic path (scipy.sparse.csgraph, two sweeps) is the backbone even when the filament touches
+itself. The path is resampled to ``n_beads`` points equally spaced in arc length.
+"""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+from skimage.morphology import skeletonize
+
+_OFFSETS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
+
+
+def midline(mask: np.ndarray, n_beads: int, *, close_px: int) -> np.ndarray | None:
+    """Ordered midline (column, row) in pixels, shape (n_beads, 2); None if no filament."""
+    if close_px > 1:
+        kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (close_px | 1, close_px | 1))
+        mask = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, kernel)
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    if count < 2:
+        return None
+    biggest = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+    x0, y0 = stats[biggest, cv2.CC_STAT_LEFT], stats[biggest, cv2.CC_STAT_TOP]
+    w, h = stats[biggest, cv2.CC_STAT_WIDTH], stats[biggest, cv2.CC_STAT_HEIGHT]
+    blob = np.pad(labels[y0 : y0 + h, x0 : x0 + w] == biggest, 1)
+    skeleton = skeletonize(blob)
+    rows, cols = np.nonzero(skeleton)
+    if len(rows) < 2:
+        return None
+    path = _longest_path(rows, cols, skeleton.shape)
+    points = np.column_stack([cols[path] + x0 - 1, rows[path] + y0 - 1]).astype(np.float64)
+    return resample(points, n_beads)
+
+
+def _longest_path(rows: np.ndarray, cols: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    index = -np.ones(shape, dtype=np.int64)
+    index[rows, cols] = np.arange(len(rows))
+    src, dst, weight = [], [], []
+    for dr, dc in _OFFSETS:
+        r2, c2 = rows + dr, cols + dc
+        ok = (r2 >= 0) & (r2 < shape[0]) & (c2 >= 0) & (c2 < shape[1])
+        nb = np.full(len(rows), -1)
+        nb[ok] = index[r2[ok], c2[ok]]
+        hit = nb >= 0
+        src.append(np.nonzero(hit)[0])
+        dst.append(nb[hit])
+        weight.append(np.full(hit.sum(), np.hypot(dr, dc)))
+    graph = coo_matrix((np.concatenate(weight), (np.concatenate(src), np.concatenate(dst))),
+                       shape=(len(rows), len(rows))).tocsr()
+    first = dijkstra(graph, indices=0)
+    a = int(np.argmax(np.where(np.isfinite(first), first, -1)))
+    dist, pred = dijkstra(graph, indices=a, return_predecessors=True)
+    b = int(np.argmax(np.where(np.isfinite(dist), dist, -1)))
+    path = [b]
+    while path[-1] != a:
+        path.append(int(pred[path[-1]]))
+    return np.array(path[::-1])
+
+
+def resample(points: np.ndarray, n: int) -> np.ndarray:
+    """``n`` points equally spaced in arc length along a polyline, shape (n, 2)."""
+    seg = np.hypot(*np.diff(points, axis=0).T)
+    arc = np.concatenate([[0.0], np.cumsum(seg)])
+    target = np.linspace(0, arc[-1], n)
+    return np.column_stack([np.interp(target, arc, points[:, 0]),
+                            np.interp(target, arc, points[:, 1])])

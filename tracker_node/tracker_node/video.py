@@ -1,0 +1,205 @@
+"""Video frames in, contract frames out: the offline tracker behind ``filament-lab track``.
+
+Per frame: tracers and filament by colour inside the arena (the wall masked out), tracers split
+out of touching blobs, and the midline resampled to ``n_beads``. The midline's orientation is
+kept frame to frame (whichever end is closer to the previous head). Which end is the head comes
+from motion: the first frames are held until the centre of mass has moved one filament width,
+and the end that leads is the head.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+import cv2
+import numpy as np
+from bags.contract import Arena
+from bags.errors import BagError
+from bags.writer import BagWriter, prepare_output
+
+from .arena import ArenaNotFound, Calibration, find_arena
+from .config import TrackConfig
+from .midline import midline
+from .segment import hsv_mask, tracer_centres
+
+HOLD_FRAMES = 200
+
+
+@dataclass
+class Tracked:
+    """One frame's detections in the arena frame (metres)."""
+
+    index: int
+    tracers_m: np.ndarray
+    beads_m: np.ndarray
+
+
+class FrameTracker:
+    """Detections of one camera: calibrated on the first frame, then frame by frame.
+
+    Args:
+        config: What the camera sees.
+        calibration: The arena's centre and scale (from :func:`find_arena`).
+        shape: Image shape (rows, columns).
+    """
+
+    def __init__(self, config: TrackConfig, calibration: Calibration, shape: tuple[int, int]):
+        self.config = config
+        self.calibration = calibration
+        self.inside = calibration.inside_mask(shape, config.wall_margin)
+        d_px = config.tracer_diameter_m / calibration.metres_per_px
+        self.tracer_area_px = d_px**2 if config.tracer_shape == "square" else np.pi * d_px**2 / 4
+        width_px = config.bead_diameter_m / calibration.metres_per_px
+        self.close_px = max(int(round(config.gap_close * width_px)), 1)
+        self._previous: np.ndarray | None = None
+
+    def detect(self, frame_bgr: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+        """Tracer centres and the oriented midline, both in pixels (midline None if unseen)."""
+        cfg = self.config
+        tracers = tracer_centres(hsv_mask(frame_bgr, cfg.tracer_hsv, inside=self.inside),
+                                 self.tracer_area_px)
+        line = midline(hsv_mask(frame_bgr, cfg.chain_hsv, inside=self.inside), cfg.n_beads,
+                       close_px=self.close_px)
+        if line is not None and self._previous is not None:
+            same = np.abs(line - self._previous).sum()
+            flipped = np.abs(line[::-1] - self._previous).sum()
+            if flipped < same:
+                line = line[::-1]
+        if line is not None:
+            self._previous = line
+        return tracers, line
+
+
+def frames_of(video: Path) -> tuple[cv2.VideoCapture, float, int]:
+    """Open a video; returns the capture, its frame rate and frame count (0 if unknown)."""
+    capture = cv2.VideoCapture(str(video))
+    if not capture.isOpened():
+        raise BagError(f"{video}: cannot open the video")
+    return capture, float(capture.get(cv2.CAP_PROP_FPS) or 0.0), int(
+        capture.get(cv2.CAP_PROP_FRAME_COUNT) or 0)
+
+
+def _head_first(held: list[Tracked], width_m: float) -> bool | None:
+    """True if beads[0] leads the motion of the held frames, None while undecided."""
+    com = [t.beads_m.mean(axis=0) for t in held]
+    motion = com[-1] - com[0]
+    if np.hypot(*motion) < width_m:
+        return None
+    last = held[-1].beads_m
+    return bool(np.dot(last[0] - last[-1], motion) > 0)
+
+
+def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
+          progress: bool = True) -> dict:
+    """Track ``video`` into a contract bag at ``out``; returns a short report.
+
+    Raises:
+        BagError: The video cannot be read.
+        ArenaNotFound: No arena circle (the detection image is written beside ``out``).
+        OutputExistsError: ``out`` exists and ``force`` is false.
+    """
+    from tqdm import tqdm
+
+    if out.exists() and not force:
+        prepare_output(out, force=False)
+    capture, fps, count = frames_of(video)
+    fps = fps or config.fps
+    if not fps > 0:
+        raise BagError(f"{video}: the video has no frame rate; set fps in the configuration")
+    ok, first = capture.read()
+    if not ok:
+        raise BagError(f"{video}: no frame could be decoded")
+    try:
+        calibration = find_arena(first, config.arena_diameter_m)
+    except ArenaNotFound as err:
+        image = out.with_name(out.name + ".arena-detection.png")
+        image.parent.mkdir(parents=True, exist_ok=True)
+        cv2.imwrite(str(image), first)
+        raise ArenaNotFound(f"{err}; the frame is in {image}") from None
+    tracker = FrameTracker(config, calibration, first.shape[:2])
+    bar = tqdm(total=count or None, unit="frame", disable=not progress, file=sys.stderr,
+               desc="track", delay=2.0)
+    held: list[Tracked] = []
+    head_first: bool | None = None
+    writer: BagWriter | None = None
+    written = stale = 0
+    frame, index = first, 0
+    try:
+        while frame is not None:
+            tracers_px, line_px = tracker.detect(frame)
+            if line_px is None:
+                stale += 1
+            else:
+                item = Tracked(index, calibration.to_metres(tracers_px),
+                               calibration.to_metres(line_px))
+                if head_first is None:
+                    held.append(item)
+                    head_first = _head_first(held, config.bead_diameter_m)
+                    if head_first is None and len(held) >= HOLD_FRAMES:
+                        head_first = True
+                    ready = held if head_first is not None else []
+                else:
+                    ready = [item]
+                for t in ready:
+                    if writer is None:
+                        writer = BagWriter(out, arena=_arena(config, calibration, held, video,
+                                                             fps), force=force).__enter__()
+                    beads = t.beads_m if head_first else t.beads_m[::-1]
+                    writer.write_frame(round(t.index / fps * 1e9), tracers_m=t.tracers_m,
+                                       beads_m=beads)
+                    written += 1
+                if head_first is not None:
+                    held = []
+            bar.update(1)
+            index += 1
+            ok, frame = capture.read()
+            if not ok:
+                frame = None
+        if writer is None and held:
+            writer = BagWriter(out, arena=_arena(config, calibration, held, video, fps),
+                               force=force).__enter__()
+            for t in held:
+                writer.write_frame(round(t.index / fps * 1e9), tracers_m=t.tracers_m,
+                                   beads_m=t.beads_m)
+                written += 1
+    finally:
+        bar.close()
+        capture.release()
+        if writer is not None:
+            writer.__exit__(None, None, None)
+    if writer is None:
+        raise BagError(f"{video}: the filament was not found in any frame (check chain_hsv)")
+    return {"frames": index, "written": written, "without_filament": stale,
+            "metres_per_px": calibration.metres_per_px}
+
+
+def _arena(config: TrackConfig, calibration: Calibration, held: list[Tracked], video: Path,
+           fps: float) -> Arena:
+    lengths = [np.hypot(*np.diff(t.beads_m, axis=0).T).sum() for t in held]
+    n_tracers = int(np.median([len(t.tracers_m) for t in held]))
+    return Arena(
+        system=config.system, arena_diameter_m=config.arena_diameter_m,
+        tracer_diameter_m=config.tracer_diameter_m, n_tracers=n_tracers,
+        bead_diameter_m=config.bead_diameter_m, n_beads=config.n_beads,
+        contour_length_m=float(config.extra.get("contour_length_m", np.median(lengths))),
+        extra={**config.extra, "source": "filament-lab track", "video": str(video), "fps": fps,
+               "camera": {"centre_px": list(calibration.centre_px),
+                          "radius_px": calibration.radius_px,
+                          "metres_per_px": calibration.metres_per_px}},
+    )
+
+
+def iter_tracked(video: Path, config: TrackConfig) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    """Raw detections (tracers px, midline px or None) of every frame, for tests and tools."""
+    capture, _, _ = frames_of(video)
+    ok, frame = capture.read()
+    if not ok:
+        raise BagError(f"{video}: no frame could be decoded")
+    tracker = FrameTracker(config, find_arena(frame, config.arena_diameter_m), frame.shape[:2])
+    while ok:
+        yield tracker.detect(frame)
+        ok, frame = capture.read()
+    capture.release()
