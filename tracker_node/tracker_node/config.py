@@ -33,6 +33,7 @@ class TrackConfig:
         wall_margin: Fraction of the radius masked inside the wall (the wall itself is dark).
         gap_close: Gaps up to this fraction of the filament width are closed (between bots).
         fps: Frame rate if the video does not carry one.
+        blur_px: Gaussian blur before thresholding (pixels, 0 = none) for noisy cameras.
         extra: Every other key, stored in /arena.
     """
 
@@ -47,6 +48,7 @@ class TrackConfig:
     wall_margin: float = 0.03
     gap_close: float = 0.6
     fps: float = 0.0
+    blur_px: int = 0
     extra: dict[str, Any] = field(default_factory=dict)
 
     @classmethod

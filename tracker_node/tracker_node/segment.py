@@ -1,7 +1,7 @@
 """Colour segmentation and tracers from blobs, with touching tracers split into individuals.
 
-The HSV bounds of the configuration select the filament and the tracers; a blur first tames
-sensor noise, an opening removes speckle. A blob of touching tracers counts as
+The HSV bounds of the configuration select the filament and the tracers (after an optional blur,
+``blur_px``, for noisy cameras); blobs far smaller than one tracer are dropped as speckle. A blob of touching tracers counts as
 round(area / one tracer's area) tracers, and k-means on its pixels (OpenCV) places them, so that
 a cluster of three touching grains is three tracers, not one.
 """
@@ -12,14 +12,16 @@ import cv2
 import numpy as np
 
 
-def hsv_mask(frame_bgr: np.ndarray, bounds: tuple, *, inside: np.ndarray | None = None,
-             blur_px: int = 3) -> np.ndarray:
-    """uint8 mask (0/255) of pixels within the HSV ``bounds`` = (lower, upper)."""
+def to_hsv(frame_bgr: np.ndarray, *, blur_px: int = 0) -> np.ndarray:
+    """The frame in HSV, once per frame, optionally after a Gaussian blur for noisy cameras."""
     if blur_px > 1:
         frame_bgr = cv2.GaussianBlur(frame_bgr, (blur_px | 1, blur_px | 1), 0)
-    hsv = cv2.cvtColor(frame_bgr, cv2.COLOR_BGR2HSV)
+    return cv2.cvtColor(frame_bgr, cv2.COLOR_BGR2HSV)
+
+
+def hsv_mask(hsv: np.ndarray, bounds: tuple, *, inside: np.ndarray | None = None) -> np.ndarray:
+    """uint8 mask (0/255) of pixels within the HSV ``bounds`` = (lower, upper)."""
     mask = cv2.inRange(hsv, np.array(bounds[0], np.uint8), np.array(bounds[1], np.uint8))
-    mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
     return mask if inside is None else cv2.bitwise_and(mask, inside)
 
 
@@ -32,7 +34,8 @@ def tracer_centres(mask: np.ndarray, tracer_area_px: float, *,
         tracer_area_px: Area of one tracer's footprint (px²).
         min_fraction: Blobs smaller than this fraction of one tracer are noise.
     """
-    count, labels, stats, centroids = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    count, labels, stats, centroids = cv2.connectedComponentsWithStatsWithAlgorithm(
+        mask, 8, cv2.CV_32S, cv2.CCL_BBDT)  # block-based: 3× the default here
     out = []
     for k in range(1, count):
         area = stats[k, cv2.CC_STAT_AREA]
@@ -48,6 +51,6 @@ def tracer_centres(mask: np.ndarray, tracer_area_px: float, *,
         pixels = np.column_stack([cols + x0, rows + y0]).astype(np.float32)
         cv2.setRNGSeed(k)
         criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 50, 0.05)
-        _, _, centres = cv2.kmeans(pixels, n, None, criteria, 4, cv2.KMEANS_PP_CENTERS)
+        _, _, centres = cv2.kmeans(pixels, n, None, criteria, 1, cv2.KMEANS_PP_CENTERS)
         out.extend(centres)
     return np.array(out, dtype=np.float64).reshape(-1, 2)

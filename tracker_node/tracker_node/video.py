@@ -23,7 +23,7 @@ from bags.writer import BagWriter, prepare_output
 from .arena import ArenaNotFound, Calibration, find_arena
 from .config import TrackConfig
 from .midline import midline
-from .segment import hsv_mask, tracer_centres
+from .segment import hsv_mask, to_hsv, tracer_centres
 
 HOLD_FRAMES = 200
 
@@ -49,7 +49,14 @@ class FrameTracker:
     def __init__(self, config: TrackConfig, calibration: Calibration, shape: tuple[int, int]):
         self.config = config
         self.calibration = calibration
-        self.inside = calibration.inside_mask(shape, config.wall_margin)
+        # Only the arena's bounding square is looked at.
+        cx, cy = calibration.centre_px
+        r = calibration.radius_px + 2
+        self.x0, self.y0 = max(int(cx - r), 0), max(int(cy - r), 0)
+        self.x1, self.y1 = min(int(cx + r) + 1, shape[1]), min(int(cy + r) + 1, shape[0])
+        inside = calibration.inside_mask(shape, config.wall_margin)
+        self.inside = np.ascontiguousarray(inside[self.y0 : self.y1, self.x0 : self.x1])
+        self._offset = np.array([self.x0, self.y0], dtype=np.float64)
         d_px = config.tracer_diameter_m / calibration.metres_per_px
         self.tracer_area_px = d_px**2 if config.tracer_shape == "square" else np.pi * d_px**2 / 4
         width_px = config.bead_diameter_m / calibration.metres_per_px
@@ -59,10 +66,14 @@ class FrameTracker:
     def detect(self, frame_bgr: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
         """Tracer centres and the oriented midline, both in pixels (midline None if unseen)."""
         cfg = self.config
-        tracers = tracer_centres(hsv_mask(frame_bgr, cfg.tracer_hsv, inside=self.inside),
-                                 self.tracer_area_px)
-        line = midline(hsv_mask(frame_bgr, cfg.chain_hsv, inside=self.inside), cfg.n_beads,
+        roi = frame_bgr[self.y0 : self.y1, self.x0 : self.x1]
+        hsv = to_hsv(roi, blur_px=cfg.blur_px)
+        tracers = tracer_centres(hsv_mask(hsv, cfg.tracer_hsv, inside=self.inside),
+                                 self.tracer_area_px) + self._offset
+        line = midline(hsv_mask(hsv, cfg.chain_hsv, inside=self.inside), cfg.n_beads,
                        close_px=self.close_px)
+        if line is not None:
+            line = line + self._offset
         if line is not None and self._previous is not None:
             same = np.abs(line - self._previous).sum()
             flipped = np.abs(line[::-1] - self._previous).sum()
