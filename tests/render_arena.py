@@ -35,23 +35,28 @@ class Truth:
 
 def _cluster_layout(rng: np.random.Generator, sizes: list[int], d: float, centre: np.ndarray,
                     radius: float, keep_out: tuple[float, float]) -> np.ndarray:
-    """Clusters of touching tracers (rows at spacing d), far from each other and from the band."""
-    points: list[np.ndarray] = []
-    anchors: list[np.ndarray] = []
+    """Clusters of touching tracers (rows at spacing d), every cluster at least 3 d from the
+    others and out of the filament's band, so that the link rule sees exactly ``sizes``."""
+    points = np.zeros((0, 2))
     for size in sizes:
-        for _ in range(10_000):
-            r = np.sqrt(rng.uniform(0.05, 0.8)) * radius
-            if keep_out[0] - 3 * d < r < keep_out[1] + 3 * d:
-                continue
+        for _ in range(20_000):
+            r = np.sqrt(rng.uniform(0.02, 0.8)) * radius
             phi = rng.uniform(0, 2 * np.pi)
+            angle = rng.uniform(0, np.pi)
             anchor = centre + r * np.array([np.cos(phi), np.sin(phi)])
-            if all(np.hypot(*(anchor - a)) > 8 * d for a in anchors):
-                break
-        anchors.append(anchor)
-        angle = rng.uniform(0, np.pi)
-        step = d * np.array([np.cos(angle), np.sin(angle)])
-        points += [anchor + k * step for k in range(size)]
-    return np.array(points)
+            row = anchor + np.arange(size)[:, None] * d * np.array([np.cos(angle), np.sin(angle)])
+            radii = np.hypot(*(row - centre).T)
+            if np.any((radii > keep_out[0] - 3 * d) & (radii < keep_out[1] + 3 * d)):
+                continue
+            if radii.max() > 0.9 * radius:
+                continue
+            if len(points) and np.hypot(*(row[:, None] - points[None]).transpose(2, 0, 1)).min() < 3 * d:
+                continue
+            points = np.vstack([points, row])
+            break
+        else:
+            raise RuntimeError("the clusters do not fit; use fewer or a larger arena")
+    return points
 
 
 def render(path: Path, *, n_frames: int = 40, size: tuple[int, int] = (800, 800), seed: int = 0,
@@ -97,3 +102,58 @@ def render(path: Path, *, n_frames: int = 40, size: tuple[int, int] = (800, 800)
               "tracer_hsv": TRACER_HSV}
     return Truth(scale, (float(centre[0]), float(centre[1])), radius, tracers, sizes,
                  beads_per_frame, config)
+
+
+WORM_BGR = (40, 45, 70)        # dark brown
+GRAIN_BGR = (120, 165, 200)    # tan sand
+WORM_HSV = [[0, 0, 0], [179, 255, 110]]
+GRAIN_HSV = [[5, 60, 120], [30, 255, 235]]
+
+
+def render_worm(path: Path, *, n_frames: int = 40, size: tuple[int, int] = (800, 800),
+                seed: int = 1, n_points: int = 30, noise: float = 5.0) -> Truth:
+    """A 35 mm dish at 20 fps: a thin dark worm slithering among 0.7 mm sand grains."""
+    rng = np.random.default_rng(seed)
+    width, height = size
+    centre = np.array([width / 2 - 4.0, height / 2 + 6.0])
+    radius = 0.46 * min(size)
+    scale = 0.0175 / radius
+    grain_px = 0.0007 / scale
+    worm_px = 0.0008 / scale
+    length_px = 0.020 / scale
+    sizes = [1] * 20 + [2] * 5 + [3] * 3
+    orbit = 0.5 * radius
+    grains = _cluster_layout(rng, sizes, grain_px, centre, radius,
+                             (orbit - 0.2 * radius, orbit + 0.2 * radius))
+    yy, xx = np.mgrid[0:height, 0:width]
+    light = 235 - 18 * ((xx - width / 2) ** 2 + (yy - height / 2) ** 2) / (width / 2) ** 2
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), 20.0, size)
+    bodies = []
+    s = np.linspace(0, length_px, 400)
+    for k in range(n_frames):
+        head = 0.3 + 0.012 * k
+        phase = s / orbit
+        wave = 0.06 * radius * np.sin(2 * np.pi * (s / (0.5 * length_px)) - 0.4 * k)
+        r = orbit + wave
+        angle = head - phase
+        body = centre + np.column_stack([r * np.cos(angle), r * np.sin(angle)])
+        arc = np.concatenate([[0], np.cumsum(np.hypot(*np.diff(body, axis=0).T))])
+        pick = np.interp(np.linspace(0, arc[-1], n_points), arc, np.arange(len(body)))
+        bodies.append(np.column_stack([np.interp(pick, np.arange(len(body)), body[:, 0]),
+                                       np.interp(pick, np.arange(len(body)), body[:, 1])]))
+        img = np.clip(np.repeat(light[:, :, None], 3, axis=2), 0, 255).astype(np.uint8)
+        cv2.circle(img, tuple(int(v) for v in centre), int(radius + 6), (90, 90, 90), 12,
+                   lineType=cv2.LINE_AA)
+        for x, y in grains:
+            cv2.circle(img, (int(round(x * 16)), int(round(y * 16))),
+                       int(round(grain_px / 2 * 16)), GRAIN_BGR, -1, cv2.LINE_AA, shift=4)
+        cv2.polylines(img, [np.round(body * 16).astype(np.int32)], False, WORM_BGR,
+                      int(round(worm_px)), cv2.LINE_AA, shift=4)
+        noisy = img.astype(np.float64) + rng.normal(0, noise, img.shape)
+        writer.write(cv2.GaussianBlur(np.clip(noisy, 0, 255).astype(np.uint8), (3, 3), 0))
+    writer.release()
+    config = {"system": "worm", "arena_diameter_m": 0.035, "tracer_diameter_m": 0.0007,
+              "bead_diameter_m": 0.0008, "n_beads": n_points, "chain_hsv": WORM_HSV,
+              "tracer_hsv": GRAIN_HSV, "gap_close": 0.3}
+    return Truth(scale, (float(centre[0]), float(centre[1])), radius, grains, sizes, bodies,
+                 config)

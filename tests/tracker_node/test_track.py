@@ -106,3 +106,26 @@ def test_bad_input(cli, tmp_path):
                tmp_path / "b")
     _one_line(proc, "no arena circle")
     assert (tmp_path / "b.arena-detection.png").is_file() and not (tmp_path / "b").exists()
+
+
+def test_worm_mode(cli, tmp_path):
+    """The paper's worm setup: 35 mm dish, 0.7 mm grains, a thin dark worm, its own config."""
+    from render_arena import render_worm
+
+    truth = render_worm(tmp_path / "worm.avi", n_frames=30)
+    (tmp_path / "worm.yaml").write_text(yaml.safe_dump(truth.config))
+    proc = cli("track", tmp_path / "worm.avi", "--config", tmp_path / "worm.yaml", "--out",
+               tmp_path / "bag", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    frames = list(BagFrames(tmp_path / "bag"))
+    true_grains = _truth_m(truth, truth.tracers_px)
+    for frame in frames:
+        dist = np.hypot(*(frame.tracers[:, None] - true_grains[None]).transpose(2, 0, 1))
+        assert (dist.min(axis=0) < 0.00035).mean() >= 0.98
+        assert dist.min(axis=1).mean() <= 0.1 * 0.0007
+        assert sorted(Clusters(0.0007).compute(frame.tracers).sizes.tolist()) == sorted(
+            truth.cluster_sizes)
+        k = int(round(frame.stamp_ns * 20 / 1e9))
+        true = _truth_m(truth, truth.beads_px[k])
+        assert np.hypot(*(frame.beads - true).T).mean() <= 0.25 * 0.0008
+        assert np.hypot(*(frame.beads[0] - true[0])) < np.hypot(*(frame.beads[0] - true[-1]))
