@@ -2,7 +2,7 @@
 
 import pytest
 
-COMMANDS = ("sim", "toy", "track", "reprocess", "compare", "sweep")
+COMMANDS = ("sim", "toy", "track", "calibrate", "reprocess", "compare", "sweep")
 
 
 def test_help_lists_every_command_and_units(cli):

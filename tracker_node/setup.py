@@ -22,6 +22,7 @@ setup(
     entry_points={
         'filament_lab.commands': [
             'track = tracker_node.cli:register_track',
+            'calibrate = tracker_node.cli:register_calibrate',
         ],
     },
 )

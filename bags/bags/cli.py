@@ -15,7 +15,7 @@ from importlib.metadata import entry_points
 from .errors import FilamentLabError
 
 GROUP = "filament_lab.commands"
-ORDER = ("sim", "toy", "track", "reprocess", "compare", "sweep")
+ORDER = ("sim", "toy", "track", "calibrate", "reprocess", "compare", "sweep")
 
 DESCRIPTION = """\
 filament-lab: active filaments collecting particles (simulation, tracking, analysis).

@@ -43,3 +43,48 @@ def _track(args: argparse.Namespace) -> int:
         print(f"{report['written']} of {report['frames']} frames tracked "
               f"({report['metres_per_px'] * 1e3:.3f} mm/px) -> {args.out}")
     return 0
+
+
+def register_calibrate(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``calibrate``: camera matrix and distortion from checkerboard views."""
+    parser = subparsers.add_parser(
+        "calibrate", help="camera calibration from checkerboard images or a video",
+        description=(
+            "Find a checkerboard's inner corners in images or video frames and solve for the "
+            "camera matrix and distortion (OpenCV). Writes YAML with camera_matrix, "
+            "dist_coeffs, image_width, image_height, rms_px; name it under 'calibration' in a "
+            "track configuration to undistort frames before tracking."
+        ),
+    )
+    parser.add_argument("views", type=Path, nargs="+", help="images and/or videos of the board")
+    parser.add_argument("--pattern", required=True,
+                        help="inner corners as COLUMNSxROWS, e.g. 9x6")
+    parser.add_argument("--square-m", type=float, required=True, help="square side in metres")
+    parser.add_argument("--every", type=int, default=10, help="use every Nth video frame")
+    parser.add_argument("--out", type=Path, required=True, help="calibration YAML to write")
+    parser.add_argument("--force", action="store_true", help="replace an existing --out")
+    parser.set_defaults(func=_calibrate)
+
+
+def _calibrate(args: argparse.Namespace) -> int:
+    import yaml
+    from bags.errors import FilamentLabError
+    from bags.writer import prepare_output
+
+    from .calibrate import calibrate
+
+    try:
+        columns, rows = (int(v) for v in args.pattern.lower().split("x"))
+    except ValueError:
+        raise FilamentLabError(f"--pattern takes COLUMNSxROWS, got {args.pattern!r}") from None
+    if columns < 2 or rows < 2 or not args.square_m > 0 or args.every < 1:
+        raise FilamentLabError("--pattern needs at least 2x2 corners, --square-m > 0, "
+                               "--every >= 1")
+    if args.out.exists() and not args.force:
+        prepare_output(args.out, force=False)
+    result = calibrate(args.views, pattern=(columns, rows), square_m=args.square_m,
+                       every=args.every)
+    prepare_output(args.out, force=args.force)
+    args.out.write_text(yaml.safe_dump(result, sort_keys=False))
+    print(f"{result['views']} views, reprojection error {result['rms_px']:.3f} px -> {args.out}")
+    return 0

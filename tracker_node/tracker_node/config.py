@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -34,6 +35,8 @@ class TrackConfig:
         gap_close: Gaps up to this fraction of the filament width are closed (between bots).
         fps: Frame rate if the video does not carry one.
         blur_px: Gaussian blur before thresholding (pixels, 0 = none) for noisy cameras.
+        calibration: Camera calibration YAML (``filament-lab calibrate``), relative to the
+            configuration file; frames are undistorted before tracking.
         extra: Every other key, stored in /arena.
     """
 
@@ -49,6 +52,7 @@ class TrackConfig:
     gap_close: float = 0.6
     fps: float = 0.0
     blur_px: int = 0
+    calibration: str = ""
     extra: dict[str, Any] = field(default_factory=dict)
 
     @classmethod
@@ -94,4 +98,10 @@ def load_config(path: Path) -> TrackConfig:
         data = yaml.safe_load(path.read_text())
     except yaml.YAMLError as err:
         raise TrackConfigError(f"{path}: not valid YAML ({err.__class__.__name__})") from None
-    return TrackConfig.from_dict(data, source=str(path))
+    config = TrackConfig.from_dict(data, source=str(path))
+    if config.calibration:
+        resolved = (path.parent / config.calibration).resolve()
+        if not resolved.is_file():
+            raise TrackConfigError(f"{path}: calibration file {resolved} does not exist")
+        config = dataclasses.replace(config, calibration=str(resolved))
+    return config

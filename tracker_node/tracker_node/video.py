@@ -123,6 +123,8 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
     ok, first = capture.read()
     if not ok:
         raise BagError(f"{video}: no frame could be decoded")
+    undistort = _undistorter(config, first.shape[:2])
+    first = undistort(first)
     try:
         calibration = find_arena(first, config.arena_diameter_m)
     except ArenaNotFound as err:
@@ -167,8 +169,7 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
             bar.update(1)
             index += 1
             ok, frame = capture.read()
-            if not ok:
-                frame = None
+            frame = undistort(frame) if ok else None
         if writer is None and held:
             writer = BagWriter(out, arena=_arena(config, calibration, held, video, fps),
                                force=force).__enter__()
@@ -187,6 +188,14 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
             "metres_per_px": calibration.metres_per_px}
 
 
+def _undistorter(config: TrackConfig, shape: tuple[int, int]):  # noqa: ANN202
+    if not config.calibration:
+        return lambda frame: frame
+    from .calibrate import Undistorter, load_calibration
+
+    return Undistorter(load_calibration(Path(config.calibration)), shape)
+
+
 def _arena(config: TrackConfig, calibration: Calibration, held: list[Tracked], video: Path,
            fps: float) -> Arena:
     lengths = [np.hypot(*np.diff(t.beads_m, axis=0).T).sum() for t in held]
@@ -197,7 +206,8 @@ def _arena(config: TrackConfig, calibration: Calibration, held: list[Tracked], v
         bead_diameter_m=config.bead_diameter_m, n_beads=config.n_beads,
         contour_length_m=float(config.extra.get("contour_length_m", np.median(lengths))),
         extra={**config.extra, "source": "filament-lab track", "video": str(video), "fps": fps,
-               "camera": {"centre_px": list(calibration.centre_px),
+               "camera": {"calibration": config.calibration or None,
+                          "centre_px": list(calibration.centre_px),
                           "radius_px": calibration.radius_px,
                           "metres_per_px": calibration.metres_per_px}},
     )
@@ -209,8 +219,12 @@ def iter_tracked(video: Path, config: TrackConfig) -> Iterator[tuple[np.ndarray,
     ok, frame = capture.read()
     if not ok:
         raise BagError(f"{video}: no frame could be decoded")
+    undistort = _undistorter(config, frame.shape[:2])
+    frame = undistort(frame)
     tracker = FrameTracker(config, find_arena(frame, config.arena_diameter_m), frame.shape[:2])
     while ok:
         yield tracker.detect(frame)
         ok, frame = capture.read()
+        if ok:
+            frame = undistort(frame)
     capture.release()

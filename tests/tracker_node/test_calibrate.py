@@ -1,0 +1,80 @@
+"""`filament-lab calibrate` recovers a known camera from rendered, distorted checkerboards."""
+
+import cv2
+import numpy as np
+import pytest
+import yaml
+from bags.reader import BagFrames
+from render_arena import render
+
+K = np.array([[700.0, 0, 322.0], [0, 700.0, 238.0], [0, 0, 1]])
+DIST = np.array([-0.25, 0.08, 0.0, 0.0, 0.0])
+SQUARE = 0.03
+PATTERN = (9, 6)
+
+
+def _board_view(rvec, tvec, size=(640, 480)):
+    """What the camera sees: each pixel undistorted to a ray, intersected with the board."""
+    w, h = size
+    u, v = np.meshgrid(np.arange(w, dtype=np.float64), np.arange(h, dtype=np.float64))
+    rays = cv2.undistortPoints(np.stack([u.ravel(), v.ravel()], 1)[:, None], K, DIST)[:, 0]
+    rot, _ = cv2.Rodrigues(np.asarray(rvec, dtype=np.float64))
+    plane = np.linalg.inv(np.column_stack([rot[:, 0], rot[:, 1], np.ravel(tvec)]))
+    board = plane @ np.vstack([rays.T, np.ones(len(rays))])
+    bx, by = board[0] / board[2], board[1] / board[2]
+    inside = (bx > -SQUARE) & (bx < PATTERN[0] * SQUARE) & (by > -SQUARE) & (
+        by < PATTERN[1] * SQUARE)
+    dark = ((np.floor(bx / SQUARE) + np.floor(by / SQUARE)) % 2 == 0) & inside
+    image = np.where(inside, np.where(dark, 30, 225), 140).reshape(h, w).astype(np.uint8)
+    return cv2.cvtColor(cv2.GaussianBlur(image, (3, 3), 0), cv2.COLOR_GRAY2BGR)
+
+
+def test_recovers_the_camera(cli, tmp_path):
+    rng = np.random.default_rng(4)
+    centre = np.array([4 * SQUARE, 2.5 * SQUARE, 0.0])
+    for k in range(10):
+        rvec = rng.uniform(-0.35, 0.35, 3)
+        rot, _ = cv2.Rodrigues(rvec)
+        tvec = np.array([rng.uniform(-0.05, 0.05), rng.uniform(-0.04, 0.04),
+                         rng.uniform(0.45, 0.6)]) - rot @ centre
+        cv2.imwrite(str(tmp_path / f"view{k}.png"), _board_view(rvec, tvec))
+    views = sorted(tmp_path.glob("view*.png"))
+    proc = cli("calibrate", *views, "--pattern", "9x6", "--square-m", SQUARE, "--out",
+               tmp_path / "camera.yaml")
+    assert proc.returncode == 0, proc.stderr
+    result = yaml.safe_load((tmp_path / "camera.yaml").read_text())
+    matrix = np.array(result["camera_matrix"])
+    assert result["views"] >= 8 and result["rms_px"] < 0.5
+    assert matrix[0, 0] == pytest.approx(700.0, rel=0.02)
+    assert matrix[1, 1] == pytest.approx(700.0, rel=0.02)
+    assert matrix[0, 2] == pytest.approx(322.0, abs=5) and matrix[1, 2] == pytest.approx(238, abs=5)
+    assert result["dist_coeffs"][0] == pytest.approx(-0.25, abs=0.05)
+    again = cli("calibrate", *views, "--pattern", "9x6", "--square-m", SQUARE, "--out",
+                tmp_path / "camera.yaml")
+    assert again.returncode == 2 and "--force" in again.stderr
+    bad = cli("calibrate", *views[:3], "--pattern", "7x7", "--square-m", SQUARE, "--out",
+              tmp_path / "x.yaml")
+    assert bad.returncode == 2 and "need at least 4" in bad.stderr
+
+
+def test_track_undistorts_with_a_calibration(cli, tmp_path):
+    truth = render(tmp_path / "v.avi", n_frames=12)
+    identity = {"camera_matrix": [[800.0, 0, 400.0], [0, 800.0, 400.0], [0, 0, 1]],
+                "dist_coeffs": [0.0] * 5, "image_width": 800, "image_height": 800}
+    (tmp_path / "camera.yaml").write_text(yaml.safe_dump(identity))
+    plain = dict(truth.config)
+    (tmp_path / "plain.yaml").write_text(yaml.safe_dump(plain))
+    (tmp_path / "calibrated.yaml").write_text(yaml.safe_dump({**plain,
+                                                              "calibration": "camera.yaml"}))
+    for name in ("plain", "calibrated"):
+        proc = cli("track", tmp_path / "v.avi", "--config", tmp_path / f"{name}.yaml", "--out",
+                   tmp_path / name, "--quiet")
+        assert proc.returncode == 0, proc.stderr
+    a, b = list(BagFrames(tmp_path / "plain")), list(BagFrames(tmp_path / "calibrated"))
+    assert len(a) == len(b)
+    for fa, fb in zip(a, b):
+        assert np.abs(fa.tracers - fb.tracers).max() < 1e-3
+    (tmp_path / "missing.yaml").write_text(yaml.safe_dump({**plain, "calibration": "nope.yaml"}))
+    proc = cli("track", tmp_path / "v.avi", "--config", tmp_path / "missing.yaml", "--out",
+               tmp_path / "m", "--quiet")
+    assert proc.returncode == 2 and "does not exist" in proc.stderr
