@@ -20,6 +20,9 @@ setup(
     license="Apache-2.0",
     python_requires=">=3.10",
     entry_points={
+        'console_scripts': [
+            'tracker_node = tracker_node.node:main',
+        ],
         'filament_lab.commands': [
             'track = tracker_node.cli:register_track',
             'calibrate = tracker_node.cli:register_calibrate',
