@@ -60,8 +60,12 @@ def _cluster_layout(rng: np.random.Generator, sizes: list[int], d: float, centre
 
 
 def render(path: Path, *, n_frames: int = 40, size: tuple[int, int] = (800, 800), seed: int = 0,
-           n_bots: int = 8, noise: float = 6.0) -> Truth:
-    """Write an MJPG video of a robot arena and return its truth."""
+           n_bots: int = 8, noise: float = 6.0, curl: bool = False) -> Truth:
+    """Write an MJPG video of a robot arena and return its truth.
+
+    With ``curl`` the bots lie on a circle that tightens frame by frame until the head touches
+    the tail (a self-touching filament) and stays touching, while the chain moves head first.
+    """
     rng = np.random.default_rng(seed)
     width, height = size
     centre = np.array([width / 2 + 7.0, height / 2 - 5.0])
@@ -81,8 +85,17 @@ def render(path: Path, *, n_frames: int = 40, size: tuple[int, int] = (800, 800)
     for k in range(n_frames):
         frame = np.repeat(light[:, :, None], 3, axis=2)
         head_angle = 0.6 + 0.02 * k
-        angles = head_angle - np.arange(n_bots) * spacing / orbit
-        beads = centre + orbit * np.column_stack([np.cos(angles), np.sin(angles)])
+        if curl:
+            # Fraction of a full turn: from an open arc to the head touching the tail (at 0.985
+            # the gap between them is well inside the closing that bridges gaps between bots).
+            closing = 0.70 + 0.285 * min(k / (0.6 * n_frames), 1.0)
+            rho = n_bots * spacing / (2 * np.pi * closing)
+            hub = centre + np.array([0.25 * radius, 0.0])
+            angles = head_angle + 0.04 * k - np.arange(n_bots) * spacing / rho
+            beads = hub + rho * np.column_stack([np.cos(angles), np.sin(angles)])
+        else:
+            angles = head_angle - np.arange(n_bots) * spacing / orbit
+            beads = centre + orbit * np.column_stack([np.cos(angles), np.sin(angles)])
         beads_per_frame.append(beads)
         img = np.clip(frame, 0, 255).astype(np.uint8)
         cv2.circle(img, tuple(int(v) for v in centre), int(radius + 9), (60, 60, 60), 18,

@@ -49,6 +49,8 @@ def test_colcon_build(tmp_path):
         assert (prefix / "share" / name / "package.xml").is_file()
         assert list(prefix.glob(f"lib/python3*/site-packages/{name}/__init__.py"))
     assert (tmp_path / "install" / "bags" / "lib" / "bags" / "filament-lab").is_file()
+    # `ros2 run tracker_node tracker_node` finds PREFIX/lib/PKG/EXE.
+    assert (tmp_path / "install" / "tracker_node" / "lib" / "tracker_node" / "tracker_node").is_file()
 
 
 def test_venv_is_an_ament_prefix():

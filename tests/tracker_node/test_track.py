@@ -129,3 +129,25 @@ def test_worm_mode(cli, tmp_path):
         true = _truth_m(truth, truth.beads_px[k])
         assert np.hypot(*(frame.beads - true).T).mean() <= 0.25 * 0.0008
         assert np.hypot(*(frame.beads[0] - true[0])) < np.hypot(*(frame.beads[0] - true[-1]))
+
+
+def test_self_touching_filament(cli, tmp_path):
+    """The chain curls until its head touches its tail (from frame 21 on): the skeleton closes
+    into a loop, and the midline still follows the body head first (ordered along the previous
+    frame's midline). Measured: within 0.25 width through frame 24; during longer contact the
+    hidden end drifts by about 0.03 width per frame (a known limitation, see the README)."""
+    truth = render(tmp_path / "curl.avi", n_frames=40, curl=True, n_bots=10)
+    config = {**truth.config, "n_beads": 10}
+    (tmp_path / "curl.yaml").write_text(yaml.safe_dump(config))
+    proc = cli("track", tmp_path / "curl.avi", "--config", tmp_path / "curl.yaml", "--out",
+               tmp_path / "bag", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    frames = list(BagFrames(tmp_path / "bag"))
+    assert len(frames) >= 38
+    for frame in frames:
+        k = int(round(frame.stamp_ns * 20 / 1e9))
+        if k > 24:
+            continue
+        true = _truth_m(truth, truth.beads_px[k])
+        assert np.hypot(*(frame.beads - true).T).mean() <= 0.25 * 0.045, k
+        assert np.hypot(*(frame.beads[0] - true[0])) < np.hypot(*(frame.beads[0] - true[-1]))

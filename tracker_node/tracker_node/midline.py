@@ -12,15 +12,21 @@ import cv2
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
+from scipy.spatial import cKDTree
 from skimage.morphology import skeletonize
 
 _OFFSETS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
 
 
-def midline(mask: np.ndarray, n_beads: int, *, close_px: int) -> np.ndarray | None:
+def midline(mask: np.ndarray, n_beads: int, *, close_px: int,
+            previous: np.ndarray | None = None) -> np.ndarray | None:
     """Ordered midline (column, row) in pixels, shape (n_beads, 2); None if no filament.
 
-    Only the bounding box of the mask (plus the closing's reach) is processed.
+    Only the bounding box of the mask (plus the closing's reach) is processed. When the
+    filament touches itself its skeleton closes into a loop and the longest path covers only
+    part of it (shorter than 0.8 of the previous midline); then, given the ``previous`` one, the skeleton's pixels are ordered
+    by the arc length of their nearest point on it (at camera rates the filament moves little
+    between frames), which follows the body through the touching point.
     """
     points = cv2.findNonZero(mask)
     if points is None:
@@ -46,11 +52,33 @@ def midline(mask: np.ndarray, n_beads: int, *, close_px: int) -> np.ndarray | No
     if len(rows) < 2:
         return None
     path = _longest_path(rows, cols, skeleton.shape)
-    points = np.column_stack([cols[path] + x0 - 1 + ox, rows[path] + y0 - 1 + oy])
-    return resample(points.astype(np.float64), n_beads)
+    offset = np.array([x0 - 1 + ox, y0 - 1 + oy], dtype=np.float64)
+    points = np.column_stack([cols[path], rows[path]]).astype(np.float64) + offset
+    if previous is not None and _length(points) < 0.8 * _length(previous):
+        every = np.column_stack([cols, rows]).astype(np.float64) + offset
+        points = _follow(every, previous)
+    return resample(points, n_beads)
+
+
+def _length(points: np.ndarray) -> float:
+    return float(np.hypot(*np.diff(points, axis=0).T).sum())
+
+
+def _follow(pixels: np.ndarray, previous: np.ndarray) -> np.ndarray:
+    """Skeleton pixels ordered along the previous midline (nearest-point arc length)."""
+    guide = resample(previous, 4 * len(previous))
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(guide, axis=0).T))])
+    nearest = cKDTree(guide).query(pixels)[1]
+    order = np.argsort(arc[nearest], kind="stable")
+    ordered = pixels[order]
+    # Average pixels that share a guide point, so the polyline does not zig-zag across the body.
+    keys = nearest[order]
+    edges = np.concatenate([[0], np.nonzero(np.diff(keys))[0] + 1, [len(keys)]])
+    return np.array([ordered[a:b].mean(axis=0) for a, b in zip(edges[:-1], edges[1:])])
 
 
 def _longest_path(rows: np.ndarray, cols: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """Longest geodesic path through the skeleton (two Dijkstra sweeps)."""
     index = -np.ones(shape, dtype=np.int64)
     index[rows, cols] = np.arange(len(rows))
     src, dst, weight = [], [], []

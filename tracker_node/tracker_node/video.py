@@ -70,8 +70,9 @@ class FrameTracker:
         hsv = to_hsv(roi, blur_px=cfg.blur_px)
         tracers = tracer_centres(hsv_mask(hsv, cfg.tracer_hsv, inside=self.inside),
                                  self.tracer_area_px) + self._offset
+        previous = None if self._previous is None else self._previous - self._offset
         line = midline(hsv_mask(hsv, cfg.chain_hsv, inside=self.inside), cfg.n_beads,
-                       close_px=self.close_px)
+                       close_px=self.close_px, previous=previous)
         if line is not None:
             line = line + self._offset
         if line is not None and self._previous is not None:
