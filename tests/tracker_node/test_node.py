@@ -24,7 +24,7 @@ def _spin_until(node, executor, done, timeout):
     return done()
 
 
-def test_node_publishes_and_survives_a_lost_source(tmp_path):
+def test_node_publishes_and_survives_a_lost_source(tmp_path, monkeypatch):
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data
     from sensor_msgs.msg import Image
@@ -42,7 +42,8 @@ def test_node_publishes_and_survives_a_lost_source(tmp_path):
          "-p", f"config:={tmp_path / 'robot.yaml'}", "-p", f"source:={tmp_path / 'camera.avi'}",
          "-p", "reconnect_max_s:=0.5"],
         env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
-    os.environ.update(ROS_DOMAIN_ID=domain, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    monkeypatch.setenv("ROS_DOMAIN_ID", domain)
+    monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     context = rclpy.Context()
     rclpy.init(context=context)
     try:
