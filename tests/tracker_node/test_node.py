@@ -68,10 +68,14 @@ def test_node_publishes_and_survives_a_lost_source(tmp_path, monkeypatch):
         assert counts == {len(truth.tracers_px)}
         chains = [cdr.pose_array_xy(m)[2] for m in got["chain"]]
         assert {len(c) for c in chains} == {8}
-        lead = chains[-1][0] - chains[-1][-1]
-        motion = chains[-1].mean(axis=0) - chains[-6].mean(axis=0)
-        if np.hypot(*motion) > 0:  # between loops of the file the motion restarts
-            assert np.dot(lead, motion) > 0
+        # Head first: between consecutive frames (not across the jump when the file restarts)
+        # the chain moves towards its first bead.
+        signs = []
+        for before, after in zip(chains, chains[1:]):
+            motion = after.mean(axis=0) - before.mean(axis=0)
+            if 0 < np.hypot(*motion) < 0.02:
+                signs.append(np.dot(after[0] - after[-1], motion) > 0)
+        assert len(signs) >= 10 and np.mean(signs) >= 0.9, signs
         # The camera goes away: the node keeps running and retries, then comes back.
         (tmp_path / "camera.avi").rename(tmp_path / "away.avi")
         _spin_until(listener, executor, lambda: False, 4.0)
