@@ -32,27 +32,9 @@ from std_msgs.msg import String
 
 from .arena import ArenaNotFound, find_arena
 from .config import load_config
-from .video import FrameTracker, _undistorter
+from .video import FrameTracker, HeadFirst, _undistorter
 
 IMAGE_TOPIC = "/tracker/image"
-
-
-class HeadFirst:
-    """Live head-first order: the end that leads the motion, decided once it has moved."""
-
-    def __init__(self, width_m: float):
-        self.width_m = width_m
-        self.start: np.ndarray | None = None
-        self.flip: bool | None = None
-
-    def __call__(self, beads_m: np.ndarray) -> np.ndarray:
-        if self.flip is None:
-            com = beads_m.mean(axis=0)
-            self.start = com if self.start is None else self.start
-            motion = com - self.start
-            if np.hypot(*motion) >= self.width_m:
-                self.flip = bool(np.dot(beads_m[0] - beads_m[-1], motion) < 0)
-        return beads_m[::-1] if self.flip else beads_m
 
 
 class TrackerNode(Node):
@@ -129,9 +111,13 @@ class TrackerNode(Node):
         if self.undistort is None:
             self.undistort = _undistorter(self.config, frame.shape[:2])
         frame = self.undistort(frame)
-        if self.tracker is None and not self._calibrate(frame):
-            return
-        tracers_px, line_px = self.tracker.detect(frame)
+        if self.tracker is None:
+            detected = self._calibrate(frame)
+            if detected is None:
+                return
+        else:
+            detected = self.tracker.detect(frame)
+        tracers_px, line_px = detected
         stamp = self.get_clock().now().nanoseconds
         calibration = self.tracker.calibration
         tracers = calibration.to_metres(tracers_px)
@@ -143,16 +129,18 @@ class TrackerNode(Node):
             self.pub_image.publish(_annotated(frame, tracers_px, line_px, stamp))
         self.frames += 1
 
-    def _calibrate(self, frame: np.ndarray) -> bool:
+    def _calibrate(self, frame: np.ndarray) -> tuple | None:
+        """Find the arena, publish /arena, and return the frame's detections (None: no arena)."""
         try:
             calibration = find_arena(frame, self.config.arena_diameter_m)
         except ArenaNotFound as err:
             if not self.arena_logged:
                 self.get_logger().error(f"{err}; retrying on the next frames")
                 self.arena_logged = True
-            return False
+            return None
         self.tracker = FrameTracker(self.config, calibration, frame.shape[:2])
-        tracers_px, _ = self.tracker.detect(frame)
+        detected = self.tracker.detect(frame)
+        tracers_px = detected[0]
         c = self.config
         arena = Arena(system=c.system, arena_diameter_m=c.arena_diameter_m,
                       tracer_diameter_m=c.tracer_diameter_m, n_tracers=len(tracers_px),
@@ -165,7 +153,7 @@ class TrackerNode(Node):
                                         "metres_per_px": calibration.metres_per_px}})
         self.pub_arena.publish(String(data=arena.to_json()))
         self.get_logger().info(f"arena found: {calibration.metres_per_px * 1e3:.3f} mm/px")
-        return True
+        return detected
 
 
 def _annotated(frame: np.ndarray, tracers_px: np.ndarray, line_px, stamp: int) -> Image:

@@ -94,14 +94,31 @@ def frames_of(video: Path) -> tuple[cv2.VideoCapture, float, int]:
         capture.get(cv2.CAP_PROP_FRAME_COUNT) or 0)
 
 
-def _head_first(held: list[Tracked], width_m: float) -> bool | None:
-    """True if beads[0] leads the motion of the held frames, None while undecided."""
-    com = [t.beads_m.mean(axis=0) for t in held]
-    motion = com[-1] - com[0]
-    if np.hypot(*motion) < width_m:
-        return None
-    last = held[-1].beads_m
-    return bool(np.dot(last[0] - last[-1], motion) > 0)
+class HeadFirst:
+    """Which end is the head: the one that leads once the centre of mass has moved one width.
+
+    Offline tracking holds frames until :meth:`update` decides; the live node publishes
+    through :meth:`__call__`, which flips once the decision is made.
+    """
+
+    def __init__(self, width_m: float):
+        self.width_m = width_m
+        self.start: np.ndarray | None = None
+        self.flip: bool | None = None
+
+    def update(self, beads_m: np.ndarray) -> bool | None:
+        """Feed one midline (m); returns whether to reverse it, None while undecided."""
+        if self.flip is None:
+            com = beads_m.mean(axis=0)
+            self.start = com if self.start is None else self.start
+            motion = com - self.start
+            if np.hypot(*motion) >= self.width_m:
+                self.flip = bool(np.dot(beads_m[0] - beads_m[-1], motion) < 0)
+        return self.flip
+
+    def __call__(self, beads_m: np.ndarray) -> np.ndarray:
+        """The midline head first (as seen so far)."""
+        return beads_m[::-1] if self.update(beads_m) else beads_m
 
 
 def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
@@ -137,7 +154,8 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
     bar = tqdm(total=count or None, unit="frame", disable=not progress, file=sys.stderr,
                desc="track", delay=2.0)
     held: list[Tracked] = []
-    head_first: bool | None = None
+    head = HeadFirst(config.bead_diameter_m)
+    flip: bool | None = None
     writer: BagWriter | None = None
     written = stale = 0
     frame, index = first, 0
@@ -149,23 +167,23 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
             else:
                 item = Tracked(index, calibration.to_metres(tracers_px),
                                calibration.to_metres(line_px))
-                if head_first is None:
+                if flip is None:
                     held.append(item)
-                    head_first = _head_first(held, config.bead_diameter_m)
-                    if head_first is None and len(held) >= HOLD_FRAMES:
-                        head_first = True
-                    ready = held if head_first is not None else []
+                    flip = head.update(item.beads_m)
+                    if flip is None and len(held) >= HOLD_FRAMES:
+                        flip = False
+                    ready = held if flip is not None else []
                 else:
                     ready = [item]
                 for t in ready:
                     if writer is None:
                         writer = BagWriter(out, arena=_arena(config, calibration, held, video,
                                                              fps), force=force).__enter__()
-                    beads = t.beads_m if head_first else t.beads_m[::-1]
+                    beads = t.beads_m[::-1] if flip else t.beads_m
                     writer.write_frame(round(t.index / fps * 1e9), tracers_m=t.tracers_m,
                                        beads_m=beads)
                     written += 1
-                if head_first is not None:
+                if flip is not None:
                     held = []
             bar.update(1)
             index += 1
