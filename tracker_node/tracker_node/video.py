@@ -9,6 +9,7 @@ and the end that leads is the head.
 
 from __future__ import annotations
 
+import itertools
 import sys
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -137,15 +138,16 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
     capture, fps, count = frames_of(video)
     fps = fps or config.fps
     if not fps > 0:
+        capture.release()
         raise BagError(f"{video}: the video has no frame rate; set fps in the configuration")
-    ok, first = capture.read()
-    if not ok:
+    frames = undistorted_frames(capture, config)
+    first = next(frames, None)
+    if first is None:
         raise BagError(f"{video}: no frame could be decoded")
-    undistort = _undistorter(config, first.shape[:2])
-    first = undistort(first)
     try:
         calibration = find_arena(first, config.arena_diameter_m)
     except ArenaNotFound as err:
+        capture.release()
         image = out.with_name(out.name + ".arena-detection.png")
         image.parent.mkdir(parents=True, exist_ok=True)
         cv2.imwrite(str(image), first)
@@ -157,45 +159,40 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
     head = HeadFirst(config.bead_diameter_m)
     flip: bool | None = None
     writer: BagWriter | None = None
-    written = stale = 0
-    frame, index = first, 0
+    seen = written = stale = 0
+
+    def emit(t: Tracked) -> None:
+        nonlocal writer, written
+        if writer is None:  # /arena takes its counts and length from the held frames
+            arena = _arena(config, calibration, held, video, fps)
+            writer = BagWriter(out, arena=arena, force=force).__enter__()
+        beads = t.beads_m[::-1] if flip else t.beads_m
+        writer.write_frame(round(t.index / fps * 1e9), tracers_m=t.tracers_m, beads_m=beads)
+        written += 1
+
     try:
-        while frame is not None:
+        for index, frame in enumerate(itertools.chain([first], frames)):
+            seen += 1
+            bar.update(1)
             tracers_px, line_px = tracker.detect(frame)
             if line_px is None:
                 stale += 1
-            else:
-                item = Tracked(index, calibration.to_metres(tracers_px),
-                               calibration.to_metres(line_px))
-                if flip is None:
-                    held.append(item)
-                    flip = head.update(item.beads_m)
-                    if flip is None and len(held) >= HOLD_FRAMES:
-                        flip = False
-                    ready = held if flip is not None else []
-                else:
-                    ready = [item]
-                for t in ready:
-                    if writer is None:
-                        writer = BagWriter(out, arena=_arena(config, calibration, held, video,
-                                                             fps), force=force).__enter__()
-                    beads = t.beads_m[::-1] if flip else t.beads_m
-                    writer.write_frame(round(t.index / fps * 1e9), tracers_m=t.tracers_m,
-                                       beads_m=beads)
-                    written += 1
-                if flip is not None:
-                    held = []
-            bar.update(1)
-            index += 1
-            ok, frame = capture.read()
-            frame = undistort(frame) if ok else None
-        if writer is None and held:
-            writer = BagWriter(out, arena=_arena(config, calibration, held, video, fps),
-                               force=force).__enter__()
-            for t in held:
-                writer.write_frame(round(t.index / fps * 1e9), tracers_m=t.tracers_m,
-                                   beads_m=t.beads_m)
-                written += 1
+                continue
+            item = Tracked(index, calibration.to_metres(tracers_px),
+                           calibration.to_metres(line_px))
+            if flip is not None:
+                emit(item)
+                continue
+            held.append(item)
+            flip = head.update(item.beads_m)
+            if flip is None and len(held) >= HOLD_FRAMES:
+                flip = False
+            if flip is not None:
+                for t in held:
+                    emit(t)
+                held = []
+        for t in held:  # the filament never moved one width: keep the order as seen
+            emit(t)
     finally:
         bar.close()
         capture.release()
@@ -203,7 +200,7 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
             writer.__exit__(None, None, None)
     if writer is None:
         raise BagError(f"{video}: the filament was not found in any frame (check chain_hsv)")
-    return {"frames": index, "written": written, "without_filament": stale,
+    return {"frames": seen, "written": written, "without_filament": stale,
             "metres_per_px": calibration.metres_per_px}
 
 
@@ -232,18 +229,25 @@ def _arena(config: TrackConfig, calibration: Calibration, held: list[Tracked], v
     )
 
 
+def undistorted_frames(capture: cv2.VideoCapture, config: TrackConfig) -> Iterator[np.ndarray]:
+    """Every frame of an open capture, undistorted when the configuration names a calibration."""
+    undistort = None
+    ok, frame = capture.read()
+    while ok:
+        if undistort is None:
+            undistort = _undistorter(config, frame.shape[:2])
+        yield undistort(frame)
+        ok, frame = capture.read()
+
+
 def iter_tracked(video: Path, config: TrackConfig) -> Iterator[tuple[np.ndarray, np.ndarray]]:
     """Raw detections (tracers px, midline px or None) of every frame, for tests and tools."""
     capture, _, _ = frames_of(video)
-    ok, frame = capture.read()
-    if not ok:
+    frames = undistorted_frames(capture, config)
+    first = next(frames, None)
+    if first is None:
         raise BagError(f"{video}: no frame could be decoded")
-    undistort = _undistorter(config, frame.shape[:2])
-    frame = undistort(frame)
-    tracker = FrameTracker(config, find_arena(frame, config.arena_diameter_m), frame.shape[:2])
-    while ok:
+    tracker = FrameTracker(config, find_arena(first, config.arena_diameter_m), first.shape[:2])
+    for frame in itertools.chain([first], frames):
         yield tracker.detect(frame)
-        ok, frame = capture.read()
-        if ok:
-            frame = undistort(frame)
     capture.release()
