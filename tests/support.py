@@ -36,3 +36,11 @@ def copy_bag(src: Path, dst: Path, *, drop: str | None = None,
             if topic == "/arena" and arena_json is not None:
                 data = cdr.serialize_string(arena_json)
             bag.write_raw(topic, 0, data)
+
+
+def assert_one_line_error(proc: subprocess.CompletedProcess, words: str = "") -> None:
+    """Bad input: exit status 2, one line on stderr containing ``words``, no traceback."""
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert "Traceback" not in proc.stderr and words in lines[0], proc.stderr

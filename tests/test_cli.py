@@ -1,6 +1,7 @@
 """The filament-lab command line: every design subcommand exists, --help explains units."""
 
 import pytest
+from support import assert_one_line_error
 
 COMMANDS = ("sim", "toy", "track", "calibrate", "reprocess", "compare", "sweep")
 
@@ -26,6 +27,4 @@ def test_subcommand_help_explains_units(cli):
 
 
 def test_unknown_arguments_are_one_line(cli):
-    proc = cli("toy", "--bogus")
-    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
-    assert "Traceback" not in proc.stderr
+    assert_one_line_error(cli("toy", "--bogus"))

@@ -4,20 +4,13 @@ import json
 
 import pytest
 from bags.reader import BagFrames
-from support import REFERENCE, copy_bag
-
-
-def _one_line_error(proc, words):
-    assert proc.returncode != 0
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1, proc.stderr
-    assert "Traceback" not in proc.stderr and words in lines[0]
+from support import REFERENCE, assert_one_line_error, copy_bag
 
 
 def test_missing_and_not_a_bag(cli, tmp_path):
-    _one_line_error(cli("reprocess", tmp_path / "nope", "--out", tmp_path / "o"), "no such file")
+    assert_one_line_error(cli("reprocess", tmp_path / "nope", "--out", tmp_path / "o"), "no such file")
     (tmp_path / "x.mcap").write_text("not an mcap")
-    _one_line_error(cli("reprocess", tmp_path / "x.mcap", "--out", tmp_path / "o"),
+    assert_one_line_error(cli("reprocess", tmp_path / "x.mcap", "--out", tmp_path / "o"),
                     "not an MCAP file")
     assert not (tmp_path / "o").exists()
 
@@ -26,7 +19,7 @@ def test_existing_out_needs_force(cli, tmp_path):
     out = tmp_path / "out"
     out.mkdir()
     (out / "keep.txt").write_text("mine")
-    _one_line_error(cli("reprocess", REFERENCE / "glide", "--out", out), "--force")
+    assert_one_line_error(cli("reprocess", REFERENCE / "glide", "--out", out), "--force")
     assert (out / "keep.txt").read_text() == "mine"
     proc = cli("reprocess", REFERENCE / "glide", "--out", out, "--force", "--no-report")
     assert proc.returncode == 0, proc.stderr
@@ -36,7 +29,7 @@ def test_existing_out_needs_force(cli, tmp_path):
 @pytest.mark.parametrize("drop", ["/chain", "/tracers", "/arena"])
 def test_bag_without_a_topic(cli, tmp_path, drop):
     copy_bag(REFERENCE / "glide", tmp_path / "bag", drop=drop)
-    _one_line_error(cli("reprocess", tmp_path / "bag", "--out", tmp_path / "o"), f"no {drop}")
+    assert_one_line_error(cli("reprocess", tmp_path / "bag", "--out", tmp_path / "o"), f"no {drop}")
 
 
 @pytest.mark.parametrize("change, words", [
@@ -48,7 +41,7 @@ def test_bad_arena(cli, tmp_path, change, words):
     data.update(change)
     data = {k: v for k, v in data.items() if v is not None}
     copy_bag(REFERENCE / "glide", tmp_path / "bag", arena_json=json.dumps(data))
-    _one_line_error(cli("reprocess", tmp_path / "bag", "--out", tmp_path / "o"), words)
+    assert_one_line_error(cli("reprocess", tmp_path / "bag", "--out", tmp_path / "o"), words)
 
 
 def _arena_of(path):
@@ -74,5 +67,5 @@ def test_truncated_bag_warns_once_and_succeeds(cli, tmp_path):
 
 
 def test_bad_link_factor(cli, tmp_path):
-    _one_line_error(cli("reprocess", REFERENCE / "glide", "--out", tmp_path / "o",
+    assert_one_line_error(cli("reprocess", REFERENCE / "glide", "--out", tmp_path / "o",
                         "--link-factor", "-1"), "link-factor")

@@ -8,6 +8,7 @@ promises, and what is tested, is the dimensionless match.
 import json
 
 import pytest
+from support import assert_one_line_error
 
 
 def test_matches_geometry_and_lp_over_lc(cli, tmp_path):
@@ -34,5 +35,5 @@ def test_unmatchable_bag_is_one_line(cli, tmp_path, reference):
     proc = cli("toy", "--sweeps", "5", "--out", tmp_path / "t.csv", "--bag", tmp_path / "toy")
     assert proc.returncode == 0
     proc = cli("compare", tmp_path / "toy", "--out", tmp_path / "cmp")
-    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
-    assert "does not fit" in proc.stderr and not (tmp_path / "cmp").exists()
+    assert_one_line_error(proc, "does not fit")
+    assert not (tmp_path / "cmp").exists()

@@ -7,6 +7,7 @@ import pytest
 from bags.reader import BagFrames
 from sim_node.presets import PRESETS, paper_grid, preset
 from sim_node.run import Simulation
+from support import assert_one_line_error
 
 
 def test_sim_bag_is_self_describing_and_reprocesses(cli, tmp_path):
@@ -66,9 +67,8 @@ def test_resume_continues_bit_identically(cli, tmp_path):
 ])
 def test_bad_input_is_one_line(cli, tmp_path, args, words):
     proc = cli("sim", *args, "--duration", "1", "--out", tmp_path / "bag", "--quiet")
-    assert proc.returncode == 2, proc.stderr
-    assert len(proc.stderr.strip().splitlines()) == 1 and words in proc.stderr
-    assert "Traceback" not in proc.stderr and not (tmp_path / "bag").exists()
+    assert_one_line_error(proc, words)
+    assert not (tmp_path / "bag").exists()
 
 
 def test_existing_out_is_kept(cli, tmp_path):

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from bags.reader import BagFrames
 from scipy import ndimage
+from support import assert_one_line_error
 
 
 def test_csv_follows_the_design(cli, tmp_path):
@@ -43,5 +44,4 @@ def test_bag_reprocesses_to_the_grid_clusters(cli, tmp_path):
 def test_bad_toy_input(cli, tmp_path):
     for args in (["--w", "0"], ["--nt", "-5"], ["--cell-m", "-1", "--bag", str(tmp_path / "b")]):
         proc = cli("toy", *args, "--out", tmp_path / "x.csv")
-        assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
-        assert "Traceback" not in proc.stderr
+        assert_one_line_error(proc)

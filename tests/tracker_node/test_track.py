@@ -14,6 +14,7 @@ import yaml
 from analysis.clusters import Clusters
 from bags.reader import BagFrames
 from render_arena import render
+from support import assert_one_line_error
 from tracker_node.arena import find_arena
 
 
@@ -79,23 +80,17 @@ def test_the_tracked_bag_reprocesses(tracked, cli):
                                                                         rel=0.01)
 
 
-def _one_line(proc, words):
-    assert proc.returncode == 2, proc.stderr
-    assert len(proc.stderr.strip().splitlines()) == 1 and words in proc.stderr
-    assert "Traceback" not in proc.stderr
-
-
 def test_bad_input(cli, tmp_path):
     good = render(tmp_path / "v.avi", n_frames=2).config
     (tmp_path / "ok.yaml").write_text(yaml.safe_dump(good))
     (tmp_path / "bad.yaml").write_text(yaml.safe_dump({k: v for k, v in good.items()
                                                       if k != "chain_hsv"}))
-    _one_line(cli("track", tmp_path / "v.avi", "--config", tmp_path / "bad.yaml", "--out",
+    assert_one_line_error(cli("track", tmp_path / "v.avi", "--config", tmp_path / "bad.yaml", "--out",
                   tmp_path / "b"), "missing keys chain_hsv")
     (tmp_path / "junk.avi").write_text("not a video")
-    _one_line(cli("track", tmp_path / "junk.avi", "--config", tmp_path / "ok.yaml", "--out",
+    assert_one_line_error(cli("track", tmp_path / "junk.avi", "--config", tmp_path / "ok.yaml", "--out",
                   tmp_path / "b"), "junk.avi")
-    _one_line(cli("track", tmp_path / "none.avi", "--config", tmp_path / "ok.yaml", "--out",
+    assert_one_line_error(cli("track", tmp_path / "none.avi", "--config", tmp_path / "ok.yaml", "--out",
                   tmp_path / "b"), "no such video")
     blank = cv2.VideoWriter(str(tmp_path / "blank.avi"), cv2.VideoWriter_fourcc(*"MJPG"), 20,
                             (320, 240))
@@ -104,7 +99,7 @@ def test_bad_input(cli, tmp_path):
     blank.release()
     proc = cli("track", tmp_path / "blank.avi", "--config", tmp_path / "ok.yaml", "--out",
                tmp_path / "b")
-    _one_line(proc, "no arena circle")
+    assert_one_line_error(proc, "no arena circle")
     assert (tmp_path / "b.arena-detection.png").is_file() and not (tmp_path / "b").exists()
 
 
