@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 from bags.errors import ContractError
 from bags.reader import BagFrames
-from bags.writer import prepare_output
+from bags.writer import prepare_output, refuse_existing
 from tqdm import tqdm
 
 from .clusters import DEFAULT_LINK_FACTOR
@@ -58,8 +58,7 @@ def reprocess(
     """
     out = Path(out)
     frames = BagFrames(bag)
-    if out.exists() and not force:
-        prepare_output(out, force=False)
+    refuse_existing(out, force=force)
     bar = tqdm(total=frames.total_bytes, unit="B", unit_scale=True, delay=2.0, leave=False,
                disable=not progress, desc="reprocess", file=sys.stderr)
     frames.on_bytes = bar.update

@@ -45,16 +45,25 @@ def qos(*, latched: bool) -> Qos:
     )
 
 
+def refuse_existing(path: Path, *, force: bool) -> None:
+    """Raise before any work when ``path`` exists and ``force`` is false (nothing is touched).
+
+    Raises:
+        OutputExistsError: ``path`` exists and ``force`` is false.
+    """
+    if not force and (path.exists() or path.is_symlink()):
+        raise OutputExistsError(f"{path} exists; pass --force to overwrite it")
+
+
 def prepare_output(path: Path, *, force: bool) -> None:
     """Refuse an existing output unless ``force``; with ``force`` remove it. Creates parents.
 
     Raises:
         OutputExistsError: ``path`` exists and ``force`` is false.
     """
+    refuse_existing(path, force=force)
     path.parent.mkdir(parents=True, exist_ok=True)
     if path.exists() or path.is_symlink():
-        if not force:
-            raise OutputExistsError(f"{path} exists; pass --force to overwrite it")
         if path.is_dir() and not path.is_symlink():
             shutil.rmtree(path)
         else:

@@ -50,7 +50,7 @@ def register_sim(subparsers: argparse._SubParsersAction) -> None:
 def _sim(args: argparse.Namespace) -> int:
     import sys
 
-    from bags.writer import BagWriter, prepare_output
+    from bags.writer import BagWriter, refuse_existing
     from tqdm import tqdm
 
     from .model import parse_set
@@ -61,8 +61,7 @@ def _sim(args: argparse.Namespace) -> int:
         raise FilamentLabError(f"--duration must be positive, got {args.duration}")
     if args.checkpoint_every < 1:
         raise FilamentLabError("--checkpoint-every must be at least 1")
-    if args.out.exists() and not args.force:
-        prepare_output(args.out, force=False)
+    refuse_existing(args.out, force=args.force)
     if args.resume is not None:
         if args.set:
             raise FilamentLabError("--set cannot change a resumed run")
@@ -158,7 +157,7 @@ def register_toy(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _toy(args: argparse.Namespace) -> int:
-    from bags.writer import prepare_output
+    from bags.writer import prepare_output, refuse_existing
 
     from .sweeping import SweepHalted, run_sweeping
     from .toybag import write_toy_bag
@@ -169,8 +168,8 @@ def _toy(args: argparse.Namespace) -> int:
     if args.record_every < 1:
         raise FilamentLabError("--record-every must be at least 1")
     for path in (args.out, args.bag):
-        if path is not None and path.exists() and not args.force:
-            prepare_output(path, force=False)
+        if path is not None:
+            refuse_existing(path, force=args.force)
     try:
         result = run_sweeping(L=args.L, n_tracers=args.nt, w=args.w, n_sweeps=args.sweeps,
                               seed=args.seed, record_every=args.record_every if args.bag else 0)

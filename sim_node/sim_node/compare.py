@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from bags.writer import BagWriter, prepare_output
+from bags.writer import BagWriter, prepare_output, refuse_existing
 
 from .model import SimParams
 from .run import Simulation, record
@@ -89,8 +89,7 @@ def compare(bag: Path, out: Path, *, force: bool = False, max_duration: float = 
     """Reprocess ``bag``, simulate the matched system and write the overlay into ``out``."""
     from analysis.reprocess import reprocess
 
-    if out.exists() and not force:
-        prepare_output(out, force=False)
+    refuse_existing(out, force=force)
     work = Path(tempfile.mkdtemp(prefix="compare-"))
     try:
         measured = reprocess(bag, work / "measured", progress=False)

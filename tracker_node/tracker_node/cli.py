@@ -69,7 +69,7 @@ def register_calibrate(subparsers: argparse._SubParsersAction) -> None:
 def _calibrate(args: argparse.Namespace) -> int:
     import yaml
     from bags.errors import FilamentLabError
-    from bags.writer import prepare_output
+    from bags.writer import prepare_output, refuse_existing
 
     from .calibrate import calibrate
 
@@ -80,8 +80,7 @@ def _calibrate(args: argparse.Namespace) -> int:
     if columns < 2 or rows < 2 or not args.square_m > 0 or args.every < 1:
         raise FilamentLabError("--pattern needs at least 2x2 corners, --square-m > 0, "
                                "--every >= 1")
-    if args.out.exists() and not args.force:
-        prepare_output(args.out, force=False)
+    refuse_existing(args.out, force=args.force)
     result = calibrate(args.views, pattern=(columns, rows), square_m=args.square_m,
                        every=args.every)
     prepare_output(args.out, force=args.force)

@@ -19,7 +19,7 @@ import cv2
 import numpy as np
 from bags.contract import Arena
 from bags.errors import BagError
-from bags.writer import BagWriter, prepare_output
+from bags.writer import BagWriter, refuse_existing
 
 from .arena import ArenaNotFound, Calibration, find_arena
 from .config import TrackConfig
@@ -133,8 +133,7 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
     """
     from tqdm import tqdm
 
-    if out.exists() and not force:
-        prepare_output(out, force=False)
+    refuse_existing(out, force=force)
     capture, fps, count = frames_of(video)
     fps = fps or config.fps
     if not fps > 0:
