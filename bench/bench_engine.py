@@ -104,9 +104,9 @@ run 0
 
 
 def load_lammps():
-    try:
-        import lammps  # noqa: F401
-    except ImportError:
+    import importlib.util
+
+    if importlib.util.find_spec("lammps") is None:
         return None
     for lib in glob.glob(os.path.join(sys.prefix, "lib", "libmpi.so.12*")):
         ctypes.CDLL(lib, mode=ctypes.RTLD_GLOBAL)

@@ -17,7 +17,6 @@ import warnings
 from pathlib import Path
 
 import cv2
-import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from render_arena import render  # noqa: E402
