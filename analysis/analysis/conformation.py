@@ -8,6 +8,7 @@ exp(−s/(2ℓ_p^κ)), so ``lp_kappa_m = ℓ_p / 2`` is reported beside it under
 from __future__ import annotations
 
 import warnings
+from collections import deque
 
 import numba
 import numpy as np
@@ -44,27 +45,46 @@ class TangentCorrelation:
 
     Args:
         n_beads: Beads per chain N (lags 0…N−2).
+        window_frames: Average over the latest this many frames only (a rolling window for
+            live use); None averages over every frame pushed.
     """
 
-    def __init__(self, n_beads: int):
+    def __init__(self, n_beads: int, *, window_frames: int | None = None):
         self.n_beads = int(n_beads)
+        self.window_frames = window_frames
         lags = max(self.n_beads - 1, 1)
         self._sums = np.zeros(lags)
         self._counts = np.zeros(lags, dtype=np.int64)
         self._bond_sum = 0.0
         self._bonds = 0
+        self._recent: deque[tuple[np.ndarray, np.ndarray, float, int]] = deque()
         self.n_frames = 0
 
     def __repr__(self) -> str:
-        return f"TangentCorrelation(n_beads={self.n_beads!r})"
+        return f"TangentCorrelation(n_beads={self.n_beads!r}, window_frames={self.window_frames!r})"
 
     def push(self, beads_m: np.ndarray) -> None:
         """Add one chain conformation, shape (N, 2), m (head first; order does not matter)."""
         if len(beads_m) < 2:
             return
-        self._bond_sum += _accumulate(beads_m, self._sums, self._counts)
-        self._bonds += len(beads_m) - 1
+        if self.window_frames is None:
+            self._bond_sum += _accumulate(beads_m, self._sums, self._counts)
+            self._bonds += len(beads_m) - 1
+        else:
+            sums, counts = np.zeros_like(self._sums), np.zeros_like(self._counts)
+            frame = (sums, counts, _accumulate(beads_m, sums, counts), len(beads_m) - 1)
+            self._add(frame, +1)
+            self._recent.append(frame)
+            if len(self._recent) > self.window_frames:
+                self._add(self._recent.popleft(), -1)
         self.n_frames += 1
+
+    def _add(self, frame: tuple[np.ndarray, np.ndarray, float, int], sign: int) -> None:
+        sums, counts, bond_sum, bonds = frame
+        self._sums += sign * sums
+        self._counts += sign * counts
+        self._bond_sum += sign * bond_sum
+        self._bonds += sign * bonds
 
     def compute(self, beads_m: np.ndarray) -> TangentCorrelation:
         """Accumulate frames, shape (n_frames, N, 2) or (N, 2); returns ``self``."""

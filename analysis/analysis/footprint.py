@@ -10,6 +10,8 @@ are rasterised as they arrive (Numba), so memory is one grid whatever the window
 
 from __future__ import annotations
 
+from collections import deque
+
 import cv2
 import numba
 import numpy as np
@@ -95,10 +97,12 @@ class SweepWidth:
         extent_m: Half-size of the square grid around the arena centre (m); positions beyond
             it are clipped out of the footprint.
         pixel_m: Raster pixel (m); the width over 16 by default.
+        max_windows: Keep only the latest this many widths (a rolling median for live use);
+            None keeps all.
     """
 
     def __init__(self, bead_diameter_m: float, contour_length_m: float, extent_m: float, *,
-                 pixel_m: float | None = None):
+                 pixel_m: float | None = None, max_windows: int | None = None):
         self.bead_diameter_m = float(bead_diameter_m)
         self.contour_length_m = float(contour_length_m)
         self.extent_m = float(extent_m)
@@ -109,13 +113,15 @@ class SweepWidth:
         self._bbox = np.array([n, -1, n, -1], dtype=np.int64)
         self._travel = 0.0
         self._last_com: np.ndarray | None = None
-        self.widths_m: list[float] = []
+        self.max_windows = max_windows
+        self.widths_m: deque[float] = deque(maxlen=max_windows)
+        self.n_windows = 0
 
     def __repr__(self) -> str:
         return (
             f"SweepWidth(bead_diameter_m={self.bead_diameter_m!r}, "
             f"contour_length_m={self.contour_length_m!r}, extent_m={self.extent_m!r}, "
-            f"pixel_m={self.pixel_m!r})"
+            f"pixel_m={self.pixel_m!r}, max_windows={self.max_windows!r})"
         )
 
     def push(self, beads_m: np.ndarray, com_m: np.ndarray | None = None) -> None:
@@ -143,6 +149,7 @@ class SweepWidth:
         i0, i1, j0, j1 = self._bbox
         window = self._grid[j0 : j1 + 1, i0 : i1 + 1]
         self.widths_m.append(inscribed_diameter(window, self.pixel_m))
+        self.n_windows += 1
         window[:] = 0
         self._bbox[:] = (self._grid.shape[1], -1, self._grid.shape[0], -1)
         self._travel = 0.0
@@ -153,5 +160,5 @@ class SweepWidth:
 
     @property
     def median_m(self) -> float | None:
-        """Median W over the closed windows (m); None if no window closed."""
+        """Median W over the closed (latest ``max_windows``) windows (m); None if none closed."""
         return float(np.median(self.widths_m)) if self.widths_m else None

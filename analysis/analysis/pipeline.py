@@ -4,11 +4,17 @@
 per frame (clusters, ⟨r⟩, running tangent correlation, footprint raster, centre-of-mass travel)
 and keeps only per-frame scalars and pooled cluster-size histograms of short blocks of frames,
 so memory stays small for hours of data. :meth:`Pipeline.summary` performs the fits.
+
+Live (the analysis node), the same object runs bounded: ``window_frames`` makes ℓ_p and the
+pooled P(s) rolling windows, ``max_W_windows`` keeps the latest widths W, and ``max_rows``
+thins the stored ⟨s⟩(t) history (every other row is dropped when it fills, and the stride
+doubles), so memory stays flat however long the run.
 """
 
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -59,30 +65,76 @@ class Pipeline:
     Args:
         arena: The experiment description (from /arena).
         link_factor: Cluster link rule, in tracer diameters.
+        window_frames: Rolling window (frames) for ℓ_p and the pooled cluster-size counts;
+            None: the whole stream, and the paper's three P(s) windows are kept (offline).
+        max_W_windows: Keep only the latest this many widths W; None keeps all.
+        max_rows: Thin the stored time series to at most this many rows; None keeps all.
     """
 
-    def __init__(self, arena: Arena, *, link_factor: float = DEFAULT_LINK_FACTOR):
+    def __init__(self, arena: Arena, *, link_factor: float = DEFAULT_LINK_FACTOR,
+                 window_frames: int | None = None, max_W_windows: int | None = None,
+                 max_rows: int | None = None):
         self.arena = arena
         self.link_factor = link_factor
+        self.window_frames = window_frames
+        self.max_W_windows = max_W_windows
+        self.max_rows = max_rows
         self._clusters = Clusters(arena.tracer_diameter_m, link_factor=link_factor)
-        self._tangents = TangentCorrelation(arena.n_beads)
+        self._tangents = TangentCorrelation(arena.n_beads, window_frames=window_frames)
         self._sweep = SweepWidth(arena.bead_diameter_m, arena.contour_length_m,
-                                 arena.arena_radius_m + arena.contour_length_m)
+                                 arena.arena_radius_m + arena.contour_length_m,
+                                 max_windows=max_W_windows)
         self._speed = CentreOfMassSpeed()
         self._rows: list[tuple[float, ...]] = []
+        self._stride = 1
         self._blocks: list[tuple[float, float, np.ndarray]] = []
         self._block: _Block | None = None
         self._block_frames = 0
+        self._recent_counts: deque[np.ndarray] = deque()
+        self._window_counts = np.zeros(1, dtype=np.int64)
         self._t0_ns: int | None = None
+        self.n_frames = 0
         self.dropped_nonfinite = 0
 
     def __repr__(self) -> str:
-        return f"Pipeline(arena={self.arena!r}, link_factor={self.link_factor!r})"
+        return (f"Pipeline(arena={self.arena!r}, link_factor={self.link_factor!r}, "
+                f"window_frames={self.window_frames!r}, max_W_windows={self.max_W_windows!r}, "
+                f"max_rows={self.max_rows!r})")
 
     @property
-    def n_frames(self) -> int:
-        """Frames pushed so far."""
-        return len(self._rows)
+    def clusters(self) -> Clusters:
+        """The clusters of the latest frame (labels per tracer, sizes)."""
+        return self._clusters
+
+    @property
+    def window_size_counts(self) -> np.ndarray:
+        """Cluster counts by size (index = s) pooled over the rolling window, shape (s_max + 1,).
+
+        Only with ``window_frames``; otherwise the latest frame's counts.
+        """
+        return self._window_counts.copy()
+
+    @property
+    def lp_m(self) -> float | None:
+        """ℓ_p over the rolling window (or the whole stream), m; None if undefined."""
+        return self._tangents.lp_m
+
+    @property
+    def W_m(self) -> float | None:
+        """Median sweep width W over the kept windows, m; None before one window closes."""
+        return self._sweep.median_m
+
+    @property
+    def t_star_s(self) -> float | None:
+        """t* = D / v̄ over the whole stream, s; None if the filament has not moved."""
+        return self._speed.t_star_s(self.arena.arena_diameter_m)
+
+    def growth(self):  # noqa: ANN201 - GrowthFit | None
+        """The ⟨s⟩(t) fit over the stored (possibly thinned) time series; None if it fails."""
+        if not self.arena.n_tracers or len(self._rows) < 3:
+            return None
+        ts = self.timeseries()
+        return fit_growth(ts["t"], ts["mean_cluster_size"])
 
     def push(self, frame: Frame) -> tuple[float, ...]:
         """Analyse one frame; returns its time-series row (see ``TIMESERIES_COLUMNS``)."""
@@ -102,7 +154,11 @@ class Pipeline:
             self._speed.push(t, beads, com)
         else:
             com = (math.nan, math.nan)
-        self._add_to_block(t, counts)
+        if self.window_frames is None:
+            self._add_to_block(t, counts)
+            self._window_counts = counts
+        else:
+            self._roll_counts(counts)
         row = (
             t,
             float(len(tracers)),
@@ -114,8 +170,19 @@ class Pipeline:
             float(com[0]),
             float(com[1]),
         )
-        self._rows.append(row)
+        if self.n_frames % self._stride == 0:
+            self._rows.append(row)
+            if self.max_rows is not None and len(self._rows) >= self.max_rows:
+                del self._rows[1::2]
+                self._stride *= 2
+        self.n_frames += 1
         return row
+
+    def _roll_counts(self, counts: np.ndarray) -> None:
+        self._recent_counts.append(counts)
+        self._window_counts = _add_counts(self._window_counts, counts)
+        if len(self._recent_counts) > self.window_frames:
+            self._window_counts = _add_counts(self._window_counts, -self._recent_counts.popleft())
 
     def _finite(self, xy: np.ndarray) -> np.ndarray:
         xy = np.ascontiguousarray(xy, dtype=np.float64).reshape(-1, 2)
@@ -249,6 +316,13 @@ class Pipeline:
             "tangent_correlation": self._tangents.correlation,
             "W_distribution_m": np.array(self._sweep.widths_m),
         }
+
+
+def _add_counts(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    size = max(len(a), len(b))
+    out = np.pad(a, (0, size - len(a))) + np.pad(b, (0, size - len(b)))
+    last = np.nonzero(out)[0]
+    return out[: last[-1] + 1 if len(last) else 1]
 
 
 def _none_if_nan(value: float) -> float | None:

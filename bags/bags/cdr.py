@@ -1,10 +1,12 @@
 """CDR encoding of the contract messages: rosbags' Jazzy typestore, plus one fast read path.
 
-Serialisation always goes through rosbags (its bytes are identical to rclpy's). Reading a
-PoseArray through rosbags builds one Python object per pose (about 1.4 ms for 600 poses), which
-caps reprocessing near 300 frames/s; :func:`pose_array_xy` instead views the little-endian
-payload as a numpy array (a few µs). tests/bags/test_cdr.py checks that both agree on every
-message of the reference bags, and anything not little-endian falls back to rosbags.
+Serialisation goes through rosbags (its bytes are identical to rclpy's), except for PoseArray,
+the one high-rate message. Through rosbags a PoseArray costs one Python object per pose (about
+1.4 ms to read and 2 ms to write 600 poses), which caps reprocessing near 300 frames/s and eats
+the live latency budget; :func:`pose_array_xy` and :func:`serialize_pose_array` instead view and
+build the little-endian payload as a numpy array (a few µs). tests/bags/test_cdr.py checks both
+against rosbags on every message of the reference bags, and reading anything not little-endian
+falls back to rosbags.
 """
 
 from __future__ import annotations
@@ -46,7 +48,12 @@ def _header(stamp_ns: int, frame_id: str) -> Any:
 def serialize_pose_array(
     stamp_ns: int, xy_m: np.ndarray, yaw_rad: np.ndarray | None = None, *, frame_id: str = FRAME_ID
 ) -> bytes:
-    """CDR bytes of a PoseArray with planar positions and yaw.
+    """CDR bytes of a PoseArray with planar positions and yaw, built from numpy (no per-pose objects).
+
+    The inverse of :func:`pose_array_xy`; tests/bags/test_cdr.py checks the bytes equal
+    rosbags' (:func:`serialize_pose_array_rosbags`) for every message of the reference bags.
+    rosbags builds one object per pose (about 2 ms for 600 poses); this takes a few µs, which is
+    what lets the simulator and the tracker publish at hundreds of frames per second.
 
     Args:
         stamp_ns: Header stamp (ns).
@@ -54,6 +61,30 @@ def serialize_pose_array(
         yaw_rad: Heading of each pose, shape (n,), rad; 0 when omitted.
         frame_id: Header frame.
     """
+    xy = np.asarray(xy_m, dtype=np.float64).reshape(-1, 2)
+    sec, nanosec = divmod(int(stamp_ns), 1_000_000_000)
+    name = frame_id.encode() + b"\x00"
+    head = bytearray(_CDR_LE + b"\x00\x00")
+    head += _STAMP.pack(sec, nanosec) + _U32.pack(len(name)) + name
+    head += bytes(-(len(head) - 4) % 4)
+    head += _U32.pack(len(xy))
+    if len(xy):
+        head += bytes(-(len(head) - 4) % 8)
+    poses = np.zeros((len(xy), 7), dtype="<f8")
+    poses[:, :2] = xy
+    if yaw_rad is None:
+        poses[:, 6] = 1.0
+    else:
+        yaw = np.asarray(yaw_rad, dtype=np.float64)
+        poses[:, 5] = np.sin(yaw / 2)
+        poses[:, 6] = np.cos(yaw / 2)
+    return bytes(head) + poses.tobytes()
+
+
+def serialize_pose_array_rosbags(
+    stamp_ns: int, xy_m: np.ndarray, yaw_rad: np.ndarray | None = None, *, frame_id: str = FRAME_ID
+) -> bytes:
+    """The same bytes as :func:`serialize_pose_array`, through rosbags' serialiser (reference)."""
     types = _types()
     pose, point, quat = (
         types["geometry_msgs/msg/Pose"],

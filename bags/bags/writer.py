@@ -7,6 +7,7 @@ Every source (the sweeping model now, the simulator and the tracker later) recor
 from __future__ import annotations
 
 import shutil
+import time
 from pathlib import Path
 from types import TracebackType
 
@@ -70,6 +71,86 @@ def prepare_output(path: Path, *, force: bool) -> None:
             path.unlink()
 
 
+class TopicWriter:
+    """A rosbag2 MCAP directory open for writing any topics, durable to within ``flush_every_s``.
+
+    rosbags' MCAP storage holds messages in a 1 MiB chunk in memory and writes the index only
+    on close, so a crash would lose the open chunk (tens of frames). This wrapper closes the
+    chunk and flushes the file to the operating system at least every ``flush_every_s`` of wall
+    time; after ``kill -9`` the file ends at a chunk boundary no more than that old, and
+    :class:`bags.reader.BagFrames` reads it (no footer, no metadata.yaml) to the end.
+
+    Args:
+        path: Bag directory to create.
+        force: Replace an existing ``path``; otherwise an existing path is refused.
+        compress: zstd-compress chunks.
+        flush_every_s: Longest wall time a written message may sit in memory (s).
+    """
+
+    def __init__(self, path: Path | str, *, force: bool = False, compress: bool = True,
+                 flush_every_s: float = 1.0):
+        self.path = Path(path)
+        prepare_output(self.path, force=force)
+        self.flush_every_s = float(flush_every_s)
+        self._writer = Writer(self.path, version=9, storage_plugin=StoragePlugin.MCAP)
+        if compress:
+            self._writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
+        self._connections: dict[str, object] = {}
+        self._flushed_at = time.monotonic()
+        self.n_messages = 0
+
+    def open(self) -> TopicWriter:
+        """Create the directory and the MCAP file; returns ``self``."""
+        self._writer.open()
+        return self
+
+    def __enter__(self) -> TopicWriter:
+        return self.open()
+
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        self.close()
+
+    @property
+    def topics(self) -> dict[str, object]:
+        """Connections by topic."""
+        return self._connections
+
+    def add_topic(self, topic: str, msgtype: str, *, offered_qos: list[Qos] | None = None) -> None:
+        """Declare a topic of type ``msgtype`` (e.g. ``geometry_msgs/msg/PoseArray``).
+
+        Raises:
+            KeyError: rosbags' Jazzy typestore does not know ``msgtype``.
+        """
+        store = cdr.typestore()
+        if msgtype not in store.types:
+            raise KeyError(msgtype)
+        self._connections[topic] = self._writer.add_connection(
+            topic, msgtype, typestore=store,
+            offered_qos_profiles=offered_qos or [qos(latched=False)])
+
+    def write(self, topic: str, stamp_ns: int, data: bytes | memoryview) -> None:
+        """Write serialised bytes on a declared topic, log time ``stamp_ns`` (ns)."""
+        self._writer.write(self._connections[topic], int(stamp_ns), data)
+        self.n_messages += 1
+        if time.monotonic() - self._flushed_at >= self.flush_every_s:
+            self.flush()
+
+    def flush(self) -> None:
+        """Close the open chunk and hand the file to the operating system."""
+        storage = self._writer.storage
+        if storage is not None:
+            if storage.chunk.bio.tell():
+                storage.close_chunk()
+            storage.bio.flush()
+        self._flushed_at = time.monotonic()
+
+    def close(self) -> None:
+        """Write the index, the footer and metadata.yaml (idempotent)."""
+        if self._writer.storage is not None:
+            self._writer.close()
+
+
 class BagWriter:
     """Context manager writing /arena, /chain, /tracers and /clock to a rosbag2 MCAP directory.
 
@@ -78,28 +159,22 @@ class BagWriter:
         arena: The experiment description, written first as the latched /arena message.
         force: Replace an existing ``path``.
         compress: zstd-compress chunks (smaller files, slower writing).
+        flush_every_s: Longest wall time a frame may sit in memory (s); see :class:`TopicWriter`.
     """
 
-    def __init__(self, path: Path | str, *, arena: Arena, force: bool = False, compress: bool = True):
+    def __init__(self, path: Path | str, *, arena: Arena, force: bool = False, compress: bool = True,
+                 flush_every_s: float = 1.0):
         self.path = Path(path)
         self.arena = arena
-        prepare_output(self.path, force=force)
-        self._writer = Writer(self.path, version=9, storage_plugin=StoragePlugin.MCAP)
-        if compress:
-            self._writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
-        self._connections: dict = {}
+        self._topics = TopicWriter(self.path, force=force, compress=compress,
+                                   flush_every_s=flush_every_s)
         self._arena_written = False
 
     def __enter__(self) -> BagWriter:
-        self._writer.open()
-        store = cdr.typestore()
+        self._topics.open()
         for topic, msgtype in TOPIC_TYPES.items():
-            self._connections[topic] = self._writer.add_connection(
-                topic,
-                msgtype,
-                typestore=store,
-                offered_qos_profiles=[qos(latched=topic == ARENA_TOPIC)],
-            )
+            self._topics.add_topic(topic, msgtype,
+                                   offered_qos=[qos(latched=topic == ARENA_TOPIC)])
         return self
 
     def __exit__(
@@ -108,7 +183,7 @@ class BagWriter:
         exc: BaseException | None,
         tb: TracebackType | None,
     ) -> None:
-        self._writer.close()
+        self._topics.close()
 
     def write_frame(
         self,
@@ -143,7 +218,7 @@ class BagWriter:
         self._write(topic, stamp_ns, data)
 
     def _write(self, topic: str, stamp_ns: int, data: bytes) -> None:
-        self._writer.write(self._connections[topic], int(stamp_ns), data)
+        self._topics.write(topic, stamp_ns, data)
 
 
 def chain_yaw(beads_m: np.ndarray) -> np.ndarray:

@@ -16,6 +16,7 @@ bag is built from closed-form motion, not from the analysis code, and ``KNOWN`` 
 from __future__ import annotations
 
 import argparse
+import math
 import shutil
 import sys
 from pathlib import Path
@@ -90,7 +91,7 @@ def write_glide(path: Path, *, force: bool) -> None:
                   n_beads=g["n_beads"], contour_length_m=lc,
                   extra={"reference": "glide", "source": "bags/reference/make_reference.py"})
     tracers = _cluster_rows(list(g["cluster_sizes"]), g["tracer_m"], np.array([-0.3, 0.2]), 0.05)
-    with BagWriter(path, arena=arena, force=force) as bag:
+    with BagWriter(path, arena=arena, force=force, flush_every_s=math.inf) as bag:
         for k in range(g["frames"]):
             t = k / FPS
             beads = _rod(g["n_beads"], g["bead_m"], np.array([-0.4 + g["speed_m_s"] * t, 0.0]), 0.0)
@@ -122,7 +123,7 @@ def write_growth(path: Path, *, force: bool) -> None:
                   extra={"reference": "growth", "source": "bags/reference/make_reference.py"})
     staging = path.with_suffix(".dir")
     shutil.rmtree(staging, ignore_errors=True)
-    with BagWriter(staging, arena=arena, force=True) as bag:
+    with BagWriter(staging, arena=arena, force=True, flush_every_s=math.inf) as bag:
         for k in range(g["frames"]):
             t = k / FPS
             target = 1 + g["s_L"] * (1 - np.exp(-g["k_per_s"] * t))
@@ -148,7 +149,7 @@ def write_alone(path: Path, *, force: bool) -> None:
                   n_tracers=0, bead_diameter_m=a["bead_m"], n_beads=a["n_beads"],
                   contour_length_m=lc,
                   extra={"reference": "alone", "source": "bags/reference/make_reference.py"})
-    with BagWriter(path, arena=arena, force=force) as bag:
+    with BagWriter(path, arena=arena, force=force, flush_every_s=math.inf) as bag:
         for k in range(a["frames"]):
             t = k / FPS
             phase = a["omega_rad_s"] * t

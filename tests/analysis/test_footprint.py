@@ -44,7 +44,7 @@ def test_a_filament_that_never_moves_has_no_W():
     sw = SweepWidth(0.05, 0.45, 1.0)
     for _ in range(50):
         sw.push(_rod(10, 0.05, np.zeros(2)))
-    assert sw.median_m is None and sw.widths_m == []
+    assert sw.median_m is None and list(sw.widths_m) == []
     assert sw.footprint().any()
 
 

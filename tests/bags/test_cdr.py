@@ -1,4 +1,4 @@
-"""The numpy PoseArray path must equal rosbags' deserialiser on every message used."""
+"""The numpy PoseArray paths must equal rosbags' serialiser and deserialiser byte for byte."""
 
 import numpy as np
 import pytest
@@ -24,6 +24,33 @@ def test_fast_path_equals_rosbags(n, frame_id):
     ref = _via_rosbags(data)
     assert (stamp, fid) == ref[:2] == (1_234_567_890_123, frame_id)
     assert np.array_equal(got, ref[2]) and np.array_equal(got, xy)
+
+
+@pytest.mark.parametrize("n", [0, 1, 2, 7, 600])
+@pytest.mark.parametrize("frame_id", ["", "a", "ab", "abc", "arena", "arena_7", "abcdefgh"])
+@pytest.mark.parametrize("stamp", [0, 999_999_999, 1_234_567_890_123])
+def test_numpy_writer_equals_rosbags_bytes(n, frame_id, stamp):
+    rng = np.random.default_rng(n + len(frame_id))
+    xy, yaw = rng.normal(size=(n, 2)), rng.uniform(-3, 3, n)
+    for heading in (yaw, None):
+        fast = cdr.serialize_pose_array(stamp, xy, heading, frame_id=frame_id)
+        ref = cdr.serialize_pose_array_rosbags(stamp, xy, heading, frame_id=frame_id)
+        assert fast == ref
+
+
+def test_every_reference_message_rewrites_identically(reference):
+    checked = 0
+    for topic, data in BagFrames(reference / "glide").messages():
+        if topic == CHAIN_TOPIC:
+            msg = cdr.deserialize(data, POSE_ARRAY)
+            xy = np.array([(p.position.x, p.position.y) for p in msg.poses])
+            yaw = 2 * np.arctan2([p.orientation.z for p in msg.poses],
+                                 [p.orientation.w for p in msg.poses])
+            stamp = msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec
+            again = cdr.pose_array_xy(cdr.serialize_pose_array(stamp, xy, yaw))
+            assert again[0] == stamp and np.array_equal(again[2], xy)
+            checked += 1
+    assert checked == 160
 
 
 def test_big_endian_falls_back_to_rosbags():
