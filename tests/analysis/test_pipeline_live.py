@@ -20,7 +20,7 @@ def test_unbounded_window_reproduces_the_offline_pipeline(reference, bag):
     arena, frames = _frames(reference / bag)
     offline, live = Pipeline(arena), Pipeline(arena, window_frames=10**6, max_W_windows=10**6)
     for frame in frames:
-        assert offline.push(frame) == live.push(frame)
+        np.testing.assert_array_equal(offline.push(frame), live.push(frame))
     summary = offline.summary()
     assert (live.lp_m is None) == (summary["lp_m"] is None)
     if live.lp_m is not None:
