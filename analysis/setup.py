@@ -20,6 +20,9 @@ setup(
     license="Apache-2.0",
     python_requires=">=3.10",
     entry_points={
+        'console_scripts': [
+            'analysis_node = analysis.node:main',
+        ],
         'filament_lab.commands': [
             'reprocess = analysis.cli:register_reprocess',
         ],

@@ -22,6 +22,8 @@ setup(
     entry_points={
         'console_scripts': [
             'filament-lab = bags.cli:main',
+            'recorder = bags.recorder:main',
+            'replay = bags.replay:main',
         ],
     },
 )

@@ -20,6 +20,9 @@ setup(
     license="Apache-2.0",
     python_requires=">=3.10",
     entry_points={
+        'console_scripts': [
+            'sim_node = sim_node.node:main',
+        ],
         'filament_lab.commands': [
             'sim = sim_node.cli:register_sim',
             'toy = sim_node.cli:register_toy',

@@ -1,0 +1,254 @@
+"""ROS 2 node ``analysis_node``: the paper's quantities, online, from the contract topics.
+
+A thin adapter over :class:`analysis.pipeline.Pipeline` (the object ``reprocess`` uses on bags)
+in its bounded form: a rolling window of ``window_frames`` frames for ℓ_p and the pooled P(s),
+the latest ``max_W_windows`` sweep widths, and an ⟨s⟩(t) history thinned to ``max_rows`` rows,
+so cost per frame is bounded and memory flat. Frames from any source (simulator, tracker,
+replay) are paired by header stamp with :class:`bags.frames.FrameAssembler` and decoded with
+the numpy path of :mod:`bags.cdr` (no per-pose objects).
+
+Published per frame, in this order (Float64, one topic per scalar, so each plots directly in
+Foxglove or PlotJuggler): ``/analysis/mean_cluster_size`` (⟨s⟩), ``/analysis/n_clusters``,
+``/analysis/mean_radius_m`` (⟨r⟩), then ``/analysis/cluster_size_histogram``
+(Float64MultiArray: P(s) for s = 1, 2, … pooled over the rolling window). Every
+``refresh_period_s`` of the node's clock (so ``use_sim_time`` paces it with /clock):
+``/analysis/persistence_length_m`` (ℓ_p), ``/analysis/sweep_width_m`` (W),
+``/analysis/t_star_s`` (t*), ``/analysis/s_L`` and ``/analysis/k_eff_per_s`` (the ⟨s⟩(t)
+fit), each only once it can be computed, and ``/analysis/summary`` (String, JSON, nulls for
+what cannot be computed yet). Every ``marker_period_s``: ``/analysis/markers``
+(MarkerArray: the arena wall, the filament with its head, tracers coloured by cluster).
+
+Bad input is logged once per kind and never stops the node: a frame_id other than ``arena``,
+NaN positions (dropped), the tracer count changing, /arena late (up to ``max_held_frames``
+frames are held) or never, a malformed /arena or PoseArray.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from collections import deque
+
+import numpy as np
+from bags import cdr, rosnode
+from bags.contract import ARENA_TOPIC, CHAIN_TOPIC, FRAME_ID, TRACERS_TOPIC, Arena
+from bags.errors import ContractError
+from bags.frames import Frame, FrameAssembler
+from geometry_msgs.msg import Point, PoseArray
+from rclpy.node import Node
+from std_msgs.msg import ColorRGBA, Float64, Float64MultiArray, String
+from visualization_msgs.msg import Marker, MarkerArray
+
+from .clusters import DEFAULT_LINK_FACTOR
+from .pipeline import TIMESERIES_COLUMNS, Pipeline
+
+PREFIX = "/analysis/"
+PER_FRAME = ("mean_cluster_size", "n_clusters", "mean_radius_m")
+_ROW_INDEX = {name: TIMESERIES_COLUMNS.index(name) for name in PER_FRAME}
+REFRESHED = ("persistence_length_m", "sweep_width_m", "t_star_s", "s_L", "k_eff_per_s")
+HISTOGRAM = PREFIX + "cluster_size_histogram"
+SUMMARY = PREFIX + "summary"
+MARKERS = PREFIX + "markers"
+_PALETTE = np.array([[0.90, 0.10, 0.10], [0.10, 0.60, 0.90], [0.20, 0.75, 0.20],
+                     [0.95, 0.60, 0.05], [0.60, 0.20, 0.80], [0.05, 0.75, 0.70],
+                     [0.85, 0.30, 0.60], [0.55, 0.45, 0.15]])
+
+
+class AnalysisNode(Node):
+    """Computes clusters, P(s), ⟨s⟩(t), ℓ_p, W and t* online."""
+
+    def __init__(self) -> None:
+        super().__init__("analysis_node")
+        self.link_factor = float(self.declare_parameter("link_factor", DEFAULT_LINK_FACTOR).value)
+        self.window_frames = int(self.declare_parameter("window_frames", 200).value)
+        self.max_W_windows = int(self.declare_parameter("max_W_windows", 20).value)
+        self.max_rows = int(self.declare_parameter("max_rows", 4096).value)
+        self.max_held = int(self.declare_parameter("max_held_frames", 50).value)
+        reliable = bool(self.declare_parameter("reliable", False).value)
+        depth = int(self.declare_parameter("queue_depth", 100).value)
+        refresh = float(self.declare_parameter("refresh_period_s", 1.0).value)
+        markers = float(self.declare_parameter("marker_period_s", 0.2).value)
+        if min(self.window_frames, self.max_W_windows, self.max_rows) < 1 or refresh <= 0:
+            raise ValueError("window_frames, max_W_windows, max_rows and refresh_period_s "
+                             "must be positive")
+        frames_qos = rosnode.frames_in(reliable=reliable, depth=depth)
+        _warm_up()
+        self.create_subscription(String, ARENA_TOPIC, self._on_arena, rosnode.LATCHED)
+        self.create_subscription(PoseArray, CHAIN_TOPIC, self._on_chain, frames_qos, raw=True)
+        self.create_subscription(PoseArray, TRACERS_TOPIC, self._on_tracers, frames_qos,
+                                 raw=True)
+        self.pub = {name: self.create_publisher(Float64, PREFIX + name, 10)
+                    for name in (*PER_FRAME, *REFRESHED)}
+        self.pub_histogram = self.create_publisher(Float64MultiArray, HISTOGRAM, 10)
+        self.pub_summary = self.create_publisher(String, SUMMARY, 10)
+        self.pub_markers = self.create_publisher(MarkerArray, MARKERS, 2)
+        self.assembler = FrameAssembler()
+        self.pipeline: Pipeline | None = None
+        self.held: deque[Frame] = deque(maxlen=self.max_held)
+        self.latest: Frame | None = None
+        self.last_count: int | None = None
+        self.refreshed_at = -1
+        self.warned: set[str] = set()
+        self.create_timer(refresh, self._refresh)
+        if markers > 0:
+            self.create_timer(markers, self._publish_markers)
+        self.create_timer(5.0, self._check_arena)
+
+    def _warn_once(self, kind: str, text: str) -> None:
+        if kind not in self.warned:
+            self.warned.add(kind)
+            self.get_logger().warning(text + " (logged once)")
+
+    def _on_arena(self, msg: String) -> None:
+        try:
+            arena = Arena.from_json(msg.data)
+        except ContractError as err:
+            self._warn_once("arena", f"ignoring a malformed /arena: {err}")
+            return
+        if self.pipeline is not None and arena == self.pipeline.arena:
+            return
+        if self.pipeline is not None:
+            self.get_logger().info("a new /arena: starting a new analysis")
+        self.pipeline = Pipeline(arena, link_factor=self.link_factor,
+                                 window_frames=self.window_frames,
+                                 max_W_windows=self.max_W_windows, max_rows=self.max_rows)
+        self.last_count = None
+        held, self.held = list(self.held), deque(maxlen=self.max_held)
+        for frame in held:
+            self._analyse(frame)
+
+    def _check_arena(self) -> None:
+        if self.pipeline is None and (self.held or self.latest is not None):
+            self._warn_once("no_arena", "frames arrive but no /arena has been received; "
+                                        f"holding the latest {self.max_held}")
+
+    def _decode(self, data: bytes) -> tuple[int, np.ndarray] | None:
+        try:
+            stamp, frame_id, xy = cdr.pose_array_xy(data)
+        except ContractError as err:
+            self._warn_once("malformed", f"ignoring a malformed PoseArray: {err}")
+            return None
+        if frame_id != FRAME_ID:
+            self._warn_once("frame_id", f"frame_id {frame_id!r} is not {FRAME_ID!r}; "
+                                        "positions are used as if in the arena frame")
+        if not np.isfinite(xy).all():
+            self._warn_once("nan", "non-finite positions received; they are dropped")
+        return stamp, xy
+
+    def _on_chain(self, data: bytes) -> None:
+        decoded = self._decode(data)
+        if decoded is not None:
+            for frame in self.assembler.push_chain(*decoded):
+                self._analyse(frame)
+
+    def _on_tracers(self, data: bytes) -> None:
+        decoded = self._decode(data)
+        if decoded is not None:
+            for frame in self.assembler.push_tracers(*decoded):
+                self._analyse(frame)
+
+    def _analyse(self, frame: Frame) -> None:
+        self.latest = frame
+        if self.pipeline is None:
+            self.held.append(frame)
+            return
+        count = len(frame.tracers)
+        if self.last_count is not None and count != self.last_count:
+            self._warn_once("count", f"the tracer count changed ({self.last_count} → {count})")
+        self.last_count = count
+        row = self.pipeline.push(frame)
+        for name, i in _ROW_INDEX.items():
+            self.pub[name].publish(Float64(data=float(row[i])))
+        counts = self.pipeline.window_size_counts[1:].astype(np.float64)
+        total = counts.sum()
+        self.pub_histogram.publish(Float64MultiArray(
+            data=(counts / total if total else counts).tolist()))
+
+    def _refresh(self) -> None:
+        pipeline = self.pipeline
+        if pipeline is None or pipeline.n_frames == self.refreshed_at:
+            return
+        self.refreshed_at = pipeline.n_frames
+        fit = pipeline.growth()
+        values = {"persistence_length_m": pipeline.lp_m, "sweep_width_m": pipeline.W_m,
+                  "t_star_s": pipeline.t_star_s,
+                  "s_L": fit.s_L if fit else None, "k_eff_per_s": fit.k_eff if fit else None}
+        for name, value in values.items():
+            if value is not None and math.isfinite(value):
+                self.pub[name].publish(Float64(data=float(value)))
+        arena = pipeline.arena
+        lp, w = values["persistence_length_m"], values["sweep_width_m"]
+        summary = {
+            **values, "n_frames": pipeline.n_frames, "window_frames": self.window_frames,
+            "lp_over_lc": lp / arena.contour_length_m if lp and arena.contour_length_m else None,
+            "W_over_D": w / arena.arena_diameter_m if w else None,
+            "s_norm_L": fit.s_L / arena.n_tracers if fit and arena.n_tracers else None,
+            "tau_over_t_star": (fit.tau_s / values["t_star_s"]
+                                if fit and values["t_star_s"] else None),
+            "warnings": sorted(self.warned),
+        }
+        self.pub_summary.publish(String(data=json.dumps(summary)))
+
+    def _publish_markers(self) -> None:
+        if self.pipeline is None or self.latest is None or not self.pub_markers.get_subscription_count():
+            return
+        self.pub_markers.publish(markers(self.pipeline, self.latest))
+
+
+def _warm_up() -> None:
+    """Load the compiled kernels before the first frame arrives (it would wait ~1 s)."""
+    arena = Arena(system="sim", arena_diameter_m=10.0, tracer_diameter_m=0.5, n_tracers=3,
+                  bead_diameter_m=1.0, n_beads=4, contour_length_m=3.0)
+    pipeline = Pipeline(arena, window_frames=4, max_W_windows=2, max_rows=8)
+    rng = np.random.default_rng(0)
+    for k in range(3):
+        beads = np.column_stack([np.arange(4.0) + k, 0.1 * rng.normal(size=4)])
+        pipeline.push(Frame(k * 10**9, rng.uniform(-3, 3, (3, 2)), beads))
+    pipeline.lp_m, pipeline.growth()
+
+
+def markers(pipeline: Pipeline, frame: Frame) -> MarkerArray:
+    """The arena wall, the filament (line and head) and tracers coloured by cluster."""
+    arena = pipeline.arena
+    sec, nanosec = divmod(frame.stamp_ns, 1_000_000_000)
+
+    def marker(ns: str, kind: int, scale: float, rgba: tuple[float, ...]) -> Marker:
+        m = Marker(ns=ns, id=0, type=kind, action=Marker.ADD)
+        m.header.frame_id = FRAME_ID
+        m.header.stamp.sec, m.header.stamp.nanosec = sec, nanosec
+        m.pose.orientation.w = 1.0
+        m.scale.x = m.scale.y = m.scale.z = scale
+        m.color = ColorRGBA(r=rgba[0], g=rgba[1], b=rgba[2], a=rgba[3])
+        return m
+
+    angle = np.linspace(0, 2 * np.pi, 121)
+    wall = marker("arena", Marker.LINE_STRIP, arena.bead_diameter_m / 4, (0.6, 0.6, 0.6, 1.0))
+    wall.points = _points(arena.arena_radius_m * np.column_stack([np.cos(angle), np.sin(angle)]))
+    chain = marker("filament", Marker.LINE_STRIP, arena.bead_diameter_m, (0.1, 0.3, 0.9, 1.0))
+    chain.points = _points(frame.beads)
+    head = marker("head", Marker.SPHERE, 1.5 * arena.bead_diameter_m, (1.0, 0.8, 0.0, 1.0))
+    if len(frame.beads):
+        head.pose.position.x, head.pose.position.y = map(float, frame.beads[0])
+    tracers = marker("tracers", Marker.SPHERE_LIST, arena.tracer_diameter_m, (1, 1, 1, 1))
+    xy = frame.tracers[np.isfinite(frame.tracers).all(axis=1)]
+    clusters = pipeline.clusters
+    if len(xy) and len(clusters.labels) == len(xy):
+        size = clusters.sizes[clusters.labels]
+        rgb = np.where((size > 1)[:, None], _PALETTE[clusters.labels % len(_PALETTE)], 0.75)
+        tracers.points = _points(xy)
+        tracers.colors = [ColorRGBA(r=r, g=g, b=b, a=1.0) for r, g, b in rgb.tolist()]
+    return MarkerArray(markers=[wall, chain, head, tracers])
+
+
+def _points(xy: np.ndarray) -> list[Point]:
+    return [Point(x=x, y=y, z=0.0) for x, y in np.asarray(xy, dtype=np.float64).tolist()]
+
+
+def main(args: list[str] | None = None) -> int:
+    """Console script and ``ros2 run analysis analysis_node``."""
+    return rosnode.run("analysis_node", AnalysisNode, args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

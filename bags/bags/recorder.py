@@ -1,0 +1,122 @@
+"""ROS 2 node ``recorder``: every topic it sees (or a given list) into a rosbag2 MCAP directory.
+
+The project's own ``ros2 bag record``: no rosbag2 install is needed. Messages arrive as raw CDR
+(``raw=True`` subscriptions, no deserialisation) and go through rosbags (Jazzy typestore, bag
+version 9) with :class:`bags.writer.TopicWriter`, which closes the open chunk every
+``flush_every_s`` so that ``kill -9`` loses at most that much. SIGINT and SIGTERM close the bag
+(index, footer, metadata.yaml). Like rosbag2, the subscription QoS adapts to the publishers
+(reliable only if every publisher is, transient-local only if every publisher is), and
+topics appearing later are picked up on the next discovery pass.
+
+Parameters:
+- ``output`` (required): the bag directory to create; an existing path is refused.
+- ``topics``: topics to record; empty (default) records every topic except /rosout and
+  /parameter_events.
+- ``flush_every_s`` (1.0), ``discovery_period_s`` (0.5), ``depth`` (100), ``compress`` (true).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from . import rosnode
+from .errors import FilamentLabError
+from .writer import TopicWriter, refuse_existing
+
+IGNORED = ("/rosout", "/parameter_events")
+
+
+class RecorderNode(Node):
+    """Records topics to MCAP through rosbags."""
+
+    def __init__(self) -> None:
+        super().__init__("recorder")
+        self.declare_parameter("output", "")
+        self.declare_parameter("flush_every_s", 1.0)
+        self.declare_parameter("discovery_period_s", 0.5)
+        self.declare_parameter("depth", 100)
+        self.declare_parameter("compress", True)
+        output = str(self.get_parameter("output").value or "")
+        if not output:
+            raise ValueError("parameter 'output' (the bag directory to write) is required")
+        self.output = Path(output)
+        refuse_existing(self.output, force=False)
+        wanted = rosnode.string_list(self, "topics")
+        self.wanted = {t if t.startswith("/") else "/" + t for t in wanted if t}
+        self.depth = int(self.get_parameter("depth").value)
+        self.writer = TopicWriter(self.output, compress=bool(self.get_parameter("compress").value),
+                                  flush_every_s=float(self.get_parameter("flush_every_s").value))
+        self.writer.open()
+        self._recording: dict[str, object] = {}
+        self._skipped: set[str] = set()
+        self._closed = False
+        self._discover()
+        self.create_timer(float(self.get_parameter("discovery_period_s").value), self._discover)
+        # Flushing also on a timer: a quiet topic must not hold its last message in memory.
+        self.create_timer(self.writer.flush_every_s, self.writer.flush)
+        what = ", ".join(sorted(self.wanted)) if self.wanted else "every topic"
+        self.get_logger().info(f"recording {what} to {self.output}")
+
+    def _selected(self, topic: str) -> bool:
+        return topic in self.wanted if self.wanted else topic not in IGNORED
+
+    def _discover(self) -> None:
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self._recording or topic in self._skipped or not self._selected(topic):
+                continue
+            publishers = self.get_publishers_info_by_topic(topic)
+            if not publishers:
+                continue
+            msgtype = types[0]
+            try:
+                cls = rosnode.message_class(msgtype)
+                self.writer.add_topic(topic, msgtype,
+                                      offered_qos=[rosnode.to_bag_qos(p.qos_profile)
+                                                   for p in publishers])
+            except (FilamentLabError, KeyError):
+                self.get_logger().warning(f"not recording {topic}: type {msgtype} is unknown here")
+                self._skipped.add(topic)
+                continue
+            profile = self._subscription_qos(publishers)
+            self._recording[topic] = self.create_subscription(
+                cls, topic, self._writer_for(topic), profile, raw=True)
+            self.get_logger().info(f"recording {topic} [{msgtype}]")
+
+    def _subscription_qos(self, publishers: list) -> QoSProfile:
+        profiles = [p.qos_profile for p in publishers]
+        reliable = all(p.reliability == ReliabilityPolicy.RELIABLE for p in profiles)
+        latched = all(p.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in profiles)
+        return QoSProfile(
+            depth=self.depth, history=HistoryPolicy.KEEP_LAST,
+            reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+            durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+
+    def _writer_for(self, topic: str):  # noqa: ANN202 - a subscription callback
+        clock = self.get_clock()
+
+        def write(data: bytes) -> None:
+            if not self._closed:
+                self.writer.write(topic, clock.now().nanoseconds, data)
+
+        return write
+
+    def close(self) -> None:
+        """Close the bag: index, footer and metadata.yaml."""
+        if not self._closed:
+            self._closed = True
+            self.writer.close()
+            print(f"recorder: wrote {self.writer.n_messages} messages on "
+                  f"{len(self._recording)} topics to {self.output}", file=sys.stderr)
+
+
+def main(args: list[str] | None = None) -> int:
+    """Console script and ``ros2 run bags recorder``."""
+    return rosnode.run("recorder", RecorderNode, args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,173 @@
+"""What every filament-lab node shares: QoS profiles, message classes by name, and ``main``.
+
+The one module of ``bags`` besides the recorder and replay nodes that imports rclpy; the
+science modules never do. QoS follows the contract: sensor-data (best effort, shallow) for
+the high-rate topics on the subscribing side, reliable publishers (which best-effort and
+reliable subscribers both match), transient-local depth 1 for /arena.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import sys
+from collections.abc import Callable
+from typing import Any
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import (
+    DurabilityPolicy,
+    HistoryPolicy,
+    QoSProfile,
+    ReliabilityPolicy,
+    qos_profile_sensor_data,
+)
+
+from .errors import FilamentLabError
+
+#: /arena: latched, so a late subscriber still gets the experiment description.
+LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
+                     reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+#: Publishers of frames: reliable, so both sensor-data and reliable subscribers match.
+FRAMES_OUT = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                        history=HistoryPolicy.KEEP_LAST)
+#: Subscribers of frames by default: sensor data (best effort, depth 5).
+FRAMES_IN = qos_profile_sensor_data
+
+
+def frames_in(*, reliable: bool, depth: int = 10) -> QoSProfile:
+    """Subscriber QoS for /chain and /tracers: sensor data, or reliable (nothing dropped)."""
+    if not reliable:
+        return FRAMES_IN
+    return QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE,
+                      history=HistoryPolicy.KEEP_LAST)
+
+
+def message_class(msgtype: str) -> Any:
+    """The rclpy message class of ``pkg/msg/Name``.
+
+    Raises:
+        FilamentLabError: The type's Python package is not installed.
+    """
+    package, _, name = msgtype.replace("/msg/", "/").partition("/")
+    try:
+        return getattr(importlib.import_module(f"{package}.msg"), name)
+    except (ImportError, AttributeError):
+        raise FilamentLabError(f"message type {msgtype} is not installed") from None
+
+
+def stamp_ns(stamp: Any) -> int:
+    """Nanoseconds of a builtin_interfaces/Time."""
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+def run(name: str, factory: Callable[[], Node], args: list[str] | None = None) -> int:
+    """Initialise rclpy, spin the node ``factory`` builds, and shut down cleanly.
+
+    SIGINT and SIGTERM (rclpy's handlers) end the spin; the node's ``close()`` (if it has one)
+    runs before the node is destroyed. Bad parameters and other failures give one line on
+    stderr and exit status 2 (``FILAMENT_LAB_DEBUG=1`` shows the traceback instead).
+    """
+    rclpy.init(args=args)
+    node = None
+    status = 0
+    try:
+        node = factory()
+        spin = getattr(node, "spin", None)
+        if spin is not None:
+            spin()
+        else:
+            rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (ValueError, FilamentLabError, OSError) as err:
+        print(f"{name}: error: {err}", file=sys.stderr)
+        status = 2
+    except Exception as err:  # noqa: BLE001 - rclpy's own (parameter types …): still one line
+        if os.environ.get("FILAMENT_LAB_DEBUG"):
+            raise
+        print(f"{name}: error: {type(err).__name__}: {err}", file=sys.stderr)
+        status = 2
+    finally:
+        if node is not None:
+            close = getattr(node, "close", None)
+            if close is not None:
+                close()
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return status
+
+
+def to_bag_qos(profile: QoSProfile) -> Any:
+    """rosbags' :class:`~rosbags.interfaces.Qos` of an rclpy profile (for a bag's metadata)."""
+    from rosbags.interfaces import (
+        Qos,
+        QosDurability,
+        QosHistory,
+        QosLiveliness,
+        QosReliability,
+        QosTime,
+    )
+
+    def duration(value: Any) -> QosTime:
+        ns = value.nanoseconds
+        if ns <= 0 or ns >= 0x7FFFFFFF * 1_000_000_000:
+            return QosTime(sec=0x7FFFFFFF, nsec=0xFFFFFFFF) if ns else QosTime(sec=0, nsec=0)
+        return QosTime(sec=ns // 1_000_000_000, nsec=ns % 1_000_000_000)
+
+    return Qos(
+        history=QosHistory(int(profile.history)),
+        depth=int(profile.depth),
+        reliability=QosReliability(int(profile.reliability)),
+        durability=QosDurability(int(profile.durability)),
+        deadline=duration(profile.deadline),
+        lifespan=duration(profile.lifespan),
+        liveliness=QosLiveliness(int(profile.liveliness)),
+        liveliness_lease_duration=duration(profile.liveliness_lease_duration),
+        avoid_ros_namespace_conventions=bool(profile.avoid_ros_namespace_conventions),
+    )
+
+
+def from_bag_qos(offered: list[Any], *, depth: int = 10) -> QoSProfile:
+    """A publisher profile for replaying a topic recorded with ``offered`` (rosbags Qos list):
+    transient-local if it was offered so, reliable otherwise (matches every subscriber)."""
+    latched = any(int(q.durability) == int(DurabilityPolicy.TRANSIENT_LOCAL) for q in offered)
+    if latched:
+        return LATCHED
+    return QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE,
+                      history=HistoryPolicy.KEEP_LAST)
+
+
+def string_list(node: Node, name: str) -> list[str]:
+    """Declare a string-array parameter with no default; its value, or [] when not given."""
+    from rclpy.exceptions import ParameterUninitializedException
+    from rclpy.parameter import Parameter
+
+    node.declare_parameter(name, Parameter.Type.STRING_ARRAY)
+    try:
+        return [str(v) for v in node.get_parameter(name).value or [] if v]
+    except ParameterUninitializedException:
+        return []
+
+
+def wait_for_subscribers(node: Node, publishers: list[Any], count: int, *,
+                         timeout_s: float) -> bool:
+    """Block until every publisher has ``count`` subscribers (or ``timeout_s`` passes).
+
+    Returns:
+        Whether they all did. A short settle follows, for the subscribers' side of the match.
+    """
+    import time
+
+    if count <= 0:
+        return True
+    deadline = time.monotonic() + timeout_s
+    while node.context.ok() and any(p.get_subscription_count() < count for p in publishers):
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.05)
+    time.sleep(0.3)
+    return True

@@ -1,0 +1,133 @@
+"""Starting real nodes in tests: a private ROS domain on localhost, processes, a listener.
+
+Each :class:`Graph` gets its own ``ROS_DOMAIN_ID`` (so tests cannot hear each other or anything
+else on the machine), ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` and a ``ROS_HOME`` under the
+test's tmp_path; every process it starts is its own process group and is stopped by PID.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+_DOMAINS = itertools.count()
+
+
+def executable(name: str) -> str:
+    """A console script of the venv the tests run in."""
+    return str(Path(sys.executable).with_name(name))
+
+
+class Graph:
+    """Processes and an in-test listener node on a private ROS domain.
+
+    Args:
+        tmp_path: Where logs and ROS_HOME go.
+    """
+
+    def __init__(self, tmp_path: Path):
+        self.tmp_path = tmp_path
+        self.domain = str(110 + (os.getpid() * 7 + next(_DOMAINS)) % 100)
+        self.env = dict(os.environ, ROS_DOMAIN_ID=self.domain,
+                        ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+                        ROS_HOME=str(tmp_path / "ros"), RCUTILS_LOGGING_BUFFERED_STREAM="0",
+                        PYTHONUNBUFFERED="1")
+        self.procs: dict[str, subprocess.Popen] = {}
+        self.logs: dict[str, Path] = {}
+        self._context = None
+        self.node = None
+        self.executor = None
+
+    def start(self, name: str, exe: str, **params: Any) -> subprocess.Popen:
+        """Start console script ``exe`` with ROS parameters; its output goes to a log file."""
+        args = [executable(exe), "--ros-args"]
+        for key, value in params.items():
+            if key == "params_file":
+                args += ["--params-file", str(value)]
+                continue
+            if isinstance(value, bool):
+                value = str(value).lower()
+            elif isinstance(value, (list, tuple)):
+                value = "[" + ",".join(map(str, value)) + "]"
+            args += ["-p", f"{key}:={value}"]
+        log = self.tmp_path / f"{name}.log"
+        self.logs[name] = log
+        proc = subprocess.Popen(args, env=self.env, stdout=log.open("w"),
+                                stderr=subprocess.STDOUT, start_new_session=True)
+        self.procs[name] = proc
+        return proc
+
+    def log(self, name: str) -> str:
+        """Everything process ``name`` has written so far."""
+        return self.logs[name].read_text()
+
+    def stop(self, name: str, sig: int = signal.SIGINT, timeout: float = 20) -> int:
+        """Signal a process group and return its exit status."""
+        proc = self.procs[name]
+        if proc.poll() is None:
+            os.killpg(proc.pid, sig)
+        return proc.wait(timeout=timeout)
+
+    def wait(self, name: str, timeout: float = 120) -> int:
+        """Wait for a process to exit by itself (spinning the listener meanwhile)."""
+        proc = self.procs[name]
+        end = time.monotonic() + timeout
+        while proc.poll() is None and time.monotonic() < end:
+            self.spin(0.05)
+        return proc.wait(timeout=1)
+
+    def listener(self) -> Any:
+        """An rclpy node in this process, on the graph's domain."""
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+
+        if self.node is None:
+            os.environ["ROS_DOMAIN_ID"] = self.domain
+            os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+            self._context = rclpy.Context()
+            rclpy.init(context=self._context, domain_id=int(self.domain))
+            self.node = rclpy.create_node("test_listener", context=self._context)
+            self.executor = SingleThreadedExecutor(context=self._context)
+            self.executor.add_node(self.node)
+        return self.node
+
+    def spin(self, seconds: float) -> None:
+        """Spin the listener (if any) for ``seconds``."""
+        if self.executor is None:
+            time.sleep(seconds)
+            return
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=min(0.02, max(end - time.monotonic(), 0)))
+
+    def spin_until(self, done: Callable[[], bool], timeout: float) -> bool:
+        """Spin until ``done()`` or ``timeout`` s."""
+        end = time.monotonic() + timeout
+        while time.monotonic() < end and not done():
+            self.spin(0.05)
+        return done()
+
+    def close(self) -> None:
+        """Stop everything still running and shut the listener down."""
+        for name, proc in self.procs.items():
+            if proc.poll() is None:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait(timeout=10)
+        if self.node is not None:
+            self.executor.shutdown()
+            self.node.destroy_node()
+            self._context.try_shutdown()
+            self.node = None
+
+    def __enter__(self) -> Graph:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
