@@ -34,7 +34,7 @@ class Graph:
 
     def __init__(self, tmp_path: Path):
         self.tmp_path = tmp_path
-        self.domain = str(110 + (os.getpid() * 7 + next(_DOMAINS)) % 100)
+        self.domain = str(110 + (os.getpid() * 7 + next(_DOMAINS)) % 80)
         self.env = dict(os.environ, ROS_DOMAIN_ID=self.domain,
                         ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
                         ROS_HOME=str(tmp_path / "ros"), RCUTILS_LOGGING_BUFFERED_STREAM="0",

@@ -127,7 +127,7 @@ class AnalysisNode(Node):
         try:
             stamp, frame_id, xy = cdr.pose_array_xy(data)
         except ContractError as err:
-            self._warn_once("malformed", f"ignoring a malformed PoseArray: {err}")
+            self._warn_once("malformed", f"ignoring an undecodable /chain or /tracers message: {err}")
             return None
         if frame_id != FRAME_ID:
             self._warn_once("frame_id", f"frame_id {frame_id!r} is not {FRAME_ID!r}; "

@@ -134,7 +134,7 @@ def to_bag_qos(profile: QoSProfile) -> Any:
 def from_bag_qos(offered: list[Any], *, depth: int = 10) -> QoSProfile:
     """A publisher profile for replaying a topic recorded with ``offered`` (rosbags Qos list):
     transient-local if it was offered so, reliable otherwise (matches every subscriber)."""
-    latched = any(int(q.durability) == int(DurabilityPolicy.TRANSIENT_LOCAL) for q in offered)
+    latched = any(q.durability.value == DurabilityPolicy.TRANSIENT_LOCAL.value for q in offered)
     if latched:
         return LATCHED
     return QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE,

@@ -1,0 +1,119 @@
+"""analysis_node on bad input: each kind logged once, frames held for a late /arena, no crash."""
+
+import json
+import time
+
+import numpy as np
+import pytest
+from bags import cdr
+from bags.contract import Arena
+from ros_graph import Graph
+
+pytest.importorskip("rclpy")
+
+ARENA = Arena(system="robot", arena_diameter_m=1.2, tracer_diameter_m=0.02, n_tracers=4,
+              bead_diameter_m=0.045, n_beads=3, contour_length_m=0.09)
+TRACERS = np.array([[0.0, 0.0], [0.02, 0.0], [0.3, 0.3], [-0.3, 0.1]])  # one pair, two singles
+BEADS = np.array([[0.1, -0.2], [0.055, -0.2], [0.01, -0.2]])
+
+
+def test_bad_input_is_logged_once_and_never_fatal(tmp_path):
+    from geometry_msgs.msg import PoseArray
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from std_msgs.msg import Float64, String
+
+    reliable = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+    sizes = []
+    with Graph(tmp_path) as graph:
+        node = graph.listener()
+        chain = node.create_publisher(PoseArray, "/chain", reliable)
+        tracers = node.create_publisher(PoseArray, "/tracers", reliable)
+        arena = node.create_publisher(String, "/arena", QoSProfile(
+            depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
+            reliability=ReliabilityPolicy.RELIABLE))
+        node.create_subscription(Float64, "/analysis/mean_cluster_size",
+                                 lambda m: sizes.append(m.data), reliable)
+        graph.start("analysis", "analysis_node", reliable=True)
+        assert graph.spin_until(lambda: chain.get_subscription_count() > 0
+                                and node.count_publishers("/analysis/mean_cluster_size"), 30)
+        graph.spin(0.5)
+        stamp = iter(range(10**9, 10**12, 10**8))
+
+        def frame(xy=TRACERS, beads=BEADS, frame_id="arena"):
+            t = next(stamp)
+            chain.publish(cdr.serialize_pose_array(t, beads, frame_id=frame_id))
+            tracers.publish(cdr.serialize_pose_array(t, xy, frame_id=frame_id))
+            graph.spin(0.05)
+
+        for _ in range(3):  # before /arena: held
+            frame()
+        graph.spin(5.5)  # the no-/arena check runs every 5 s
+        assert sizes == []
+        arena.publish(String(data="{not json"))
+        graph.spin(0.3)
+        arena.publish(String(data=ARENA.to_json()))
+        assert graph.spin_until(lambda: len(sizes) == 3, 10), sizes
+        assert sizes == pytest.approx([4 / 3] * 3)
+        for _ in range(2):
+            frame(frame_id="camera")
+            frame(xy=np.vstack([TRACERS, [[np.nan, 0.0]]]))
+            frame(xy=TRACERS[:3])
+            frame(xy=TRACERS)
+            chain.publish(b"\x00\x01\x00\x00garbage")
+            graph.spin(0.1)
+        assert graph.spin_until(lambda: len(sizes) == 11, 10), sizes
+        # NaN dropped: the frame reads as the four finite tracers.
+        assert sizes[3:7] == pytest.approx([4 / 3, 4 / 3, 3 / 2, 4 / 3])
+        assert graph.procs["analysis"].poll() is None
+        assert graph.stop("analysis") == 0
+    log = graph.log("analysis")
+    for words in ("no /arena has been received", "malformed /arena", "frame_id 'camera'",
+                  "non-finite positions", "tracer count changed", "undecodable"):
+        assert log.count(words) == 1, (words, log)
+    assert "Traceback" not in log
+
+
+def test_summary_and_markers(tmp_path):
+    from geometry_msgs.msg import PoseArray
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from std_msgs.msg import Float64MultiArray, String
+    from visualization_msgs.msg import MarkerArray
+
+    reliable = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+    got = {"summary": [], "markers": [], "histogram": []}
+    with Graph(tmp_path) as graph:
+        node = graph.listener()
+        chain = node.create_publisher(PoseArray, "/chain", reliable)
+        tracers = node.create_publisher(PoseArray, "/tracers", reliable)
+        arena = node.create_publisher(String, "/arena", QoSProfile(
+            depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
+            reliability=ReliabilityPolicy.RELIABLE))
+        node.create_subscription(String, "/analysis/summary",
+                                 lambda m: got["summary"].append(json.loads(m.data)), 10)
+        node.create_subscription(MarkerArray, "/analysis/markers",
+                                 lambda m: got["markers"].append(m), 10)
+        node.create_subscription(Float64MultiArray, "/analysis/cluster_size_histogram",
+                                 lambda m: got["histogram"].append(list(m.data)), reliable)
+        arena.publish(String(data=ARENA.to_json()))
+        graph.start("analysis", "analysis_node", reliable=True, refresh_period_s=0.2,
+                    marker_period_s=0.1)
+        assert graph.spin_until(lambda: chain.get_subscription_count() > 0, 30)
+        graph.spin(0.5)
+        for k in range(20):
+            t = 10**9 + k * 10**8
+            chain.publish(cdr.serialize_pose_array(t, BEADS + [0.01 * k, 0.0]))
+            tracers.publish(cdr.serialize_pose_array(t, TRACERS))
+            graph.spin(0.05)
+        assert graph.spin_until(lambda: got["summary"] and got["summary"][-1]["n_frames"] == 20
+                                and got["markers"], 10)
+        graph.stop("analysis")
+    summary = got["summary"][-1]
+    assert summary["t_star_s"] == pytest.approx(1.2 / 0.1)  # D / v̄ with v̄ = 0.1 m/s
+    assert summary["s_L"] is None  # a constant ⟨s⟩ has no growth to fit
+    assert got["histogram"][-1] == pytest.approx([2 / 3, 1 / 3])  # P(1), P(2) of 3 clusters
+    by_ns = {m.ns: m for m in got["markers"][-1].markers}
+    assert set(by_ns) == {"arena", "filament", "head", "tracers"}
+    assert len(by_ns["tracers"].points) == 4 and len(by_ns["filament"].points) == 3
+    colours = [(c.r, c.g, c.b) for c in by_ns["tracers"].colors]
+    assert colours[0] == colours[1] != colours[2] and colours[2] == colours[3]
+    assert all(m.header.frame_id == "arena" for m in by_ns.values())
