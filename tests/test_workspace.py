@@ -9,7 +9,12 @@ from pathlib import Path
 import pytest
 from support import ROOT
 
-PACKAGES = ("bags", "analysis", "sim_node", "tracker_node")
+PACKAGES = ("bags", "analysis", "sim_node", "tracker_node", "filament_lab_bringup")
+SOURCES = {name: ROOT / name for name in PACKAGES[:4]}
+SOURCES["filament_lab_bringup"] = ROOT / "ros_ws" / "src" / "filament_lab_bringup"
+#: The design's executables: `ros2 run PACKAGE EXECUTABLE`.
+EXECUTABLES = {"bags": ("filament-lab", "recorder", "replay"), "analysis": ("analysis_node",),
+               "sim_node": ("sim_node",), "tracker_node": ("tracker_node",)}
 BIN = Path(sys.executable).parent
 
 
@@ -21,13 +26,14 @@ def _env():
 def test_package_xml_is_format_3_ament_python(name):
     from catkin_pkg.package import parse_package
 
-    pkg = parse_package(ROOT / name / "package.xml")
+    src = SOURCES[name]
+    pkg = parse_package(src / "package.xml")
     assert pkg.package_format == 3 and pkg.name == name
-    root = ET.parse(ROOT / name / "package.xml").getroot()
+    root = ET.parse(src / "package.xml").getroot()
     assert root.find("buildtool_depend").text == "ament_python"
     assert root.find("export/build_type").text == "ament_python"
-    assert (ROOT / name / "resource" / name).is_file()
-    assert "script_dir=$base/lib/" + name in (ROOT / name / "setup.cfg").read_text()
+    assert (src / "resource" / name).is_file()
+    assert "script_dir=$base/lib/" + name in (src / "setup.cfg").read_text()
 
 
 def test_colcon_sees_ament_python_packages():
@@ -47,14 +53,23 @@ def test_colcon_build(tmp_path):
         prefix = tmp_path / "install" / name
         assert (prefix / "share/ament_index/resource_index/packages" / name).is_file()
         assert (prefix / "share" / name / "package.xml").is_file()
-        assert list(prefix.glob(f"lib/python3*/site-packages/{name}/__init__.py"))
-    assert (tmp_path / "install" / "bags" / "lib" / "bags" / "filament-lab").is_file()
-    # `ros2 run tracker_node tracker_node` finds PREFIX/lib/PKG/EXE.
-    assert (tmp_path / "install" / "tracker_node" / "lib" / "tracker_node" / "tracker_node").is_file()
+        if name in EXECUTABLES:
+            assert list(prefix.glob(f"lib/python3*/site-packages/{name}/__init__.py"))
+        # `ros2 run PKG EXE` finds PREFIX/lib/PKG/EXE.
+        for exe in EXECUTABLES.get(name, ()):
+            assert (prefix / "lib" / name / exe).is_file(), (name, exe)
+    # `ros2 launch filament_lab_bringup sim.launch.py` finds PREFIX/share/PKG/launch/FILE.
+    share = tmp_path / "install" / "filament_lab_bringup" / "share" / "filament_lab_bringup"
+    for launch in ("sim", "arena", "replay"):
+        assert (share / "launch" / f"{launch}.launch.py").is_file()
+    assert (share / "config" / "sim_paper.yaml").is_file()
+    assert (share / "foxglove" / "filament_lab.json").is_file()
 
 
 def test_venv_is_an_ament_prefix():
     prefix = Path(sys.prefix)
     for name in PACKAGES:
         assert (prefix / "share/ament_index/resource_index/packages" / name).is_file()
-    assert (BIN / "filament-lab").is_file()
+    for exe in [e for exes in EXECUTABLES.values() for e in exes]:
+        assert (BIN / exe).is_file(), exe
+    assert (prefix / "share/filament_lab_bringup/launch/sim.launch.py").is_file()

@@ -60,15 +60,15 @@ class AnalysisNode(Node):
 
     def __init__(self) -> None:
         super().__init__("analysis_node")
-        self.link_factor = float(self.declare_parameter("link_factor", DEFAULT_LINK_FACTOR).value)
+        self.link_factor = rosnode.number(self, "link_factor", DEFAULT_LINK_FACTOR)
         self.window_frames = int(self.declare_parameter("window_frames", 200).value)
         self.max_W_windows = int(self.declare_parameter("max_W_windows", 20).value)
         self.max_rows = int(self.declare_parameter("max_rows", 4096).value)
         self.max_held = int(self.declare_parameter("max_held_frames", 50).value)
         reliable = bool(self.declare_parameter("reliable", False).value)
         depth = int(self.declare_parameter("queue_depth", 100).value)
-        refresh = float(self.declare_parameter("refresh_period_s", 1.0).value)
-        markers = float(self.declare_parameter("marker_period_s", 0.2).value)
+        refresh = rosnode.number(self, "refresh_period_s", 1.0)
+        markers = rosnode.number(self, "marker_period_s", 0.2)
         if min(self.window_frames, self.max_W_windows, self.max_rows) < 1 or refresh <= 0:
             raise ValueError("window_frames, max_W_windows, max_rows and refresh_period_s "
                              "must be positive")

@@ -36,8 +36,8 @@ class RecorderNode(Node):
     def __init__(self) -> None:
         super().__init__("recorder")
         self.declare_parameter("output", "")
-        self.declare_parameter("flush_every_s", 1.0)
-        self.declare_parameter("discovery_period_s", 0.5)
+        flush_every_s = rosnode.number(self, "flush_every_s", 1.0)
+        discovery_period_s = rosnode.number(self, "discovery_period_s", 0.5)
         self.declare_parameter("depth", 100)
         self.declare_parameter("compress", True)
         output = str(self.get_parameter("output").value or "")
@@ -49,13 +49,13 @@ class RecorderNode(Node):
         self.wanted = {t if t.startswith("/") else "/" + t for t in wanted if t}
         self.depth = int(self.get_parameter("depth").value)
         self.writer = TopicWriter(self.output, compress=bool(self.get_parameter("compress").value),
-                                  flush_every_s=float(self.get_parameter("flush_every_s").value))
+                                  flush_every_s=flush_every_s)
         self.writer.open()
         self._recording: dict[str, object] = {}
         self._skipped: set[str] = set()
         self._closed = False
         self._discover()
-        self.create_timer(float(self.get_parameter("discovery_period_s").value), self._discover)
+        self.create_timer(discovery_period_s, self._discover)
         # Flushing also on a timer: a quiet topic must not hold its last message in memory.
         self.create_timer(self.writer.flush_every_s, self.writer.flush)
         what = ", ".join(sorted(self.wanted)) if self.wanted else "every topic"

@@ -44,26 +44,23 @@ class ReplayNode(Node):
     def __init__(self) -> None:
         super().__init__("replay")
         self.declare_parameter("bag", "")
-        self.declare_parameter("rate", 1.0)
         self.declare_parameter("loop", False)
-        self.declare_parameter("start_offset", 0.0)
         self.declare_parameter("wait_for_subscribers", 0)
-        self.declare_parameter("wait_timeout_s", 10.0)
         bag = str(self.get_parameter("bag").value or "")
         if not bag:
             raise ValueError("parameter 'bag' (a rosbag2 directory or .mcap file) is required")
         self.files = bag_files(Path(bag))
-        self.rate = float(self.get_parameter("rate").value)
+        self.rate = rosnode.number(self, "rate", 1.0)
         if not self.rate > 0:
             raise ValueError(f"rate must be positive, got {self.rate}")
         self.loop = bool(self.get_parameter("loop").value)
-        self.start_offset_ns = int(float(self.get_parameter("start_offset").value) * 1e9)
+        self.start_offset_ns = int(rosnode.number(self, "start_offset", 0.0) * 1e9)
         if self.start_offset_ns < 0:
             raise ValueError("start_offset must be non-negative")
         wanted = rosnode.string_list(self, "topics")
         self.wanted = {t if t.startswith("/") else "/" + t for t in wanted if t}
         self.min_subscribers = int(self.get_parameter("wait_for_subscribers").value)
-        self.wait_timeout_s = float(self.get_parameter("wait_timeout_s").value)
+        self.wait_timeout_s = rosnode.number(self, "wait_timeout_s", 10.0)
         self.clock_pub = self.create_publisher(Clock, CLOCK_TOPIC, rosnode.FRAMES_OUT)
         self.publishers_by_channel: dict[int, object] = {}
         self.publishers_by_topic: dict[str, object] = {}

@@ -70,10 +70,13 @@ def run(name: str, factory: Callable[[], Node], args: list[str] | None = None) -
     runs before the node is destroyed. Bad parameters and other failures give one line on
     stderr and exit status 2 (``FILAMENT_LAB_DEBUG=1`` shows the traceback instead).
     """
-    rclpy.init(args=args)
     node = None
     status = 0
     try:
+        try:
+            rclpy.init(args=args)
+        except Exception as err:  # noqa: BLE001 - rcl rejects malformed --ros-args
+            raise ValueError(str(err).split(", at ")[0]) from None
         node = factory()
         spin = getattr(node, "spin", None)
         if spin is not None:
@@ -171,3 +174,15 @@ def wait_for_subscribers(node: Node, publishers: list[Any], count: int, *,
         time.sleep(0.05)
     time.sleep(0.3)
     return True
+
+
+def number(node: Node, name: str, default: float) -> float:
+    """Declare a float parameter that also takes an integer (``-p rate:=2``); its value."""
+    from rcl_interfaces.msg import ParameterDescriptor
+
+    value = node.declare_parameter(name, float(default),
+                                   ParameterDescriptor(dynamic_typing=True)).value
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"parameter {name} must be a number, got {value!r}") from None

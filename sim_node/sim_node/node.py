@@ -70,10 +70,10 @@ class SimNode(Node):
             updates["topology_args"] = json.loads(args or "{}")
         except json.JSONDecodeError:
             raise ValueError(f"topology_args must be JSON, got {args!r}") from None
-        self.duration = float(self.declare_parameter("duration", 0.0).value)
-        self.rtf = float(self.declare_parameter("real_time_factor", 0.0).value)
+        self.duration = rosnode.number(self, "duration", 0.0)
+        self.rtf = rosnode.number(self, "real_time_factor", 0.0)
         self.min_subscribers = int(self.declare_parameter("wait_for_subscribers", 0).value)
-        self.wait_timeout_s = float(self.declare_parameter("wait_timeout_s", 10.0).value)
+        self.wait_timeout_s = rosnode.number(self, "wait_timeout_s", 10.0)
         if self.duration < 0 or self.rtf < 0:
             raise ValueError("duration and real_time_factor must be non-negative")
         self.params = base.with_updates(updates).validate()

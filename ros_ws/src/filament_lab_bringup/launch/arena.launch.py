@@ -1,0 +1,48 @@
+"""At the arena: camera → tracker_node → analysis_node, everything recorded to MCAP.
+
+    ros2 launch filament_lab_bringup arena.launch.py system:=robot source:=0
+    ros2 launch filament_lab_bringup arena.launch.py system:=worm source:=worms.mp4 \
+        output:=runs/worm-007
+
+Arguments: ``system`` (robot or worm: picks config/track_<system>.yaml), ``track_config``
+(another tracking YAML), ``source`` (camera index, video file or stream URL), ``output`` (the
+bag directory, never overwritten; default runs/arena-<system>-<date>), ``record`` (true/false).
+Time is the wall clock (no /clock from a camera).
+"""
+
+import time
+
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument
+from launch.conditions import IfCondition
+from launch.substitutions import LaunchConfiguration, PathJoinSubstitution
+from launch_ros.actions import Node
+from launch_ros.substitutions import FindPackageShare
+
+
+def generate_launch_description() -> LaunchDescription:
+    config = PathJoinSubstitution([FindPackageShare("filament_lab_bringup"), "config"])
+    system = LaunchConfiguration("system")
+    return LaunchDescription([
+        DeclareLaunchArgument("system", default_value="robot", description="robot or worm"),
+        DeclareLaunchArgument(
+            "track_config", description="tracking YAML (HSV ranges, sizes)",
+            default_value=PathJoinSubstitution([config, ["track_", system, ".yaml"]])),
+        DeclareLaunchArgument("source", default_value="0",
+                              description="camera index, video file or stream URL"),
+        DeclareLaunchArgument(
+            "output", default_value=time.strftime("runs/arena-%Y%m%d-%H%M%S"),
+            description="bag directory to write (must not exist)"),
+        DeclareLaunchArgument("record", default_value="true", description="run the recorder"),
+        Node(package="bags", executable="recorder", name="recorder", output="screen",
+             condition=IfCondition(LaunchConfiguration("record")),
+             parameters=[PathJoinSubstitution([config, "recorder.yaml"]),
+                         {"output": LaunchConfiguration("output")}]),
+        Node(package="analysis", executable="analysis_node", name="analysis_node",
+             output="screen", parameters=[PathJoinSubstitution([config, "analysis.yaml"])]),
+        Node(package="tracker_node", executable="tracker_node", name="tracker_node",
+             output="screen",
+             parameters=[PathJoinSubstitution([config, "tracker.yaml"]),
+                         {"config": LaunchConfiguration("track_config"),
+                          "source": LaunchConfiguration("source")}]),
+    ])

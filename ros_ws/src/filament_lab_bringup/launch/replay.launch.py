@@ -1,0 +1,48 @@
+"""Replay a bag through the live analysis (and optionally record the analysis).
+
+    ros2 launch filament_lab_bringup replay.launch.py bag:=runs/sim-20261214-120000 rate:=4.0
+
+Arguments: ``bag`` (rosbag2 directory or .mcap file; required), ``rate`` (speed factor),
+``loop`` (true/false), ``start_offset`` (s), ``record`` (false by default; true writes the
+replayed topics and /analysis/* to ``output``). The analysis subscribes reliably and follows
+the replayed /clock, so its results equal ``filament-lab reprocess`` of the same bag.
+"""
+
+import time
+
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument
+from launch.conditions import IfCondition
+from launch.substitutions import LaunchConfiguration, PathJoinSubstitution
+from launch_ros.actions import Node
+from launch_ros.substitutions import FindPackageShare
+
+
+def generate_launch_description() -> LaunchDescription:
+    config = PathJoinSubstitution([FindPackageShare("filament_lab_bringup"), "config"])
+    return LaunchDescription([
+        DeclareLaunchArgument("bag", description="rosbag2 directory or .mcap file"),
+        DeclareLaunchArgument("rate", default_value="1.0", description="playback speed factor"),
+        DeclareLaunchArgument("loop", default_value="false", description="start again at the end"),
+        DeclareLaunchArgument("start_offset", default_value="0.0",
+                              description="skip the first seconds of the bag"),
+        DeclareLaunchArgument("record", default_value="false",
+                              description="record the replay and its analysis"),
+        DeclareLaunchArgument(
+            "output", default_value=time.strftime("runs/replay-%Y%m%d-%H%M%S"),
+            description="bag directory to write when record is true (must not exist)"),
+        Node(package="bags", executable="recorder", name="recorder", output="screen",
+             condition=IfCondition(LaunchConfiguration("record")),
+             parameters=[PathJoinSubstitution([config, "recorder.yaml"]),
+                         {"output": LaunchConfiguration("output"), "use_sim_time": True}]),
+        Node(package="analysis", executable="analysis_node", name="analysis_node",
+             output="screen",
+             parameters=[PathJoinSubstitution([config, "analysis.yaml"]),
+                         {"use_sim_time": True, "reliable": True, "queue_depth": 1000}]),
+        Node(package="bags", executable="replay", name="replay", output="screen",
+             parameters=[{"bag": LaunchConfiguration("bag"),
+                          "rate": LaunchConfiguration("rate"),
+                          "loop": LaunchConfiguration("loop"),
+                          "start_offset": LaunchConfiguration("start_offset"),
+                          "wait_for_subscribers": 1}]),
+    ])

@@ -1,0 +1,59 @@
+"""Live simulation: sim_node → analysis_node, everything recorded to MCAP.
+
+    ros2 launch filament_lab_bringup sim.launch.py preset:=paper
+    ros2 launch filament_lab_bringup sim.launch.py preset:=robot real_time_factor:=1.0 \
+        output:=runs/robot-001
+
+Arguments: ``preset`` (picks config/sim_<preset>.yaml), ``params_file`` (another sim_node YAML),
+``duration`` (τ̃, 0 = until Ctrl-C), ``real_time_factor`` (0 = as fast as possible), ``output``
+(the bag directory, never overwritten; default runs/sim-<preset>-<date>), ``record``
+(true/false), ``use_sim_time`` for the analysis and the recorder (default true: they follow
+/clock).
+"""
+
+import time
+
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument
+from launch.conditions import IfCondition
+from launch.substitutions import LaunchConfiguration, PathJoinSubstitution
+from launch_ros.actions import Node
+from launch_ros.substitutions import FindPackageShare
+
+
+def generate_launch_description() -> LaunchDescription:
+    config = PathJoinSubstitution([FindPackageShare("filament_lab_bringup"), "config"])
+    preset = LaunchConfiguration("preset")
+    use_sim_time = LaunchConfiguration("use_sim_time")
+    return LaunchDescription([
+        DeclareLaunchArgument("preset", default_value="paper",
+                              description="sim preset: paper, robot, worm, atlas_*"),
+        DeclareLaunchArgument(
+            "params_file", description="sim_node parameter YAML",
+            default_value=PathJoinSubstitution([config, ["sim_", preset, ".yaml"]])),
+        DeclareLaunchArgument("duration", default_value="0.0",
+                              description="simulated time to run (τ̃); 0 = until stopped"),
+        DeclareLaunchArgument("real_time_factor", default_value="0.0",
+                              description="simulated s per wall s; 0 = as fast as possible"),
+        DeclareLaunchArgument(
+            "output", default_value=time.strftime("runs/sim-%Y%m%d-%H%M%S"),
+            description="bag directory to write (must not exist)"),
+        DeclareLaunchArgument("record", default_value="true", description="run the recorder"),
+        DeclareLaunchArgument("use_sim_time", default_value="true",
+                              description="analysis and recorder follow /clock"),
+        Node(package="bags", executable="recorder", name="recorder", output="screen",
+             condition=IfCondition(LaunchConfiguration("record")),
+             parameters=[PathJoinSubstitution([config, "recorder.yaml"]),
+                         {"output": LaunchConfiguration("output"),
+                          "use_sim_time": use_sim_time}]),
+        Node(package="analysis", executable="analysis_node", name="analysis_node",
+             output="screen",
+             parameters=[PathJoinSubstitution([config, "analysis.yaml"]),
+                         {"use_sim_time": use_sim_time}]),
+        Node(package="sim_node", executable="sim_node", name="sim_node", output="screen",
+             parameters=[LaunchConfiguration("params_file"),
+                         {"preset": preset,
+                          "duration": LaunchConfiguration("duration"),
+                          "real_time_factor": LaunchConfiguration("real_time_factor"),
+                          "wait_for_subscribers": 1}]),
+    ])

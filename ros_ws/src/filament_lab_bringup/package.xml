@@ -1,0 +1,21 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>filament_lab_bringup</name>
+  <version>0.1.0</version>
+  <description>Launch files, parameter YAML per system and the Foxglove layout of filament-lab.</description>
+  <maintainer email="maintainers@filament-lab.org">filament-lab maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <buildtool_depend>ament_python</buildtool_depend>
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
+  <exec_depend>bags</exec_depend>
+  <exec_depend>analysis</exec_depend>
+  <exec_depend>sim_node</exec_depend>
+  <exec_depend>tracker_node</exec_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>
