@@ -15,12 +15,17 @@ Foxglove or PlotJuggler): ``/analysis/mean_cluster_size`` (⟨s⟩), ``/analysis
 ``/analysis/persistence_length_m`` (ℓ_p), ``/analysis/sweep_width_m`` (W),
 ``/analysis/t_star_s`` (t*), ``/analysis/s_L`` and ``/analysis/k_eff_per_s`` (the ⟨s⟩(t)
 fit), each only once it can be computed, and ``/analysis/summary`` (String, JSON, nulls for
-what cannot be computed yet). Every ``marker_period_s``: ``/analysis/markers``
+what cannot be computed yet, plus ``processing_ms``: median and p99 of the time from receiving
+the message that completes a frame to having published its results, over the latest 2 000
+frames). Every ``marker_period_s``: ``/analysis/markers``
 (MarkerArray: the arena wall, the filament with its head, tracers coloured by cluster).
 
 Bad input is logged once per kind and never stops the node: a frame_id other than ``arena``,
 NaN positions (dropped), the tracer count changing, /arena late (up to ``max_held_frames``
 frames are held) or never, a malformed /arena or PoseArray.
+
+QoS: /chain and /tracers are subscribed sensor-data (best effort) by default, or reliable with
+``reliable`` (depth ``queue_depth``), for replays that must lose nothing.
 """
 
 from __future__ import annotations
@@ -28,6 +33,7 @@ from __future__ import annotations
 import json
 import math
 import sys
+import time
 from collections import deque
 
 import numpy as np
@@ -90,6 +96,7 @@ class AnalysisNode(Node):
         self.last_count: int | None = None
         self.refreshed_at = -1
         self.warned: set[str] = set()
+        self.processing_ms: deque[float] = deque(maxlen=2000)
         self.create_timer(refresh, self._refresh)
         if markers > 0:
             self.create_timer(markers, self._publish_markers)
@@ -137,22 +144,27 @@ class AnalysisNode(Node):
         return stamp, xy
 
     def _on_chain(self, data: bytes) -> None:
-        decoded = self._decode(data)
-        if decoded is not None:
-            for frame in self.assembler.push_chain(*decoded):
-                self._analyse(frame)
+        self._on_frame_half(data, self.assembler.push_chain)
 
     def _on_tracers(self, data: bytes) -> None:
-        decoded = self._decode(data)
-        if decoded is not None:
-            for frame in self.assembler.push_tracers(*decoded):
-                self._analyse(frame)
+        self._on_frame_half(data, self.assembler.push_tracers)
 
-    def _analyse(self, frame: Frame) -> None:
+    def _on_frame_half(self, data: bytes, push) -> None:  # noqa: ANN001 - an assembler method
+        start = time.perf_counter()
+        decoded = self._decode(data)
+        if decoded is None:
+            return
+        analysed = False
+        for frame in push(*decoded):
+            analysed = self._analyse(frame) or analysed
+        if analysed:
+            self.processing_ms.append((time.perf_counter() - start) * 1e3)
+
+    def _analyse(self, frame: Frame) -> bool:
         self.latest = frame
         if self.pipeline is None:
             self.held.append(frame)
-            return
+            return False
         count = len(frame.tracers)
         if self.last_count is not None and count != self.last_count:
             self._warn_once("count", f"the tracer count changed ({self.last_count} → {count})")
@@ -164,6 +176,7 @@ class AnalysisNode(Node):
         total = counts.sum()
         self.pub_histogram.publish(Float64MultiArray(
             data=(counts / total if total else counts).tolist()))
+        return True
 
     def _refresh(self) -> None:
         pipeline = self.pipeline
@@ -187,6 +200,7 @@ class AnalysisNode(Node):
             "tau_over_t_star": (fit.tau_s / values["t_star_s"]
                                 if fit and values["t_star_s"] else None),
             "warnings": sorted(self.warned),
+            "processing_ms": _percentiles(self.processing_ms),
         }
         self.pub_summary.publish(String(data=json.dumps(summary)))
 
@@ -194,6 +208,15 @@ class AnalysisNode(Node):
         if self.pipeline is None or self.latest is None or not self.pub_markers.get_subscription_count():
             return
         self.pub_markers.publish(markers(self.pipeline, self.latest))
+
+
+def _percentiles(values: deque[float]) -> dict[str, float] | None:
+    """Median and p99 of the per-frame processing times (ms) of the latest frames."""
+    if not values:
+        return None
+    data = np.fromiter(values, dtype=np.float64)
+    return {"median": float(np.median(data)), "p99": float(np.percentile(data, 99)),
+            "frames": len(data)}
 
 
 def _warm_up() -> None:

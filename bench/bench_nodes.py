@@ -1,0 +1,187 @@
+"""analysis_node live: latency per frame at N_t = 600 and the highest rate sustained undropped.
+
+Frames of the paper's system (N = 37, N_t = 600, from the simulator, cycled) are published
+from this process as CDR bytes; analysis_node runs as its own process, as at the arena.
+
+1. Latency: frames at ``--latency-hz`` (50 by default). End to end, latency is the wall time
+   from publishing a frame's /tracers (the message that completes it) to receiving its
+   /analysis/mean_cluster_size back here: two DDS hops plus the analysis. The baseline in the
+   same run is a relay process that only passes /tracers back (``raw`` in, ``raw`` out): the
+   transport alone. Printed: median and p99 of both, their ratio, and the node's own
+   measurement (receipt to results published, from /analysis/summary). Targets: median
+   ≤ 2 ms, p99 ≤ 10 ms.
+2. Rate: bursts of ``--frames`` frames at increasing rates with the node's default
+   sensor-data QoS; a rate is sustained when every frame's result comes back. Printed: the
+   highest sustained rate and the first that drops, as a ratio to the latency run's 50 Hz.
+
+    .venv/bin/python bench/bench_nodes.py
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+BIN = Path(sys.executable).parent
+RELAY = """
+import rclpy
+from geometry_msgs.msg import PoseArray
+from std_msgs.msg import Float64
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+rclpy.init()
+node = rclpy.create_node("relay")
+q = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+pub = node.create_publisher(PoseArray, "/relay", q)
+node.create_subscription(PoseArray, "/tracers", lambda d: pub.publish(d), q, raw=True)
+try:
+    rclpy.spin(node)
+except BaseException:
+    pass
+"""
+
+
+def frames(n_frames: int) -> tuple[str, list[tuple[np.ndarray, np.ndarray]]]:
+    """The paper's system after a short run: /arena JSON and (beads, tracers) in metres."""
+    from sim_node.presets import preset
+    from sim_node.run import Simulation
+
+    sim = Simulation(preset("paper"))
+    out = []
+    for _ in range(n_frames):
+        sim.run(2000)
+        out.append((sim.beads * 1e-3, sim.tracers * 1e-3))
+    return sim.arena().to_json(), out
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--latency-frames", type=int, default=1500)
+    parser.add_argument("--latency-hz", type=float, default=50.0)
+    parser.add_argument("--frames", type=int, default=1000, help="frames per rate burst")
+    parser.add_argument("--rates", default="100,200,400,800,1600,3200")
+    args = parser.parse_args()
+
+    import rclpy
+    from bags import cdr
+    from bags.writer import chain_yaw
+    from geometry_msgs.msg import PoseArray
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from std_msgs.msg import Float64, String
+
+    arena_json, pool = frames(100)
+    tmp = Path(tempfile.mkdtemp(prefix="filament-lab-bench-"))
+    env = dict(os.environ, ROS_DOMAIN_ID="216", ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+               ROS_HOME=str(tmp / "ros"))
+    os.environ.update(ROS_DOMAIN_ID="216", ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    analysis = subprocess.Popen([str(BIN / "analysis_node"), "--ros-args", "-p",
+                                 "marker_period_s:=0.0"], env=env, start_new_session=True,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    relay = subprocess.Popen([sys.executable, "-c", RELAY], env=env, start_new_session=True)
+    rclpy.init()
+    node = rclpy.create_node("bench")
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    reliable = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+    pub_chain = node.create_publisher(PoseArray, "/chain", reliable)
+    pub_tracers = node.create_publisher(PoseArray, "/tracers", reliable)
+    pub_arena = node.create_publisher(String, "/arena", QoSProfile(
+        depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
+        reliability=ReliabilityPolicy.RELIABLE))
+    sent: dict[int, float] = {}
+    back: list[float] = []
+    relayed: list[float] = []
+    node.create_subscription(Float64, "/analysis/mean_cluster_size",
+                             lambda _m: back.append(time.perf_counter()), reliable)
+    summaries: list[str] = []
+    node.create_subscription(String, "/analysis/summary", lambda m: summaries.append(m.data), 10)
+    node.create_subscription(PoseArray, "/relay",
+                             lambda _d: relayed.append(time.perf_counter()), reliable, raw=True)
+
+    def spin_for(seconds: float) -> None:
+        end = time.perf_counter() + seconds
+        while time.perf_counter() < end:
+            executor.spin_once(timeout_sec=0.001)
+
+    encoded = [(cdr.serialize_pose_array(0, b, chain_yaw(b)), cdr.serialize_pose_array(0, t))
+               for b, t in pool]
+    print(f"frames: N = {len(pool[0][0])}, N_t = {len(pool[0][1])}")
+    pub_arena.publish(String(data=arena_json))
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline and (pub_tracers.get_subscription_count() < 2
+                                           or not node.count_publishers(
+                                               "/analysis/mean_cluster_size")):
+        spin_for(0.05)
+    spin_for(1.0)
+    stamp = [0]
+
+    def publish(k: int) -> float:
+        beads, tracers = pool[k % len(pool)]
+        stamp[0] += 10_000_000
+        pub_chain.publish(cdr.serialize_pose_array(stamp[0], beads, chain_yaw(beads)))
+        data = cdr.serialize_pose_array(stamp[0], tracers)
+        t = time.perf_counter()
+        pub_tracers.publish(data)
+        return t
+
+    def burst(n: int, hz: float) -> list[float]:
+        start = len(back)
+        times, t0 = [], time.perf_counter()
+        for k in range(n):
+            due = t0 + k / hz
+            while time.perf_counter() < due:
+                executor.spin_once(timeout_sec=max(0.0, min(0.0005, due - time.perf_counter())))
+            times.append(publish(k))
+        spin_for(2.0)
+        return times, start
+
+    try:
+        times, start = burst(args.latency_frames, args.latency_hz)
+        got = back[start:]
+        lat = (np.array(got[: len(times)]) - np.array(times[: len(got)])) * 1e3
+        base = (np.array(relayed[: len(times)]) - np.array(times[: len(relayed)])) * 1e3
+        warm = 50
+        lat, base = lat[warm:], base[warm:]
+        print(f"latency over {len(lat)} frames at {args.latency_hz:g} Hz "
+              f"({len(got)}/{len(times)} results back):")
+        print(f"  analysis_node  median {np.median(lat):6.2f} ms   p99 {np.percentile(lat, 99):6.2f} ms")
+        print(f"  relay only     median {np.median(base):6.2f} ms   p99 {np.percentile(base, 99):6.2f} ms")
+        print(f"  ratio          median {np.median(lat) / np.median(base):6.2f}×   "
+              f"p99 {np.percentile(lat, 99) / np.percentile(base, 99):6.2f}×")
+        import json
+
+        inside = json.loads(summaries[-1])["processing_ms"]
+        print(f"  inside the node (receipt → results published, its own clock): median "
+              f"{inside['median']:.3f} ms   p99 {inside['p99']:.3f} ms over {inside['frames']} frames")
+        best, first_drop = None, None
+        for hz in [float(r) for r in args.rates.split(",")]:
+            times, start = burst(args.frames, hz)
+            got = len(back) - start
+            rate = len(times) / (times[-1] - times[0])
+            print(f"  {hz:6.0f} Hz asked, {rate:6.0f} Hz sent: {got}/{len(times)} results")
+            if got == len(times):
+                best = rate
+            elif first_drop is None:
+                first_drop = rate
+        print(f"highest rate sustained with nothing dropped: {best:.0f} frames/s "
+              f"({best / args.latency_hz:.0f}× the {args.latency_hz:g} Hz of the latency run)"
+              + (f"; drops from {first_drop:.0f} frames/s" if first_drop else ""))
+    finally:
+        for proc in (analysis, relay):
+            os.killpg(proc.pid, signal.SIGINT)
+            proc.wait(timeout=20)
+        node.destroy_node()
+        rclpy.shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
