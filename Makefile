@@ -28,17 +28,24 @@ $(VENV)/.packages: $(VENV)/.requirements $(PACKAGE_FILES)
 	$(BIN)/pip install --quiet --no-deps --no-build-isolation --force-reinstall $(addprefix ./,$(PACKAGES))
 	touch $@
 
-# A short run of the paper's simulation (150 τ̃), recorded and reprocessed; then the sweeping
-# model into a bag, reprocessed the same way.
+# A short run of the paper's simulation (150 τ̃) through the live nodes: sim_node publishing,
+# analysis_node computing online, the recorder writing the bag; then the bag reprocessed; then
+# the sweeping model into a bag, reprocessed the same way. A private ROS domain on localhost.
 demo: setup
-	@set -e; out=$(RUNS)/demo-$$(date +%Y%m%d-%H%M%S); \
-	$(BIN)/filament-lab sim --preset paper --duration 150 --set record_every=1 --out $$out/sim_bag; \
+	@set -e; out=$(RUNS)/demo-$$(date +%Y%m%d-%H%M%S); mkdir -p $$out; \
+	export ROS_DOMAIN_ID=$$(( 120 + RANDOM % 80 )) ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST \
+		ROS_HOME=$$PWD/$$out/ros; \
+	$(BIN)/recorder --ros-args -p output:=$$out/sim_bag > $$out/recorder.log 2>&1 & rec=$$!; \
+	$(BIN)/analysis_node > $$out/analysis_node.log 2>&1 & ana=$$!; \
+	$(BIN)/sim_node --ros-args -p preset:=paper -p duration:=150.0 -p record_every:=1.0 \
+		-p wait_for_subscribers:=2; \
+	sleep 1; kill -INT $$ana $$rec; wait $$rec; wait $$ana || true; \
 	$(BIN)/filament-lab reprocess $$out/sim_bag --out $$out/sim_report; \
 	$(BIN)/filament-lab toy --L 100 --nt 800 --w 5 --sweeps 400 --seed 0 \
 		--out $$out/toy.csv --bag $$out/toy_bag; \
 	$(BIN)/filament-lab reprocess $$out/toy_bag --out $$out/toy_report; \
 	echo; echo "demo finished:"; \
-	echo "  bags:    $$out/sim_bag, $$out/toy_bag"; \
+	echo "  bags:    $$out/sim_bag (with /analysis/*), $$out/toy_bag"; \
 	echo "  reports: $$out/sim_report/report.html, $$out/toy_report/report.html"
 
 test: setup
