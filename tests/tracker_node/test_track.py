@@ -126,23 +126,26 @@ def test_worm_mode(cli, tmp_path):
         assert np.hypot(*(frame.beads[0] - true[0])) < np.hypot(*(frame.beads[0] - true[-1]))
 
 
-def test_self_touching_filament(cli, tmp_path):
-    """The chain curls until its head touches its tail (from frame 21 on): the skeleton closes
-    into a loop, and the midline still follows the body head first (ordered along the previous
-    frame's midline). Measured: within 0.25 width through frame 24; during longer contact the
-    hidden end drifts by about 0.03 width per frame (a known limitation, see the README)."""
-    truth = render(tmp_path / "curl.avi", n_frames=40, curl=True, n_bots=10)
+@pytest.mark.parametrize("n_frames", [40, 60])
+def test_self_touching_filament(cli, tmp_path, n_frames):
+    """The chain curls until its head touches its tail and stays touching for the last 40 % of
+    the video: the mask is then a closed ring that hides both ends. The midline follows the
+    body head first through every frame: the previous midline slid along itself by the
+    measured slide of the pattern of bots and gaps, snapped sideways onto the skeleton.
+    Measured: within 0.14 width for every frame of both videos (0.7 and 2.2 widths at the
+    end before the hidden ends were predicted)."""
+    truth = render(tmp_path / "curl.avi", n_frames=n_frames, curl=True, n_bots=10)
     config = {**truth.config, "n_beads": 10}
     (tmp_path / "curl.yaml").write_text(yaml.safe_dump(config))
     proc = cli("track", tmp_path / "curl.avi", "--config", tmp_path / "curl.yaml", "--out",
                tmp_path / "bag", "--quiet")
     assert proc.returncode == 0, proc.stderr
     frames = list(BagFrames(tmp_path / "bag"))
-    assert len(frames) >= 38
+    assert len(frames) >= n_frames - 2
+    errors = []
     for frame in frames:
         k = int(round(frame.stamp_ns * 20 / 1e9))
-        if k > 24:
-            continue
         true = _truth_m(truth, truth.beads_px[k])
-        assert np.hypot(*(frame.beads - true).T).mean() <= 0.25 * 0.045, k
+        errors.append(np.hypot(*(frame.beads - true).T).mean() / 0.045)
         assert np.hypot(*(frame.beads[0] - true[0])) < np.hypot(*(frame.beads[0] - true[-1]))
+    assert max(errors) <= 0.25, np.round(errors, 2)

@@ -19,18 +19,23 @@ _OFFSETS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)
 
 
 def midline(mask: np.ndarray, n_beads: int, *, close_px: int,
-            previous: np.ndarray | None = None) -> np.ndarray | None:
-    """Ordered midline (column, row) in pixels, shape (n_beads, 2); None if no filament.
+            previous: np.ndarray | None = None, advance_px: float = 0.0,
+            ) -> tuple[np.ndarray | None, bool]:
+    """Ordered midline (column, row) in pixels, shape (n_beads, 2), or None if no filament; and
+    whether the filament touched itself (the midline then follows the previous one).
 
     Only the bounding box of the mask (plus the closing's reach) is processed. When the
     filament touches itself its skeleton closes into a loop and the longest path covers only
-    part of it (shorter than 0.8 of the previous midline); then, given the ``previous`` one, the skeleton's pixels are ordered
-    by the arc length of their nearest point on it (at camera rates the filament moves little
-    between frames), which follows the body through the touching point.
+    part of it (shorter than 0.8 of the previous midline). Then, given the ``previous`` one,
+    the skeleton's pixels are ordered by the arc length of their nearest point on it,
+    which follows the body through the touching point. The previous midline is first moved
+    ``advance_px`` along itself (towards its first point when positive; an active filament
+    moves along its own contour), so that an end hidden in the contact keeps moving instead of
+    staying where it was last seen.
     """
     points = cv2.findNonZero(mask)
     if points is None:
-        return None
+        return None, False
     bx, by, bw, bh = cv2.boundingRect(points)
     pad = close_px + 2
     ox, oy = max(bx - pad, 0), max(by - pad, 0)
@@ -42,7 +47,7 @@ def midline(mask: np.ndarray, n_beads: int, *, close_px: int,
     count, labels, stats, _ = cv2.connectedComponentsWithStatsWithAlgorithm(
         mask, 8, cv2.CV_32S, cv2.CCL_BBDT)  # block-based: 3× the default here
     if count < 2:
-        return None
+        return None, False
     biggest = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
     x0, y0 = stats[biggest, cv2.CC_STAT_LEFT], stats[biggest, cv2.CC_STAT_TOP]
     w, h = stats[biggest, cv2.CC_STAT_WIDTH], stats[biggest, cv2.CC_STAT_HEIGHT]
@@ -50,18 +55,35 @@ def midline(mask: np.ndarray, n_beads: int, *, close_px: int,
     skeleton = skeletonize(blob)
     rows, cols = np.nonzero(skeleton)
     if len(rows) < 2:
-        return None
+        return None, False
     path = _longest_path(rows, cols, skeleton.shape)
     offset = np.array([x0 - 1 + ox, y0 - 1 + oy], dtype=np.float64)
     points = np.column_stack([cols[path], rows[path]]).astype(np.float64) + offset
-    if previous is not None and _length(points) < 0.8 * _length(previous):
+    touching = previous is not None and _length(points) < 0.8 * _length(previous)
+    if touching:
         every = np.column_stack([cols, rows]).astype(np.float64) + offset
-        points = _follow(every, previous)
-    return resample(points, n_beads)
+        points = _snap(advance(previous, advance_px), every)
+    return resample(points, n_beads), touching
 
 
 def _length(points: np.ndarray) -> float:
     return float(np.hypot(*np.diff(points, axis=0).T).sum())
+
+
+def _snap(guide: np.ndarray, pixels: np.ndarray) -> np.ndarray:
+    """The guide moved sideways (along its normals) onto the nearest skeleton pixels.
+
+    Where the body touches itself the skeleton cannot say where along it each part is, only
+    where the body lies across; so the guide keeps its length and its positions along the
+    body (predicted), and takes its sideways position from the image.
+    """
+    fine = resample(guide, 4 * len(guide))
+    tangent = np.gradient(fine, axis=0)
+    tangent /= np.maximum(np.hypot(*tangent.T), 1e-12)[:, None]
+    normal = np.column_stack([-tangent[:, 1], tangent[:, 0]])
+    nearest = pixels[cKDTree(pixels).query(fine)[1]]
+    offset = ((nearest - fine) * normal).sum(axis=1)
+    return fine + offset[:, None] * normal
 
 
 def _follow(pixels: np.ndarray, previous: np.ndarray) -> np.ndarray:
@@ -75,6 +97,34 @@ def _follow(pixels: np.ndarray, previous: np.ndarray) -> np.ndarray:
     keys = nearest[order]
     edges = np.concatenate([[0], np.nonzero(np.diff(keys))[0] + 1, [len(keys)]])
     return np.array([ordered[a:b].mean(axis=0) for a, b in zip(edges[:-1], edges[1:])])
+
+
+def advance(points: np.ndarray, delta_px: float) -> np.ndarray:
+    """A polyline slid ``delta_px`` along itself: towards its first point when positive.
+
+    The leading end continues as an arc of the curvature of its last few segments; the
+    trailing end is cut by the same length, so the length is kept.
+    """
+    if delta_px < 0:
+        return advance(points[::-1], -delta_px)[::-1]
+    n = len(points)
+    line = resample(points, max(4 * n, 16))
+    step = _length(line) / (len(line) - 1)
+    if delta_px == 0 or step == 0:
+        return points
+    forward = line[:-1] - line[1:]  # segment directions towards the first point
+    heading = np.unwrap(np.arctan2(forward[:, 1], forward[:, 0]))
+    k = min(4, len(heading) - 1)
+    turn = (heading[0] - heading[k]) / k  # rad per step, continuing the end's curvature
+    steps = int(np.ceil(delta_px / step))
+    angles = heading[0] + turn * np.arange(1, steps + 1)
+    ahead = line[0] + np.cumsum(step * np.column_stack([np.cos(angles), np.sin(angles)]), axis=0)
+    full = np.vstack([ahead[::-1], line])
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(full, axis=0).T))])
+    start = steps * step - delta_px
+    target = np.linspace(start, start + _length(line), n)
+    return np.column_stack([np.interp(target, arc, full[:, 0]),
+                            np.interp(target, arc, full[:, 1])])
 
 
 def _longest_path(rows: np.ndarray, cols: np.ndarray, shape: tuple[int, int]) -> np.ndarray:

@@ -23,7 +23,7 @@ from bags.writer import BagWriter, refuse_existing
 
 from .arena import ArenaNotFound, Calibration, find_arena
 from .config import TrackConfig
-from .midline import midline
+from .midline import midline, resample
 from .segment import hsv_mask, to_hsv, tracer_centres
 
 HOLD_FRAMES = 200
@@ -63,6 +63,9 @@ class FrameTracker:
         width_px = config.bead_diameter_m / calibration.metres_per_px
         self.close_px = max(int(round(config.gap_close * width_px)), 1)
         self._previous: np.ndarray | None = None
+        self._advance_px = 0.0
+        self._chain: np.ndarray | None = None
+        self.width_px = width_px
 
     def detect(self, frame_bgr: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
         """Tracer centres and the oriented midline, both in pixels (midline None if unseen)."""
@@ -72,8 +75,17 @@ class FrameTracker:
         tracers = tracer_centres(hsv_mask(hsv, cfg.tracer_hsv, inside=self.inside),
                                  self.tracer_area_px) + self._offset
         previous = None if self._previous is None else self._previous - self._offset
-        line = midline(hsv_mask(hsv, cfg.chain_hsv, inside=self.inside), cfg.n_beads,
-                       close_px=self.close_px, previous=previous)
+        chain = hsv_mask(hsv, cfg.chain_hsv, inside=self.inside)
+        advance_px = self._advance_px
+        if previous is not None and self._chain is not None:
+            # The pattern of bots and gaps along the body shows how far it slid (robots);
+            # a uniform body (a worm) shows nothing, and the last speed is kept.
+            seen = slide_along(self._chain, chain, previous, max_px=0.5 * self.width_px)
+            if seen is not None:
+                advance_px = seen
+        self._chain = chain
+        line, touching = midline(chain, cfg.n_beads, close_px=self.close_px, previous=previous,
+                                 advance_px=advance_px)
         if line is not None:
             line = line + self._offset
         if line is not None and self._previous is not None:
@@ -82,8 +94,61 @@ class FrameTracker:
             if flipped < same:
                 line = line[::-1]
         if line is not None:
+            if self._previous is not None:
+                # While it touches itself the hidden end is predicted: keep the last speed.
+                self._advance_px = 0.5 * self._advance_px + 0.5 * along_contour(self._previous,
+                                                                                line)
             self._previous = line
         return tracers, line
+
+
+def slide_along(before: np.ndarray, after: np.ndarray, line: np.ndarray, *,
+                max_px: float) -> float | None:
+    """How far the body slid along ``line`` between two masks (px, towards its first point),
+    from the cross-correlation of the masks sampled along it; None without a clear pattern.
+
+    Only shifts up to ``max_px`` are considered (half a bot: the pattern of bots repeats).
+    """
+    guide = resample(line, max(int(_polyline_length(line)), 8))
+    xs = np.clip(np.round(guide[:, 0]).astype(int), 0, before.shape[1] - 1)
+    ys = np.clip(np.round(guide[:, 1]).astype(int), 0, before.shape[0] - 1)
+    f = before[ys, xs].astype(np.float64)
+    g = after[ys, xs].astype(np.float64)
+    for profile in (f, g):  # a pattern: at least a few samples on and off the mask
+        on = int((profile > 0).sum())
+        if min(on, len(profile) - on) < 3:
+            return None
+    f, g = f - f.mean(), g - g.mean()
+    n = len(f)
+    reach = int(min(max_px, n // 4))
+    lags = np.arange(-reach, reach + 1)
+    corr = np.array([np.dot(g[max(0, -t): n - max(0, t)], f[max(0, t): n - max(0, -t)])
+                     for t in lags]) / (np.sqrt((f * f).sum() * (g * g).sum()) or 1.0)
+    best = int(np.argmax(corr))
+    if corr[best] < 0.5 or best in (0, len(lags) - 1):
+        return None
+    a, b, c = corr[best - 1 : best + 2]
+    peak = lags[best] + (0.5 * (a - c) / (a - 2 * b + c) if a - 2 * b + c < 0 else 0.0)
+    step = _polyline_length(line) / (len(guide) - 1)
+    return float(peak * step)
+
+
+def _polyline_length(points: np.ndarray) -> float:
+    return float(np.hypot(*np.diff(points, axis=0).T).sum())
+
+
+def along_contour(before: np.ndarray, after: np.ndarray) -> float:
+    """Mean displacement of interior points along the midline's tangent, towards its first
+    point (px): how far the body slid along itself between two frames."""
+    if len(before) < 3:
+        return 0.0
+    tangent = before[:-2] - before[2:]
+    norm = np.hypot(*tangent.T)
+    ok = norm > 0
+    if not ok.any():
+        return 0.0
+    moved = ((after[1:-1] - before[1:-1]) * tangent).sum(axis=1)
+    return float(np.mean(moved[ok] / norm[ok]))
 
 
 def frames_of(video: Path) -> tuple[cv2.VideoCapture, float, int]:
