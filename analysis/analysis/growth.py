@@ -13,7 +13,7 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import OptimizeWarning, curve_fit
+from scipy.optimize import OptimizeWarning, curve_fit, minimize_scalar
 
 
 def saturating(t: np.ndarray, s_l: float, k_eff: float) -> np.ndarray:
@@ -47,15 +47,28 @@ class GrowthFit:
         return saturating(t, self.s_L, self.k_eff)
 
 
+def _saturating_jacobian(t: np.ndarray, s_l: float, k_eff: float) -> np.ndarray:
+    decay = np.exp(-k_eff * t)
+    return np.column_stack([1.0 - decay, s_l * t * decay])
+
+
 def fit_growth(t_s: np.ndarray, mean_size: np.ndarray) -> GrowthFit | None:
-    """Fit the saturating exponential to a ⟨s⟩(t) time series.
+    """Least-squares fit of the saturating exponential to a ⟨s⟩(t) time series.
+
+    For a given k_eff the best s_L is linear, s_L(k) = Σ y·u / Σ u² with y = ⟨s⟩ − 1 and
+    u = 1 − e^(−k t), so the fit is a one-dimensional bounded minimisation over log k_eff
+    (scipy's ``minimize_scalar``, "variable projection"): the same optimum as a
+    two-parameter least squares, in a few ms for thousands of points, and it cannot run away.
+    Standard errors come from the Jacobian at the optimum, as in ``curve_fit``.
 
     Args:
         t_s: Times (s), shape (n,).
         mean_size: ⟨s⟩ at those times, shape (n,); NaN entries are skipped.
 
     Returns:
-        The fit, or None when the series is too short, flat, or the fit does not converge.
+        The fit, or None when the series is too short or flat, or has not begun to saturate:
+        the best k_eff lies at the edge of the searched range (10⁻⁴ to 10⁴ per run length), or
+        the standard error of s_L exceeds s_L.
     """
     t = np.asarray(t_s, dtype=np.float64)
     s = np.asarray(mean_size, dtype=np.float64)
@@ -63,24 +76,40 @@ def fit_growth(t_s: np.ndarray, mean_size: np.ndarray) -> GrowthFit | None:
     t, s = t[keep], s[keep]
     if len(t) < 4 or t[-1] <= t[0] or np.ptp(s) == 0:
         return None
-    tail = s[int(0.8 * len(s)) :].mean()
-    s_l0 = max(tail - 1.0, 1e-6)
-    rise = np.nonzero(s - 1.0 >= (1 - np.exp(-1)) * s_l0)[0]
-    t63 = t[rise[0]] if len(rise) and t[rise[0]] > 0 else (t[-1] - t[0]) / 5
+    y = s - 1.0
+    span = float(t[-1])
+
+    def s_l_of(k: float) -> tuple[float, np.ndarray]:
+        u = -np.expm1(-k * t)
+        uu = float(np.dot(u, u))
+        return (max(float(np.dot(y, u)) / uu, 0.0) if uu > 0 else 0.0), u
+
+    def residual(log_k: float) -> float:
+        s_l, u = s_l_of(np.exp(log_k))
+        r = y - s_l * u
+        return float(np.dot(r, r))
+
+    lo, hi = np.log(1e-4 / span), np.log(1e4 / span)
+    grid = np.linspace(lo, hi, 41)
+    best = int(np.argmin([residual(g) for g in grid]))
+    if best in (0, len(grid) - 1):
+        return None
+    found = minimize_scalar(residual, bounds=(grid[best - 1], grid[best + 1]), method="bounded",
+                            options={"xatol": 1e-10})
+    k = float(np.exp(found.x))
+    s_l, _ = s_l_of(k)
+    if not s_l > 0:
+        return None
+    jac = _saturating_jacobian(t, s_l, k)
+    dof = max(len(t) - 2, 1)
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", OptimizeWarning)
-            popt, pcov = curve_fit(
-                saturating, t, s, p0=(s_l0, 1.0 / t63), bounds=([0, 0], [np.inf, np.inf]),
-                maxfev=20000,
-            )
-    except (RuntimeError, ValueError):
+        cov = np.linalg.inv(jac.T @ jac) * (found.fun / dof)
+    except np.linalg.LinAlgError:
         return None
-    err = np.sqrt(np.diag(pcov))
-    if not (np.all(np.isfinite(popt)) and popt[1] > 0):
+    err = np.sqrt(np.abs(np.diag(cov)))
+    if not err[0] < s_l:  # not constrained: the series has not begun to saturate
         return None
-    return GrowthFit(s_L=float(popt[0]), s_L_err=float(err[0]), k_eff=float(popt[1]),
-                     k_eff_err=float(err[1]))
+    return GrowthFit(s_L=s_l, s_L_err=float(err[0]), k_eff=k, k_eff_err=float(err[1]))
 
 
 def smoluchowski(t: np.ndarray, n: int, n_tot: float, tau: float, t0: float = 0.0) -> np.ndarray:

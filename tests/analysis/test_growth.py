@@ -39,3 +39,24 @@ def test_smoluchowski_fit_recovers_tau():
     assert fit.tau_s == pytest.approx(2.0, rel=0.05)
     assert fit.n_tot == pytest.approx(600.0, rel=0.08)
     assert fit_smoluchowski(t[:3], noisy[:3]) is None
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_growth_fit_equals_scipy_curve_fit(seed):
+    """The one-dimensional (variable projection) fit reaches curve_fit's optimum and errors."""
+    from scipy.optimize import curve_fit
+
+    rng = np.random.default_rng(seed)
+    t = np.linspace(0, 500, 2000)
+    s = saturating(t, 3.0 + seed, 0.004 * (seed + 1)) + rng.normal(0, 0.2, t.size)
+    fit = fit_growth(t, s)
+    popt, pcov = curve_fit(saturating, t, s, p0=(2.0, 0.01))
+    assert (fit.s_L, fit.k_eff) == pytest.approx(tuple(popt), rel=1e-6)
+    assert (fit.s_L_err, fit.k_eff_err) == pytest.approx(tuple(np.sqrt(np.diag(pcov))),
+                                                         rel=1e-3)
+
+
+def test_a_series_that_has_not_begun_to_saturate_has_no_fit():
+    rng = np.random.default_rng(1)
+    t = np.linspace(0, 2000, 4096)
+    assert fit_growth(t, 1 + 5e-4 * t + rng.normal(0, 0.02, t.size)) is None
