@@ -117,3 +117,46 @@ def test_summary_and_markers(tmp_path):
     colours = [(c.r, c.g, c.b) for c in by_ns["tracers"].colors]
     assert colours[0] == colours[1] != colours[2] and colours[2] == colours[3]
     assert all(m.header.frame_id == "arena" for m in by_ns.values())
+
+
+def test_use_sim_time_paces_the_refresh_by_clock(tmp_path):
+    """With use_sim_time the periodic results follow /clock: five simulated seconds give about
+    five summaries however long they take on the wall, and none come while /clock stands."""
+    from geometry_msgs.msg import PoseArray
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from rosgraph_msgs.msg import Clock
+    from std_msgs.msg import String
+
+    reliable = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+    summaries = []
+    with Graph(tmp_path) as graph:
+        node = graph.listener()
+        chain = node.create_publisher(PoseArray, "/chain", reliable)
+        tracers = node.create_publisher(PoseArray, "/tracers", reliable)
+        clock = node.create_publisher(Clock, "/clock", reliable)
+        arena = node.create_publisher(String, "/arena", QoSProfile(
+            depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
+            reliability=ReliabilityPolicy.RELIABLE))
+        node.create_subscription(String, "/analysis/summary",
+                                 lambda m: summaries.append(json.loads(m.data)), 10)
+        arena.publish(String(data=ARENA.to_json()))
+        graph.start("analysis", "analysis_node", use_sim_time=True, reliable=True,
+                    refresh_period_s=1.0)
+        assert graph.spin_until(lambda: chain.get_subscription_count() > 0
+                                and clock.get_subscription_count() > 0, 30)
+        graph.spin(0.5)
+        for k in range(51):  # 5 s of simulated time in about 1.5 s of wall time
+            t = k * 10**8
+            msg = Clock()
+            msg.clock.sec, msg.clock.nanosec = divmod(t, 10**9)
+            clock.publish(msg)
+            chain.publish(cdr.serialize_pose_array(t, BEADS + [0.01 * k, 0.0]))
+            tracers.publish(cdr.serialize_pose_array(t, TRACERS))
+            graph.spin(0.03)
+        graph.spin(0.5)
+        during = len(summaries)
+        graph.spin(3.0)  # the clock stands still: no refresh
+        after = len(summaries)
+        graph.stop("analysis")
+    assert 3 <= during <= 6, during
+    assert after == during
