@@ -96,7 +96,6 @@ def main() -> int:
     pub_arena = node.create_publisher(String, "/arena", QoSProfile(
         depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
         reliability=ReliabilityPolicy.RELIABLE))
-    sent: dict[int, float] = {}
     back: list[float] = []
     relayed: list[float] = []
     node.create_subscription(Float64, "/analysis/mean_cluster_size",
@@ -111,8 +110,6 @@ def main() -> int:
         while time.perf_counter() < end:
             executor.spin_once(timeout_sec=0.001)
 
-    encoded = [(cdr.serialize_pose_array(0, b, chain_yaw(b)), cdr.serialize_pose_array(0, t))
-               for b, t in pool]
     print(f"frames: N = {len(pool[0][0])}, N_t = {len(pool[0][1])}")
     pub_arena.publish(String(data=arena_json))
     deadline = time.monotonic() + 30

@@ -8,9 +8,7 @@ accepted by its node; the Foxglove layout plots topics that exist.
 import ast
 import json
 import subprocess
-import time
 from importlib.metadata import entry_points
-from pathlib import Path
 
 import pytest
 import yaml

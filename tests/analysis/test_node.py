@@ -1,7 +1,6 @@
 """analysis_node on bad input: each kind logged once, frames held for a late /arena, no crash."""
 
 import json
-import time
 
 import numpy as np
 import pytest
@@ -10,6 +9,9 @@ from bags.contract import Arena
 from ros_graph import Graph
 
 pytest.importorskip("rclpy")
+from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402 - after the skip
+
+RELIABLE = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
 
 ARENA = Arena(system="robot", arena_diameter_m=1.2, tracer_diameter_m=0.02, n_tracers=4,
               bead_diameter_m=0.045, n_beads=3, contour_length_m=0.09)
@@ -17,22 +19,28 @@ TRACERS = np.array([[0.0, 0.0], [0.02, 0.0], [0.3, 0.3], [-0.3, 0.1]])  # one pa
 BEADS = np.array([[0.1, -0.2], [0.055, -0.2], [0.01, -0.2]])
 
 
-def test_bad_input_is_logged_once_and_never_fatal(tmp_path):
+def _source(graph):
+    """The listener node with publishers of /chain, /tracers (reliable) and /arena (latched)."""
     from geometry_msgs.msg import PoseArray
-    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from rclpy.qos import DurabilityPolicy
+    from std_msgs.msg import String
+
+    node = graph.listener()
+    arena = node.create_publisher(String, "/arena", QoSProfile(
+        depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
+        reliability=ReliabilityPolicy.RELIABLE))
+    return (node, node.create_publisher(PoseArray, "/chain", RELIABLE),
+            node.create_publisher(PoseArray, "/tracers", RELIABLE), arena)
+
+
+def test_bad_input_is_logged_once_and_never_fatal(tmp_path):
     from std_msgs.msg import Float64, String
 
-    reliable = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
     sizes = []
     with Graph(tmp_path) as graph:
-        node = graph.listener()
-        chain = node.create_publisher(PoseArray, "/chain", reliable)
-        tracers = node.create_publisher(PoseArray, "/tracers", reliable)
-        arena = node.create_publisher(String, "/arena", QoSProfile(
-            depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
-            reliability=ReliabilityPolicy.RELIABLE))
+        node, chain, tracers, arena = _source(graph)
         node.create_subscription(Float64, "/analysis/mean_cluster_size",
-                                 lambda m: sizes.append(m.data), reliable)
+                                 lambda m: sizes.append(m.data), RELIABLE)
         graph.start("analysis", "analysis_node", reliable=True)
         assert graph.spin_until(lambda: chain.get_subscription_count() > 0
                                 and node.count_publishers("/analysis/mean_cluster_size"), 30)
@@ -74,26 +82,18 @@ def test_bad_input_is_logged_once_and_never_fatal(tmp_path):
 
 
 def test_summary_and_markers(tmp_path):
-    from geometry_msgs.msg import PoseArray
-    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from std_msgs.msg import Float64MultiArray, String
     from visualization_msgs.msg import MarkerArray
 
-    reliable = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
     got = {"summary": [], "markers": [], "histogram": []}
     with Graph(tmp_path) as graph:
-        node = graph.listener()
-        chain = node.create_publisher(PoseArray, "/chain", reliable)
-        tracers = node.create_publisher(PoseArray, "/tracers", reliable)
-        arena = node.create_publisher(String, "/arena", QoSProfile(
-            depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
-            reliability=ReliabilityPolicy.RELIABLE))
+        node, chain, tracers, arena = _source(graph)
         node.create_subscription(String, "/analysis/summary",
                                  lambda m: got["summary"].append(json.loads(m.data)), 10)
         node.create_subscription(MarkerArray, "/analysis/markers",
                                  lambda m: got["markers"].append(m), 10)
         node.create_subscription(Float64MultiArray, "/analysis/cluster_size_histogram",
-                                 lambda m: got["histogram"].append(list(m.data)), reliable)
+                                 lambda m: got["histogram"].append(list(m.data)), RELIABLE)
         arena.publish(String(data=ARENA.to_json()))
         graph.start("analysis", "analysis_node", reliable=True, refresh_period_s=0.2,
                     marker_period_s=0.1)
@@ -122,21 +122,13 @@ def test_summary_and_markers(tmp_path):
 def test_use_sim_time_paces_the_refresh_by_clock(tmp_path):
     """With use_sim_time the periodic results follow /clock: five simulated seconds give about
     five summaries however long they take on the wall, and none come while /clock stands."""
-    from geometry_msgs.msg import PoseArray
-    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from rosgraph_msgs.msg import Clock
     from std_msgs.msg import String
 
-    reliable = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
     summaries = []
     with Graph(tmp_path) as graph:
-        node = graph.listener()
-        chain = node.create_publisher(PoseArray, "/chain", reliable)
-        tracers = node.create_publisher(PoseArray, "/tracers", reliable)
-        clock = node.create_publisher(Clock, "/clock", reliable)
-        arena = node.create_publisher(String, "/arena", QoSProfile(
-            depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
-            reliability=ReliabilityPolicy.RELIABLE))
+        node, chain, tracers, arena = _source(graph)
+        clock = node.create_publisher(Clock, "/clock", RELIABLE)
         node.create_subscription(String, "/analysis/summary",
                                  lambda m: summaries.append(json.loads(m.data)), 10)
         arena.publish(String(data=ARENA.to_json()))
