@@ -9,7 +9,9 @@ A thin adapter over :class:`tracker_node.video.FrameTracker`. Parameters:
 A source that fails (a camera unplugged, a stream dropped, a file at its end) is reopened with
 exponential back-off up to ``reconnect_max_s``; the node keeps running and logs each loss and
 recovery once. /arena is published transient-local when the arena circle is first found.
-Messages are serialised by rosbags (the same CDR as rclpy) and published as bytes.
+/chain and /tracers are published reliable (every subscriber matches; a recorder loses nothing),
+encoded by :func:`bags.cdr.serialize_pose_array` and published as bytes; the annotated image
+is sensor data.
 """
 
 from __future__ import annotations
@@ -19,14 +21,12 @@ import time
 
 import cv2
 import numpy as np
-import rclpy
-from bags import cdr
+from bags import cdr, rosnode
 from bags.contract import ARENA_TOPIC, CHAIN_TOPIC, TRACERS_TOPIC, Arena
 from bags.writer import chain_yaw
 from geometry_msgs.msg import PoseArray
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data
+from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import Image
 from std_msgs.msg import String
 
@@ -56,11 +56,9 @@ class TrackerNode(Node):
         self.source = str(self.get_parameter("source").value)
         self.annotate = bool(self.get_parameter("annotate").value)
         self.backoff_max = float(self.get_parameter("reconnect_max_s").value)
-        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self.pub_chain = self.create_publisher(PoseArray, CHAIN_TOPIC, qos_profile_sensor_data)
-        self.pub_tracers = self.create_publisher(PoseArray, TRACERS_TOPIC,
-                                                 qos_profile_sensor_data)
-        self.pub_arena = self.create_publisher(String, ARENA_TOPIC, latched)
+        self.pub_chain = self.create_publisher(PoseArray, CHAIN_TOPIC, rosnode.FRAMES_OUT)
+        self.pub_tracers = self.create_publisher(PoseArray, TRACERS_TOPIC, rosnode.FRAMES_OUT)
+        self.pub_arena = self.create_publisher(String, ARENA_TOPIC, rosnode.LATCHED)
         self.pub_image = self.create_publisher(Image, IMAGE_TOPIC, qos_profile_sensor_data)
         self.capture: cv2.VideoCapture | None = None
         self.tracker: FrameTracker | None = None
@@ -172,22 +170,8 @@ def _annotated(frame: np.ndarray, tracers_px: np.ndarray, line_px, stamp: int) -
 
 
 def main(args: list[str] | None = None) -> int:
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = TrackerNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except Exception as err:  # noqa: BLE001 - one clear line for bad parameters or config
-        print(f"tracker_node: error: {err}", file=sys.stderr)
-        return 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        if rclpy.ok():
-            rclpy.shutdown()
-    return 0
+    """Console script and ``ros2 run tracker_node tracker_node``."""
+    return rosnode.run("tracker_node", TrackerNode, args)
 
 
 if __name__ == "__main__":
