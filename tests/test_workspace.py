@@ -73,3 +73,10 @@ def test_venv_is_an_ament_prefix():
     for exe in [e for exes in EXECUTABLES.values() for e in exes]:
         assert (BIN / exe).is_file(), exe
     assert (prefix / "share/filament_lab_bringup/launch/sim.launch.py").is_file()
+
+
+def test_ci_runs_make_test_and_make_test_runs_pytest():
+    """A Makefile edit once dropped the test target and `make test` still exited 0."""
+    assert "make test" in (ROOT / ".ci" / "run").read_text()
+    dry = subprocess.run(["make", "-n", "test"], cwd=ROOT, capture_output=True, text=True)
+    assert dry.returncode == 0 and "-m pytest" in dry.stdout, dry.stdout + dry.stderr
