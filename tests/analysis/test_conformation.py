@@ -39,3 +39,18 @@ def test_worm_like_chains_of_known_lp(lp):
     assert tc.lp_m == pytest.approx(lp, rel=0.08)
     assert tc.lp_kappa_m == pytest.approx(tc.lp_m / 2)
     assert tc.n_frames == 400
+
+
+@pytest.mark.parametrize("lp", [0.3, 2.0, 15.0])
+def test_decay_length_fit_equals_curve_fit(lp):
+    from analysis.conformation import fit_decay_length
+    from scipy.optimize import curve_fit
+
+    rng = np.random.default_rng(int(lp * 10))
+    s = np.arange(1, 30) * 0.5
+    c = np.exp(-s / lp) + rng.normal(0, 0.01, s.size)
+    keep = np.arange(len(c)) < (np.nonzero(c <= 0)[0][0] if (c <= 0).any() else len(c))
+    s, c = s[keep], c[keep]
+    (expected,), _ = curve_fit(lambda x, l: np.exp(-x / l), s, c, p0=(lp,))
+    assert fit_decay_length(s, c, guess=-s[-1] / np.log(c[-1])) == pytest.approx(expected,
+                                                                                  rel=1e-6)

@@ -48,7 +48,9 @@ def test_recorded_online_analysis_equals_reprocess(live, reference, tmp_path):
         online = [m.data for m in topics[f"/analysis/{name}"]]
         np.testing.assert_allclose(online, [float(r[name]) for r in rows], rtol=1e-8)
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    # ℓ_p is a fit: the recording keeps the value of the code that recorded it, equal to
+    # today's within fit tolerance.
     assert topics["/analysis/persistence_length_m"][-1].data == pytest.approx(summary["lp_m"],
-                                                                              rel=1e-9)
+                                                                              rel=1e-6)
     assert topics["/analysis/t_star_s"][-1].data == pytest.approx(summary["t_star"], rel=1e-9)
     assert json.loads(topics["/analysis/summary"][-1].data)["n_frames"] == 41
