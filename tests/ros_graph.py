@@ -114,6 +114,16 @@ class Graph:
             self.spin(0.05)
         return done()
 
+    def wait_for_subscribers(self, topics: list[str], count: int = 1, *,
+                             timeout: float = 30, settle: float = 1.0) -> bool:
+        """Spin until every topic has ``count`` subscribers in the graph, then ``settle`` s
+        more (a subscription seen in the graph is matched by publishers a moment later)."""
+        node = self.listener()
+        ok = self.spin_until(lambda: all(node.count_subscribers(t) >= count for t in topics),
+                             timeout)
+        self.spin(settle)
+        return ok
+
     def close(self) -> None:
         """Stop everything still running and shut the listener down."""
         for name, proc in self.procs.items():

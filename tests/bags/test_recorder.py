@@ -32,9 +32,10 @@ def test_sim_analysis_recorder_equals_offline_reprocess(tmp_path):
     bag = tmp_path / "live"
     with Graph(tmp_path) as graph:
         graph.start("recorder", "recorder", output=bag, discovery_period_s=0.2)
-        graph.start("analysis", "analysis_node", reliable=True, queue_depth=1000, refresh_period_s=0.3,
-                    window_frames=100000, max_W_windows=100000)
-        time.sleep(2.0)
+        graph.start("analysis", "analysis_node", reliable=True, queue_depth=1000,
+                    refresh_period_s=0.3, window_frames=100000, max_W_windows=100000)
+        assert graph.wait_for_subscribers([f"/analysis/{n}" for n in (
+            "mean_cluster_size", "n_clusters", "mean_radius_m", "persistence_length_m")])
         graph.start("sim", "sim_node", **SIM)
         assert graph.wait("sim", timeout=120) == 0, graph.log("sim")
         time.sleep(1.5)

@@ -23,12 +23,13 @@ def test_analysis_of_a_replay_equals_reprocess(tmp_path, reference, bag):
 
     recorded = tmp_path / "analysis_bag"
     with Graph(tmp_path) as graph:
+        wanted = [f"/analysis/{n}" for n in (*SCALARS, "persistence_length_m", "sweep_width_m",
+                                              "t_star_s", "summary")]
         graph.start("recorder", "recorder", output=recorded, discovery_period_s=0.2,
-                    topics=[f"/analysis/{n}" for n in (*SCALARS, "persistence_length_m",
-                                                       "sweep_width_m", "t_star_s", "summary")])
+                    topics=wanted)
         graph.start("analysis", "analysis_node", reliable=True, queue_depth=1000,
                     refresh_period_s=0.2, window_frames=100000, max_W_windows=100000)
-        time.sleep(2.0)
+        assert graph.wait_for_subscribers(wanted), graph.log("recorder")
         graph.start("replay", "replay", bag=reference / bag, rate=8.0, wait_for_subscribers=1)
         assert graph.wait("replay", timeout=60) == 0, graph.log("replay")
         time.sleep(1.5)
