@@ -168,9 +168,12 @@ def main() -> int:
                 best = rate
             elif first_drop is None:
                 first_drop = rate
-        print(f"highest rate sustained with nothing dropped: {best:.0f} frames/s "
-              f"({best / args.latency_hz:.0f}× the {args.latency_hz:g} Hz of the latency run)"
-              + (f"; drops from {first_drop:.0f} frames/s" if first_drop else ""))
+        if best is None:
+            print("every rate tried dropped frames")
+        else:
+            print(f"highest rate sustained with nothing dropped: {best:.0f} frames/s "
+                  f"({best / args.latency_hz:.0f}× the {args.latency_hz:g} Hz of the latency "
+                  "run)" + (f"; drops from {first_drop:.0f} frames/s" if first_drop else ""))
     finally:
         for proc in (analysis, relay):
             os.killpg(proc.pid, signal.SIGINT)
