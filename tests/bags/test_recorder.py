@@ -73,7 +73,17 @@ def test_signals_close_the_bag(tmp_path, sig):
         graph.start("recorder", "recorder", output=bag, topics=["/chain", "/tracers", "/arena"])
         graph.start("sim", "sim_node", **{**SIM, "duration": 0.0, "wait_for_subscribers": 1,
                                           "real_time_factor": 2.0})
-        time.sleep(4.0)
+        node = graph.listener()
+        # The graph: both nodes, and the contract topics with their types.
+        contract = {"/chain", "/tracers", "/arena", "/clock"}
+        assert graph.spin_until(lambda: {"sim_node", "recorder"} <= set(node.get_node_names())
+                                and contract <= set(dict(node.get_topic_names_and_types())),
+                                30), node.get_node_names()
+        topics = dict(node.get_topic_names_and_types())
+        assert topics["/chain"] == topics["/tracers"] == ["geometry_msgs/msg/PoseArray"]
+        assert topics["/arena"] == ["std_msgs/msg/String"]
+        assert topics["/clock"] == ["rosgraph_msgs/msg/Clock"]
+        graph.spin(3.0)
         assert graph.stop("recorder", sig) == 0, graph.log("recorder")
         graph.stop("sim")
     types, msgs = _read(bag)  # rosbags needs the footer, index and metadata.yaml
