@@ -134,7 +134,8 @@ class AnalysisNode(Node):
         try:
             stamp, frame_id, xy = cdr.pose_array_xy(data)
         except ContractError as err:
-            self._warn_once("malformed", f"ignoring an undecodable /chain or /tracers message: {err}")
+            self._warn_once("malformed",
+                            f"ignoring an undecodable /chain or /tracers message: {err}")
             return None
         if frame_id != FRAME_ID:
             self._warn_once("frame_id", f"frame_id {frame_id!r} is not {FRAME_ID!r}; "
@@ -205,7 +206,8 @@ class AnalysisNode(Node):
         self.pub_summary.publish(String(data=json.dumps(summary)))
 
     def _publish_markers(self) -> None:
-        if self.pipeline is None or self.latest is None or not self.pub_markers.get_subscription_count():
+        if (self.pipeline is None or self.latest is None
+                or not self.pub_markers.get_subscription_count()):
             return
         self.pub_markers.publish(markers(self.pipeline, self.latest))
 

@@ -48,7 +48,8 @@ def _header(stamp_ns: int, frame_id: str) -> Any:
 def serialize_pose_array(
     stamp_ns: int, xy_m: np.ndarray, yaw_rad: np.ndarray | None = None, *, frame_id: str = FRAME_ID
 ) -> bytes:
-    """CDR bytes of a PoseArray with planar positions and yaw, built from numpy (no per-pose objects).
+    """CDR bytes of a PoseArray with planar positions and yaw, built with numpy (no per-pose
+    objects).
 
     The inverse of :func:`pose_array_xy`; tests/bags/test_cdr.py checks the bytes equal
     rosbags' (:func:`serialize_pose_array_rosbags`) for every message of the reference bags.

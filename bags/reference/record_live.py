@@ -1,4 +1,4 @@
-"""Record the live reference bag ``live/``: sim_node → analysis_node, both recorded by the recorder.
+"""Record the live reference bag ``live/``: sim_node → analysis_node, both recorded.
 
 Run ``.venv/bin/python bags/reference/record_live.py`` (``--force`` to replace it). The nodes run
 as real processes on a private ROS domain on localhost: 4 τ̃ of the paper's system with
