@@ -26,6 +26,24 @@ SIM = ["preset:=paper", "n_tracers:=150", "duration:=4.0", "record_every:=0.1", 
        "wait_for_subscribers:=2"]
 
 
+def _wait_for_recorder(env: dict[str, str], topics: list[str], timeout_s: float = 30) -> None:
+    """Until the recorder's subscriptions to ``topics`` are in the graph (plus a second for the
+    publishers to match them): otherwise the first frames' analysis could go unrecorded."""
+    import rclpy
+
+    os.environ.update(ROS_DOMAIN_ID=env["ROS_DOMAIN_ID"],
+                      ROS_AUTOMATIC_DISCOVERY_RANGE=env["ROS_AUTOMATIC_DISCOVERY_RANGE"])
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node("record_live_probe", context=context)
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline and not all(node.count_subscribers(t) for t in topics):
+        time.sleep(0.1)
+    time.sleep(1.0)
+    node.destroy_node()
+    context.try_shutdown()
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=HERE / "live", help="bag directory")
@@ -46,7 +64,8 @@ def main(argv: list[str] | None = None) -> int:
     analysis = start("analysis_node", ["reliable:=true", "queue_depth:=1000",
                                        "refresh_period_s:=0.3", "window_frames:=100000",
                                        "max_W_windows:=100000"])
-    time.sleep(2.0)
+    _wait_for_recorder(env, [f"/analysis/{n}" for n in ("mean_cluster_size", "n_clusters",
+                                                         "mean_radius_m")])
     sim = start("sim_node", SIM)
     status = sim.wait(timeout=300)
     time.sleep(1.5)
