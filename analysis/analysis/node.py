@@ -94,6 +94,7 @@ class AnalysisNode(Node):
         self.held: deque[Frame] = deque(maxlen=self.max_held)
         self.latest: Frame | None = None
         self.last_count: int | None = None
+        self.last_stamp_ns: int | None = None
         self.refreshed_at = -1
         self.warned: set[str] = set()
         self.processing_ms: deque[float] = deque(maxlen=2000)
@@ -117,13 +118,18 @@ class AnalysisNode(Node):
             return
         if self.pipeline is not None:
             self.get_logger().info("a new /arena: starting a new analysis")
+        self._restart(arena)
+        held, self.held = list(self.held), deque(maxlen=self.max_held)
+        for frame in held:
+            self._analyse(frame)
+
+    def _restart(self, arena: Arena) -> None:
         self.pipeline = Pipeline(arena, link_factor=self.link_factor,
                                  window_frames=self.window_frames,
                                  max_W_windows=self.max_W_windows, max_rows=self.max_rows)
         self.last_count = None
-        held, self.held = list(self.held), deque(maxlen=self.max_held)
-        for frame in held:
-            self._analyse(frame)
+        self.last_stamp_ns: int | None = None
+        self.refreshed_at = -1
 
     def _check_arena(self) -> None:
         if self.pipeline is None and (self.held or self.latest is not None):
@@ -166,6 +172,10 @@ class AnalysisNode(Node):
         if self.pipeline is None:
             self.held.append(frame)
             return False
+        if self.last_stamp_ns is not None and frame.stamp_ns < self.last_stamp_ns:
+            self.get_logger().info("time went backwards (a looped replay?): a new analysis")
+            self._restart(self.pipeline.arena)
+        self.last_stamp_ns = frame.stamp_ns
         count = len(frame.tracers)
         if self.last_count is not None and count != self.last_count:
             self._warn_once("count", f"the tracer count changed ({self.last_count} → {count})")

@@ -152,3 +152,28 @@ def test_use_sim_time_paces_the_refresh_by_clock(tmp_path):
         graph.stop("analysis")
     assert 3 <= during <= 6, during
     assert after == during
+
+
+def test_time_going_backwards_starts_a_new_analysis(tmp_path):
+    """A looped replay sends the bag's stamps again: the analysis starts over, not mixes."""
+    from std_msgs.msg import String
+
+    summaries = []
+    with Graph(tmp_path) as graph:
+        node, chain, tracers, arena = _source(graph)
+        node.create_subscription(String, "/analysis/summary",
+                                 lambda m: summaries.append(json.loads(m.data)), 10)
+        arena.publish(String(data=ARENA.to_json()))
+        graph.start("analysis", "analysis_node", reliable=True, refresh_period_s=0.2)
+        assert graph.spin_until(lambda: chain.get_subscription_count() > 0, 30)
+        graph.spin(0.5)
+        for loop in range(2):
+            for k in range(12 - 5 * loop):
+                t = 10**9 + k * 10**8
+                chain.publish(cdr.serialize_pose_array(t, BEADS + [0.01 * k, 0.0]))
+                tracers.publish(cdr.serialize_pose_array(t, TRACERS))
+                graph.spin(0.03)
+            graph.spin(0.6)
+        graph.stop("analysis")
+    assert summaries[-1]["n_frames"] == 7  # the second pass alone
+    assert graph.log("analysis").count("time went backwards") == 1
