@@ -123,9 +123,24 @@ WORM_HSV = [[0, 0, 0], [179, 255, 110]]
 GRAIN_HSV = [[5, 60, 120], [30, 255, 235]]
 
 
+def _ring_track(u: np.ndarray, hub: np.ndarray, ring_r: float) -> np.ndarray:
+    """A track that runs straight (u < 0) into a circle (u ≥ 0, anticlockwise) at its bottom."""
+    angle = -np.pi / 2 + np.maximum(u, 0.0) / ring_r
+    on_ring = hub + ring_r * np.column_stack([np.cos(angle), np.sin(angle)])
+    on_line = hub + np.column_stack([u, np.full_like(u, -ring_r)])
+    return np.where((u < 0)[:, None], on_line, on_ring)
+
+
 def render_worm(path: Path, *, n_frames: int = 40, size: tuple[int, int] = (800, 800),
-                seed: int = 1, n_points: int = 30, noise: float = 5.0) -> Truth:
-    """A 35 mm dish at 20 fps: a thin dark worm slithering among 0.7 mm sand grains."""
+                seed: int = 1, n_points: int = 30, noise: float = 5.0,
+                curl: bool = False) -> Truth:
+    """A 35 mm dish at 20 fps: a thin dark worm slithering among 0.7 mm sand grains.
+
+    With ``curl`` the worm slides along a fixed track, a straight run into a circle 2 % longer
+    than the worm: it enters the circle, its head comes round to its tail, and from about
+    the middle of the video it lies in a closed ring that keeps turning (a self-touching
+    worm; every point of the body moves along the body at the same speed).
+    """
     rng = np.random.default_rng(seed)
     width, height = size
     centre = np.array([width / 2 - 4.0, height / 2 + 6.0])
@@ -143,13 +158,20 @@ def render_worm(path: Path, *, n_frames: int = 40, size: tuple[int, int] = (800,
     writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), 20.0, size)
     bodies = []
     s = np.linspace(0, length_px, 400)
+    ring_r = 1.02 * length_px / (2 * np.pi)
+    hub = centre + np.array([0.1 * radius, 0.05 * radius])
     for k in range(n_frames):
-        head = 0.3 + 0.012 * k
-        phase = s / orbit
-        wave = 0.06 * radius * np.sin(2 * np.pi * (s / (0.5 * length_px)) - 0.4 * k)
-        r = orbit + wave
-        angle = head - phase
-        body = centre + np.column_stack([r * np.cos(angle), r * np.sin(angle)])
+        if curl:
+            # Head at track position u_head; the ring closes when u_head reaches length_px.
+            u_head = length_px * (0.5 + k / (0.5 * n_frames) * 0.5)
+            body = _ring_track(u_head - s, hub, ring_r)
+        else:
+            head = 0.3 + 0.012 * k
+            phase = s / orbit
+            wave = 0.06 * radius * np.sin(2 * np.pi * (s / (0.5 * length_px)) - 0.4 * k)
+            r = orbit + wave
+            angle = head - phase
+            body = centre + np.column_stack([r * np.cos(angle), r * np.sin(angle)])
         arc = np.concatenate([[0], np.cumsum(np.hypot(*np.diff(body, axis=0).T))])
         pick = np.interp(np.linspace(0, arc[-1], n_points), arc, np.arange(len(body)))
         bodies.append(np.column_stack([np.interp(pick, np.arange(len(body)), body[:, 0]),

@@ -103,6 +103,29 @@ def test_bad_input(cli, tmp_path):
     assert (tmp_path / "b.arena-detection.png").is_file() and not (tmp_path / "b").exists()
 
 
+def test_self_touching_worm(cli, tmp_path):
+    """A worm slides along a track into a ring slightly longer than itself and keeps turning:
+    from frame 16 of 40 its mask is a closed ring with no pattern along the body, so the
+    hidden ends come from the speed along the body measured before (and the midline's own
+    feedback). Measured: mean error at most 0.29 width, growing by about 0.01 width per frame
+    of contact (24 frames here); the head stays first."""
+    from render_arena import render_worm
+
+    truth = render_worm(tmp_path / "worm.avi", n_frames=40, curl=True)
+    (tmp_path / "worm.yaml").write_text(yaml.safe_dump(truth.config))
+    proc = cli("track", tmp_path / "worm.avi", "--config", tmp_path / "worm.yaml", "--out",
+               tmp_path / "bag", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    errors = []
+    for frame in BagFrames(tmp_path / "bag"):
+        k = int(round(frame.stamp_ns * 20 / 1e9))
+        true = _truth_m(truth, truth.beads_px[k])
+        errors.append(np.hypot(*(frame.beads - true).T).mean() / 0.0008)
+        # In a closed ring head and tail nearly meet: head first means the order, not the end.
+        assert errors[-1] < np.hypot(*(frame.beads[::-1] - true).T).mean() / 0.0008
+    assert len(errors) >= 38 and max(errors) <= 0.35, np.round(errors, 2)
+
+
 def test_worm_mode(cli, tmp_path):
     """The paper's worm setup: 35 mm dish, 0.7 mm grains, a thin dark worm, its own config."""
     from render_arena import render_worm

@@ -77,6 +77,7 @@ class FrameTracker:
         previous = None if self._previous is None else self._previous - self._offset
         chain = hsv_mask(hsv, cfg.chain_hsv, inside=self.inside)
         advance_px = self._advance_px
+        seen = None
         if previous is not None and self._chain is not None:
             # The pattern of bots and gaps along the body shows how far it slid (robots);
             # a uniform body (a worm) shows nothing, and the last speed is kept.
@@ -95,9 +96,11 @@ class FrameTracker:
                 line = line[::-1]
         if line is not None:
             if self._previous is not None:
-                # While it touches itself the hidden end is predicted: keep the last speed.
-                self._advance_px = 0.5 * self._advance_px + 0.5 * along_contour(self._previous,
-                                                                                line)
+                # The speed along the body, from the midlines (while the body touches itself,
+                # from the measured slide when there is one).
+                measured = (seen if touching and seen is not None
+                            else along_contour(self._previous, line))
+                self._advance_px = 0.5 * self._advance_px + 0.5 * measured
             self._previous = line
         return tracers, line
 
