@@ -25,7 +25,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from . import rosnode
 from .errors import FilamentLabError
-from .writer import TopicWriter, refuse_existing
+from .writer import TopicWriter
 
 IGNORED = ("/rosout", "/parameter_events")
 
@@ -44,10 +44,9 @@ class RecorderNode(Node):
         if not output:
             raise ValueError("parameter 'output' (the bag directory to write) is required")
         self.output = Path(output)
-        refuse_existing(self.output, force=False)
-        wanted = rosnode.string_list(self, "topics")
-        self.wanted = {t if t.startswith("/") else "/" + t for t in wanted if t}
+        self.wanted = rosnode.topic_set(self, "topics")
         self.depth = int(self.get_parameter("depth").value)
+        # Refuses an existing output before anything is created.
         self.writer = TopicWriter(self.output, compress=bool(self.get_parameter("compress").value),
                                   flush_every_s=flush_every_s)
         self.writer.open()

@@ -26,12 +26,11 @@ from collections.abc import Iterator
 from pathlib import Path
 
 from mcap.stream_reader import Channel, Message, Schema, StreamReader
-from rclpy.duration import Duration
 from rclpy.node import Node
 from rosbags.rosbag2.metadata import parse_qos
 from rosgraph_msgs.msg import Clock
 
-from . import rosnode
+from . import cdr, rosnode
 from .contract import CHAIN_TOPIC, CLOCK_TOPIC, TRACERS_TOPIC
 from .reader import bag_files
 
@@ -57,8 +56,7 @@ class ReplayNode(Node):
         self.start_offset_ns = int(rosnode.number(self, "start_offset", 0.0) * 1e9)
         if self.start_offset_ns < 0:
             raise ValueError("start_offset must be non-negative")
-        wanted = rosnode.string_list(self, "topics")
-        self.wanted = {t if t.startswith("/") else "/" + t for t in wanted if t}
+        self.wanted = rosnode.topic_set(self, "topics")
         self.min_subscribers = int(self.get_parameter("wait_for_subscribers").value)
         self.wait_timeout_s = rosnode.number(self, "wait_timeout_s", 10.0)
         self.clock_pub = self.create_publisher(Clock, CLOCK_TOPIC, rosnode.FRAMES_OUT)
@@ -96,10 +94,8 @@ class ReplayNode(Node):
     def _wait_for_subscribers(self) -> None:
         frames = [self.publishers_by_topic[t] for t in _FRAME_TOPICS
                   if self.publishers_by_topic.get(t) is not None]
-        if not rosnode.wait_for_subscribers(self, frames, self.min_subscribers,
-                                            timeout_s=self.wait_timeout_s):
-            self.get_logger().warning(f"fewer than {self.min_subscribers} subscribers after "
-                                      f"{self.wait_timeout_s} s; replaying anyway")
+        rosnode.wait_for_subscribers(self, frames, self.min_subscribers,
+                                     timeout_s=self.wait_timeout_s)
         self.min_subscribers = 0
 
     def _play_once(self) -> None:
@@ -128,14 +124,10 @@ class ReplayNode(Node):
                 if wall0 == 0.0:
                     wall0 = time.monotonic()
                 due = wall0 + (record.log_time - start_ns) * 1e-9 / self.rate
-                while (delay := due - time.monotonic()) > 0 and self.context.ok():
-                    time.sleep(min(delay, 0.1))
-                if not self.context.ok():
+                if not rosnode.sleep_until(self, due):
                     return
                 if record.log_time != last_clock:
-                    clock = Clock()
-                    clock.clock.sec, clock.clock.nanosec = divmod(record.log_time, 1_000_000_000)
-                    self.clock_pub.publish(clock)
+                    self.clock_pub.publish(cdr.serialize_clock(record.log_time))
                     last_clock = record.log_time
                 pub.publish(record.data)
                 self.n_published += 1
@@ -148,10 +140,8 @@ class ReplayNode(Node):
                 self.get_logger().warning(self.warning)
             if not self.loop or not self.context.ok():
                 break
-        if self.context.ok():
-            for pub in [*self.publishers_by_topic.values(), self.clock_pub]:
-                if pub is not None:
-                    pub.wait_for_all_acked(Duration(seconds=2))
+        rosnode.drain(self, [p for p in (*self.publishers_by_topic.values(), self.clock_pub)
+                             if p is not None])
         print(f"replay: published {self.n_published} messages", file=sys.stderr)
 
 

@@ -11,10 +11,12 @@ from __future__ import annotations
 import importlib
 import os
 import sys
+import time
 from collections.abc import Callable
 from typing import Any
 
 import rclpy
+from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import (
@@ -27,22 +29,26 @@ from rclpy.qos import (
 
 from .errors import FilamentLabError
 
+def reliable_qos(depth: int) -> QoSProfile:
+    """Reliable, volatile, keep the last ``depth`` messages."""
+    return QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE,
+                      history=HistoryPolicy.KEEP_LAST)
+
+
 #: /arena: latched, so a late subscriber still gets the experiment description.
 LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
                      reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 #: Publishers of frames: reliable, so both sensor-data and reliable subscribers match.
-FRAMES_OUT = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
-                        history=HistoryPolicy.KEEP_LAST)
+FRAMES_OUT = reliable_qos(10)
 #: Subscribers of frames by default: sensor data (best effort, depth 5).
 FRAMES_IN = qos_profile_sensor_data
+#: A parameter that takes any type (``-p kappa:=1``, an int, for a float); the node converts.
+DYNAMIC = ParameterDescriptor(dynamic_typing=True)
 
 
 def frames_in(*, reliable: bool, depth: int = 10) -> QoSProfile:
     """Subscriber QoS for /chain and /tracers: sensor data, or reliable (nothing dropped)."""
-    if not reliable:
-        return FRAMES_IN
-    return QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE,
-                      history=HistoryPolicy.KEEP_LAST)
+    return reliable_qos(depth) if reliable else FRAMES_IN
 
 
 def message_class(msgtype: str) -> Any:
@@ -56,11 +62,6 @@ def message_class(msgtype: str) -> Any:
         return getattr(importlib.import_module(f"{package}.msg"), name)
     except (ImportError, AttributeError):
         raise FilamentLabError(f"message type {msgtype} is not installed") from None
-
-
-def stamp_ns(stamp: Any) -> int:
-    """Nanoseconds of a builtin_interfaces/Time."""
-    return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
 def run(name: str, factory: Callable[[], Node], args: list[str] | None = None) -> int:
@@ -115,10 +116,14 @@ def to_bag_qos(profile: QoSProfile) -> Any:
         QosTime,
     )
 
+    from .writer import QOS_NEVER, QOS_ZERO
+
     def duration(value: Any) -> QosTime:
         ns = value.nanoseconds
-        if ns <= 0 or ns >= 0x7FFFFFFF * 1_000_000_000:
-            return QosTime(sec=0x7FFFFFFF, nsec=0xFFFFFFFF) if ns else QosTime(sec=0, nsec=0)
+        if ns == 0:
+            return QOS_ZERO
+        if ns < 0 or ns >= 0x7FFFFFFF * 1_000_000_000:
+            return QOS_NEVER
         return QosTime(sec=ns // 1_000_000_000, nsec=ns % 1_000_000_000)
 
     return Qos(
@@ -138,50 +143,60 @@ def from_bag_qos(offered: list[Any], *, depth: int = 10) -> QoSProfile:
     """A publisher profile for replaying a topic recorded with ``offered`` (rosbags Qos list):
     transient-local if it was offered so, reliable otherwise (matches every subscriber)."""
     latched = any(q.durability.value == DurabilityPolicy.TRANSIENT_LOCAL.value for q in offered)
-    if latched:
-        return LATCHED
-    return QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE,
-                      history=HistoryPolicy.KEEP_LAST)
+    return LATCHED if latched else reliable_qos(depth)
 
 
-def string_list(node: Node, name: str) -> list[str]:
-    """Declare a string-array parameter with no default; its value, or [] when not given."""
+def topic_set(node: Node, name: str) -> set[str]:
+    """Declare a string-array parameter of topic names with no default; the names given,
+    each with a leading ``/`` (an empty set when none)."""
     from rclpy.exceptions import ParameterUninitializedException
     from rclpy.parameter import Parameter
 
     node.declare_parameter(name, Parameter.Type.STRING_ARRAY)
     try:
-        return [str(v) for v in node.get_parameter(name).value or [] if v]
+        names = [str(v) for v in node.get_parameter(name).value or [] if v]
     except ParameterUninitializedException:
-        return []
+        return set()
+    return {t if t.startswith("/") else "/" + t for t in names}
 
 
 def wait_for_subscribers(node: Node, publishers: list[Any], count: int, *,
-                         timeout_s: float) -> bool:
-    """Block until every publisher has ``count`` subscribers (or ``timeout_s`` passes).
-
-    Returns:
-        Whether they all did. A short settle follows, for the subscribers' side of the match.
-    """
-    import time
-
+                         timeout_s: float) -> None:
+    """Block until every publisher has ``count`` subscribers, then a short settle (for the
+    subscribers' side of the match); after ``timeout_s`` log a warning and go on."""
     if count <= 0:
-        return True
+        return
     deadline = time.monotonic() + timeout_s
     while node.context.ok() and any(p.get_subscription_count() < count for p in publishers):
         if time.monotonic() > deadline:
-            return False
+            node.get_logger().warning(f"fewer than {count} subscribers after {timeout_s} s; "
+                                      "starting anyway")
+            return
         time.sleep(0.05)
     time.sleep(0.3)
-    return True
+
+
+def sleep_until(node: Node, due: float) -> bool:
+    """Sleep until ``time.monotonic()`` reaches ``due``, waking to notice a shutdown; returns
+    whether the node's context is still up."""
+    while (delay := due - time.monotonic()) > 0 and node.context.ok():
+        time.sleep(min(delay, 0.1))
+    return node.context.ok()
+
+
+def drain(node: Node, publishers: list[Any], *, timeout_s: float = 2.0) -> None:
+    """Before exiting, let reliable subscribers acknowledge what was published (unless the
+    node is shutting down)."""
+    from rclpy.duration import Duration
+
+    if node.context.ok():
+        for pub in publishers:
+            pub.wait_for_all_acked(Duration(nanoseconds=int(timeout_s * 1e9)))
 
 
 def number(node: Node, name: str, default: float) -> float:
     """Declare a float parameter that also takes an integer (``-p rate:=2``); its value."""
-    from rcl_interfaces.msg import ParameterDescriptor
-
-    value = node.declare_parameter(name, float(default),
-                                   ParameterDescriptor(dynamic_typing=True)).value
+    value = node.declare_parameter(name, float(default), DYNAMIC).value
     try:
         return float(value)
     except (TypeError, ValueError):

@@ -27,8 +27,9 @@ from . import cdr
 from .contract import ARENA_TOPIC, CHAIN_TOPIC, CLOCK_TOPIC, TOPIC_TYPES, TRACERS_TOPIC, Arena
 from .errors import OutputExistsError
 
-_NEVER = QosTime(sec=0x7FFFFFFF, nsec=0xFFFFFFFF)
-_ZERO = QosTime(sec=0, nsec=0)
+#: rosbag2's "infinite" and zero durations in offered QoS profiles.
+QOS_NEVER = QosTime(sec=0x7FFFFFFF, nsec=0xFFFFFFFF)
+QOS_ZERO = QosTime(sec=0, nsec=0)
 
 
 def qos(*, latched: bool) -> Qos:
@@ -38,10 +39,10 @@ def qos(*, latched: bool) -> Qos:
         depth=1 if latched else 10,
         reliability=QosReliability.RELIABLE,
         durability=QosDurability.TRANSIENT_LOCAL if latched else QosDurability.VOLATILE,
-        deadline=_NEVER,
-        lifespan=_NEVER,
+        deadline=QOS_NEVER,
+        lifespan=QOS_NEVER,
         liveliness=QosLiveliness.AUTOMATIC,
-        liveliness_lease_duration=_NEVER,
+        liveliness_lease_duration=QOS_NEVER,
         avoid_ros_namespace_conventions=False,
     )
 
@@ -110,11 +111,6 @@ class TopicWriter:
     def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
                  tb: TracebackType | None) -> None:
         self.close()
-
-    @property
-    def topics(self) -> dict[str, object]:
-        """Connections by topic."""
-        return self._connections
 
     def add_topic(self, topic: str, msgtype: str, *, offered_qos: list[Qos] | None = None) -> None:
         """Declare a topic of type ``msgtype`` (e.g. ``geometry_msgs/msg/PoseArray``).
@@ -206,12 +202,9 @@ class BagWriter:
         if not self._arena_written:
             self._write(ARENA_TOPIC, stamp_ns, cdr.serialize_string(self.arena.to_json()))
             self._arena_written = True
-        if clock:
-            self._write(CLOCK_TOPIC, stamp_ns, cdr.serialize_clock(stamp_ns))
-        if bead_yaw_rad is None:
-            bead_yaw_rad = chain_yaw(beads_m)
-        self._write(CHAIN_TOPIC, stamp_ns, cdr.serialize_pose_array(stamp_ns, beads_m, bead_yaw_rad))
-        self._write(TRACERS_TOPIC, stamp_ns, cdr.serialize_pose_array(stamp_ns, tracers_m))
+        for topic, data in frame_messages(stamp_ns, tracers_m=tracers_m, beads_m=beads_m,
+                                          bead_yaw_rad=bead_yaw_rad, clock=clock):
+            self._write(topic, stamp_ns, data)
 
     def write_raw(self, topic: str, stamp_ns: int, data: bytes) -> None:
         """Write already serialised bytes on a contract topic."""
@@ -219,6 +212,28 @@ class BagWriter:
 
     def _write(self, topic: str, stamp_ns: int, data: bytes) -> None:
         self._topics.write(topic, stamp_ns, data)
+
+
+def frame_messages(stamp_ns: int, *, tracers_m: np.ndarray, beads_m: np.ndarray,
+                   bead_yaw_rad: np.ndarray | None = None,
+                   clock: bool = True) -> list[tuple[str, bytes]]:
+    """The CDR messages of one instant, in publication order: /clock (optional), /chain,
+    /tracers, all stamped ``stamp_ns``. Bags (:meth:`BagWriter.write_frame`) and live
+    publishers (sim_node) encode frames through this one function.
+
+    Args:
+        stamp_ns: Header stamp (ns).
+        tracers_m: Tracer centres, shape (N_t, 2), m.
+        beads_m: Bead centres head first, shape (N, 2), m.
+        bead_yaw_rad: Local tangent of each bead, shape (N,), rad; from the chain if omitted.
+        clock: Include /clock.
+    """
+    if bead_yaw_rad is None:
+        bead_yaw_rad = chain_yaw(beads_m)
+    messages = [(CLOCK_TOPIC, cdr.serialize_clock(stamp_ns))] if clock else []
+    messages.append((CHAIN_TOPIC, cdr.serialize_pose_array(stamp_ns, beads_m, bead_yaw_rad)))
+    messages.append((TRACERS_TOPIC, cdr.serialize_pose_array(stamp_ns, tracers_m)))
+    return messages
 
 
 def chain_yaw(beads_m: np.ndarray) -> np.ndarray:

@@ -27,11 +27,10 @@ import sys
 import time
 
 import rclpy
-from bags import cdr, rosnode
+from bags import rosnode
 from bags.contract import ARENA_TOPIC, CHAIN_TOPIC, CLOCK_TOPIC, TRACERS_TOPIC
-from bags.writer import chain_yaw
+from bags.writer import frame_messages
 from geometry_msgs.msg import PoseArray
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
@@ -41,7 +40,6 @@ from .presets import preset
 from .run import Simulation
 
 _NOT_PARAMETERS = ("preset", "topology_args")
-_DYNAMIC = ParameterDescriptor(dynamic_typing=True)  # -p kappa:=1 (an int) is fine for a float
 
 
 def parameter_names() -> list[str]:
@@ -59,7 +57,7 @@ class SimNode(Node):
         updates = {}
         for key in parameter_names():
             default = getattr(base, key)
-            value = self.declare_parameter(key, default, _DYNAMIC).value
+            value = self.declare_parameter(key, default, rosnode.DYNAMIC).value
             try:
                 updates[key] = type(default)(value)
             except (TypeError, ValueError):
@@ -83,6 +81,8 @@ class SimNode(Node):
         self.pub_chain = self.create_publisher(PoseArray, CHAIN_TOPIC, rosnode.FRAMES_OUT)
         self.pub_tracers = self.create_publisher(PoseArray, TRACERS_TOPIC, rosnode.FRAMES_OUT)
         self.pub_arena.publish(String(data=self.sim.arena().to_json()))
+        self.publishers_by_topic = {CLOCK_TOPIC: self.pub_clock, CHAIN_TOPIC: self.pub_chain,
+                                    TRACERS_TOPIC: self.pub_tracers}
         self.frames = 0
         p = self.params
         self.get_logger().info(
@@ -90,15 +90,9 @@ class SimNode(Node):
             f"f_p = {p.f_p}, D = {p.arena_diameter} σ; a frame every {p.record_every} τ̃")
 
     def _publish(self) -> None:
-        p = self.params
-        stamp = round(self.sim.time * p.time_unit_s * 1e9)
-        clock = Clock()
-        clock.clock.sec, clock.clock.nanosec = divmod(stamp, 1_000_000_000)
-        self.pub_clock.publish(clock)
-        beads = self.sim.beads * p.length_unit_m
-        self.pub_chain.publish(cdr.serialize_pose_array(stamp, beads, chain_yaw(beads)))
-        self.pub_tracers.publish(cdr.serialize_pose_array(stamp,
-                                                          self.sim.tracers * p.length_unit_m))
+        stamp, beads, tracers = self.sim.frame_si()
+        for topic, data in frame_messages(stamp, tracers_m=tracers, beads_m=beads):
+            self.publishers_by_topic[topic].publish(data)
         self.frames += 1
 
     def spin(self) -> None:
@@ -106,20 +100,15 @@ class SimNode(Node):
         p = self.params
         every = max(int(round(p.record_every / p.dt)), 1)
         end = self.sim.step + int(round(self.duration / p.dt)) if self.duration else None
-        if not rosnode.wait_for_subscribers(self, [self.pub_chain, self.pub_tracers],
-                                            self.min_subscribers, timeout_s=self.wait_timeout_s):
-            self.get_logger().warning(f"fewer than {self.min_subscribers} subscribers after "
-                                      f"{self.wait_timeout_s} s; starting anyway")
+        rosnode.wait_for_subscribers(self, [self.pub_chain, self.pub_tracers],
+                                     self.min_subscribers, timeout_s=self.wait_timeout_s)
         wall0, sim0 = time.monotonic(), self.sim.time
         logged = wall0
         self._publish()
         while self.context.ok() and (end is None or self.sim.step < end):
             self.sim.run(every if end is None else min(every, end - self.sim.step))
-            if self.rtf > 0:
-                due = wall0 + (self.sim.time - sim0) * p.time_unit_s / self.rtf
-                while (delay := due - time.monotonic()) > 0 and self.context.ok():
-                    time.sleep(min(delay, 0.1))
-            if not self.context.ok():
+            due = wall0 + (self.sim.time - sim0) * p.time_unit_s / self.rtf if self.rtf else 0
+            if not rosnode.sleep_until(self, due):
                 break
             self._publish()
             rclpy.spin_once(self, timeout_sec=0)
@@ -128,9 +117,7 @@ class SimNode(Node):
                 rate = (self.sim.time - sim0) / p.dt / (now - wall0)
                 self.get_logger().info(f"t = {self.sim.time:.1f} τ̃, {rate:,.0f} steps/s")
                 logged = now
-        if self.context.ok():
-            for pub in (self.pub_clock, self.pub_chain, self.pub_tracers):
-                pub.wait_for_all_acked(rclpy.duration.Duration(seconds=2))
+        rosnode.drain(self, list(self.publishers_by_topic.values()))
         print(f"sim_node: published {self.frames} frames to t = {self.sim.time:.2f} τ̃",
               file=sys.stderr)
 

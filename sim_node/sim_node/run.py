@@ -153,6 +153,14 @@ class Simulation:
         """Tracer positions, shape (N_t, 2), σ (a copy)."""
         return self.pos[self.n_beads:].copy()
 
+    def frame_si(self) -> tuple[int, np.ndarray, np.ndarray]:
+        """This instant as the bags and topics carry it: the stamp (ns of simulated time,
+        τ̃ × ``time_unit_s``), bead positions head first, shape (N, 2), and tracer positions,
+        shape (N_t, 2), in metres (σ × ``length_unit_m``)."""
+        p = self.params
+        return (round(self.time * p.time_unit_s * 1e9), self.beads * p.length_unit_m,
+                self.tracers * p.length_unit_m)
+
     def run(self, n_steps: int) -> None:
         """Advance ``n_steps`` time steps.
 
@@ -249,13 +257,12 @@ def record(sim: Simulation, bag: BagWriter, *, duration: float,
     p = sim.params
     every = max(int(round(p.record_every / p.dt)), 1)
     total = int(round(duration / p.dt))
-    scale, tscale = p.length_unit_m, p.time_unit_s
     end = sim.step + total
     start, t0 = sim.step, time.perf_counter()
 
     def write() -> None:
-        bag.write_frame(round(sim.time * tscale * 1e9), tracers_m=sim.tracers * scale,
-                        beads_m=sim.beads * scale)
+        stamp, beads, tracers = sim.frame_si()
+        bag.write_frame(stamp, tracers_m=tracers, beads_m=beads)
 
     if sim.step % every == 0:
         write()
