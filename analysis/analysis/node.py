@@ -47,7 +47,7 @@ from std_msgs.msg import ColorRGBA, Float64, Float64MultiArray, String
 from visualization_msgs.msg import Marker, MarkerArray
 
 from .clusters import DEFAULT_LINK_FACTOR
-from .pipeline import TIMESERIES_COLUMNS, Pipeline
+from .pipeline import TIMESERIES_COLUMNS, Pipeline, dimensionless
 
 PREFIX = "/analysis/"
 PER_FRAME = ("mean_cluster_size", "n_clusters", "mean_radius_m")
@@ -128,7 +128,7 @@ class AnalysisNode(Node):
                                  window_frames=self.window_frames,
                                  max_W_windows=self.max_W_windows, max_rows=self.max_rows)
         self.last_count = None
-        self.last_stamp_ns: int | None = None
+        self.last_stamp_ns = None
         self.refreshed_at = -1
 
     def _check_arena(self) -> None:
@@ -201,15 +201,11 @@ class AnalysisNode(Node):
         for name, value in values.items():
             if value is not None and math.isfinite(value):
                 self.pub[name].publish(Float64(data=float(value)))
-        arena = pipeline.arena
-        lp, w = values["persistence_length_m"], values["sweep_width_m"]
         summary = {
             **values, "n_frames": pipeline.n_frames, "window_frames": self.window_frames,
-            "lp_over_lc": lp / arena.contour_length_m if lp and arena.contour_length_m else None,
-            "W_over_D": w / arena.arena_diameter_m if w else None,
-            "s_norm_L": fit.s_L / arena.n_tracers if fit and arena.n_tracers else None,
-            "tau_over_t_star": (fit.tau_s / values["t_star_s"]
-                                if fit and values["t_star_s"] else None),
+            **dimensionless(pipeline.arena, lp_m=values["persistence_length_m"],
+                            W_m=values["sweep_width_m"], growth=fit,
+                            t_star_s=values["t_star_s"]),
             "warnings": sorted(self.warned),
             "processing_ms": _percentiles(self.processing_ms),
         }

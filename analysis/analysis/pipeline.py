@@ -26,7 +26,7 @@ from .clusters import DEFAULT_LINK_FACTOR, Clusters
 from .conformation import TangentCorrelation
 from .distribution import fit_power_law_cutoff
 from .footprint import SweepWidth
-from .growth import fit_growth, fit_smoluchowski
+from .growth import GrowthFit, fit_growth, fit_smoluchowski
 from .spatial import CentreOfMassSpeed, centralised_radius_m, mean_radius, uniform_radius_m
 
 TIMESERIES_COLUMNS = (
@@ -129,7 +129,7 @@ class Pipeline:
         """t* = D / v̄ over the whole stream, s; None if the filament has not moved."""
         return self._speed.t_star_s(self.arena.arena_diameter_m)
 
-    def growth(self):  # noqa: ANN201 - GrowthFit | None
+    def growth(self) -> GrowthFit | None:
         """The ⟨s⟩(t) fit over the stored (possibly thinned) time series; None if it fails."""
         if not self.arena.n_tracers or len(self._rows) < 3:
             return None
@@ -248,11 +248,11 @@ class Pipeline:
         """Fits and scalars of the whole stream (JSON-ready; unknowns are None)."""
         arena = self.arena
         ts = self.timeseries()
-        t_star = self._speed.t_star_s(arena.arena_diameter_m)
-        growth = fit_growth(ts["t"], ts["mean_cluster_size"]) if arena.n_tracers else None
-        lp = self._tangents.lp_m
-        lc = arena.contour_length_m
-        w = self._sweep.median_m
+        t_star = self.t_star_s
+        growth = self.growth()
+        lp = self.lp_m
+        w = self.W_m
+        scaled = dimensionless(arena, lp_m=lp, W_m=w, growth=growth, t_star_s=t_star)
         windows = self.psd_windows(t_star)
         psd = {}
         for name, window in windows.items():
@@ -281,20 +281,20 @@ class Pipeline:
             "link_factor": self.link_factor,
             "s_L": growth.s_L if growth else None,
             "s_L_err": growth.s_L_err if growth else None,
-            "s_norm_L": growth.s_L / arena.n_tracers if growth else None,
+            "s_norm_L": scaled["s_norm_L"],
             "k_eff": growth.k_eff if growth else None,
             "k_eff_err": growth.k_eff_err if growth else None,
             "tau_s": growth.tau_s if growth else None,
             "t_star": t_star,
-            "tau_over_t_star": growth.tau_s / t_star if growth and t_star else None,
+            "tau_over_t_star": scaled["tau_over_t_star"],
             "com_speed_m_s": self._speed.speed_m_s,
             "lp_m": lp,
             "lp_kappa_m": self._tangents.lp_kappa_m,
-            "lc_m": lc,
-            "lp_over_lc": lp / lc if lp is not None and lc > 0 else None,
+            "lc_m": arena.contour_length_m,
+            "lp_over_lc": scaled["lp_over_lc"],
             "bond_length_m": _none_if_nan(self._tangents.bond_length_m),
             "W_m": w,
-            "W_over_D": w / arena.arena_diameter_m if w is not None else None,
+            "W_over_D": scaled["W_over_D"],
             "n_W_windows": len(self._sweep.widths_m),
             "W_distribution_m": list(self._sweep.widths_m),
             "mean_radius_start_m": _none_if_nan(float(radius[0])) if len(radius) else None,
@@ -309,13 +309,26 @@ class Pipeline:
 
     def details(self) -> dict[str, Any]:
         """Curves behind the summary, for the report: P(s) windows, C(s), W distribution."""
-        t_star = self._speed.t_star_s(self.arena.arena_diameter_m)
         return {
-            "psd_windows": self.psd_windows(t_star),
+            "psd_windows": self.psd_windows(self.t_star_s),
             "tangent_s_m": self._tangents.s_m,
             "tangent_correlation": self._tangents.correlation,
             "W_distribution_m": np.array(self._sweep.widths_m),
         }
+
+
+def dimensionless(arena: Arena, *, lp_m: float | None, W_m: float | None,
+                  growth: GrowthFit | None, t_star_s: float | None) -> dict[str, float | None]:
+    """The paper's scaled quantities, the same offline (summary.json) and live
+    (/analysis/summary): ``s_norm_L`` = s_L / N_t, ``tau_over_t_star`` = τ/t*,
+    ``lp_over_lc`` = ℓ_p/ℓ_c and ``W_over_D`` = W/D; None where an input is None."""
+    lc = arena.contour_length_m
+    return {
+        "s_norm_L": growth.s_L / arena.n_tracers if growth and arena.n_tracers else None,
+        "tau_over_t_star": growth.tau_s / t_star_s if growth and t_star_s else None,
+        "lp_over_lc": lp_m / lc if lp_m is not None and lc > 0 else None,
+        "W_over_D": W_m / arena.arena_diameter_m if W_m is not None else None,
+    }
 
 
 def _add_counts(a: np.ndarray, b: np.ndarray) -> np.ndarray:
