@@ -2,8 +2,9 @@
 
 Gaps between separate bots are closed first (a morphological closing of about half the width);
 the skeleton (scikit-image; ``cv2.ximgproc`` is absent here) becomes a pixel graph whose longest
-geodesic path (scipy.sparse.csgraph, two sweeps) is the backbone even when the filament touches
-itself. The path is resampled to ``n_beads`` points equally spaced in arc length.
+geodesic path (scipy.sparse.csgraph, two sweeps) is the backbone. The path is resampled to
+``n_beads`` points equally spaced in arc length. A filament touching itself closes the skeleton
+into a loop; the previous midline, slid along itself and snapped onto the skeleton, stands in.
 """
 
 from __future__ import annotations
@@ -26,12 +27,10 @@ def midline(mask: np.ndarray, n_beads: int, *, close_px: int,
 
     Only the bounding box of the mask (plus the closing's reach) is processed. When the
     filament touches itself its skeleton closes into a loop and the longest path covers only
-    part of it (shorter than 0.8 of the previous midline). Then, given the ``previous`` one,
-    the skeleton's pixels are ordered by the arc length of their nearest point on it,
-    which follows the body through the touching point. The previous midline is first moved
-    ``advance_px`` along itself (towards its first point when positive; an active filament
-    moves along its own contour), so that an end hidden in the contact keeps moving instead of
-    staying where it was last seen.
+    part of it (shorter than 0.8 of the previous midline). Then the ``previous`` midline is
+    moved ``advance_px`` along itself (towards its first point when positive; an active
+    filament moves along its own contour), so that an end hidden in the contact keeps moving
+    instead of staying where it was last seen, and snapped sideways onto the skeleton.
     """
     points = cv2.findNonZero(mask)
     if points is None:
@@ -59,14 +58,16 @@ def midline(mask: np.ndarray, n_beads: int, *, close_px: int,
     path = _longest_path(rows, cols, skeleton.shape)
     offset = np.array([x0 - 1 + ox, y0 - 1 + oy], dtype=np.float64)
     points = np.column_stack([cols[path], rows[path]]).astype(np.float64) + offset
-    touching = previous is not None and _length(points) < 0.8 * _length(previous)
+    touching = (previous is not None
+                and polyline_length(points) < 0.8 * polyline_length(previous))
     if touching:
         every = np.column_stack([cols, rows]).astype(np.float64) + offset
         points = _snap(advance(previous, advance_px), every)
     return resample(points, n_beads), touching
 
 
-def _length(points: np.ndarray) -> float:
+def polyline_length(points: np.ndarray) -> float:
+    """Length of a polyline, shape (n, 2), in its units."""
     return float(np.hypot(*np.diff(points, axis=0).T).sum())
 
 
@@ -86,19 +87,6 @@ def _snap(guide: np.ndarray, pixels: np.ndarray) -> np.ndarray:
     return fine + offset[:, None] * normal
 
 
-def _follow(pixels: np.ndarray, previous: np.ndarray) -> np.ndarray:
-    """Skeleton pixels ordered along the previous midline (nearest-point arc length)."""
-    guide = resample(previous, 4 * len(previous))
-    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(guide, axis=0).T))])
-    nearest = cKDTree(guide).query(pixels)[1]
-    order = np.argsort(arc[nearest], kind="stable")
-    ordered = pixels[order]
-    # Average pixels that share a guide point, so the polyline does not zig-zag across the body.
-    keys = nearest[order]
-    edges = np.concatenate([[0], np.nonzero(np.diff(keys))[0] + 1, [len(keys)]])
-    return np.array([ordered[a:b].mean(axis=0) for a, b in zip(edges[:-1], edges[1:])])
-
-
 def advance(points: np.ndarray, delta_px: float) -> np.ndarray:
     """A polyline slid ``delta_px`` along itself: towards its first point when positive.
 
@@ -109,7 +97,7 @@ def advance(points: np.ndarray, delta_px: float) -> np.ndarray:
         return advance(points[::-1], -delta_px)[::-1]
     n = len(points)
     line = resample(points, max(4 * n, 16))
-    step = _length(line) / (len(line) - 1)
+    step = polyline_length(line) / (len(line) - 1)
     if delta_px == 0 or step == 0:
         return points
     forward = line[:-1] - line[1:]  # segment directions towards the first point
@@ -122,7 +110,7 @@ def advance(points: np.ndarray, delta_px: float) -> np.ndarray:
     full = np.vstack([ahead[::-1], line])
     arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(full, axis=0).T))])
     start = steps * step - delta_px
-    target = np.linspace(start, start + _length(line), n)
+    target = np.linspace(start, start + polyline_length(line), n)
     return np.column_stack([np.interp(target, arc, full[:, 0]),
                             np.interp(target, arc, full[:, 1])])
 

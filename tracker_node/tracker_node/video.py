@@ -23,7 +23,7 @@ from bags.writer import BagWriter, refuse_existing
 
 from .arena import ArenaNotFound, Calibration, find_arena
 from .config import TrackConfig
-from .midline import midline, resample
+from .midline import midline, polyline_length, resample
 from .segment import hsv_mask, to_hsv, tracer_centres
 
 HOLD_FRAMES = 200
@@ -112,7 +112,7 @@ def slide_along(before: np.ndarray, after: np.ndarray, line: np.ndarray, *,
 
     Only shifts up to ``max_px`` are considered (half a bot: the pattern of bots repeats).
     """
-    guide = resample(line, max(int(_polyline_length(line)), 8))
+    guide = resample(line, max(int(polyline_length(line)), 8))
     xs = np.clip(np.round(guide[:, 0]).astype(int), 0, before.shape[1] - 1)
     ys = np.clip(np.round(guide[:, 1]).astype(int), 0, before.shape[0] - 1)
     f = before[ys, xs].astype(np.float64)
@@ -125,19 +125,16 @@ def slide_along(before: np.ndarray, after: np.ndarray, line: np.ndarray, *,
     n = len(f)
     reach = int(min(max_px, n // 4))
     lags = np.arange(-reach, reach + 1)
-    corr = np.array([np.dot(g[max(0, -t): n - max(0, t)], f[max(0, t): n - max(0, -t)])
-                     for t in lags]) / (np.sqrt((f * f).sum() * (g * g).sum()) or 1.0)
+    # corr[t] = Σ_s g[s]·f[s + t], normalised; index n − 1 of the full correlation is t = 0.
+    corr = np.correlate(f, g, "full")[n - 1 - reach : n + reach] / (
+        np.sqrt((f * f).sum() * (g * g).sum()) or 1.0)
     best = int(np.argmax(corr))
     if corr[best] < 0.5 or best in (0, len(lags) - 1):
         return None
     a, b, c = corr[best - 1 : best + 2]
     peak = lags[best] + (0.5 * (a - c) / (a - 2 * b + c) if a - 2 * b + c < 0 else 0.0)
-    step = _polyline_length(line) / (len(guide) - 1)
+    step = polyline_length(line) / (len(guide) - 1)
     return float(peak * step)
-
-
-def _polyline_length(points: np.ndarray) -> float:
-    return float(np.hypot(*np.diff(points, axis=0).T).sum())
 
 
 def along_contour(before: np.ndarray, after: np.ndarray) -> float:
