@@ -12,16 +12,14 @@ reads 1.00. The recorder's bag goes to a temporary directory that is removed aft
 from __future__ import annotations
 
 import argparse
-import os
 import shutil
-import signal
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
-BIN = Path(sys.executable).parent
+from common import ros_env, start_node, stop_nodes
 
 
 def rss_mb(pid: int) -> float:
@@ -37,13 +35,10 @@ def main() -> int:
     parser.add_argument("--every", type=float, default=30.0, help="sampling period (s)")
     args = parser.parse_args()
     tmp = Path(tempfile.mkdtemp(prefix="filament-lab-memory-"))
-    env = dict(os.environ, ROS_DOMAIN_ID="215", ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
-               ROS_HOME=str(tmp / "ros"))
+    env = ros_env(215, tmp)
 
     def start(exe: str, *params: str) -> subprocess.Popen:
-        cmd = [str(BIN / exe), "--ros-args", *[a for p in params for a in ("-p", p)]]
-        return subprocess.Popen(cmd, env=env, stdout=(tmp / f"{exe}.log").open("w"),
-                                stderr=subprocess.STDOUT, start_new_session=True)
+        return start_node([exe], env=env, log=tmp / f"{exe}.log", params=params)
 
     procs = {
         "recorder": start("recorder", f"output:={tmp / 'bag'}"),
@@ -66,11 +61,7 @@ def main() -> int:
             print(f"{samples[-1][0] / 60:6.1f} min  " +
                   "  ".join(f"{n} {v:7.1f} MB" for n, v in row.items()), flush=True)
     finally:
-        for name in ("sim_node", "analysis_node", "recorder"):
-            if procs[name].poll() is None:
-                os.killpg(procs[name].pid, signal.SIGINT)
-        for proc in procs.values():
-            proc.wait(timeout=30)
+        stop_nodes([procs[name] for name in ("sim_node", "analysis_node", "recorder")])
         size = sum(f.stat().st_size for f in (tmp / "bag").glob("*")) / 1e6
         shutil.rmtree(tmp, ignore_errors=True)
     n = len(samples)

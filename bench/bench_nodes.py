@@ -20,9 +20,6 @@ from this process as CDR bytes; analysis_node runs as its own process, as at the
 from __future__ import annotations
 
 import argparse
-import os
-import signal
-import subprocess
 import sys
 import tempfile
 import time
@@ -30,7 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
-BIN = Path(sys.executable).parent
+from common import ros_env, start_node, stop_nodes
+
 RELAY = """
 import rclpy
 from geometry_msgs.msg import PoseArray
@@ -79,13 +77,9 @@ def main() -> int:
 
     arena_json, pool = frames(100)
     tmp = Path(tempfile.mkdtemp(prefix="filament-lab-bench-"))
-    env = dict(os.environ, ROS_DOMAIN_ID="216", ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
-               ROS_HOME=str(tmp / "ros"))
-    os.environ.update(ROS_DOMAIN_ID="216", ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    analysis = subprocess.Popen([str(BIN / "analysis_node"), "--ros-args", "-p",
-                                 "marker_period_s:=0.0"], env=env, start_new_session=True,
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    relay = subprocess.Popen([sys.executable, "-c", RELAY], env=env, start_new_session=True)
+    env = ros_env(216, tmp)
+    analysis = start_node(["analysis_node"], env=env, params=("marker_period_s:=0.0",))
+    relay = start_node([sys.executable, "-c", RELAY], env=env)
     rclpy.init()
     node = rclpy.create_node("bench")
     executor = SingleThreadedExecutor()
@@ -175,9 +169,7 @@ def main() -> int:
                   f"({best / args.latency_hz:.0f}× the {args.latency_hz:g} Hz of the latency "
                   "run)" + (f"; drops from {first_drop:.0f} frames/s" if first_drop else ""))
     finally:
-        for proc in (analysis, relay):
-            os.killpg(proc.pid, signal.SIGINT)
-            proc.wait(timeout=20)
+        stop_nodes([analysis, relay])
         node.destroy_node()
         rclpy.shutdown()
     return 0
