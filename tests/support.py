@@ -44,3 +44,48 @@ def assert_one_line_error(proc: subprocess.CompletedProcess, words: str = "") ->
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1, proc.stderr
     assert "Traceback" not in proc.stderr and words in lines[0], proc.stderr
+
+
+#: The per-frame scalars analysis_node publishes, as timeseries.csv names them.
+LIVE_SCALARS = ("mean_cluster_size", "n_clusters", "mean_radius_m")
+
+
+def read_with_rosbags(bag: Path) -> tuple[dict, dict, dict]:
+    """Message types, offered QoS and deserialised messages by topic, through rosbags' own
+    Reader (independent of bags.reader; it needs the footer, index and metadata.yaml)."""
+    from bags import cdr
+    from rosbags.rosbag2 import Reader
+
+    types, qos, messages = {}, {}, {}
+    with Reader(bag) as reader:
+        for c in reader.connections:
+            types[c.topic] = c.msgtype
+            qos[c.topic] = c.ext.offered_qos_profiles
+        for connection, _, data in reader.messages():
+            messages.setdefault(connection.topic, []).append(
+                cdr.deserialize(data, connection.msgtype))
+    return types, qos, messages
+
+
+def reprocessed(bag: Path, out: Path) -> tuple[list[dict], dict]:
+    """``filament-lab reprocess BAG --out OUT``: the rows of timeseries.csv and summary.json."""
+    import csv
+    import json
+
+    proc = run_cli("reprocess", bag, "--out", out)
+    assert proc.returncode == 0, proc.stderr
+    with (out / "timeseries.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    return rows, json.loads((out / "summary.json").read_text())
+
+
+def assert_live_scalars_equal(messages: dict, rows: list[dict]) -> None:
+    """The recorded /analysis/<scalar> Float64s equal the timeseries.csv columns, frame by
+    frame (to the CSV's 9 significant digits; empty cells are NaN)."""
+    import numpy as np
+
+    for name in LIVE_SCALARS:
+        live = [m.data for m in messages[f"/analysis/{name}"]]
+        assert len(live) == len(rows), name
+        np.testing.assert_allclose(live, [float(r[name] or "nan") for r in rows], rtol=1e-8,
+                                   equal_nan=True)

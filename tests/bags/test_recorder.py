@@ -5,27 +5,16 @@ import csv
 import signal
 import time
 
-import numpy as np
 import pytest
 from bags import cdr
 from ros_graph import Graph
-from rosbags.rosbag2 import Reader
-from support import assert_one_line_error, run_cli
+from support import (assert_live_scalars_equal, assert_one_line_error, read_with_rosbags,
+                     reprocessed, run_cli)
 
 pytest.importorskip("rclpy")
 
 SIM = dict(preset="paper", n_tracers=150, duration=4.0, record_every=0.1,
            wait_for_subscribers=2)
-
-
-def _read(bag):
-    """Messages by topic through rosbags' own reader (independent of bags.reader)."""
-    out = {}
-    with Reader(bag) as reader:
-        types = {c.topic: c.msgtype for c in reader.connections}
-        for connection, _, data in reader.messages():
-            out.setdefault(connection.topic, []).append(data)
-    return types, out
 
 
 def test_sim_analysis_recorder_equals_offline_reprocess(tmp_path):
@@ -42,28 +31,16 @@ def test_sim_analysis_recorder_equals_offline_reprocess(tmp_path):
         assert graph.stop("analysis") == 0, graph.log("analysis")
         assert graph.stop("recorder") == 0, graph.log("recorder")
     assert (bag / "metadata.yaml").is_file()
-    types, msgs = _read(bag)
+    types, _, msgs = read_with_rosbags(bag)
     assert types["/chain"] == "geometry_msgs/msg/PoseArray"
     assert types["/analysis/markers"] == "visualization_msgs/msg/MarkerArray"
     assert len(msgs["/arena"]) == 1 and len(msgs["/chain"]) == len(msgs["/tracers"]) == 41
     assert len(msgs["/clock"]) == 41
-    live = {name: [cdr.deserialize(d, "std_msgs/msg/Float64").data
-                   for d in msgs[f"/analysis/{name}"]]
-            for name in ("mean_cluster_size", "n_clusters", "mean_radius_m",
-                         "persistence_length_m")}
-    out = tmp_path / "offline"
-    proc = run_cli("reprocess", bag, "--out", out)
-    assert proc.returncode == 0, proc.stderr
-    with (out / "timeseries.csv").open() as f:
-        rows = list(csv.DictReader(f))
+    rows, summary = reprocessed(bag, tmp_path / "offline")
     assert len(rows) == 41
-    for name in ("mean_cluster_size", "n_clusters", "mean_radius_m"):
-        # timeseries.csv carries 9 significant digits
-        np.testing.assert_allclose(live[name], [float(r[name]) for r in rows], rtol=1e-8)
-    import json
-
-    summary = json.loads((out / "summary.json").read_text())
-    assert live["persistence_length_m"][-1] == pytest.approx(summary["lp_m"], rel=1e-9)
+    assert_live_scalars_equal(msgs, rows)
+    assert msgs["/analysis/persistence_length_m"][-1].data == pytest.approx(summary["lp_m"],
+                                                                            rel=1e-9)
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
@@ -86,7 +63,7 @@ def test_signals_close_the_bag(tmp_path, sig):
         graph.spin(3.0)
         assert graph.stop("recorder", sig) == 0, graph.log("recorder")
         graph.stop("sim")
-    types, msgs = _read(bag)  # rosbags needs the footer, index and metadata.yaml
+    types, _, msgs = read_with_rosbags(bag)  # needs the footer, index and metadata.yaml
     assert set(types) == {"/chain", "/tracers", "/arena"}
     assert len(msgs["/chain"]) >= 5
 

@@ -1,7 +1,6 @@
 """The replay node: live analysis of a replayed bag equals ``reprocess`` of the same bag; timing,
 rate, start offset, loop and /clock; a bad bag is one line."""
 
-import csv
 import json
 import subprocess
 import time
@@ -10,21 +9,18 @@ import numpy as np
 import pytest
 from bags import cdr
 from ros_graph import Graph, executable
-from support import assert_one_line_error, run_cli
+from support import (LIVE_SCALARS, assert_live_scalars_equal, assert_one_line_error,
+                     read_with_rosbags, reprocessed)
 
 pytest.importorskip("rclpy")
-
-SCALARS = ("mean_cluster_size", "n_clusters", "mean_radius_m")
 
 
 @pytest.mark.parametrize("bag", ["growth.mcap", "alone"])
 def test_analysis_of_a_replay_equals_reprocess(tmp_path, reference, bag):
-    from rosbags.rosbag2 import Reader
-
     recorded = tmp_path / "analysis_bag"
     with Graph(tmp_path) as graph:
-        wanted = [f"/analysis/{n}" for n in (*SCALARS, "persistence_length_m", "sweep_width_m",
-                                              "t_star_s", "summary")]
+        wanted = [f"/analysis/{n}" for n in (*LIVE_SCALARS, "persistence_length_m",
+                                              "sweep_width_m", "t_star_s", "summary")]
         graph.start("recorder", "recorder", output=recorded, discovery_period_s=0.2,
                     topics=wanted)
         graph.start("analysis", "analysis_node", reliable=True, queue_depth=1000,
@@ -35,27 +31,17 @@ def test_analysis_of_a_replay_equals_reprocess(tmp_path, reference, bag):
         time.sleep(1.5)
         assert graph.stop("analysis") == 0, graph.log("analysis")
         assert graph.stop("recorder") == 0, graph.log("recorder")
-    live: dict[str, list] = {}
-    with Reader(recorded) as reader:
-        for connection, _, data in reader.messages():
-            msg = cdr.deserialize(data, connection.msgtype)
-            live.setdefault(connection.topic.removeprefix("/analysis/"), []).append(msg.data)
-    out = tmp_path / "offline"
-    assert run_cli("reprocess", reference / bag, "--out", out).returncode == 0
-    with (out / "timeseries.csv").open() as f:
-        rows = list(csv.DictReader(f))
-    summary = json.loads((out / "summary.json").read_text())
-    for name in SCALARS:
-        assert len(live[name]) == len(rows), name
-        np.testing.assert_allclose(live[name], [float(r[name] or "nan") for r in rows], rtol=1e-8,
-                                   equal_nan=True)
+    _, _, messages = read_with_rosbags(recorded)
+    rows, summary = reprocessed(reference / bag, tmp_path / "offline")
+    assert_live_scalars_equal(messages, rows)
     for name, key in (("sweep_width_m", "W_m"), ("t_star_s", "t_star"),
                       ("persistence_length_m", "lp_m")):
         if summary[key] is None:
-            assert name not in live
+            assert f"/analysis/{name}" not in messages
         else:
-            assert live[name][-1] == pytest.approx(summary[key], rel=1e-9), name
-    assert json.loads(live["summary"][-1])["n_frames"] == summary["n_frames"]
+            assert messages[f"/analysis/{name}"][-1].data == pytest.approx(summary[key],
+                                                                           rel=1e-9), name
+    assert json.loads(messages["/analysis/summary"][-1].data)["n_frames"] == summary["n_frames"]
 
 
 def test_rate_offset_clock_and_loop(tmp_path, reference):
