@@ -25,7 +25,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from . import rosnode
 from .errors import FilamentLabError
-from .writer import TopicWriter
+from .writer import TopicWriter, offered_qos
 
 IGNORED = ("/rosout", "/parameter_events")
 
@@ -74,7 +74,7 @@ class RecorderNode(Node):
             try:
                 cls = rosnode.message_class(msgtype)
                 self.writer.add_topic(topic, msgtype,
-                                      offered_qos=[rosnode.to_bag_qos(p.qos_profile)
+                                      offered_qos=[offered_qos(p.qos_profile)
                                                    for p in publishers])
             except (FilamentLabError, KeyError):
                 self.get_logger().warning(f"not recording {topic}: type {msgtype} is unknown here")

@@ -105,40 +105,6 @@ def run(name: str, factory: Callable[[], Node], args: list[str] | None = None) -
     return status
 
 
-def to_bag_qos(profile: QoSProfile) -> Any:
-    """rosbags' :class:`~rosbags.interfaces.Qos` of an rclpy profile (for a bag's metadata)."""
-    from rosbags.interfaces import (
-        Qos,
-        QosDurability,
-        QosHistory,
-        QosLiveliness,
-        QosReliability,
-        QosTime,
-    )
-
-    from .writer import QOS_NEVER, QOS_ZERO
-
-    def duration(value: Any) -> QosTime:
-        ns = value.nanoseconds
-        if ns == 0:
-            return QOS_ZERO
-        if ns < 0 or ns >= 0x7FFFFFFF * 1_000_000_000:
-            return QOS_NEVER
-        return QosTime(sec=ns // 1_000_000_000, nsec=ns % 1_000_000_000)
-
-    return Qos(
-        history=QosHistory(int(profile.history)),
-        depth=int(profile.depth),
-        reliability=QosReliability(int(profile.reliability)),
-        durability=QosDurability(int(profile.durability)),
-        deadline=duration(profile.deadline),
-        lifespan=duration(profile.lifespan),
-        liveliness=QosLiveliness(int(profile.liveliness)),
-        liveliness_lease_duration=duration(profile.liveliness_lease_duration),
-        avoid_ros_namespace_conventions=bool(profile.avoid_ros_namespace_conventions),
-    )
-
-
 def from_bag_qos(offered: list[Any], *, depth: int = 10) -> QoSProfile:
     """A publisher profile for replaying a topic recorded with ``offered`` (rosbags Qos list):
     transient-local if it was offered so, reliable otherwise (matches every subscriber)."""

@@ -10,6 +10,7 @@ import shutil
 import time
 from pathlib import Path
 from types import TracebackType
+from typing import Any
 
 import numpy as np
 from rosbags.interfaces import (
@@ -44,6 +45,31 @@ def qos(*, latched: bool) -> Qos:
         liveliness=QosLiveliness.AUTOMATIC,
         liveliness_lease_duration=QOS_NEVER,
         avoid_ros_namespace_conventions=False,
+    )
+
+
+def offered_qos(profile: Any) -> Qos:
+    """The Qos stored with a connection for a live publisher's rclpy ``QoSProfile`` (the
+    recorder's), infinite and zero durations written as rosbag2 writes them."""
+
+    def duration(value: Any) -> QosTime:
+        ns = value.nanoseconds
+        if ns == 0:
+            return QOS_ZERO
+        if ns < 0 or ns >= 0x7FFFFFFF * 1_000_000_000:
+            return QOS_NEVER
+        return QosTime(sec=ns // 1_000_000_000, nsec=ns % 1_000_000_000)
+
+    return Qos(
+        history=QosHistory(int(profile.history)),
+        depth=int(profile.depth),
+        reliability=QosReliability(int(profile.reliability)),
+        durability=QosDurability(int(profile.durability)),
+        deadline=duration(profile.deadline),
+        lifespan=duration(profile.lifespan),
+        liveliness=QosLiveliness(int(profile.liveliness)),
+        liveliness_lease_duration=duration(profile.liveliness_lease_duration),
+        avoid_ros_namespace_conventions=bool(profile.avoid_ros_namespace_conventions),
     )
 
 
