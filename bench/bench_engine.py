@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 from sim_node.model import SimParams
+from sim_node.presets import PAPER_GRID
 from sim_node.run import Simulation
 
 SIZES = (600, 2000, 6000)
@@ -165,15 +166,19 @@ def main(argv: list[str] | None = None) -> int:
         rates["paper"] = 25e6 / wall
         print(f"paper-length run, 25 M steps: {wall:.0f} s ({25e6 / wall:.0f} steps/s; "
               "target <= 180 s)")
-    # Time per step is close to linear in the number of moving particles: fit it on the three
-    # sizes and sum 25 M steps over the paper's grid (4 N × 10 κ × 5 N_t × 5 replicas).
-    sizes = np.array([37 + n for n in SIZES], dtype=float)
-    slope, offset = np.polyfit(sizes, [1 / rates[n] for n in SIZES], 1)
-    grid_s = sum(25e6 * (offset + slope * (n + nt)) * 10 * 5
-                 for n in (9, 18, 28, 37) for nt in (50, 100, 250, 500, 600))
-    print(f"the paper's sweep (1 000 runs of 25 M steps), extrapolated: {grid_s / 3600:.1f} h on "
-          f"one core, {grid_s / 7200:.1f} h on both (one run per core; clustered states run "
-          "about 25 % slower than these fresh ones)")
+    # The paper's grid (4 N × 5 N_t; κ barely changes the cost): time every point's fresh state
+    # and sum 25 M steps per run over 10 κ × 5 replicas.
+    grid_s = 0.0
+    for n in PAPER_GRID["n_beads"]:
+        for nt in PAPER_GRID["n_tracers"]:
+            sim = Simulation(SimParams(n_beads=n, n_tracers=nt, seed=1))
+            grid_s += 25e6 / time_ours(sim, 50_000) * len(PAPER_GRID["kappa"]) * 5
+    print(f"the paper's sweep (1 000 runs of 25 M steps) from its 20 sizes' fresh-state rates: "
+          f"{grid_s / 3600:.1f} h on one core, {grid_s / 7200:.1f} h on both (one run per core)")
+    if "paper" in rates:
+        slow = rates[600] / rates["paper"]
+        print(f"a whole paper-length run averages {slow:.2f}x the fresh time per step: allow "
+              f"{slow * grid_s / 3600:.1f} h and {slow * grid_s / 7200:.1f} h")
     return 0
 
 

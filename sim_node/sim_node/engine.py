@@ -14,8 +14,11 @@ athermal). Forces:
 
 Pairs come from two Verlet lists (skin) built over a cell grid that holds the static beads
 too: the beads' list, rebuilt when anything has moved half a skin since its build, and the
-tracers' list, rebuilt when a tracer has. Only particles in some list (the active set) are
-summed and integrated. Arrays are preallocated; the step loop allocates nothing.
+tracers' list, rebuilt when a tracer has. Tracers are athermal, so most of them sit still most
+of the time: only the live tracers (near a bead, or moved at the last step, or a partner of one
+that moved) have their forces summed and are integrated. Any other tracer's force would come
+out exactly as at its last sum, which did not move it, so skipping it changes no bit of the
+trajectory. Arrays are preallocated; the step loop allocates nothing.
 """
 
 from __future__ import annotations
@@ -115,34 +118,82 @@ def sort_static(static: np.ndarray, half_box: float, scell_head: np.ndarray,
 
 
 @numba.njit(cache=True)
-def collect_active(n_beads: int, n: int, bl: tuple, tl: tuple, flag: np.ndarray,
-                   active: np.ndarray, holders: np.ndarray, counts: np.ndarray) -> None:
-    """Particles whose force can be non-zero: the beads, and every tracer in any list.
+def build_reverse(n_beads: int, n: int, tl: tuple, rstart: np.ndarray, rrows: np.ndarray) -> None:
+    """For every tracer j, the rows i < j of the tracers' list that hold it, ascending.
 
-    A tracer in no list has no partner within reach, so its force is exactly zero and it does
-    not move until a rebuild puts it in a list. ``holders`` are the tracers with partners of
-    their own (the rows of the tracer list worth visiting).
+    ``rrows[rstart[j − n_beads]:rstart[j − n_beads + 1]]``; built after each tracer-list build.
     """
-    flag[:] = 0
-    n_holders = 0
-    for i in range(n_beads, n):
-        o = i - n_beads
-        if tl[0][o] < tl[0][o + 1] or tl[2][o] < tl[2][o + 1]:
-            flag[i] = 1
-            holders[n_holders] = i
-            n_holders += 1
-            for e in range(tl[0][o], tl[0][o + 1]):
-                flag[tl[1][e]] = 1
+    n_t = n - n_beads
+    rstart[:] = 0
+    for e in range(tl[0][n_t]):
+        rstart[tl[1][e] - n_beads + 1] += 1
+    for o in range(n_t):
+        rstart[o + 1] += rstart[o]
+    for o in range(n_t):
+        for e in range(tl[0][o], tl[0][o + 1]):
+            j = tl[1][e] - n_beads
+            rrows[rstart[j]] = o + n_beads
+            rstart[j] += 1
+    for o in range(n_t, 0, -1):
+        rstart[o] = rstart[o - 1]
+    rstart[0] = 0
+
+
+@numba.njit(cache=True, inline="always")
+def _add(i: int, flags: np.ndarray, members: np.ndarray, counts: np.ndarray, slot: int) -> None:
+    if not flags[i]:
+        flags[i] = 1
+        members[counts[slot]] = i
+        counts[slot] += 1
+
+
+@numba.njit(cache=True)
+def collect_near(n_beads: int, bl: tuple, live: tuple) -> None:
+    """The tracers in the beads' list (within reach of a bead), after each bead-list build."""
+    mark, near, counts = live[4], live[6], live[7]
+    counts[2] = 0
     for e in range(bl[0][n_beads]):
         if bl[1][e] >= n_beads:
-            flag[bl[1][e]] = 1
-    n_active = 0
-    for i in range(n):
-        if i < n_beads or flag[i]:
-            active[n_active] = i
-            n_active += 1
-    counts[0] = n_active
-    counts[1] = n_holders
+            _add(bl[1][e], mark, near, counts, 2)
+    for k in range(counts[2]):
+        mark[near[k]] = 0
+
+
+@numba.njit(cache=True)
+def live_all(n_beads: int, n: int, live: tuple) -> None:
+    """Every tracer live: at the start of each block, after a tracer-list build, after a set.
+
+    The beads' flags are set too: their rows are always summed whole.
+    """
+    flags, members, moved, _, _, _, _, counts = live[:8]
+    moved[:] = 0
+    flags[:n_beads] = 1
+    for i in range(n_beads, n):
+        flags[i] = 1
+        members[i - n_beads] = i
+    counts[0] = n - n_beads
+    counts[1] = 0
+
+
+@numba.njit(cache=True)
+def next_live(n_beads: int, tl: tuple, live: tuple) -> None:
+    """The live tracers of the next step: those near a bead, those that moved, their partners."""
+    flags, members, moved, moved_list, _, _, near, counts, rstart, rrows = live
+    for k in range(counts[0]):
+        flags[members[k]] = 0
+    counts[0] = 0
+    for k in range(counts[1]):
+        m = moved_list[k]
+        moved[m] = 0
+        _add(m, flags, members, counts, 0)
+        o = m - n_beads
+        for e in range(tl[0][o], tl[0][o + 1]):
+            _add(tl[1][e], flags, members, counts, 0)
+        for e in range(rstart[o], rstart[o + 1]):
+            _add(rrows[e], flags, members, counts, 0)
+    counts[1] = 0
+    for k in range(counts[2]):
+        _add(near[k], flags, members, counts, 0)
 
 
 @numba.njit(cache=True, inline="always")
@@ -159,27 +210,33 @@ def _wca(dx: float, dy: float, s: float) -> tuple[float, float]:
 
 
 @numba.njit(cache=True)
-def _pair_forces(pos: np.ndarray, sig: np.ndarray, static: np.ndarray, static_sig: np.ndarray,
-                 rows: np.ndarray, n_rows: int, first: int, nbr_start: np.ndarray,
-                 nbr: np.ndarray, wnbr_start: np.ndarray, wnbr: np.ndarray,
-                 force: np.ndarray) -> None:
+def _rows(pos: np.ndarray, sig: np.ndarray, static: np.ndarray, static_sig: np.ndarray,
+          rows: np.ndarray, n_rows: int, first: int, lists: tuple, flags: np.ndarray,
+          force: np.ndarray) -> None:
+    """Pair forces of the given rows of a list: every pair of a row whose particle is flagged,
+    only the pairs with a flagged partner in the others."""
+    start, partners, wstart, wpartners = lists
     for r in range(n_rows):
         i = rows[r]
         xi, yi = pos[i, 0], pos[i, 1]
+        whole = flags[i]
         fx, fy = 0.0, 0.0
         o = i - first
-        for e in range(nbr_start[o], nbr_start[o + 1]):
-            j = nbr[e]
-            gx, gy = _wca(xi - pos[j, 0], yi - pos[j, 1], 0.5 * (sig[i] + sig[j]))
-            fx += gx
-            fy += gy
-            force[j, 0] -= gx
-            force[j, 1] -= gy
-        for e in range(wnbr_start[o], wnbr_start[o + 1]):
-            k = wnbr[e]
-            gx, gy = _wca(xi - static[k, 0], yi - static[k, 1], 0.5 * (sig[i] + static_sig[k]))
-            fx += gx
-            fy += gy
+        for e in range(start[o], start[o + 1]):
+            j = partners[e]
+            if whole or flags[j]:
+                gx, gy = _wca(xi - pos[j, 0], yi - pos[j, 1], 0.5 * (sig[i] + sig[j]))
+                fx += gx
+                fy += gy
+                force[j, 0] -= gx
+                force[j, 1] -= gy
+        if whole:
+            for e in range(wstart[o], wstart[o + 1]):
+                k = wpartners[e]
+                gx, gy = _wca(xi - static[k, 0], yi - static[k, 1],
+                              0.5 * (sig[i] + static_sig[k]))
+                fx += gx
+                fy += gy
         force[i, 0] += fx
         force[i, 1] += fy
 
@@ -189,21 +246,40 @@ def compute_forces(pos: np.ndarray, sig: np.ndarray, static: np.ndarray, static_
                    lists: tuple, bonds: np.ndarray, k_bond: float, triplets: np.ndarray,
                    kappa: np.ndarray, psi0: np.ndarray, fp_share: np.ndarray,
                    force: np.ndarray) -> None:
-    """All deterministic forces on the mobile particles into ``force`` (overwritten).
+    """All deterministic forces on the beads and the live tracers into ``force``.
 
-    ``lists`` is ``(n_beads, bead_lists, tracer_lists, (active, holders, counts))``, each
-    lists tuple being ``(start, partners, static_start, static_partners)``: beads first, then
-    tracers; only the active particles (see :func:`collect_active`) are touched.
+    ``lists`` is ``(n_beads, bead_lists, tracer_lists, live)``, each lists tuple being
+    ``(start, partners, static_start, static_partners)``, beads first, then tracers, and
+    ``live`` the tracers whose force is due (:func:`live_all`, :func:`next_live`). A tracer
+    that is not live has not moved, and nor has any partner, since its force was last summed:
+    that force is unchanged and it does not move, so it is skipped (its entry is stale). Rows
+    run in ascending order and pairs in list order, so a live tracer's force is summed in
+    exactly the order of a full sweep, bit for bit.
     """
-    n_beads, bl, tl, act = lists
-    active, holders, counts = act
+    n_beads, bl, tl, live = lists
+    flags, members, mark, rows, counts, rstart, rrows = (live[0], live[1], live[4], live[5],
+                                                        live[7], live[8], live[9])
+    for i in range(n_beads):
+        force[i, 0] = 0.0
+        force[i, 1] = 0.0
     for k in range(counts[0]):
-        force[active[k], 0] = 0.0
-        force[active[k], 1] = 0.0
-    _pair_forces(pos, sig, static, static_sig, active, n_beads, 0, bl[0], bl[1], bl[2], bl[3],
-                 force)
-    _pair_forces(pos, sig, static, static_sig, holders, counts[1], n_beads, tl[0], tl[1], tl[2],
-                 tl[3], force)
+        force[members[k], 0] = 0.0
+        force[members[k], 1] = 0.0
+    for i in range(n_beads):
+        rows[i] = i
+    _rows(pos, sig, static, static_sig, rows, n_beads, 0, bl, flags, force)
+    row_counts = counts[3:4]
+    row_counts[0] = 0
+    for k in range(counts[0]):
+        t = members[k]
+        _add(t, mark, rows, row_counts, 0)
+        for e in range(rstart[t - n_beads], rstart[t - n_beads + 1]):
+            _add(rrows[e], mark, rows, row_counts, 0)
+    n_rows = row_counts[0]
+    rows[:n_rows].sort()
+    for r in range(n_rows):
+        mark[rows[r]] = 0
+    _rows(pos, sig, static, static_sig, rows, n_rows, n_beads, tl, flags, force)
     for b in range(bonds.shape[0]):
         i, j = bonds[b, 0], bonds[b, 1]
         dx = pos[j, 0] - pos[i, 0]
@@ -292,18 +368,19 @@ def advance(pos: np.ndarray, ref_b: np.ndarray, ref_t: np.ndarray, sig: np.ndarr
     Returns ``(status, step, particle)``; status 0 when every step was taken.
     """
     n = pos.shape[0]
-    n_beads, bl, tl, act = lists
-    active, holders, counts = act
+    n_beads, bl, tl, live = lists
+    members, moved, moved_list, counts, rstart, rrows = (live[1], live[2], live[3], live[7],
+                                                         live[8], live[9])
     cell_head, cell_next, scell_head, scell_next = cells
-    flag = cell_next  # scratch of length n, free outside a build
     limit = (0.5 * skin) ** 2
+    live_all(n_beads, n, live)
     for step in range(noise.shape[0]):
         compute_forces(pos, sig, static, static_sig, lists, bonds, k_bond, triplets, kappa,
                        psi0, fp_share, force)
         rebuild_b = False
         rebuild_t = False
-        for k in range(counts[0]):
-            i = active[k]
+        for k in range(n_beads + counts[0]):
+            i = k if k < n_beads else members[k - n_beads]
             dx = dt_over_gamma[i] * force[i, 0]
             dy = dt_over_gamma[i] * force[i, 1]
             if i < n_beads:
@@ -315,6 +392,10 @@ def advance(pos: np.ndarray, ref_b: np.ndarray, ref_t: np.ndarray, sig: np.ndarr
                 return (OVERLAP if np.isfinite(dx + dy) else NONFINITE), step, i
             x = pos[i, 0] + dx
             y = pos[i, 1] + dy
+            if i >= n_beads:
+                if x == pos[i, 0] and y == pos[i, 1]:
+                    continue  # a push below the last bit of the position
+                _add(i, moved, moved_list, counts, 1)
             pos[i, 0] = x
             pos[i, 1] = y
             if not (x * x + y * y <= wall_r2):
@@ -333,6 +414,7 @@ def advance(pos: np.ndarray, ref_b: np.ndarray, ref_t: np.ndarray, sig: np.ndarr
                                     half_box, n_beads, n, tl[0], tl[1], tl[2], tl[3],
                                     cell_head, cell_next, scell_head, scell_next):
                 return LIST_FULL, step, -1
+            build_reverse(n_beads, n, tl, rstart, rrows)
         if rebuild_b or rebuild_t:
             ref_b[:] = pos
             stats[0] += 1
@@ -340,5 +422,9 @@ def advance(pos: np.ndarray, ref_b: np.ndarray, ref_t: np.ndarray, sig: np.ndarr
                                     half_box, 0, n_beads, bl[0], bl[1], bl[2], bl[3],
                                     cell_head, cell_next, scell_head, scell_next):
                 return LIST_FULL, step, -1
-            collect_active(n_beads, n, bl, tl, flag, active, holders, counts)
+            collect_near(n_beads, bl, live)
+        if rebuild_t:
+            live_all(n_beads, n, live)
+        else:
+            next_live(n_beads, tl, live)
     return OK, noise.shape[0], -1

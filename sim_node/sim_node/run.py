@@ -119,13 +119,17 @@ class Simulation:
                     np.zeros(count + 1, dtype=np.int64), np.empty(self.capacity, dtype=np.int64))
 
         n = len(self.pos)
-        act = (np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64),
-               np.zeros(2, dtype=np.int64))
-        self.lists = (self.n_beads, lists(self.n_beads), lists(n - self.n_beads), act)
+        live = (np.zeros(n, dtype=np.uint8), np.zeros(n, dtype=np.int64),
+                np.zeros(n, dtype=np.uint8), np.zeros(n, dtype=np.int64),
+                np.zeros(n, dtype=np.uint8), np.zeros(n, dtype=np.int64),
+                np.zeros(n, dtype=np.int64), np.zeros(4, dtype=np.int64),
+                np.zeros(n - self.n_beads + 1, dtype=np.int64),
+                np.empty(self.capacity, dtype=np.int64))
+        self.lists = (self.n_beads, lists(self.n_beads), lists(n - self.n_beads), live)
 
     def _build(self) -> None:
         """Build both Verlet lists from the positions of their last builds (growing if full)."""
-        n_beads, bead_lists, tracer_lists, act = self.lists
+        n_beads, bead_lists, tracer_lists, live = self.lists
         for ref, first, last, lists in ((self.ref_t, n_beads, len(self.pos), tracer_lists),
                                         (self.ref_b, 0, n_beads, bead_lists)):
             if not engine.build_neighbours(ref, self.sig, self.static, self.static_sig,
@@ -135,8 +139,9 @@ class Simulation:
                 self._allocate_lists()
                 self._build()
                 return
-        engine.collect_active(n_beads, len(self.pos), bead_lists, tracer_lists,
-                              np.zeros(len(self.pos), dtype=np.int64), *act)
+        engine.build_reverse(n_beads, len(self.pos), tracer_lists, live[8], live[9])
+        engine.collect_near(n_beads, bead_lists, live)
+        engine.live_all(n_beads, len(self.pos), live)
 
     @property
     def time(self) -> float:

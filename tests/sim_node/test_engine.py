@@ -143,6 +143,24 @@ def test_tracers_do_not_move_unless_touched():
     assert pusher.tracers[0, 0] > 1.0  # pushed ahead of the head
 
 
+def test_sleeping_tracers_change_no_bit(tmp_path):
+    """Skipping the tracers whose neighbourhood has not moved (the engine's live set) gives the
+    trajectory of a full force sweep at every step, bit for bit. ``run(1)`` makes every tracer
+    live at each step, so it is that full sweep."""
+    sim = _sim(n_beads=12, n_tracers=400, arena_diameter=26, seed=5)
+    sim.run(40_000)
+    sim.checkpoint(tmp_path / "ck.npz")
+    full = Simulation.resume(tmp_path / "ck.npz")
+    before = sim.tracers
+    sim.run(10_000)
+    assert sim.lists[3][7][0] < 0.25 * 400  # most tracers slept
+    for _ in range(10_000):
+        full.run(1)
+    moved = np.any(sim.tracers != before, axis=1)
+    assert moved.sum() > 20  # tracers were pushed and collided meanwhile
+    assert np.array_equal(sim.pos, full.pos)
+
+
 def test_reinjectors_deflect_the_filament():
     """Without re-injectors an active chain spends long stretches glued to the wall."""
     glued = {}
