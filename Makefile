@@ -7,7 +7,7 @@ PACKAGES := bags analysis sim_node tracker_node ros_ws/src/filament_lab_bringup
 PACKAGE_FILES := $(shell find $(PACKAGES) -path '*/reference' -prune -o -path '*/build' -prune -o \( -name '*.py' -o -name 'setup.cfg' -o -name 'package.xml' -o -name '*.yaml' -o -name '*.json' \) -print)
 RUNS := runs
 
-.PHONY: all setup demo test bench bench-memory clean
+.PHONY: all setup demo test bench bench-memory bench-collection clean
 
 all: setup
 
@@ -53,12 +53,17 @@ test: setup
 
 bench: setup
 	$(BIN)/pip install --quiet -r bench/requirements.txt
-	cd bench && for b in bench_*.py; do [ $$b = bench_memory.py ] && continue; \
+	cd bench && for b in bench_*.py; do \
+		case $$b in bench_memory.py|bench_collection.py) continue;; esac; \
 		../$(BIN)/python $$b || exit 1; done
 
 # The live stack for an hour (sim_node → analysis_node + recorder), resident memory sampled.
 bench-memory: setup
 	$(BIN)/python bench/bench_memory.py --minutes 60
+
+# The paper-length collection run at κ = 1 (20 000 τ̃, about 17 min), fitted against the paper.
+bench-collection: setup
+	$(BIN)/python bench/bench_collection.py
 
 clean:
 	rm -rf $(VENV) $(RUNS) ros_ws/build ros_ws/install ros_ws/log

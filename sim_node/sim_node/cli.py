@@ -22,8 +22,9 @@ def register_sim(subparsers: argparse._SubParsersAction) -> None:
         description=(
             "Brownian-dynamics simulation of the paper (Methods, SI section 2). The simulator "
             "works in σ (bead diameter), τ̃ = σ²γ/kT and kT; the bag is in metres and seconds "
-            "through length_unit_m and time_unit_s. --duration is in τ̃ (dt = 1e-4 τ̃: the "
-            "paper's steady state needs about 2 500 τ̃, 25 million steps). Keys for --set: "
+            "through length_unit_m and time_unit_s. --duration is in τ̃ (dt = 1e-4 τ̃, so "
+            "2 500 τ̃ is 25 million steps, about 2 minutes; the paper preset reaches its ⟨s⟩ "
+            "plateau after about 10 000 τ̃). Keys for --set: "
             "n_beads, n_tracers, kappa (kT), f_p (kT/σ), arena_diameter (σ), n_reinjectors, "
             "seed, record_every (τ̃), length_unit_m, time_unit_s, dt, tracer_diameter (σ), "
             "tracer_gamma, k_bond, kT, skin (σ), topology, topology_args (JSON)."
