@@ -119,6 +119,9 @@ class Simulation:
                     np.zeros(count + 1, dtype=np.int64), np.empty(self.capacity, dtype=np.int64))
 
         n = len(self.pos)
+        # The live set (engine.live_all): live flags and list, moved flags and list, row marks
+        # and rows (scratch), tracers near a bead, counts (live, moved, near, rows), and the
+        # reverse index of the tracers' list.
         live = (np.zeros(n, dtype=np.uint8), np.zeros(n, dtype=np.int64),
                 np.zeros(n, dtype=np.uint8), np.zeros(n, dtype=np.int64),
                 np.zeros(n, dtype=np.uint8), np.zeros(n, dtype=np.int64),
