@@ -61,7 +61,7 @@ bench: setup
 bench-memory: setup
 	$(BIN)/python bench/bench_memory.py --minutes 60
 
-# The paper-length collection run at κ = 1 (20 000 τ̃, about 17 min), fitted against the paper.
+# The paper-length collection run at κ = 1 (20 000 τ̃, about 20 min), fitted against the paper.
 bench-collection: setup
 	$(BIN)/python bench/bench_collection.py
 

@@ -4,7 +4,7 @@ Runs exactly what a user runs, `filament-lab sim --preset paper` and `filament-l
 each κ asked for, and prints the fitted ⟨s⟩_L, τ = 1/k_eff, t*, τ/t* and the plateau against the
 paper's τ/t* ≈ 35 and t* ≈ 70 τ̃ (Methods; the fit of its Eq. 1). At κ = 1 the filament crosses
 the arena in about 230 τ̃, so reaching the plateau takes about 10 000 τ̃; the default 20 000 τ̃
-is 200 M steps, about 17 minutes on one core here. Not part of ``make bench`` for that reason:
+is 200 M steps, about 20 minutes on one core here. Not part of ``make bench`` for that reason:
 ``make bench-collection``.
 """
 
