@@ -23,6 +23,8 @@ trajectory. Arrays are preallocated; the step loop allocates nothing.
 
 from __future__ import annotations
 
+from collections import namedtuple
+
 import numba
 import numpy as np
 
@@ -35,6 +37,17 @@ STATUS_TEXT = {
     ESCAPED: "a particle left the arena through the wall",
 }
 MAX_STEP = 0.25
+
+Live = namedtuple("Live", "flags members moved moved_list mark rows near counts rstart rrows")
+Live.__doc__ = """The live set of :func:`compute_forces` (arrays of length n unless noted).
+
+``flags``/``members``: live flag per particle (beads always 1) and the live tracers;
+``moved``/``moved_list``: tracers whose position changed this step; ``mark``/``rows``: scratch
+for the rows to visit; ``near``: tracers in the beads' list; ``counts`` (4): live, moved, near,
+rows; ``rstart`` (N_t + 1)/``rrows`` (list capacity): the reverse index of the tracers' list
+(:func:`build_reverse`).
+"""
+LIVE, MOVED, NEAR, ROWS = 0, 1, 2, 3
 
 
 @numba.njit(cache=True)
@@ -148,52 +161,50 @@ def _add(i: int, flags: np.ndarray, members: np.ndarray, counts: np.ndarray, slo
 
 
 @numba.njit(cache=True)
-def collect_near(n_beads: int, bl: tuple, live: tuple) -> None:
+def collect_near(n_beads: int, bl: tuple, live: Live) -> None:
     """The tracers in the beads' list (within reach of a bead), after each bead-list build."""
-    mark, near, counts = live[4], live[6], live[7]
-    counts[2] = 0
+    live.counts[NEAR] = 0
     for e in range(bl[0][n_beads]):
         if bl[1][e] >= n_beads:
-            _add(bl[1][e], mark, near, counts, 2)
-    for k in range(counts[2]):
-        mark[near[k]] = 0
+            _add(bl[1][e], live.mark, live.near, live.counts, NEAR)
+    for k in range(live.counts[NEAR]):
+        live.mark[live.near[k]] = 0
 
 
 @numba.njit(cache=True)
-def live_all(n_beads: int, n: int, live: tuple) -> None:
+def live_all(n_beads: int, n: int, live: Live) -> None:
     """Every tracer live: at the start of each block, after a tracer-list build, after a set.
 
     The beads' flags are set too: their rows are always summed whole.
     """
-    flags, members, moved, _, _, _, _, counts = live[:8]
-    moved[:] = 0
-    flags[:n_beads] = 1
+    live.moved[:] = 0
+    live.flags[:n_beads] = 1
     for i in range(n_beads, n):
-        flags[i] = 1
-        members[i - n_beads] = i
-    counts[0] = n - n_beads
-    counts[1] = 0
+        live.flags[i] = 1
+        live.members[i - n_beads] = i
+    live.counts[LIVE] = n - n_beads
+    live.counts[MOVED] = 0
 
 
 @numba.njit(cache=True)
-def next_live(n_beads: int, tl: tuple, live: tuple) -> None:
+def next_live(n_beads: int, tl: tuple, live: Live) -> None:
     """The live tracers of the next step: those near a bead, those that moved, their partners."""
-    flags, members, moved, moved_list, _, _, near, counts, rstart, rrows = live
-    for k in range(counts[0]):
+    flags, members, counts = live.flags, live.members, live.counts
+    for k in range(counts[LIVE]):
         flags[members[k]] = 0
-    counts[0] = 0
-    for k in range(counts[1]):
-        m = moved_list[k]
-        moved[m] = 0
-        _add(m, flags, members, counts, 0)
+    counts[LIVE] = 0
+    for k in range(counts[MOVED]):
+        m = live.moved_list[k]
+        live.moved[m] = 0
+        _add(m, flags, members, counts, LIVE)
         o = m - n_beads
         for e in range(tl[0][o], tl[0][o + 1]):
-            _add(tl[1][e], flags, members, counts, 0)
-        for e in range(rstart[o], rstart[o + 1]):
-            _add(rrows[e], flags, members, counts, 0)
-    counts[1] = 0
-    for k in range(counts[2]):
-        _add(near[k], flags, members, counts, 0)
+            _add(tl[1][e], flags, members, counts, LIVE)
+        for e in range(live.rstart[o], live.rstart[o + 1]):
+            _add(live.rrows[e], flags, members, counts, LIVE)
+    counts[MOVED] = 0
+    for k in range(counts[NEAR]):
+        _add(live.near[k], flags, members, counts, LIVE)
 
 
 @numba.njit(cache=True, inline="always")
@@ -250,32 +261,31 @@ def compute_forces(pos: np.ndarray, sig: np.ndarray, static: np.ndarray, static_
 
     ``lists`` is ``(n_beads, bead_lists, tracer_lists, live)``, each lists tuple being
     ``(start, partners, static_start, static_partners)``, beads first, then tracers, and
-    ``live`` the tracers whose force is due (:func:`live_all`, :func:`next_live`). A tracer
-    that is not live has not moved, and nor has any partner, since its force was last summed:
-    that force is unchanged and it does not move, so it is skipped (its entry is stale). Rows
-    run in ascending order and pairs in list order, so a live tracer's force is summed in
-    exactly the order of a full sweep, bit for bit.
+    ``live`` (:class:`Live`) the tracers whose force is due (:func:`live_all`,
+    :func:`next_live`). A tracer that is not live has not moved, and nor has any partner,
+    since its force was last summed: that force is unchanged and it does not move, so it is
+    skipped (its entry is stale). Rows run in ascending order and pairs in list order, so a
+    live tracer's force is summed in exactly the order of a full sweep, bit for bit.
     """
     n_beads, bl, tl, live = lists
-    flags, members, mark, rows, counts, rstart, rrows = (live[0], live[1], live[4], live[5],
-                                                        live[7], live[8], live[9])
+    flags, members, mark, rows = live.flags, live.members, live.mark, live.rows
+    counts = live.counts
     for i in range(n_beads):
         force[i, 0] = 0.0
         force[i, 1] = 0.0
-    for k in range(counts[0]):
+    for k in range(counts[LIVE]):
         force[members[k], 0] = 0.0
         force[members[k], 1] = 0.0
     for i in range(n_beads):
         rows[i] = i
     _rows(pos, sig, static, static_sig, rows, n_beads, 0, bl, flags, force)
-    row_counts = counts[3:4]
-    row_counts[0] = 0
-    for k in range(counts[0]):
+    counts[ROWS] = 0
+    for k in range(counts[LIVE]):
         t = members[k]
-        _add(t, mark, rows, row_counts, 0)
-        for e in range(rstart[t - n_beads], rstart[t - n_beads + 1]):
-            _add(rrows[e], mark, rows, row_counts, 0)
-    n_rows = row_counts[0]
+        _add(t, mark, rows, counts, ROWS)
+        for e in range(live.rstart[t - n_beads], live.rstart[t - n_beads + 1]):
+            _add(live.rrows[e], mark, rows, counts, ROWS)
+    n_rows = counts[ROWS]
     rows[:n_rows].sort()
     for r in range(n_rows):
         mark[rows[r]] = 0
@@ -369,8 +379,7 @@ def advance(pos: np.ndarray, ref_b: np.ndarray, ref_t: np.ndarray, sig: np.ndarr
     """
     n = pos.shape[0]
     n_beads, bl, tl, live = lists
-    members, moved, moved_list, counts, rstart, rrows = (live[1], live[2], live[3], live[7],
-                                                         live[8], live[9])
+    members, counts = live.members, live.counts
     cell_head, cell_next, scell_head, scell_next = cells
     limit = (0.5 * skin) ** 2
     live_all(n_beads, n, live)
@@ -379,7 +388,7 @@ def advance(pos: np.ndarray, ref_b: np.ndarray, ref_t: np.ndarray, sig: np.ndarr
                        psi0, fp_share, force)
         rebuild_b = False
         rebuild_t = False
-        for k in range(n_beads + counts[0]):
+        for k in range(n_beads + counts[LIVE]):
             i = k if k < n_beads else members[k - n_beads]
             dx = dt_over_gamma[i] * force[i, 0]
             dy = dt_over_gamma[i] * force[i, 1]
@@ -395,7 +404,7 @@ def advance(pos: np.ndarray, ref_b: np.ndarray, ref_t: np.ndarray, sig: np.ndarr
             if i >= n_beads:
                 if x == pos[i, 0] and y == pos[i, 1]:
                     continue  # a push below the last bit of the position
-                _add(i, moved, moved_list, counts, 1)
+                _add(i, live.moved, live.moved_list, counts, MOVED)
             pos[i, 0] = x
             pos[i, 1] = y
             if not (x * x + y * y <= wall_r2):
@@ -414,7 +423,7 @@ def advance(pos: np.ndarray, ref_b: np.ndarray, ref_t: np.ndarray, sig: np.ndarr
                                     half_box, n_beads, n, tl[0], tl[1], tl[2], tl[3],
                                     cell_head, cell_next, scell_head, scell_next):
                 return LIST_FULL, step, -1
-            build_reverse(n_beads, n, tl, rstart, rrows)
+            build_reverse(n_beads, n, tl, live.rstart, live.rrows)
         if rebuild_b or rebuild_t:
             ref_b[:] = pos
             stats[0] += 1

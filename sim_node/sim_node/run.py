@@ -119,15 +119,18 @@ class Simulation:
                     np.zeros(count + 1, dtype=np.int64), np.empty(self.capacity, dtype=np.int64))
 
         n = len(self.pos)
-        # The live set (engine.live_all): live flags and list, moved flags and list, row marks
-        # and rows (scratch), tracers near a bead, counts (live, moved, near, rows), and the
-        # reverse index of the tracers' list.
-        live = (np.zeros(n, dtype=np.uint8), np.zeros(n, dtype=np.int64),
-                np.zeros(n, dtype=np.uint8), np.zeros(n, dtype=np.int64),
-                np.zeros(n, dtype=np.uint8), np.zeros(n, dtype=np.int64),
-                np.zeros(n, dtype=np.int64), np.zeros(4, dtype=np.int64),
-                np.zeros(n - self.n_beads + 1, dtype=np.int64),
-                np.empty(self.capacity, dtype=np.int64))
+
+        def flags() -> np.ndarray:
+            return np.zeros(n, dtype=np.uint8)
+
+        def ints() -> np.ndarray:
+            return np.zeros(n, dtype=np.int64)
+
+        live = engine.Live(flags=flags(), members=ints(), moved=flags(), moved_list=ints(),
+                           mark=flags(), rows=ints(), near=ints(),
+                           counts=np.zeros(4, dtype=np.int64),
+                           rstart=np.zeros(n - self.n_beads + 1, dtype=np.int64),
+                           rrows=np.empty(self.capacity, dtype=np.int64))
         self.lists = (self.n_beads, lists(self.n_beads), lists(n - self.n_beads), live)
 
     def _build(self) -> None:
@@ -142,7 +145,7 @@ class Simulation:
                 self._allocate_lists()
                 self._build()
                 return
-        engine.build_reverse(n_beads, len(self.pos), tracer_lists, live[8], live[9])
+        engine.build_reverse(n_beads, len(self.pos), tracer_lists, live.rstart, live.rrows)
         engine.collect_near(n_beads, bead_lists, live)
         engine.live_all(n_beads, len(self.pos), live)
 

@@ -155,7 +155,7 @@ def test_sleeping_tracers_change_no_bit(tmp_path):
     full = Simulation.resume(tmp_path / "ck.npz")
     before = sim.tracers
     sim.run(10_000)
-    assert sim.lists[3][7][0] < 0.25 * 400  # most tracers slept
+    assert sim.lists[3].counts[engine.LIVE] < 0.25 * 400  # most tracers slept
     for _ in range(10_000):
         full.run(1)
     moved = np.any(sim.tracers != before, axis=1)
