@@ -19,6 +19,20 @@ def run_cli(*args: object, cwd: Path | None = None) -> subprocess.CompletedProce
                           env=env, timeout=600)
 
 
+def scipy_cluster_labels(xy: np.ndarray, link_distance: float) -> tuple[int, np.ndarray]:
+    """Reference clustering, independent of analysis.clusters: scipy's cKDTree pairs closer than
+    ``link_distance`` and connected components. Returns (number of clusters, labels)."""
+    import numpy as np
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    n = len(xy)
+    pairs = cKDTree(xy).query_pairs(link_distance, output_type="ndarray")
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    return connected_components(graph, directed=False)
+
+
 def copy_bag(src: Path, dst: Path, *, drop: str | None = None,
              arena_json: str | None = None) -> None:
     """Copy a bag message by message, leaving out topic ``drop`` or replacing /arena's JSON."""

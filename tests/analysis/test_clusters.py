@@ -1,9 +1,7 @@
 import numpy as np
 import pytest
 from analysis.clusters import Clusters
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
-from scipy.spatial import cKDTree
+from support import scipy_cluster_labels
 
 
 def test_exact_small_case():
@@ -30,9 +28,7 @@ def test_agrees_with_scipy(n, box):
     rng = np.random.default_rng(n + int(box))
     xy = rng.uniform(-box, box, (n, 2))
     c = Clusters(0.5).compute(xy)
-    pairs = cKDTree(xy).query_pairs(0.6, output_type="ndarray")
-    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
-    k, labels = connected_components(graph, directed=False)
+    k, labels = scipy_cluster_labels(xy, 0.6)
     assert c.n_clusters == k
     # Same partition: a bijection between label sets.
     assert len(set(zip(c.labels.tolist(), labels.tolist()))) == k

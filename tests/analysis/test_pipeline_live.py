@@ -5,8 +5,7 @@ import pytest
 from analysis.conformation import TangentCorrelation
 from analysis.pipeline import Pipeline
 from bags.reader import BagFrames
-from scipy.sparse.csgraph import connected_components
-from scipy.spatial import cKDTree
+from support import scipy_cluster_labels
 
 
 def _frames(bag):
@@ -50,13 +49,7 @@ def test_rolling_cluster_counts_match_scipy_over_the_window(reference):
         live.push(frame)
     expected = np.zeros(arena.n_tracers + 1, dtype=np.int64)
     for frame in frames[-window:]:
-        pairs = cKDTree(frame.tracers).query_pairs(1.2 * arena.tracer_diameter_m,
-                                                   output_type="ndarray")
-        n = len(frame.tracers)
-        from scipy.sparse import coo_matrix
-
-        graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
-        _, labels = connected_components(graph, directed=False)
+        _, labels = scipy_cluster_labels(frame.tracers, 1.2 * arena.tracer_diameter_m)
         expected += np.bincount(np.bincount(labels), minlength=len(expected))
     got = live.window_size_counts
     assert np.array_equal(got, expected[: len(got)]) and not expected[len(got):].any()
