@@ -29,6 +29,7 @@ from rclpy.qos import (
 
 from .errors import FilamentLabError
 
+
 def reliable_qos(depth: int) -> QoSProfile:
     """Reliable, volatile, keep the last ``depth`` messages."""
     return QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE,
