@@ -80,10 +80,18 @@ class AnalysisNode(Node):
                              "must be positive")
         frames_qos = rosnode.frames_in(reliable=reliable, depth=depth)
         _warm_up()
-        self.create_subscription(String, ARENA_TOPIC, self._on_arena, rosnode.LATCHED)
-        self.create_subscription(PoseArray, CHAIN_TOPIC, self._on_chain, frames_qos, raw=True)
-        self.create_subscription(PoseArray, TRACERS_TOPIC, self._on_tracers, frames_qos,
-                                 raw=True)
+        # /arena latched (a late start still gets it) and volatile (a lab's own node that does
+        # not latch): a volatile subscription matches both kinds of publisher, a latched one
+        # only latched publishers; the same /arena twice is ignored.
+        self.create_subscription(String, ARENA_TOPIC, self._on_arena, rosnode.LATCHED,
+                                 event_callbacks=rosnode.quiet())
+        self.create_subscription(String, ARENA_TOPIC, self._on_arena, rosnode.reliable_qos(1),
+                                 event_callbacks=rosnode.quiet())
+        hint = "reliable:=false takes both" if reliable else ""
+        for topic, callback in ((CHAIN_TOPIC, self._on_chain), (TRACERS_TOPIC, self._on_tracers)):
+            self.create_subscription(
+                PoseArray, topic, callback, frames_qos, raw=True,
+                event_callbacks=rosnode.qos_mismatch_line(self, topic, frames_qos, hint))
         self.pub = {name: self.create_publisher(Float64, PREFIX + name, 10)
                     for name in (*PER_FRAME, *REFRESHED)}
         self.pub_histogram = self.create_publisher(Float64MultiArray, HISTOGRAM, 10)
@@ -98,10 +106,30 @@ class AnalysisNode(Node):
         self.refreshed_at = -1
         self.warned: set[str] = set()
         self.processing_ms: deque[float] = deque(maxlen=2000)
-        self.create_timer(refresh, self._refresh)
-        if markers > 0:
-            self.create_timer(markers, self._publish_markers)
+        self.refresh_timer = self.create_timer(refresh, self._refresh)
+        self.marker_timer = self.create_timer(markers if markers > 0 else 1.0,
+                                              self._publish_markers)
+        if markers <= 0:
+            self.marker_timer.cancel()
+        #: What ``ros2 param set`` changes while it runs.
+        self.live_parameters = {"refresh_period_s": self._set_refresh_period,
+                                "marker_period_s": self._set_marker_period}
         self.create_timer(5.0, self._check_arena)
+
+    def _set_refresh_period(self, value: object) -> None:
+        seconds = rosnode.as_number("refresh_period_s", value)
+        if not seconds > 0:
+            raise ValueError(f"must be positive, got {seconds}")
+        self.refresh_timer.timer_period_ns = int(seconds * 1e9)
+        self.refresh_timer.reset()
+
+    def _set_marker_period(self, value: object) -> None:
+        seconds = rosnode.as_number("marker_period_s", value)
+        if seconds > 0:
+            self.marker_timer.timer_period_ns = int(seconds * 1e9)
+            self.marker_timer.reset()
+        else:
+            self.marker_timer.cancel()
 
     def _warn_once(self, kind: str, text: str) -> None:
         if kind not in self.warned:

@@ -24,7 +24,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from . import rosnode
-from .errors import FilamentLabError
+from .errors import FilamentLabError, OutputExistsError
 from .writer import TopicWriter, offered_qos
 
 IGNORED = ("/rosout", "/parameter_events")
@@ -46,9 +46,13 @@ class RecorderNode(Node):
         self.output = Path(output)
         self.wanted = rosnode.topic_set(self, "topics")
         self.depth = int(self.get_parameter("depth").value)
-        # Refuses an existing output before anything is created.
-        self.writer = TopicWriter(self.output, compress=bool(self.get_parameter("compress").value),
-                                  flush_every_s=flush_every_s)
+        try:  # refuses an existing output before anything is created
+            self.writer = TopicWriter(self.output,
+                                      compress=bool(self.get_parameter("compress").value),
+                                      flush_every_s=flush_every_s)
+        except OutputExistsError:
+            raise OutputExistsError(f"output {self.output} exists; the recorder never "
+                                    "overwrites a bag: give another output:=") from None
         self.writer.open()
         self._recording: dict[str, object] = {}
         self._skipped: set[str] = set()
@@ -56,9 +60,19 @@ class RecorderNode(Node):
         self._discover()
         self.create_timer(discovery_period_s, self._discover)
         # Flushing also on a timer: a quiet topic must not hold its last message in memory.
-        self.create_timer(self.writer.flush_every_s, self.writer.flush)
+        self.flush_timer = self.create_timer(self.writer.flush_every_s, self.writer.flush)
+        #: What ``ros2 param set`` changes while it records.
+        self.live_parameters = {"flush_every_s": self._set_flush_every}
         what = ", ".join(sorted(self.wanted)) if self.wanted else "every topic"
         self.get_logger().info(f"recording {what} to {self.output}")
+
+    def _set_flush_every(self, value: object) -> None:
+        seconds = rosnode.as_number("flush_every_s", value)
+        if not seconds > 0:
+            raise ValueError(f"must be positive, got {seconds}")
+        self.writer.flush_every_s = seconds
+        self.flush_timer.timer_period_ns = int(seconds * 1e9)
+        self.flush_timer.reset()
 
     def _selected(self, topic: str) -> bool:
         return topic in self.wanted if self.wanted else topic not in IGNORED

@@ -35,6 +35,10 @@ from .contract import CHAIN_TOPIC, CLOCK_TOPIC, TRACERS_TOPIC
 from .reader import bag_files
 
 _FRAME_TOPICS = (CHAIN_TOPIC, TRACERS_TOPIC)
+#: The timer's period (s): how late after its time a message may go out.
+_PERIOD_S = 0.002
+#: Longest wall time one timer call publishes before the executor gets control back (s).
+_BUDGET_S = 0.05
 
 
 class ReplayNode(Node):
@@ -57,13 +61,22 @@ class ReplayNode(Node):
         if self.start_offset_ns < 0:
             raise ValueError("start_offset must be non-negative")
         self.wanted = rosnode.topic_set(self, "topics")
-        self.min_subscribers = int(self.get_parameter("wait_for_subscribers").value)
-        self.wait_timeout_s = rosnode.number(self, "wait_timeout_s", 10.0)
+        min_subscribers = int(self.get_parameter("wait_for_subscribers").value)
+        self.gate = rosnode.SubscriberGate(
+            self, min_subscribers, timeout_s=rosnode.number(self, "wait_timeout_s", 10.0))
         self.clock_pub = self.create_publisher(Clock, CLOCK_TOPIC, rosnode.FRAMES_OUT)
         self.publishers_by_channel: dict[int, object] = {}
         self.publishers_by_topic: dict[str, object] = {}
         self.n_published = 0
         self.warning: str | None = None
+        self.start_ns: int | None = None
+        self.wall0: float | None = None
+        self.done = False
+        self.tick_deadline = 0.0
+        self.player = self._play()
+        #: What ``ros2 param set`` changes while the bag plays.
+        self.live_parameters = {"rate": self._set_rate, "loop": self._set_loop}
+        self.create_timer(_PERIOD_S, self._tick)
 
     def _records(self) -> Iterator[object]:
         for file in self.files:
@@ -82,66 +95,88 @@ class ReplayNode(Node):
         msgtype = schemas.get(channel.schema_id, "")
         try:
             cls = rosnode.message_class(msgtype)
-            offered = parse_qos(channel.metadata.get("offered_qos_profiles", "[]"))
+            offered = parse_qos(channel.metadata.get("offered_qos_profiles") or "[]")
         except Exception as err:  # noqa: BLE001 - one unknown topic must not stop the others
             self.get_logger().warning(f"not replaying {channel.topic}: {err}")
             self.publishers_by_topic[channel.topic] = None
             return None
-        pub = self.create_publisher(cls, channel.topic, rosnode.from_bag_qos(offered))
+        pub = self.create_publisher(cls, channel.topic,
+                                    rosnode.from_bag_qos(channel.topic, offered))
         self.publishers_by_topic[channel.topic] = pub
         return pub
 
-    def _wait_for_subscribers(self) -> None:
-        frames = [self.publishers_by_topic[t] for t in _FRAME_TOPICS
-                  if self.publishers_by_topic.get(t) is not None]
-        rosnode.wait_for_subscribers(self, frames, self.min_subscribers,
-                                     timeout_s=self.wait_timeout_s)
-        self.min_subscribers = 0
+    def _set_rate(self, value: object) -> None:
+        rate = rosnode.as_number("rate", value)
+        if not rate > 0:
+            raise ValueError(f"must be positive, got {rate}")
+        if self.wall0 is not None and self.start_ns is not None:
+            # The bag time reached so far stays where it is; only what follows changes speed.
+            now = time.monotonic()
+            self.start_ns += int((now - self.wall0) * self.rate * 1e9)
+            self.wall0 = now
+        self.rate = rate
 
-    def _play_once(self) -> None:
-        schemas: dict[int, str] = {}
-        start_ns: int | None = None
-        wall0 = 0.0
-        last_clock = None
-        for record in self._records():
-            if isinstance(record, Schema):
-                schemas[record.id] = record.name
-            elif isinstance(record, Channel):
-                self.publishers_by_channel[record.id] = self._publisher(record, schemas)
-            elif isinstance(record, Message):
-                pub = self.publishers_by_channel.get(record.channel_id)
-                if pub is None:
-                    continue
-                latched = pub.qos_profile.durability == rosnode.LATCHED.durability
-                if start_ns is None:
-                    start_ns = record.log_time + self.start_offset_ns
-                if record.log_time < start_ns:
-                    if latched:
-                        pub.publish(record.data)
-                    continue
-                if self.min_subscribers:
-                    self._wait_for_subscribers()
-                if wall0 == 0.0:
-                    wall0 = time.monotonic()
-                due = wall0 + (record.log_time - start_ns) * 1e-9 / self.rate
-                if not rosnode.sleep_until(self, due):
-                    return
-                if record.log_time != last_clock:
-                    self.clock_pub.publish(cdr.serialize_clock(record.log_time))
-                    last_clock = record.log_time
-                pub.publish(record.data)
-                self.n_published += 1
+    def _set_loop(self, value: object) -> None:
+        if not isinstance(value, bool):
+            raise ValueError(f"must be true or false, got {value!r}")
+        self.loop = value
 
-    def spin(self) -> None:
-        """Play the bag (again and again with ``loop``), then let reliable readers catch up."""
+    def _play(self) -> Iterator[None]:
+        """The bag as a generator: it publishes every message that is due and yields when the
+        next one lies in the future (the timer comes back), again and again with ``loop``."""
         while True:
-            self._play_once()
+            schemas: dict[int, str] = {}
+            self.start_ns, self.wall0 = None, None
+            last_clock = None
+            for record in self._records():
+                if isinstance(record, Schema):
+                    schemas[record.id] = record.name
+                elif isinstance(record, Channel):
+                    self.publishers_by_channel[record.id] = self._publisher(record, schemas)
+                elif isinstance(record, Message):
+                    pub = self.publishers_by_channel.get(record.channel_id)
+                    if pub is None:
+                        continue
+                    if self.start_ns is None:
+                        self.start_ns = record.log_time + self.start_offset_ns
+                    if record.log_time < self.start_ns:
+                        if pub.qos_profile.durability == rosnode.LATCHED.durability:
+                            pub.publish(record.data)
+                        continue
+                    frames = [self.publishers_by_topic[t] for t in _FRAME_TOPICS
+                              if self.publishers_by_topic.get(t) is not None]
+                    while not self.gate.poll(frames):
+                        yield
+                    if self.wall0 is None:
+                        self.wall0 = time.monotonic()
+                    while (self.wall0 + (record.log_time - self.start_ns) * 1e-9 / self.rate
+                           > time.monotonic()):
+                        yield
+                    if record.log_time != last_clock:
+                        self.clock_pub.publish(cdr.serialize_clock(record.log_time))
+                        last_clock = record.log_time
+                    pub.publish(record.data)
+                    self.n_published += 1
+                    if time.monotonic() > self.tick_deadline:
+                        yield  # far behind (a high rate): let the executor serve the rest
             if self.warning:
                 self.get_logger().warning(self.warning)
-            if not self.loop or not self.context.ok():
-                break
-        rosnode.drain(self, [p for p in (*self.publishers_by_topic.values(), self.clock_pub)
-                             if p is not None])
+                self.warning = None
+            if not self.loop:
+                return
+
+    def _tick(self) -> None:
+        self.tick_deadline = time.monotonic() + _BUDGET_S
+        try:
+            next(self.player)
+        except StopIteration:
+            self.done = True
+
+    def finish(self, *, interrupted: bool) -> None:
+        """Let reliable readers catch up (unless interrupted); a summary line."""
+        if not interrupted:
+            rosnode.drain(self, [p for p in (*self.publishers_by_topic.values(),
+                                             self.clock_pub) if p is not None])
         print(f"replay: published {self.n_published} messages", file=sys.stderr)
 
 

@@ -8,8 +8,10 @@ reliable subscribers both match), transient-local depth 1 for /arena.
 
 from __future__ import annotations
 
+import difflib
 import importlib
 import os
+import signal
 import sys
 import time
 from collections.abc import Callable
@@ -17,16 +19,20 @@ from typing import Any
 
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
+from rclpy.event_handler import SubscriptionEventCallbacks
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 from rclpy.qos import (
     DurabilityPolicy,
     HistoryPolicy,
+    QoSPolicyKind,
     QoSProfile,
     ReliabilityPolicy,
     qos_profile_sensor_data,
 )
 
+from .contract import ARENA_TOPIC
 from .errors import FilamentLabError
 
 
@@ -52,6 +58,44 @@ def frames_in(*, reliable: bool, depth: int = 10) -> QoSProfile:
     return reliable_qos(depth) if reliable else FRAMES_IN
 
 
+#: The QoS policies an incompatibility event names, as attributes of a QoSProfile.
+_POLICIES = {QoSPolicyKind.RELIABILITY: "reliability", QoSPolicyKind.DURABILITY: "durability",
+             QoSPolicyKind.DEADLINE: "deadline", QoSPolicyKind.LIVELINESS: "liveliness"}
+
+
+def qos_mismatch_line(node: Node, topic: str, requested: QoSProfile,
+                      hint: str = "") -> SubscriptionEventCallbacks:
+    """Event callbacks for a subscription to ``topic``: a publisher with incompatible QoS gets
+    one error line (once per policy) naming the topic, what the publishers offer and what this
+    subscription requests, instead of rcl's generic warning."""
+    logged: set[int] = set()
+
+    def on_incompatible(info: Any) -> None:
+        kind = QoSPolicyKind(info.last_policy_kind)
+        if kind in logged:
+            return
+        logged.add(kind)
+        attr = _POLICIES.get(kind, kind.name.lower())
+        wanted = getattr(requested, attr, None)
+        offered = {getattr(p.qos_profile, attr, None) for p in
+                   node.get_publishers_info_by_topic(topic)} - {wanted}
+
+        def name(value: Any) -> str:
+            return str(getattr(value, "name", value))
+
+        node.get_logger().error(
+            f"{topic}: a publisher offers {attr} {', '.join(sorted(map(name, offered))) or '?'}"
+            f" where this subscription requests {name(wanted)}; its messages cannot arrive"
+            + (f" ({hint})" if hint else ""))
+
+    return SubscriptionEventCallbacks(incompatible_qos=on_incompatible)
+
+
+def quiet() -> SubscriptionEventCallbacks:
+    """Event callbacks that say nothing (a subscription whose mismatch a second one covers)."""
+    return SubscriptionEventCallbacks(incompatible_qos=lambda info: None)
+
+
 def message_class(msgtype: str) -> Any:
     """The rclpy message class of ``pkg/msg/Name``.
 
@@ -66,25 +110,36 @@ def message_class(msgtype: str) -> Any:
 
 
 def run(name: str, factory: Callable[[], Node], args: list[str] | None = None) -> int:
-    """Initialise rclpy, spin the node ``factory`` builds, and shut down cleanly.
+    """Initialise rclpy, spin the node ``factory`` builds on an executor, and shut down cleanly.
 
-    SIGINT and SIGTERM (rclpy's handlers) end the spin; the node's ``close()`` (if it has one)
-    runs before the node is destroyed. Bad parameters and other failures give one line on
-    stderr and exit status 2 (``FILAMENT_LAB_DEBUG=1`` shows the traceback instead).
+    The node's work runs in its timers, so its parameter and other services answer while it
+    publishes. A node that ends by itself (the simulation's duration, the end of a bag) sets
+    ``done``; its ``finish()`` (if any) then runs, and its ``close()`` (if any) runs last in
+    every case. SIGINT and SIGTERM stop the spin within 0.1 s; further signals during the
+    shutdown are ignored, so a Ctrl-C that ``ros2 launch`` forwards on top of the terminal's
+    leaves no traceback and exit status 0. Parameter overrides the node does not declare
+    (``-p kapa:=3``), bad parameters and other failures give one line on stderr and exit status
+    2 (``FILAMENT_LAB_DEBUG=1`` shows the traceback instead).
     """
+    stop = _StopOnSignal()
     node = None
     status = 0
     try:
         try:
-            rclpy.init(args=args)
+            rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
         except Exception as err:  # noqa: BLE001 - rcl rejects malformed --ros-args
             raise ValueError(str(err).split(", at ")[0]) from None
         node = factory()
-        spin = getattr(node, "spin", None)
-        if spin is not None:
-            spin()
-        else:
-            rclpy.spin(node)
+        refuse_undeclared(node)
+        live = getattr(node, "live_parameters", None)
+        node.add_on_set_parameters_callback(_on_set(live or {}))
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        while not stop.requested and rclpy.ok() and not getattr(node, "done", False):
+            executor.spin_once(timeout_sec=0.1)
+        finish = getattr(node, "finish", None)
+        if finish is not None:
+            finish(interrupted=stop.requested or not rclpy.ok())
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (ValueError, FilamentLabError, OSError) as err:
@@ -96,19 +151,87 @@ def run(name: str, factory: Callable[[], Node], args: list[str] | None = None) -
         print(f"{name}: error: {type(err).__name__}: {err}", file=sys.stderr)
         status = 2
     finally:
+        stop.ignore_further()
         if node is not None:
             close = getattr(node, "close", None)
             if close is not None:
                 close()
             node.destroy_node()
-        if rclpy.ok():
-            rclpy.shutdown()
+        rclpy.try_shutdown()
     return status
 
 
-def from_bag_qos(offered: list[Any], *, depth: int = 10) -> QoSProfile:
-    """A publisher profile for replaying a topic recorded with ``offered`` (rosbags Qos list):
-    transient-local if it was offered so, reliable otherwise (matches every subscriber)."""
+class _StopOnSignal:
+    """SIGINT and SIGTERM request a stop (a flag the spin loop reads) instead of raising
+    KeyboardInterrupt wherever the main thread happens to be; after :meth:`ignore_further`
+    both are ignored, so a second Ctrl-C cannot cut the shutdown short."""
+
+    def __init__(self) -> None:
+        self.requested = False
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, self._handle)
+
+    def _handle(self, signum: int, frame: object) -> None:
+        self.requested = True
+
+    def ignore_further(self) -> None:
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, signal.SIG_IGN)
+
+
+def refuse_undeclared(node: Node) -> None:
+    """Refuse parameter overrides (``-p``, ``--params-file``) that the node never declared.
+
+    rclpy drops them silently, so ``-p kapa:=3.0`` would run with the default κ.
+
+    Raises:
+        ValueError: One line naming the unknown parameter and the nearest declared one.
+    """
+    declared = sorted(node._parameters)  # rclpy keeps no public view of either dict
+    unknown = sorted(name for name in node._parameter_overrides
+                     if name not in node._parameters and not name.startswith("qos_overrides."))
+    if unknown:
+        near = difflib.get_close_matches(unknown[0], declared, n=1, cutoff=0.5)
+        hint = f"did you mean '{near[0]}'?" if near else "it declares " + ", ".join(declared)
+        raise ValueError(f"{node.get_name()} has no parameter '{unknown[0]}'; {hint}")
+
+
+#: Parameters rclpy itself handles at run time (the clock source).
+_RCLPY_LIVE = ("use_sim_time",)
+
+
+def _on_set(live: dict[str, Callable[[Any], None]]) -> Callable[[list[Any]], Any]:
+    """An on-set-parameters callback: names in ``live`` are applied by their setter (which
+    raises ValueError to refuse a value); every other parameter is read at start-up only, and
+    ``ros2 param set`` gets a reason instead of a silent change that does nothing."""
+    from rcl_interfaces.msg import SetParametersResult
+
+    def callback(params: list[Any]) -> SetParametersResult:
+        for param in params:
+            if param.name in _RCLPY_LIVE:
+                continue
+            setter = live.get(param.name)
+            if setter is None:
+                return SetParametersResult(
+                    successful=False,
+                    reason=f"{param.name} is read at start-up; restart the node to change it"
+                           + (f" (settable now: {', '.join(sorted(live))})" if live else ""))
+            try:
+                setter(param.value)
+            except (TypeError, ValueError) as err:
+                return SetParametersResult(successful=False, reason=f"{param.name}: {err}")
+        return SetParametersResult(successful=True)
+
+    return callback
+
+
+def from_bag_qos(topic: str, offered: list[Any], *, depth: int = 10) -> QoSProfile:
+    """A publisher profile for replaying ``topic`` recorded with ``offered`` (rosbags Qos list):
+    transient-local if it was offered so, reliable otherwise (matches every subscriber). A bag
+    that records no QoS (rosbags without it, the mcap library's ROS 2 writer, older rosbag2)
+    gets the contract's: /arena latched, everything else reliable."""
+    if not offered:
+        return LATCHED if topic == ARENA_TOPIC else reliable_qos(depth)
     latched = any(q.durability.value == DurabilityPolicy.TRANSIENT_LOCAL.value for q in offered)
     return LATCHED if latched else reliable_qos(depth)
 
@@ -127,28 +250,36 @@ def topic_set(node: Node, name: str) -> set[str]:
     return {t if t.startswith("/") else "/" + t for t in names}
 
 
-def wait_for_subscribers(node: Node, publishers: list[Any], count: int, *,
-                         timeout_s: float) -> None:
-    """Block until every publisher has ``count`` subscribers, then a short settle (for the
-    subscribers' side of the match); after ``timeout_s`` log a warning and go on."""
-    if count <= 0:
-        return
-    deadline = time.monotonic() + timeout_s
-    while node.context.ok() and any(p.get_subscription_count() < count for p in publishers):
-        if time.monotonic() > deadline:
-            node.get_logger().warning(f"fewer than {count} subscribers after {timeout_s} s; "
-                                      "starting anyway")
-            return
-        time.sleep(0.05)
-    time.sleep(0.3)
+class SubscriberGate:
+    """A non-blocking wait, polled from a timer, for every publisher to have ``count``
+    subscribers, so that a recorder started beside a source misses nothing.
 
+    Opens when the count is reached (after ``settle_s`` more, for the subscribers' side of the
+    match) or after ``timeout_s`` with one warning; it stays open afterwards.
+    """
 
-def sleep_until(node: Node, due: float) -> bool:
-    """Sleep until ``time.monotonic()`` reaches ``due``, waking to notice a shutdown; returns
-    whether the node's context is still up."""
-    while (delay := due - time.monotonic()) > 0 and node.context.ok():
-        time.sleep(min(delay, 0.1))
-    return node.context.ok()
+    def __init__(self, node: Node, count: int, *, timeout_s: float, settle_s: float = 0.3):
+        self.node, self.count = node, count
+        self.timeout_s, self.settle_s = timeout_s, settle_s
+        self.started = time.monotonic()
+        self.matched_at: float | None = None
+        self.is_open = count <= 0
+
+    def poll(self, publishers: list[Any]) -> bool:
+        """Whether the gate is open now."""
+        if self.is_open:
+            return True
+        now = time.monotonic()
+        if self.matched_at is None and all(p.get_subscription_count() >= self.count
+                                           for p in publishers):
+            self.matched_at = now
+        if self.matched_at is not None:
+            self.is_open = now - self.matched_at >= self.settle_s
+        elif now - self.started > self.timeout_s:
+            self.node.get_logger().warning(f"fewer than {self.count} subscribers after "
+                                           f"{self.timeout_s} s; starting anyway")
+            self.is_open = True
+        return self.is_open
 
 
 def drain(node: Node, publishers: list[Any], *, timeout_s: float = 2.0) -> None:
@@ -163,7 +294,15 @@ def drain(node: Node, publishers: list[Any], *, timeout_s: float = 2.0) -> None:
 
 def number(node: Node, name: str, default: float) -> float:
     """Declare a float parameter that also takes an integer (``-p rate:=2``); its value."""
-    value = node.declare_parameter(name, float(default), DYNAMIC).value
+    return as_number(name, node.declare_parameter(name, float(default), DYNAMIC).value)
+
+
+def as_number(name: str, value: Any) -> float:
+    """``value`` as a float (an integer is accepted).
+
+    Raises:
+        ValueError: ``value`` is not a number.
+    """
     try:
         return float(value)
     except (TypeError, ValueError):

@@ -12,6 +12,11 @@ preset's value. Node parameters:
 - ``wait_for_subscribers`` (0): start only once /chain and /tracers each have this many
   subscribers (at most ``wait_timeout_s``, 10 s), so that a recorder misses nothing.
 
+``duration`` and ``real_time_factor`` can be changed while it runs (``ros2 param set``); the
+engine's parameters are fixed at start-up, and setting one is refused with that reason. The
+engine runs in a timer, a frame at a time and at most 50 ms per call, so the node's parameter
+services answer while it publishes.
+
 Every ``record_every`` τ̃ it publishes /clock, /chain and /tracers, all stamped with the
 simulated time in seconds (τ̃ × ``time_unit_s``), in metres; /arena is published once,
 transient-local. Frames are encoded by :func:`bags.cdr.serialize_pose_array` and published as
@@ -26,7 +31,6 @@ import json
 import sys
 import time
 
-import rclpy
 from bags import rosnode
 from bags.contract import ARENA_TOPIC, CHAIN_TOPIC, CLOCK_TOPIC, TRACERS_TOPIC
 from bags.writer import frame_messages
@@ -40,6 +44,8 @@ from .presets import preset
 from .run import Simulation
 
 _NOT_PARAMETERS = ("preset", "topology_args")
+#: Longest wall time one timer call runs the engine before the executor gets control back (s).
+_BUDGET_S = 0.05
 
 
 def parameter_names() -> list[str]:
@@ -85,9 +91,18 @@ class SimNode(Node):
                                     TRACERS_TOPIC: self.pub_tracers}
         self.frames = 0
         p = self.params
-        self.get_logger().info(
-            f"preset {p.preset}: N = {p.n_beads}, N_t = {p.n_tracers}, κ = {p.kappa}, "
-            f"f_p = {p.f_p}, D = {p.arena_diameter} σ; a frame every {p.record_every} τ̃")
+        self.every = max(int(round(p.record_every / p.dt)), 1)
+        self.start_step = self.sim.step
+        self._set_duration(self.duration)
+        self.gate = rosnode.SubscriberGate(self, self.min_subscribers,
+                                           timeout_s=self.wait_timeout_s)
+        self.wall0, self.sim0 = time.monotonic(), self.sim.time
+        self.logged, self.logged_step = time.monotonic(), self.sim.step
+        self.started = self.done = False
+        #: What ``ros2 param set`` changes while the node runs; the engine's are fixed.
+        self.live_parameters = {"duration": self._set_duration,
+                                "real_time_factor": self._set_rtf}
+        self.timer = self.create_timer(self._period_s(), self._tick)
 
     def _publish(self) -> None:
         stamp, beads, tracers = self.sim.frame_si()
@@ -95,29 +110,63 @@ class SimNode(Node):
             self.publishers_by_topic[topic].publish(data)
         self.frames += 1
 
-    def spin(self) -> None:
-        """Run to ``duration`` (or until shutdown), publishing a frame every ``record_every``."""
+    def _set_duration(self, value: object) -> None:
+        duration = rosnode.as_number("duration", value)
+        if duration < 0:
+            raise ValueError("must be non-negative (τ̃; 0 = until stopped)")
+        self.duration = duration
+        self.end = self.start_step + int(round(duration / self.params.dt)) if duration else None
+
+    def _set_rtf(self, value: object) -> None:
+        rtf = rosnode.as_number("real_time_factor", value)
+        if rtf < 0:
+            raise ValueError("must be non-negative (0 = as fast as possible)")
+        self.rtf = rtf
+        self.wall0, self.sim0 = time.monotonic(), self.sim.time  # pace from now on
+        self.timer.timer_period_ns = int(self._period_s() * 1e9)
+
+    def _period_s(self) -> float:
+        """The timer's period: 0 (always ready: as fast as the engine goes, services answered
+        in between) or, when paced, a quarter of a frame's wall time, at most 10 ms."""
         p = self.params
-        every = max(int(round(p.record_every / p.dt)), 1)
-        end = self.sim.step + int(round(self.duration / p.dt)) if self.duration else None
-        rosnode.wait_for_subscribers(self, [self.pub_chain, self.pub_tracers],
-                                     self.min_subscribers, timeout_s=self.wait_timeout_s)
-        wall0, sim0 = time.monotonic(), self.sim.time
-        logged = wall0
-        self._publish()
-        while self.context.ok() and (end is None or self.sim.step < end):
-            self.sim.run(every if end is None else min(every, end - self.sim.step))
-            due = wall0 + (self.sim.time - sim0) * p.time_unit_s / self.rtf if self.rtf else 0
-            if not rosnode.sleep_until(self, due):
-                break
+        return min(p.record_every * p.time_unit_s / self.rtf / 4, 0.01) if self.rtf else 0.0
+
+    def _tick(self) -> None:
+        """Advance the engine a frame at a time and publish each frame, for at most
+        ``_BUDGET_S`` of wall time per call, so that services are answered in between."""
+        p = self.params
+        if not self.started:
+            if not self.gate.poll([self.pub_chain, self.pub_tracers]):
+                return
+            self.started = True
+            self.get_logger().info(
+                f"preset {p.preset}: N = {p.n_beads}, N_t = {p.n_tracers}, κ = {p.kappa}, "
+                f"f_p = {p.f_p}, D = {p.arena_diameter} σ; a frame every {p.record_every} τ̃")
+            self.wall0, self.sim0 = time.monotonic(), self.sim.time
             self._publish()
-            rclpy.spin_once(self, timeout_sec=0)
-            now = time.monotonic()
-            if now - logged > 10:
-                rate = (self.sim.time - sim0) / p.dt / (now - wall0)
-                self.get_logger().info(f"t = {self.sim.time:.1f} τ̃, {rate:,.0f} steps/s")
-                logged = now
-        rosnode.drain(self, list(self.publishers_by_topic.values()))
+        budget = time.monotonic() + _BUDGET_S
+        while self.end is None or self.sim.step < self.end:
+            if self.rtf:
+                due = self.wall0 + (self.sim.time + p.record_every - self.sim0) \
+                    * p.time_unit_s / self.rtf
+                if due > time.monotonic():
+                    break
+            self.sim.run(self.every if self.end is None else min(self.every,
+                                                                 self.end - self.sim.step))
+            self._publish()
+            if time.monotonic() > budget:
+                break
+        self.done = self.end is not None and self.sim.step >= self.end
+        now = time.monotonic()
+        if now - self.logged > 10:
+            rate = (self.sim.step - self.logged_step) / (now - self.logged)
+            self.get_logger().info(f"t = {self.sim.time:.1f} τ̃, {rate:,.0f} steps/s")
+            self.logged, self.logged_step = now, self.sim.step
+
+    def finish(self, *, interrupted: bool) -> None:
+        """Let reliable subscribers take the last frames (unless interrupted); a summary line."""
+        if not interrupted:
+            rosnode.drain(self, list(self.publishers_by_topic.values()))
         print(f"sim_node: published {self.frames} frames to t = {self.sim.time:.2f} τ̃",
               file=sys.stderr)
 

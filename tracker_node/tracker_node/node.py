@@ -4,11 +4,15 @@ A thin adapter over :class:`tracker_node.video.FrameTracker`. Parameters:
 - ``config``: tracking YAML (required; the keys of ``filament-lab track``);
 - ``source``: a camera index (``0``), a file or a stream URL;
 - ``fps``: frame rate to poll at when the source does not say (default 30);
-- ``annotate``: publish ``/tracker/image`` (default true).
+- ``annotate``: publish ``/tracker/image`` (default true; ``ros2 param set`` changes it while
+  the node runs).
 
 A source that fails (a camera unplugged, a stream dropped, a file at its end) is reopened with
 exponential back-off up to ``reconnect_max_s``; the node keeps running and logs each loss and
-recovery once. /arena is published transient-local when the arena circle is first found.
+recovery once. Frames go through :class:`tracker_node.video.HeadHold`, as in ``filament-lab
+track``: the first ones are held until the head is known, then /arena (transient-local, built
+by the same :func:`tracker_node.video.arena_of`) and the held frames go out, head first, with
+their own stamps. A frame without the filament is not published (only its image).
 /chain and /tracers are published reliable (every subscriber matches; a recorder loses nothing),
 encoded by :func:`bags.cdr.serialize_pose_array` and published as bytes; the annotated image
 is sensor data.
@@ -22,7 +26,7 @@ import time
 import cv2
 import numpy as np
 from bags import cdr, rosnode
-from bags.contract import ARENA_TOPIC, CHAIN_TOPIC, TRACERS_TOPIC, Arena
+from bags.contract import ARENA_TOPIC, CHAIN_TOPIC, TRACERS_TOPIC
 from bags.writer import chain_yaw
 from geometry_msgs.msg import PoseArray
 from rclpy.node import Node
@@ -32,7 +36,7 @@ from std_msgs.msg import String
 
 from .arena import ArenaNotFound, find_arena
 from .config import load_config
-from .video import FrameTracker, HeadFirst, _undistorter
+from .video import FrameTracker, HeadHold, Tracked, _undistorter
 
 IMAGE_TOPIC = "/tracker/image"
 
@@ -44,7 +48,7 @@ class TrackerNode(Node):
         super().__init__("tracker_node")
         self.declare_parameter("config", "")
         self.declare_parameter("source", "0")
-        self.declare_parameter("fps", 30.0)
+        self.declare_parameter("fps", 30.0, rosnode.DYNAMIC)
         self.declare_parameter("annotate", True)
         self.declare_parameter("reconnect_max_s", 8.0)
         path = self.get_parameter("config").value
@@ -63,7 +67,8 @@ class TrackerNode(Node):
         self.capture: cv2.VideoCapture | None = None
         self.tracker: FrameTracker | None = None
         self.undistort = None
-        self.head = HeadFirst(self.config.bead_diameter_m)
+        self.hold: HeadHold | None = None
+        self.arena_published = False
         self.backoff = 0.5
         self.retry_at = 0.0
         self.lost_logged = False
@@ -71,8 +76,17 @@ class TrackerNode(Node):
         self.frames = 0
         self._open()
         fps = self.capture.get(cv2.CAP_PROP_FPS) if self.capture is not None else 0
-        period = 1.0 / (fps if fps and fps > 0 else float(self.get_parameter("fps").value))
-        self.timer = self.create_timer(period, self._tick)
+        self.fps = float(fps if fps and fps > 0 else self.get_parameter("fps").value)
+        if not self.fps > 0:
+            raise ValueError(f"fps must be positive, got {self.fps}")
+        self.timer = self.create_timer(1.0 / self.fps, self._tick)
+        #: What ``ros2 param set`` changes while it runs.
+        self.live_parameters = {"annotate": self._set_annotate}
+
+    def _set_annotate(self, value: object) -> None:
+        if not isinstance(value, bool):
+            raise ValueError(f"must be true or false, got {value!r}")
+        self.annotate = value
 
     def _open(self) -> bool:
         source = int(self.source) if self.source.isdigit() else self.source
@@ -117,18 +131,23 @@ class TrackerNode(Node):
             detected = self.tracker.detect(frame)
         tracers_px, line_px = detected
         stamp = self.get_clock().now().nanoseconds
-        calibration = self.tracker.calibration
-        tracers = calibration.to_metres(tracers_px)
-        self.pub_tracers.publish(cdr.serialize_pose_array(stamp, tracers))
-        if line_px is not None:
-            beads = self.head(calibration.to_metres(line_px))
-            self.pub_chain.publish(cdr.serialize_pose_array(stamp, beads, chain_yaw(beads)))
         if self.annotate and self.pub_image.get_subscription_count():
             self.pub_image.publish(_annotated(frame, tracers_px, line_px, stamp))
         self.frames += 1
+        if line_px is None:
+            return  # as offline: a frame without the filament is not a frame of the contract
+        to_metres = self.tracker.calibration.to_metres
+        ready = self.hold.push(Tracked(stamp, to_metres(tracers_px), to_metres(line_px)))
+        if ready and not self.arena_published:
+            self.pub_arena.publish(String(data=self.hold.arena.to_json()))
+            self.arena_published = True
+        for t in ready:
+            self.pub_tracers.publish(cdr.serialize_pose_array(t.stamp_ns, t.tracers_m))
+            self.pub_chain.publish(cdr.serialize_pose_array(t.stamp_ns, t.beads_m,
+                                                            chain_yaw(t.beads_m)))
 
     def _calibrate(self, frame: np.ndarray) -> tuple | None:
-        """Find the arena, publish /arena, and return the frame's detections (None: no arena)."""
+        """Find the arena and return the frame's detections (None: no arena yet)."""
         try:
             calibration = find_arena(frame, self.config.arena_diameter_m)
         except ArenaNotFound as err:
@@ -137,21 +156,10 @@ class TrackerNode(Node):
                 self.arena_logged = True
             return None
         self.tracker = FrameTracker(self.config, calibration, frame.shape[:2])
-        detected = self.tracker.detect(frame)
-        tracers_px = detected[0]
-        c = self.config
-        arena = Arena(system=c.system, arena_diameter_m=c.arena_diameter_m,
-                      tracer_diameter_m=c.tracer_diameter_m, n_tracers=len(tracers_px),
-                      bead_diameter_m=c.bead_diameter_m, n_beads=c.n_beads,
-                      contour_length_m=float(c.extra.get("contour_length_m",
-                                                         (c.n_beads - 1) * c.bead_diameter_m)),
-                      extra={**c.extra, "source": self.source,
-                             "camera": {"centre_px": list(calibration.centre_px),
-                                        "radius_px": calibration.radius_px,
-                                        "metres_per_px": calibration.metres_per_px}})
-        self.pub_arena.publish(String(data=arena.to_json()))
-        self.get_logger().info(f"arena found: {calibration.metres_per_px * 1e3:.3f} mm/px")
-        return detected
+        self.hold = HeadHold(self.config, calibration, source=self.source, fps=self.fps)
+        self.get_logger().info(f"arena found: {calibration.metres_per_px * 1e3:.3f} mm/px; "
+                               "/arena follows once the head is known")
+        return self.tracker.detect(frame)
 
 
 def _annotated(frame: np.ndarray, tracers_px: np.ndarray, line_px, stamp: int) -> Image:

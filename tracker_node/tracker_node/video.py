@@ -31,9 +31,9 @@ HOLD_FRAMES = 200
 
 @dataclass
 class Tracked:
-    """One frame's detections in the arena frame (metres)."""
+    """One frame's detections in the arena frame (metres), stamped in ns."""
 
-    index: int
+    stamp_ns: int
     tracers_m: np.ndarray
     beads_m: np.ndarray
 
@@ -163,8 +163,7 @@ def frames_of(video: Path) -> tuple[cv2.VideoCapture, float, int]:
 class HeadFirst:
     """Which end is the head: the one that leads once the centre of mass has moved one width.
 
-    Offline tracking holds frames until :meth:`update` decides; the live node publishes
-    through :meth:`__call__`, which flips once the decision is made.
+    :class:`HeadHold` holds frames until :meth:`update` decides.
     """
 
     def __init__(self, width_m: float):
@@ -181,10 +180,6 @@ class HeadFirst:
             if np.hypot(*motion) >= self.width_m:
                 self.flip = bool(np.dot(beads_m[0] - beads_m[-1], motion) < 0)
         return self.flip
-
-    def __call__(self, beads_m: np.ndarray) -> np.ndarray:
-        """The midline head first (as seen so far)."""
-        return beads_m[::-1] if self.update(beads_m) else beads_m
 
 
 def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
@@ -219,20 +214,17 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
     tracker = FrameTracker(config, calibration, first.shape[:2])
     bar = tqdm(total=count or None, unit="frame", disable=not progress, file=sys.stderr,
                desc="track", delay=2.0)
-    held: list[Tracked] = []
-    head = HeadFirst(config.bead_diameter_m)
-    flip: bool | None = None
+    hold = HeadHold(config, calibration, source=str(video), fps=fps)
     writer: BagWriter | None = None
     seen = written = stale = 0
 
-    def emit(t: Tracked) -> None:
+    def emit(ready: list[Tracked]) -> None:
         nonlocal writer, written
-        if writer is None:  # /arena takes its counts and length from the held frames
-            arena = _arena(config, calibration, held, video, fps)
-            writer = BagWriter(out, arena=arena, force=force).__enter__()
-        beads = t.beads_m[::-1] if flip else t.beads_m
-        writer.write_frame(round(t.index / fps * 1e9), tracers_m=t.tracers_m, beads_m=beads)
-        written += 1
+        for t in ready:
+            if writer is None:
+                writer = BagWriter(out, arena=hold.arena, force=force).__enter__()
+            writer.write_frame(t.stamp_ns, tracers_m=t.tracers_m, beads_m=t.beads_m)
+            written += 1
 
     try:
         for index, frame in enumerate(itertools.chain([first], frames)):
@@ -242,21 +234,9 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
             if line_px is None:
                 stale += 1
                 continue
-            item = Tracked(index, calibration.to_metres(tracers_px),
-                           calibration.to_metres(line_px))
-            if flip is not None:
-                emit(item)
-                continue
-            held.append(item)
-            flip = head.update(item.beads_m)
-            if flip is None and len(held) >= HOLD_FRAMES:
-                flip = False
-            if flip is not None:
-                for t in held:
-                    emit(t)
-                held = []
-        for t in held:  # the filament never moved one width: keep the order as seen
-            emit(t)
+            emit(hold.push(Tracked(round(index / fps * 1e9), calibration.to_metres(tracers_px),
+                                   calibration.to_metres(line_px))))
+        emit(hold.release())  # the filament never moved one width: the order as seen
     finally:
         bar.close()
         capture.release()
@@ -276,21 +256,68 @@ def _undistorter(config: TrackConfig, shape: tuple[int, int]):  # noqa: ANN202
     return Undistorter(load_calibration(Path(config.calibration)), shape)
 
 
-def _arena(config: TrackConfig, calibration: Calibration, held: list[Tracked], video: Path,
-           fps: float) -> Arena:
-    lengths = [np.hypot(*np.diff(t.beads_m, axis=0).T).sum() for t in held]
+def arena_of(config: TrackConfig, calibration: Calibration, held: list[Tracked], *,
+             source: str, fps: float) -> Arena:
+    """The /arena of a tracked camera, the same live (tracker_node) and offline (``track``).
+
+    ``n_tracers`` and ``contour_length_m`` are medians over ``held``, the frames seen before the
+    head was known (a configured ``contour_length_m`` wins); ``source`` is the video file,
+    camera index or stream URL.
+    """
+    lengths = [polyline_length(t.beads_m) for t in held]
     n_tracers = int(np.median([len(t.tracers_m) for t in held]))
     return Arena(
         system=config.system, arena_diameter_m=config.arena_diameter_m,
         tracer_diameter_m=config.tracer_diameter_m, n_tracers=n_tracers,
         bead_diameter_m=config.bead_diameter_m, n_beads=config.n_beads,
         contour_length_m=float(config.extra.get("contour_length_m", np.median(lengths))),
-        extra={**config.extra, "source": "filament-lab track", "video": str(video), "fps": fps,
+        extra={**config.extra, "source": source, "fps": fps,
                "camera": {"calibration": config.calibration or None,
                           "centre_px": list(calibration.centre_px),
                           "radius_px": calibration.radius_px,
                           "metres_per_px": calibration.metres_per_px}},
     )
+
+
+class HeadHold:
+    """Frames held until the head is known, then released head first, after /arena.
+
+    The offline tracker and the live node both feed every tracked frame to :meth:`push`; the
+    first frames are held until the centre of mass has moved one width (or ``HOLD_FRAMES``
+    frames have passed), :attr:`arena` is then built from them by :func:`arena_of`, and from
+    there on every frame comes back at once, in the head-first order.
+    """
+
+    def __init__(self, config: TrackConfig, calibration: Calibration, *, source: str,
+                 fps: float):
+        self.config, self.calibration = config, calibration
+        self.source, self.fps = source, fps
+        self.head = HeadFirst(config.bead_diameter_m)
+        self.held: list[Tracked] = []
+        self.arena: Arena | None = None
+
+    def push(self, tracked: Tracked) -> list[Tracked]:
+        """Feed one frame; returns the frames ready to publish (none while held)."""
+        if self.arena is not None:
+            return [self._oriented(tracked)]
+        self.held.append(tracked)
+        if self.head.update(tracked.beads_m) is None and len(self.held) < HOLD_FRAMES:
+            return []
+        return self.release()
+
+    def release(self) -> list[Tracked]:
+        """Every held frame (at the end of a video, even with the head still unknown)."""
+        if not self.held:
+            return []
+        if self.head.flip is None:
+            self.head.flip = False
+        self.arena = arena_of(self.config, self.calibration, self.held, source=self.source,
+                              fps=self.fps)
+        held, self.held = self.held, []
+        return [self._oriented(t) for t in held]
+
+    def _oriented(self, t: Tracked) -> Tracked:
+        return Tracked(t.stamp_ns, t.tracers_m, t.beads_m[::-1]) if self.head.flip else t
 
 
 def undistorted_frames(capture: cv2.VideoCapture, config: TrackConfig) -> Iterator[np.ndarray]:
