@@ -13,6 +13,7 @@ setup(
         ("share/" + PACKAGE, ["package.xml"]),
     ],
     install_requires=['bags', 'numpy', 'numba', 'scipy', 'matplotlib', 'tqdm', 'opencv-python-headless'],
+    extras_require={'test': ['pytest']},
     zip_safe=True,
     maintainer="filament-lab maintainers",
     maintainer_email="maintainers@filament-lab.org",

@@ -13,6 +13,7 @@ setup(
         ("share/" + PACKAGE, ["package.xml"]),
     ],
     install_requires=['numpy', 'rosbags>=0.10', 'mcap>=1.1', 'pyyaml'],
+    extras_require={'test': ['pytest']},
     zip_safe=True,
     maintainer="filament-lab maintainers",
     maintainer_email="maintainers@filament-lab.org",

@@ -30,12 +30,14 @@ class Graph:
 
     Args:
         tmp_path: Where logs and ROS_HOME go.
+        env: The environment to start from (default this process's), e.g. one with the real
+            ``ros2`` command line sourced (tests/ros2_cli.py).
     """
 
-    def __init__(self, tmp_path: Path):
+    def __init__(self, tmp_path: Path, env: dict[str, str] | None = None):
         self.tmp_path = tmp_path
         self.domain = str(110 + (os.getpid() * 7 + next(_DOMAINS)) % 80)
-        self.env = dict(os.environ, ROS_DOMAIN_ID=self.domain,
+        self.env = dict(os.environ if env is None else env, ROS_DOMAIN_ID=self.domain,
                         ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
                         ROS_HOME=str(tmp_path / "ros"), RCUTILS_LOGGING_BUFFERED_STREAM="0",
                         PYTHONUNBUFFERED="1")
@@ -57,6 +59,10 @@ class Graph:
             elif isinstance(value, (list, tuple)):
                 value = "[" + ",".join(map(str, value)) + "]"
             args += ["-p", f"{key}:={value}"]
+        return self.start_command(name, args)
+
+    def start_command(self, name: str, args: list[str]) -> subprocess.Popen:
+        """Start any command in its own process group; its output goes to a log file."""
         log = self.tmp_path / f"{name}.log"
         self.logs[name] = log
         proc = subprocess.Popen(args, env=self.env, stdout=log.open("w"),

@@ -30,8 +30,10 @@ def test_package_xml_is_format_3_ament_python(name):
     pkg = parse_package(src / "package.xml")
     assert pkg.package_format == 3 and pkg.name == name
     root = ET.parse(src / "package.xml").getroot()
-    assert root.find("buildtool_depend").text == "ament_python"
+    # As `ros2 pkg create --build-type ament_python` writes it: the export selects the build;
+    # a buildtool_depend on ament_python (no rosdep key) makes `rosdep install` fail.
     assert root.find("export/build_type").text == "ament_python"
+    assert root.find("buildtool_depend") is None
     assert (src / "resource" / name).is_file()
     assert "script_dir=$base/lib/" + name in (src / "setup.cfg").read_text()
 

@@ -8,7 +8,8 @@ preset's value. Node parameters:
 
 - ``duration`` (τ̃; 0 = until stopped);
 - ``real_time_factor`` (0 = as fast as the engine goes; r > 0 paces the run so that r seconds
-  of simulated time (τ̃ × ``time_unit_s``) pass per wall second);
+  of simulated time (τ̃ × ``time_unit_s``) pass per wall second; when the engine falls behind
+  by more than a frame, the schedule restarts from there instead of catching up in a burst);
 - ``wait_for_subscribers`` (0): start only once /chain and /tracers each have this many
   subscribers (at most ``wait_timeout_s``, 10 s), so that a recorder misses nothing.
 
@@ -147,10 +148,14 @@ class SimNode(Node):
         budget = time.monotonic() + _BUDGET_S
         while self.end is None or self.sim.step < self.end:
             if self.rtf:
-                due = self.wall0 + (self.sim.time + p.record_every - self.sim0) \
-                    * p.time_unit_s / self.rtf
-                if due > time.monotonic():
+                frame_s = p.record_every * p.time_unit_s / self.rtf
+                due = self.wall0 + (self.sim.time - self.sim0) * p.time_unit_s / self.rtf \
+                    + frame_s
+                now = time.monotonic()
+                if due > now:
                     break
+                if now - due > frame_s:  # fell behind (the first compile, a busy machine):
+                    self.wall0, self.sim0 = now - frame_s, self.sim.time  # no burst after
             self.sim.run(self.every if self.end is None else min(self.every,
                                                                  self.end - self.sim.step))
             self._publish()

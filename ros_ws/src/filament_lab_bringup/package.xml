@@ -7,13 +7,15 @@
   <maintainer email="maintainers@filament-lab.org">filament-lab maintainers</maintainer>
   <license>Apache-2.0</license>
 
-  <buildtool_depend>ament_python</buildtool_depend>
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>
   <exec_depend>bags</exec_depend>
   <exec_depend>analysis</exec_depend>
   <exec_depend>sim_node</exec_depend>
   <exec_depend>tracker_node</exec_depend>
+
+  <test_depend>ament_index_python</test_depend>
+  <test_depend>python3-pytest</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -17,6 +17,7 @@ setup(
         ("share/" + PACKAGE + "/config", glob("config/*.yaml")),
         ("share/" + PACKAGE + "/foxglove", glob("foxglove/*.json")),
     ],
+    extras_require={"test": ["pytest"]},
     zip_safe=True,
     maintainer="filament-lab maintainers",
     maintainer_email="maintainers@filament-lab.org",

@@ -27,7 +27,7 @@ def generate_launch_description() -> LaunchDescription:
         DeclareLaunchArgument("system", default_value="robot", description="robot or worm"),
         DeclareLaunchArgument(
             "track_config", description="tracking YAML (HSV ranges, sizes)",
-            default_value=PathJoinSubstitution([config, ["track_", system, ".yaml"]])),
+            default_value=[PathJoinSubstitution([config, "track_"]), system, ".yaml"]),
         DeclareLaunchArgument("source", default_value="0",
                               description="camera index, video file or stream URL"),
         DeclareLaunchArgument(

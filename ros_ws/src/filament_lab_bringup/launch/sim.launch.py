@@ -30,7 +30,7 @@ def generate_launch_description() -> LaunchDescription:
                               description="sim preset: paper, robot, worm, atlas_*"),
         DeclareLaunchArgument(
             "params_file", description="sim_node parameter YAML",
-            default_value=PathJoinSubstitution([config, ["sim_", preset, ".yaml"]])),
+            default_value=[PathJoinSubstitution([config, "sim_"]), preset, ".yaml"]),
         DeclareLaunchArgument("duration", default_value="0.0",
                               description="simulated time to run (τ̃); 0 = until stopped"),
         DeclareLaunchArgument("real_time_factor", default_value="0.0",

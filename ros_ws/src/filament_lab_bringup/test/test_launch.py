@@ -1,0 +1,28 @@
+"""colcon test: each launch file loads with the real ``launch`` and names installed executables;
+package.xml declares what the launch files import."""
+
+from pathlib import Path
+
+import pytest
+from ament_index_python.packages import get_package_prefix
+from bags import packaging
+
+PACKAGE = Path(__file__).resolve().parents[1]
+LAUNCH = sorted((PACKAGE / "launch").glob("*.launch.py"))
+
+
+def test_package_xml_declares_every_import():
+    assert packaging.undeclared(PACKAGE) == []
+
+
+@pytest.mark.parametrize("path", LAUNCH, ids=lambda p: p.name)
+def test_launch_file_loads_and_names_installed_executables(path):
+    from launch.launch_description_sources import get_launch_description_from_python_launch_file
+    from launch_ros.actions import Node
+
+    description = get_launch_description_from_python_launch_file(str(path))
+    nodes = [e for e in description.entities if isinstance(e, Node)]
+    assert len(nodes) == 3
+    for node in nodes:
+        package, executable = node.node_package, node.node_executable
+        assert (Path(get_package_prefix(package)) / "lib" / package / executable).is_file()

@@ -1,0 +1,269 @@
+"""The stack through the real ROS 2 command line: colcon, ros2 run, ros2 launch, topic, param.
+
+Everything runs as on an arena PC (tests/ros2_cli.py): ``colcon build`` and ``colcon test`` of
+ros_ws/, ``ros2 pkg executables``, ``ros2 run`` of every executable, and each launch file with
+its documented arguments, while ``ros2 topic list/hz/echo`` and ``ros2 param get/set`` look at
+the running graph. Ctrl-C is a SIGINT to the launch's process group, as a terminal sends it.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import queue
+import re
+import signal
+import subprocess
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import pytest
+import yaml
+from ros2_cli import colcon_workspace, ros2_environment
+from ros_graph import Graph
+from support import REFERENCE, ROOT
+
+#: The design's executables, as `ros2 pkg executables` lists them.
+EXECUTABLES = {("analysis", "analysis_node"), ("bags", "filament-lab"), ("bags", "recorder"),
+               ("bags", "replay"), ("sim_node", "sim_node"), ("tracker_node", "tracker_node")}
+ANALYSIS_TOPICS = {"/analysis/mean_cluster_size", "/analysis/n_clusters",
+                   "/analysis/mean_radius_m", "/analysis/cluster_size_histogram",
+                   "/analysis/summary"}
+
+
+@pytest.fixture(scope="module")
+def ros2(tmp_path_factory) -> dict[str, str]:
+    """The environment with ros2 and the colcon install of ros_ws/ sourced."""
+    return colcon_workspace(ros2_environment(), tmp_path_factory.mktemp("ros_ws"))
+
+
+def _cli(graph: Graph, *args: str, timeout: float = 60) -> subprocess.CompletedProcess:
+    return subprocess.run(list(args), env=graph.env, capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def _param(graph: Graph, verb: str, node: str, *args: str) -> str:
+    """``ros2 param get|set`` (without the daemon, which would outlive the test); its output.
+    Discovery of a busy graph can miss the node once, so it is asked up to three times."""
+    for _ in range(3):
+        proc = _cli(graph, "ros2", "param", verb, "--no-daemon", "--spin-time", "3", node, *args)
+        out = (proc.stdout + proc.stderr).strip()
+        if "Node not found" not in out:
+            return out
+    return out
+
+
+def _topics(graph: Graph) -> set[str]:
+    proc = _cli(graph, "ros2", "topic", "list", "--no-daemon", "--spin-time", "5")
+    return set(proc.stdout.split())
+
+
+def _hz(graph: Graph, topic: str, reports: int = 3, timeout: float = 40) -> float | None:
+    """The average rate ``ros2 topic hz`` prints in its ``reports``-th report (one a second
+    once messages flow; None: none within ``timeout``)."""
+    proc = subprocess.Popen(["ros2", "topic", "hz", topic], env=graph.env, text=True,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            start_new_session=True)
+    rates: list[float] = []
+    lines: queue.Queue[str] = queue.Queue()
+    threading.Thread(target=lambda: [lines.put(x) for x in proc.stdout], daemon=True).start()
+    end = time.monotonic() + timeout
+    while len(rates) < reports and time.monotonic() < end:
+        try:
+            line = lines.get(timeout=0.5)
+        except queue.Empty:
+            continue
+        rates += [float(r) for r in re.findall(r"average rate: ([0-9.]+)", line)]
+    os.killpg(proc.pid, signal.SIGINT)
+    proc.wait(timeout=20)
+    return rates[-1] if rates else None
+
+
+def _echo_once(graph: Graph, topic: str) -> dict:
+    """The message ``ros2 topic echo --once`` prints, as YAML."""
+    proc = _cli(graph, "ros2", "topic", "echo", "--once", "--full-length", "--no-daemon",
+                "--spin-time", "5",
+                topic, timeout=60)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    return next(yaml.safe_load_all(proc.stdout))
+
+
+def _wait_for(graph: Graph, topics: set[str], timeout: float = 60) -> set[str]:
+    end = time.monotonic() + timeout
+    seen: set[str] = set()
+    while time.monotonic() < end and not topics <= seen:
+        seen = _topics(graph)
+    return seen
+
+
+def _interrupt(graph: Graph, name: str) -> tuple[int, str]:
+    """Ctrl-C: SIGINT to the process group, as a terminal sends it; exit status and log."""
+    code = graph.stop(name, signal.SIGINT, timeout=60)
+    return code, graph.log(name)
+
+
+def _assert_clean_launch(code: int, log: str, nodes: list[str]) -> None:
+    assert code == 0, log[-3000:]
+    assert "Traceback" not in log and "process has died" not in log, log[-3000:]
+    for node in nodes:
+        assert re.search(rf"\[{node}-\d+\]: process has finished cleanly", log), (node, log[-3000:])
+
+
+def _assert_closed_bag(path: Path) -> None:
+    from rosbags.highlevel import AnyReader
+
+    meta = yaml.safe_load((path / "metadata.yaml").read_text())
+    assert meta["rosbag2_bagfile_information"]["message_count"] > 0
+    with AnyReader([path]) as reader:
+        assert {"/chain", "/tracers", "/arena"} <= {c.topic for c in reader.connections}
+
+
+def test_colcon_test_and_pkg_executables(ros2, tmp_path):
+    """`colcon test` runs each package's own tests (every module imports; package.xml declares
+    every import) in the colcon install; `ros2 pkg executables` lists the design's names."""
+    build = Path(ros2["COLCON_PREFIX_PATH"].split(":")[0]).parent / "build"
+    proc = subprocess.run(
+        ["colcon", "--log-base", str(tmp_path / "log"), "test", "--build-base", str(build),
+         "--install-base", str(build.parent / "install"), "--return-code-on-test-failure"],
+        cwd=ROOT / "ros_ws", env=ros2, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-2000:]
+    result = subprocess.run(["colcon", "test-result", "--test-result-base", str(build),
+                             "--verbose"], env=ros2, capture_output=True, text=True)
+    summary = re.search(r"Summary: (\d+) tests, (\d+) errors, (\d+) failures", result.stdout)
+    assert summary and int(summary[1]) >= 8 and summary[2] == summary[3] == "0", result.stdout
+    out = subprocess.run(["ros2", "pkg", "executables"], env=ros2, capture_output=True,
+                         text=True, timeout=60).stdout
+    listed = {tuple(line.split()) for line in out.splitlines() if line.strip()}
+    assert EXECUTABLES <= listed, EXECUTABLES - listed
+
+
+def test_ros2_run_of_every_executable(ros2, tmp_path):
+    """`ros2 run` of each executable; the long-running ones answer `ros2 param` and stop on
+    Ctrl-C with exit status 0."""
+    with Graph(tmp_path, env=ros2) as graph:
+        sim = _cli(graph, "ros2", "run", "sim_node", "sim_node", "--ros-args",
+                   "-p", "duration:=0.5", "-p", "record_every:=0.1", timeout=120)
+        assert sim.returncode == 0 and "published 6 frames" in sim.stderr, sim.stderr
+        typo = _cli(graph, "ros2", "run", "sim_node", "sim_node", "--ros-args",
+                    "-p", "kapa:=3.0", timeout=120)
+        assert typo.returncode == 2, typo.stderr
+        assert typo.stderr.strip().splitlines()[-1] == (
+            "sim_node: error: sim_node has no parameter 'kapa'; did you mean 'kappa'?")
+        replay = _cli(graph, "ros2", "run", "bags", "replay", "--ros-args",
+                      "-p", f"bag:={REFERENCE / 'glide'}", "-p", "rate:=50.0", timeout=120)
+        assert replay.returncode == 0 and "replay: published" in replay.stderr, replay.stderr
+        cli = _cli(graph, "ros2", "run", "bags", "filament-lab", "reprocess",
+                   str(REFERENCE / "glide"), "--out", str(tmp_path / "report"), timeout=300)
+        assert cli.returncode == 0, cli.stderr
+        assert json.loads((tmp_path / "report" / "summary.json").read_text())["lc_m"] > 0
+
+        graph.start_command("analysis", ["ros2", "run", "analysis", "analysis_node"])
+        graph.start_command("recorder", ["ros2", "run", "bags", "recorder", "--ros-args",
+                                         "-p", f"output:={tmp_path / 'bag'}"])
+        assert "Integer value is: 200" in _param(graph, "get", "/analysis_node",
+                                                 "window_frames")
+        assert "Set parameter successful" in _param(graph, "set", "/analysis_node",
+                                                    "refresh_period_s", "0.5")
+        refused = _param(graph, "set", "/analysis_node", "window_frames", "5")
+        assert "Setting parameter failed: window_frames is read at start-up" in refused
+        assert "Set parameter successful" in _param(graph, "set", "/recorder",
+                                                    "flush_every_s", "0.5")
+        for name in ("analysis", "recorder"):
+            code, log = _interrupt(graph, name)
+            assert code == 0 and "Traceback" not in log, log
+    assert (tmp_path / "bag" / "metadata.yaml").is_file()
+
+
+def test_sim_launch(ros2, tmp_path):
+    """sim.launch.py: the contract and /analysis topics, param get/set on its three nodes,
+    and Ctrl-C leaves a closed bag."""
+    bag = tmp_path / "sim-bag"
+    with Graph(tmp_path, env=ros2) as graph:
+        graph.start_command("launch", ["ros2", "launch", "filament_lab_bringup", "sim.launch.py",
+                                       "preset:=paper", "real_time_factor:=4.0",
+                                       f"output:={bag}"])
+        wanted = {"/chain", "/tracers", "/arena", "/clock"} | ANALYSIS_TOPICS
+        seen = _wait_for(graph, wanted)
+        assert wanted <= seen, (wanted - seen, graph.log("launch")[-2000:])
+        rate = _hz(graph, "/chain")  # a frame per τ̃ at 4 τ̃ per second
+        assert rate is not None and 3 < rate < 5, rate
+        arena = json.loads(_echo_once(graph, "/arena")["data"])
+        assert arena["system"] == "sim" and arena["n_tracers"] == 600
+        assert _echo_once(graph, "/analysis/mean_cluster_size")["data"] >= 1.0
+        with ThreadPoolExecutor(3) as pool:
+            got = list(pool.map(lambda a: _param(graph, *a), [
+                ("get", "/sim_node", "kappa"), ("get", "/analysis_node", "use_sim_time"),
+                ("get", "/recorder", "output")]))
+        assert "Double value is: 1.0" in got[0], got
+        assert "Boolean value is: True" in got[1], got
+        assert f"String value is: {bag}" in got[2], got
+        assert "Set parameter successful" in _param(graph, "set", "/sim_node",
+                                                    "real_time_factor", "8.0")
+        faster = _hz(graph, "/chain")
+        assert faster is not None and 6.5 < faster < 9.5, faster
+        assert "read at start-up" in _param(graph, "set", "/sim_node", "kappa", "3.0")
+        assert "Set parameter successful" in _param(graph, "set", "/analysis_node",
+                                                    "marker_period_s", "0.5")
+        assert "Set parameter successful" in _param(graph, "set", "/recorder",
+                                                    "flush_every_s", "2.0")
+        code, log = _interrupt(graph, "launch")
+    _assert_clean_launch(code, log, ["recorder", "analysis_node", "sim_node"])
+    _assert_closed_bag(bag)
+
+
+def test_arena_launch_on_a_video(ros2, tmp_path):
+    """arena.launch.py with a video file as ``source``: the tracker's topics and the analysis,
+    param get/set on its three nodes, Ctrl-C leaves a closed bag."""
+    from render_arena import render
+
+    truth = render(tmp_path / "arena.avi", n_frames=60)
+    config = tmp_path / "robot.yaml"
+    config.write_text(yaml.safe_dump(truth.config))
+    bag = tmp_path / "arena-bag"
+    with Graph(tmp_path, env=ros2) as graph:
+        graph.start_command("launch", [
+            "ros2", "launch", "filament_lab_bringup", "arena.launch.py", "system:=robot",
+            f"track_config:={config}", f"source:={tmp_path / 'arena.avi'}", f"output:={bag}"])
+        wanted = {"/chain", "/tracers", "/arena", "/tracker/image"} | ANALYSIS_TOPICS
+        seen = _wait_for(graph, wanted)
+        assert wanted <= seen, (wanted - seen, graph.log("launch")[-2000:])
+        rate = _hz(graph, "/tracers")
+        assert rate is not None and rate > 5, rate
+        arena = json.loads(_echo_once(graph, "/arena")["data"])
+        assert arena["system"] == "robot" and arena["n_tracers"] == len(truth.tracers_px)
+        assert _param(graph, "get", "/tracker_node", "source").endswith("arena.avi")
+        assert "Set parameter successful" in _param(graph, "set", "/tracker_node",
+                                                    "annotate", "false")
+        assert "Integer value is: 200" in _param(graph, "get", "/analysis_node",
+                                                 "window_frames")
+        assert "read at start-up" in _param(graph, "set", "/recorder", "depth", "5")
+        code, log = _interrupt(graph, "launch")
+    _assert_clean_launch(code, log, ["recorder", "analysis_node", "tracker_node"])
+    _assert_closed_bag(bag)
+
+
+def test_replay_launch_on_a_reference_bag(ros2, tmp_path):
+    """replay.launch.py on a reference bag, looping and recorded: the replayed and /analysis
+    topics, param get/set on replay, analysis and recorder, Ctrl-C leaves a closed bag."""
+    bag = tmp_path / "replay-bag"
+    with Graph(tmp_path, env=ros2) as graph:
+        graph.start_command("launch", [
+            "ros2", "launch", "filament_lab_bringup", "replay.launch.py",
+            f"bag:={REFERENCE / 'glide'}", "loop:=true", "record:=true", f"output:={bag}"])
+        wanted = {"/chain", "/tracers", "/arena", "/clock"} | ANALYSIS_TOPICS
+        seen = _wait_for(graph, wanted)
+        assert wanted <= seen, (wanted - seen, graph.log("launch")[-2000:])
+        before = _hz(graph, "/chain")
+        assert before is not None and before > 2, before
+        assert "Double value is: 1.0" in _param(graph, "get", "/replay", "rate")
+        assert "Set parameter successful" in _param(graph, "set", "/replay", "rate", "3.0")
+        after = _hz(graph, "/chain")
+        assert after is not None and 2.2 < after / before < 3.8, (before, after)
+        assert "Boolean value is: True" in _param(graph, "get", "/analysis_node", "reliable")
+        assert "must be positive" in _param(graph, "set", "/replay", "rate", "-1.0")
+        assert "String value is" in _param(graph, "get", "/recorder", "output")
+        code, log = _interrupt(graph, "launch")
+    _assert_clean_launch(code, log, ["recorder", "analysis_node", "replay"])
+    _assert_closed_bag(bag)
