@@ -126,6 +126,7 @@ class ReplayNode(Node):
         next one lies in the future (the timer comes back), again and again with ``loop``."""
         while True:
             schemas: dict[int, str] = {}
+            channel_topics: dict[int, str] = {}
             self.start_ns, self.wall0 = None, None
             last_clock = None
             for record in self._records():
@@ -133,6 +134,7 @@ class ReplayNode(Node):
                     schemas[record.id] = record.name
                 elif isinstance(record, Channel):
                     self.publishers_by_channel[record.id] = self._publisher(record, schemas)
+                    channel_topics[record.id] = record.topic
                 elif isinstance(record, Message):
                     pub = self.publishers_by_channel.get(record.channel_id)
                     if pub is None:
@@ -143,10 +145,12 @@ class ReplayNode(Node):
                         if pub.qos_profile.durability == rosnode.LATCHED.durability:
                             pub.publish(record.data)
                         continue
-                    frames = [self.publishers_by_topic[t] for t in _FRAME_TOPICS
-                              if self.publishers_by_topic.get(t) is not None]
-                    while not self.gate.poll(frames):
-                        yield
+                    if channel_topics[record.channel_id] in _FRAME_TOPICS:
+                        waited = time.monotonic()
+                        while not self.gate.poll([pub]):
+                            yield
+                        if self.wall0 is not None:  # the schedule resumes after a wait
+                            self.wall0 += time.monotonic() - waited
                     if self.wall0 is None:
                         self.wall0 = time.monotonic()
                     while (self.wall0 + (record.log_time - self.start_ns) * 1e-9 / self.rate

@@ -251,35 +251,44 @@ def topic_set(node: Node, name: str) -> set[str]:
 
 
 class SubscriberGate:
-    """A non-blocking wait, polled from a timer, for every publisher to have ``count``
-    subscribers, so that a recorder started beside a source misses nothing.
+    """A non-blocking wait, polled from a timer, for publishers to have ``count`` subscribers,
+    so that a recorder or an analysis started beside a source misses nothing.
 
-    Opens when the count is reached (after ``settle_s`` more, for the subscribers' side of the
-    match) or after ``timeout_s`` with one warning; it stays open afterwards.
+    Each publisher is waited for once: the first time it is polled, until the count is reached
+    (then ``settle_s`` more, for the subscribers' side of the match) or ``timeout_s`` has passed
+    (with one warning). A publisher that appears later (a replayed bag whose channels come one
+    by one) is waited for when it first comes.
     """
 
     def __init__(self, node: Node, count: int, *, timeout_s: float, settle_s: float = 0.3):
         self.node, self.count = node, count
         self.timeout_s, self.settle_s = timeout_s, settle_s
-        self.started = time.monotonic()
-        self.matched_at: float | None = None
-        self.is_open = count <= 0
+        self._ready: set[int] = set()
+        self._waiting_since: float | None = None
+        self._matched_at: float | None = None
 
     def poll(self, publishers: list[Any]) -> bool:
-        """Whether the gate is open now."""
-        if self.is_open:
+        """Whether every publisher in ``publishers`` has been waited for."""
+        pending = [p for p in publishers if id(p) not in self._ready]
+        if self.count <= 0 or not pending:
             return True
         now = time.monotonic()
-        if self.matched_at is None and all(p.get_subscription_count() >= self.count
-                                           for p in publishers):
-            self.matched_at = now
-        if self.matched_at is not None:
-            self.is_open = now - self.matched_at >= self.settle_s
-        elif now - self.started > self.timeout_s:
+        self._waiting_since = self._waiting_since or now
+        if self._matched_at is None and all(p.get_subscription_count() >= self.count
+                                            for p in pending):
+            self._matched_at = now
+        if self._matched_at is not None:
+            done = now - self._matched_at >= self.settle_s
+        elif now - self._waiting_since > self.timeout_s:
             self.node.get_logger().warning(f"fewer than {self.count} subscribers after "
                                            f"{self.timeout_s} s; starting anyway")
-            self.is_open = True
-        return self.is_open
+            done = True
+        else:
+            done = False
+        if done:
+            self._ready.update(id(p) for p in pending)
+            self._waiting_since = self._matched_at = None
+        return done
 
 
 def drain(node: Node, publishers: list[Any], *, timeout_s: float = 2.0) -> None:

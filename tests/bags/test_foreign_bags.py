@@ -1,0 +1,238 @@
+"""Bags and nodes that other tools made: no offered QoS, the mcap library's own ROS 2 writer, an
+/arena that is not latched, a publisher whose QoS cannot match.
+
+The foreign bags carry the messages of a reference bag, read by rosbags' AnyReader and written
+by a writer that shares no code with filament-lab: mcap-ros2-support (a bare .mcap with
+``ros2msg`` schemas, CDR encoded by the mcap library, no rosbag2 metadata at all) and rosbags'
+Writer with no ``offered_qos_profiles``. Their reprocess must equal the original's, and so must
+their live analysis through replay → analysis_node.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from ros_graph import Graph
+from support import LIVE_SCALARS, assert_live_scalars_equal, read_with_rosbags, reprocessed
+
+pytest.importorskip("rclpy")
+
+#: The ros2msg definitions mcap-ros2-support encodes with (as rosbag2 stores them).
+_HEADER = """================================================================================
+MSG: std_msgs/Header
+builtin_interfaces/Time stamp
+string frame_id
+================================================================================
+MSG: builtin_interfaces/Time
+int32 sec
+uint32 nanosec"""
+MSGDEFS = {
+    "geometry_msgs/msg/PoseArray": f"""std_msgs/Header header
+geometry_msgs/Pose[] poses
+{_HEADER}
+================================================================================
+MSG: geometry_msgs/Pose
+geometry_msgs/Point position
+geometry_msgs/Quaternion orientation
+================================================================================
+MSG: geometry_msgs/Point
+float64 x
+float64 y
+float64 z
+================================================================================
+MSG: geometry_msgs/Quaternion
+float64 x
+float64 y
+float64 z
+float64 w""",
+    "std_msgs/msg/String": "string data",
+    "rosgraph_msgs/msg/Clock": """builtin_interfaces/Time clock
+================================================================================
+MSG: builtin_interfaces/Time
+int32 sec
+uint32 nanosec""",
+}
+
+
+def _as_dict(msg: object) -> object:
+    """A rosbags message as the plain dicts and lists mcap-ros2-support encodes."""
+    if hasattr(msg, "__dataclass_fields__"):
+        return {k: _as_dict(getattr(msg, k)) for k in msg.__dataclass_fields__
+                if k != "__msgtype__"}
+    if isinstance(msg, list):
+        return [_as_dict(m) for m in msg]
+    return msg
+
+
+def _messages(src: Path):  # noqa: ANN202 - (connection, log time, raw, decoded) tuples
+    from rosbags.highlevel import AnyReader
+
+    with AnyReader([src]) as reader:
+        for connection, stamp, raw in reader.messages():
+            yield connection, stamp, raw, reader.deserialize(raw, connection.msgtype)
+
+
+def write_with_mcap_ros2(src: Path, dst: Path) -> Path:
+    """``src`` rewritten by mcap-ros2-support's Writer into the bare file ``dst``."""
+    from mcap_ros2.writer import Writer
+
+    with dst.open("wb") as f:
+        writer = Writer(f)
+        schemas = {}
+        for connection, stamp, _, msg in _messages(src):
+            if connection.msgtype not in schemas:
+                schemas[connection.msgtype] = writer.register_msgdef(
+                    connection.msgtype.replace("/msg/", "/"), MSGDEFS[connection.msgtype])
+            writer.write_message(connection.topic, schemas[connection.msgtype], _as_dict(msg),
+                                 log_time=stamp, publish_time=stamp)
+        writer.finish()
+    return dst
+
+
+def write_with_rosbags_without_qos(src: Path, dst: Path) -> Path:
+    """``src`` rewritten by rosbags' Writer (Jazzy typestore, v9) with no offered QoS."""
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.typesys import Stores, get_typestore
+
+    store = get_typestore(Stores.ROS2_JAZZY)
+    with Writer(dst, version=9, storage_plugin=StoragePlugin.MCAP) as writer:
+        connections = {}
+        for connection, stamp, raw, _ in _messages(src):
+            if connection.topic not in connections:
+                connections[connection.topic] = writer.add_connection(
+                    connection.topic, connection.msgtype, typestore=store)
+            writer.write(connections[connection.topic], stamp, raw)
+    return dst
+
+
+WRITERS = {"mcap_ros2": write_with_mcap_ros2, "rosbags_no_qos": write_with_rosbags_without_qos}
+
+
+def _foreign(kind: str, reference: Path, tmp_path: Path) -> Path:
+    dst = tmp_path / ("foreign.mcap" if kind == "mcap_ros2" else "foreign")
+    return WRITERS[kind](reference / "growth.mcap", dst)
+
+
+@pytest.mark.parametrize("kind", WRITERS)
+def test_reprocess_of_a_foreign_bag_equals_the_original(tmp_path, reference, kind):
+    rows, summary = reprocessed(_foreign(kind, reference, tmp_path), tmp_path / "foreign-out")
+    want_rows, want = reprocessed(reference / "growth.mcap", tmp_path / "original-out")
+    assert rows == want_rows
+    assert {k: v for k, v in summary.items() if k != "bag"} == \
+        {k: v for k, v in want.items() if k != "bag"}
+
+
+@pytest.mark.parametrize("kind", WRITERS)
+def test_replay_of_a_foreign_bag_through_analysis_equals_reprocess(tmp_path, reference, kind):
+    """No offered QoS in the bag: replay gives /arena the contract's (latched), so the
+    analysis gets it and every frame is analysed."""
+    bag = _foreign(kind, reference, tmp_path)
+    recorded = tmp_path / "analysis_bag"
+    wanted = [f"/analysis/{n}" for n in LIVE_SCALARS]
+    with Graph(tmp_path) as graph:
+        graph.start("recorder", "recorder", output=recorded, discovery_period_s=0.2,
+                    topics=wanted)
+        graph.start("analysis", "analysis_node", reliable=True, queue_depth=1000)
+        assert graph.wait_for_subscribers(wanted), graph.log("recorder")
+        graph.start("replay", "replay", bag=bag, rate=8.0, wait_for_subscribers=1)
+        assert graph.wait("replay", timeout=60) == 0, graph.log("replay")
+        time.sleep(1.5)
+        assert graph.stop("analysis") == 0, graph.log("analysis")
+        assert graph.stop("recorder") == 0, graph.log("recorder")
+    assert "no /arena" not in graph.log("analysis"), graph.log("analysis")
+    _, _, messages = read_with_rosbags(recorded)
+    rows, _ = reprocessed(bag, tmp_path / "offline")
+    assert_live_scalars_equal(messages, rows)
+
+
+def _publish_frames(graph: Graph, *, arena_qos, frames_qos, n: int = 5) -> list:
+    """An in-test source: /arena with ``arena_qos`` once analysis_node subscribes, then ``n``
+    frames of three tracers; the ⟨s⟩ values analysis_node publishes back."""
+    from bags import cdr
+    from bags.contract import Arena
+    from geometry_msgs.msg import PoseArray
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from std_msgs.msg import Float64, String
+
+    node = graph.listener()
+    got: list[float] = []
+    node.create_subscription(Float64, "/analysis/mean_cluster_size",
+                             lambda m: got.append(m.data),
+                             QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+    arena = node.create_publisher(String, "/arena", arena_qos)
+    chain = node.create_publisher(PoseArray, "/chain", frames_qos)
+    tracers = node.create_publisher(PoseArray, "/tracers", frames_qos)
+    assert graph.spin_until(lambda: arena.get_subscription_count() >= 1
+                            and tracers.get_subscription_count() >= 1, 30)
+    graph.spin(1.0)
+    arena.publish(String(data=Arena(
+        system="robot", arena_diameter_m=1.0, tracer_diameter_m=0.02, n_tracers=3,
+        bead_diameter_m=0.05, n_beads=4, contour_length_m=0.15).to_json()))
+    graph.spin(0.5)
+    xy = np.array([[0.0, 0.0], [0.021, 0.0], [0.3, 0.3]])  # a pair and a single: ⟨s⟩ = 1.5
+    beads = np.column_stack([np.arange(4) * 0.05 - 0.4, np.zeros(4)])
+    for k in range(n):
+        stamp = (k + 1) * 10**8
+        tracers.publish(cdr.serialize_pose_array(stamp, xy))
+        chain.publish(cdr.serialize_pose_array(stamp, beads + [0.01 * k, 0]))
+        graph.spin(0.1)
+    graph.spin_until(lambda: len(got) >= n, 10)
+    return got
+
+
+def test_analysis_takes_an_arena_that_is_not_latched(tmp_path):
+    """A lab's own node that publishes /arena volatile (not latched) is still heard."""
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+    with Graph(tmp_path) as graph:
+        graph.start("analysis", "analysis_node", reliable=True)
+        volatile = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
+        got = _publish_frames(graph, arena_qos=volatile, frames_qos=volatile)
+        assert graph.stop("analysis") == 0
+    assert got == [1.5] * 5, graph.log("analysis")
+    assert "incompatible" not in graph.log("analysis").lower()
+
+
+def test_a_qos_mismatch_is_one_line_naming_topic_and_policies(tmp_path):
+    """analysis_node asks for reliable frames; a camera node offers best effort."""
+    from geometry_msgs.msg import PoseArray
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+    with Graph(tmp_path) as graph:
+        graph.start("analysis", "analysis_node", reliable=True)
+        node = graph.listener()
+        best_effort = QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT)
+        node.create_publisher(PoseArray, "/tracers", best_effort)
+        node.create_publisher(PoseArray, "/chain", best_effort)
+        assert graph.spin_until(lambda: graph.log("analysis").count(" offers ") >= 2, 30)
+        graph.spin(1.0)
+        assert graph.stop("analysis") == 0
+    log = graph.log("analysis")
+    lines = sorted(line.split("]: ", 1)[-1] for line in log.splitlines() if " offers " in line)
+    assert lines == [
+        f"{topic}: a publisher offers reliability BEST_EFFORT where this subscription requests "
+        "RELIABLE; its messages cannot arrive (reliable:=false takes both)"
+        for topic in ("/chain", "/tracers")], log
+    assert "New publisher discovered" not in log
+
+
+@pytest.mark.parametrize("kind", WRITERS)
+def test_replay_offers_the_contract_qos_when_the_bag_records_none(tmp_path, reference, kind):
+    """/arena latched (a node started later still gets it), frames reliable: as the graph
+    reports the replay's publishers."""
+    from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
+
+    bag = _foreign(kind, reference, tmp_path)
+    with Graph(tmp_path) as graph:
+        node = graph.listener()
+        graph.start("replay", "replay", bag=bag, rate=0.2)
+        assert graph.spin_until(lambda: all(node.get_publishers_info_by_topic(t)
+                                            for t in ("/arena", "/chain", "/tracers")), 30)
+        arena = node.get_publishers_info_by_topic("/arena")[0].qos_profile
+        chain = node.get_publishers_info_by_topic("/chain")[0].qos_profile
+        assert graph.stop("replay") == 0, graph.log("replay")
+    assert arena.durability == DurabilityPolicy.TRANSIENT_LOCAL
+    assert arena.reliability == chain.reliability == ReliabilityPolicy.RELIABLE
