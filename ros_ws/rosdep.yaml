@@ -16,6 +16,19 @@ python3-dask-distributed-pip:
   ubuntu:
     pip:
       packages: ['dask[distributed]']
+python3-foxglove-sdk-pip:
+  debian:
+    pip:
+      packages: [foxglove-sdk]
+  fedora:
+    pip:
+      packages: [foxglove-sdk]
+  osx:
+    pip:
+      packages: [foxglove-sdk]
+  ubuntu:
+    pip:
+      packages: [foxglove-sdk]
 python3-mcap-pip:
   debian:
     pip:

@@ -147,3 +147,40 @@ class Graph:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def publish_frames(graph: Graph, *, arena_qos, frames_qos, n: int = 5) -> list:
+    """An in-test source for analysis_node: /arena with ``arena_qos`` once it subscribes, then
+    ``n`` frames (every 0.1 s) of three tracers, a touching pair and a single (⟨s⟩ = 1.5), and
+    a straight 4-bead filament moving along x; the ⟨s⟩ values analysis_node publishes back."""
+    import numpy as np
+    from bags import cdr
+    from bags.contract import Arena
+    from geometry_msgs.msg import PoseArray
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from std_msgs.msg import Float64, String
+
+    node = graph.listener()
+    got: list[float] = []
+    node.create_subscription(Float64, "/analysis/mean_cluster_size",
+                             lambda m: got.append(m.data),
+                             QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+    arena = node.create_publisher(String, "/arena", arena_qos)
+    chain = node.create_publisher(PoseArray, "/chain", frames_qos)
+    tracers = node.create_publisher(PoseArray, "/tracers", frames_qos)
+    assert graph.spin_until(lambda: arena.get_subscription_count() >= 1
+                            and tracers.get_subscription_count() >= 1, 30)
+    graph.spin(1.0)
+    arena.publish(String(data=Arena(
+        system="robot", arena_diameter_m=1.0, tracer_diameter_m=0.02, n_tracers=3,
+        bead_diameter_m=0.05, n_beads=4, contour_length_m=0.15).to_json()))
+    graph.spin(0.5)
+    xy = np.array([[0.0, 0.0], [0.021, 0.0], [0.3, 0.3]])  # a pair and a single: ⟨s⟩ = 1.5
+    beads = np.column_stack([np.arange(4) * 0.05 - 0.4, np.zeros(4)])
+    for k in range(n):
+        stamp = (k + 1) * 10**8
+        tracers.publish(cdr.serialize_pose_array(stamp, xy))
+        chain.publish(cdr.serialize_pose_array(stamp, beads + [0.01 * k, 0]))
+        graph.spin(0.1)
+    graph.spin_until(lambda: len(got) >= n, 10)
+    return got

@@ -65,4 +65,4 @@ def test_rosdep_resolves_every_key_of_the_workspace(tmp_path):
     assert {"ros-jazzy-rclpy", "ros-jazzy-launch-ros", "ros-jazzy-geometry-msgs",
             "python3-numpy", "python3-numba", "python3-opencv", "python3-skimage",
             "python3-yaml"} <= apt, apt
-    assert pip == {"rosbags", "mcap", "dask[distributed]"}, proc.stdout
+    assert pip == {"rosbags", "mcap", "dask[distributed]", "foxglove-sdk"}, proc.stdout

@@ -47,6 +47,7 @@ from std_msgs.msg import ColorRGBA, Float64, Float64MultiArray, String
 from visualization_msgs.msg import Marker, MarkerArray
 
 from .clusters import DEFAULT_LINK_FACTOR
+from .live_view import FoxgloveView, tracer_colours
 from .pipeline import TIMESERIES_COLUMNS, Pipeline, dimensionless
 
 PREFIX = "/analysis/"
@@ -56,9 +57,6 @@ REFRESHED = ("persistence_length_m", "sweep_width_m", "t_star_s", "s_L", "k_eff_
 HISTOGRAM = PREFIX + "cluster_size_histogram"
 SUMMARY = PREFIX + "summary"
 MARKERS = PREFIX + "markers"
-_PALETTE = np.array([[0.90, 0.10, 0.10], [0.10, 0.60, 0.90], [0.20, 0.75, 0.20],
-                     [0.95, 0.60, 0.05], [0.60, 0.20, 0.80], [0.05, 0.75, 0.70],
-                     [0.85, 0.30, 0.60], [0.55, 0.45, 0.15]])
 
 
 class AnalysisNode(Node):
@@ -75,6 +73,9 @@ class AnalysisNode(Node):
         depth = int(self.declare_parameter("queue_depth", 100).value)
         refresh = rosnode.number(self, "refresh_period_s", 1.0)
         markers = rosnode.number(self, "marker_period_s", 0.2)
+        foxglove = bool(self.declare_parameter("foxglove", False).value)
+        foxglove_host = str(self.declare_parameter("foxglove_host", "127.0.0.1").value)
+        foxglove_port = int(self.declare_parameter("foxglove_port", 8765).value)
         if min(self.window_frames, self.max_W_windows, self.max_rows) < 1 or refresh <= 0:
             raise ValueError("window_frames, max_W_windows, max_rows and refresh_period_s "
                              "must be positive")
@@ -115,6 +116,12 @@ class AnalysisNode(Node):
         self.live_parameters = {"refresh_period_s": self._set_refresh_period,
                                 "marker_period_s": self._set_marker_period}
         self.create_timer(5.0, self._check_arena)
+        self.view: FoxgloveView | None = None
+        if foxglove:
+            self.view = FoxgloveView(host=foxglove_host, port=foxglove_port,
+                                     scalars=[PREFIX + n for n in (*PER_FRAME, *REFRESHED)],
+                                     histogram=HISTOGRAM, summary=SUMMARY)
+            self.get_logger().info(f"Foxglove live view on {self.view.url}")
 
     def _set_refresh_period(self, value: object) -> None:
         seconds = rosnode.as_number("refresh_period_s", value)
@@ -213,8 +220,12 @@ class AnalysisNode(Node):
             self.pub[name].publish(Float64(data=float(row[i])))
         counts = self.pipeline.window_size_counts[1:].astype(np.float64)
         total = counts.sum()
-        self.pub_histogram.publish(Float64MultiArray(
-            data=(counts / total if total else counts).tolist()))
+        histogram = (counts / total if total else counts).tolist()
+        self.pub_histogram.publish(Float64MultiArray(data=histogram))
+        if self.view is not None:
+            for name, i in _ROW_INDEX.items():
+                self.view.scalar(PREFIX + name, row[i], frame.stamp_ns)
+            self.view.array(histogram, frame.stamp_ns)
         return True
 
     def _refresh(self) -> None:
@@ -226,9 +237,12 @@ class AnalysisNode(Node):
         values = {"persistence_length_m": pipeline.lp_m, "sweep_width_m": pipeline.W_m,
                   "t_star_s": pipeline.t_star_s,
                   "s_L": fit.s_L if fit else None, "k_eff_per_s": fit.k_eff if fit else None}
+        stamp = self.latest.stamp_ns if self.latest is not None else 0
         for name, value in values.items():
             if value is not None and math.isfinite(value):
                 self.pub[name].publish(Float64(data=float(value)))
+                if self.view is not None:
+                    self.view.scalar(PREFIX + name, value, stamp)
         summary = {
             **values, "n_frames": pipeline.n_frames, "window_frames": self.window_frames,
             **dimensionless(pipeline.arena, lp_m=values["persistence_length_m"],
@@ -238,12 +252,27 @@ class AnalysisNode(Node):
             "processing_ms": _percentiles(self.processing_ms),
         }
         self.pub_summary.publish(String(data=json.dumps(summary)))
+        if self.view is not None:
+            self.view.json(summary, stamp)
 
     def _publish_markers(self) -> None:
-        if (self.pipeline is None or self.latest is None
-                or not self.pub_markers.get_subscription_count()):
+        if self.pipeline is None or self.latest is None:
             return
-        self.pub_markers.publish(markers(self.pipeline, self.latest))
+        if self.pub_markers.get_subscription_count():
+            self.pub_markers.publish(markers(self.pipeline, self.latest))
+        if self.view is not None:
+            arena = self.pipeline.arena
+            xy, rgb = coloured_tracers(self.pipeline, self.latest)
+            self.view.draw(arena_radius_m=arena.arena_radius_m,
+                           bead_diameter_m=arena.bead_diameter_m,
+                           tracer_diameter_m=arena.tracer_diameter_m, beads_m=self.latest.beads,
+                           tracers_m=xy, colours=rgb, stamp_ns=self.latest.stamp_ns)
+
+    def close(self) -> None:
+        """Stop the Foxglove live view, if one was served."""
+        if self.view is not None:
+            self.view.close()
+            self.view = None
 
 
 def _percentiles(values: deque[float]) -> dict[str, float] | None:
@@ -290,14 +319,20 @@ def markers(pipeline: Pipeline, frame: Frame) -> MarkerArray:
     if len(frame.beads):
         head.pose.position.x, head.pose.position.y = map(float, frame.beads[0])
     tracers = marker("tracers", Marker.SPHERE_LIST, arena.tracer_diameter_m, (1, 1, 1, 1))
+    xy, rgb = coloured_tracers(pipeline, frame)
+    tracers.points = _points(xy)
+    tracers.colors = [ColorRGBA(r=r, g=g, b=b, a=1.0) for r, g, b in rgb.tolist()]
+    return MarkerArray(markers=[wall, chain, head, tracers])
+
+
+def coloured_tracers(pipeline: Pipeline, frame: Frame) -> tuple[np.ndarray, np.ndarray]:
+    """The frame's finite tracer positions (m), shape (n, 2), and their cluster colours, shape
+    (n, 3); none when the clusters are not of this frame."""
     xy = frame.tracers[np.isfinite(frame.tracers).all(axis=1)]
     clusters = pipeline.clusters
-    if len(xy) and len(clusters.labels) == len(xy):
-        size = clusters.sizes[clusters.labels]
-        rgb = np.where((size > 1)[:, None], _PALETTE[clusters.labels % len(_PALETTE)], 0.75)
-        tracers.points = _points(xy)
-        tracers.colors = [ColorRGBA(r=r, g=g, b=b, a=1.0) for r, g, b in rgb.tolist()]
-    return MarkerArray(markers=[wall, chain, head, tracers])
+    if not len(xy) or len(clusters.labels) != len(xy):
+        return xy[:0], np.zeros((0, 3))
+    return xy, tracer_colours(clusters.labels, clusters.sizes)
 
 
 def _points(xy: np.ndarray) -> list[Point]:

@@ -146,8 +146,12 @@ class ReplayNode(Node):
                             pub.publish(record.data)
                         continue
                     if channel_topics[record.channel_id] in _FRAME_TOPICS:
+                        # Every frame publisher so far: the ones a bag declares up front are
+                        # waited for together, one whose channel comes later when it comes.
+                        frames = [p for t, p in self.publishers_by_topic.items()
+                                  if t in _FRAME_TOPICS and p is not None]
                         waited = time.monotonic()
-                        while not self.gate.poll([pub]):
+                        while not self.gate.poll(frames):
                             yield
                         if self.wall0 is not None:  # the schedule resumes after a wait
                             self.wall0 += time.monotonic() - waited

@@ -13,9 +13,8 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-import numpy as np
 import pytest
-from ros_graph import Graph
+from ros_graph import Graph, publish_frames
 from support import LIVE_SCALARS, assert_live_scalars_equal, read_with_rosbags, reprocessed
 
 pytest.importorskip("rclpy")
@@ -148,41 +147,6 @@ def test_replay_of_a_foreign_bag_through_analysis_equals_reprocess(tmp_path, ref
     assert_live_scalars_equal(messages, rows)
 
 
-def _publish_frames(graph: Graph, *, arena_qos, frames_qos, n: int = 5) -> list:
-    """An in-test source: /arena with ``arena_qos`` once analysis_node subscribes, then ``n``
-    frames of three tracers; the ⟨s⟩ values analysis_node publishes back."""
-    from bags import cdr
-    from bags.contract import Arena
-    from geometry_msgs.msg import PoseArray
-    from rclpy.qos import QoSProfile, ReliabilityPolicy
-    from std_msgs.msg import Float64, String
-
-    node = graph.listener()
-    got: list[float] = []
-    node.create_subscription(Float64, "/analysis/mean_cluster_size",
-                             lambda m: got.append(m.data),
-                             QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
-    arena = node.create_publisher(String, "/arena", arena_qos)
-    chain = node.create_publisher(PoseArray, "/chain", frames_qos)
-    tracers = node.create_publisher(PoseArray, "/tracers", frames_qos)
-    assert graph.spin_until(lambda: arena.get_subscription_count() >= 1
-                            and tracers.get_subscription_count() >= 1, 30)
-    graph.spin(1.0)
-    arena.publish(String(data=Arena(
-        system="robot", arena_diameter_m=1.0, tracer_diameter_m=0.02, n_tracers=3,
-        bead_diameter_m=0.05, n_beads=4, contour_length_m=0.15).to_json()))
-    graph.spin(0.5)
-    xy = np.array([[0.0, 0.0], [0.021, 0.0], [0.3, 0.3]])  # a pair and a single: ⟨s⟩ = 1.5
-    beads = np.column_stack([np.arange(4) * 0.05 - 0.4, np.zeros(4)])
-    for k in range(n):
-        stamp = (k + 1) * 10**8
-        tracers.publish(cdr.serialize_pose_array(stamp, xy))
-        chain.publish(cdr.serialize_pose_array(stamp, beads + [0.01 * k, 0]))
-        graph.spin(0.1)
-    graph.spin_until(lambda: len(got) >= n, 10)
-    return got
-
-
 def test_analysis_takes_an_arena_that_is_not_latched(tmp_path):
     """A lab's own node that publishes /arena volatile (not latched) is still heard."""
     from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -190,7 +154,7 @@ def test_analysis_takes_an_arena_that_is_not_latched(tmp_path):
     with Graph(tmp_path) as graph:
         graph.start("analysis", "analysis_node", reliable=True)
         volatile = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
-        got = _publish_frames(graph, arena_qos=volatile, frames_qos=volatile)
+        got = publish_frames(graph, arena_qos=volatile, frames_qos=volatile)
         assert graph.stop("analysis") == 0
     assert got == [1.5] * 5, graph.log("analysis")
     assert "incompatible" not in graph.log("analysis").lower()
