@@ -1,8 +1,8 @@
 """The bringup package: launch files name real executables and files; every parameter YAML is
 accepted by its node; the Foxglove layout plots topics that exist.
 
-``launch`` and ``launch_ros`` are not on PyPI, so the launch files are checked by reading them
-(their Node actions, the files they join, their arguments) rather than by ``ros2 launch``.
+These checks read the launch files (fast, in this venv, which has no ``launch``); the real
+``ros2 launch`` of each, with its documented arguments, is in tests/test_ros2_cli.py.
 """
 
 import ast
@@ -123,12 +123,13 @@ def test_tracking_configs_load():
 
 def test_foxglove_layout_uses_existing_topics():
     from analysis import node as analysis_node
+    from analysis.live_view import SCENE_TOPIC
 
     layout = json.loads((BRINGUP / "foxglove" / "filament_lab.json").read_text())
     published = {analysis_node.PREFIX + n for n in (*analysis_node.PER_FRAME,
                                                     *analysis_node.REFRESHED)}
     published |= {analysis_node.HISTOGRAM, analysis_node.SUMMARY, analysis_node.MARKERS,
-                  "/chain", "/tracers", "/arena", "/tracker/image"}
+                  SCENE_TOPIC, "/chain", "/tracers", "/arena", "/tracker/image"}
     text = json.dumps(layout["configById"])
     topics = {t.split(".")[0] for t in
               __import__("re").findall(r'"(/[a-z_/]+(?:\.[a-z_\[\]:]+)?)"', text)}

@@ -140,8 +140,8 @@ def test_colcon_test_and_pkg_executables(ros2, tmp_path):
 
 
 def test_ros2_run_of_every_executable(ros2, tmp_path):
-    """`ros2 run` of each executable; the long-running ones answer `ros2 param` and stop on
-    Ctrl-C with exit status 0."""
+    """`ros2 run` of each executable (tracker_node on a video in the arena launch below); the
+    long-running ones answer `ros2 param` and stop on Ctrl-C with exit status 0."""
     with Graph(tmp_path, env=ros2) as graph:
         sim = _cli(graph, "ros2", "run", "sim_node", "sim_node", "--ros-args",
                    "-p", "duration:=0.5", "-p", "record_every:=0.1", timeout=120)
@@ -154,6 +154,9 @@ def test_ros2_run_of_every_executable(ros2, tmp_path):
         replay = _cli(graph, "ros2", "run", "bags", "replay", "--ros-args",
                       "-p", f"bag:={REFERENCE / 'glide'}", "-p", "rate:=50.0", timeout=120)
         assert replay.returncode == 0 and "replay: published" in replay.stderr, replay.stderr
+        tracker = _cli(graph, "ros2", "run", "tracker_node", "tracker_node", timeout=120)
+        assert tracker.returncode == 2 and tracker.stderr.strip().splitlines() == [
+            "tracker_node: error: parameter 'config' (tracking YAML) is required"], tracker.stderr
         cli = _cli(graph, "ros2", "run", "bags", "filament-lab", "reprocess",
                    str(REFERENCE / "glide"), "--out", str(tmp_path / "report"), timeout=300)
         assert cli.returncode == 0, cli.stderr

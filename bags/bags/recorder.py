@@ -46,6 +46,7 @@ class RecorderNode(Node):
         self.output = Path(output)
         self.wanted = rosnode.topic_set(self, "topics")
         self.depth = int(self.get_parameter("depth").value)
+        rosnode.refuse_undeclared(self)  # a typo must not leave a bag behind
         try:  # refuses an existing output before anything is created
             self.writer = TopicWriter(self.output,
                                       compress=bool(self.get_parameter("compress").value),

@@ -107,5 +107,7 @@ def test_an_existing_output_is_refused(tmp_path):
         proc = subprocess.run([executable("recorder"), "--ros-args", "-p",
                                f"output:={tmp_path / 'bag'}"], env=graph.env,
                               capture_output=True, text=True, timeout=60)
-    assert_one_line_error(proc, "exists")
+    assert_one_line_error(proc, "exists; the recorder never overwrites a bag: give another "
+                                "output:=")
+    assert "--force" not in proc.stderr  # the recorder has no such option
     assert list((tmp_path / "bag").iterdir()) == []

@@ -50,7 +50,8 @@ def test_node_publishes_and_survives_a_lost_source(tmp_path):
             motion = after.mean(axis=0) - before.mean(axis=0)
             if 0 < np.hypot(*motion) < 0.02:
                 signs.append(np.dot(after[0] - after[-1], motion) > 0)
-        assert len(signs) >= 10 and np.mean(signs) >= 0.9, signs
+        # The first frames are held until the head is known, so every frame is head first.
+        assert len(signs) >= 10 and all(signs), signs
         # The camera goes away: the node keeps running and retries, then comes back.
         (tmp_path / "camera.avi").rename(tmp_path / "away.avi")
         graph.spin(4.0)
@@ -69,3 +70,31 @@ def test_missing_config_is_one_line(tmp_path):
         proc = subprocess.run([executable("tracker_node")], env=graph.env,
                               capture_output=True, text=True, timeout=60)
     assert proc.returncode == 2 and "config" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_live_and_offline_arena_of_the_same_video_are_equal(tmp_path):
+    """tracker_node and `filament-lab track` build /arena with one function from the same
+    frames (those held until the head is known): the same JSON for the same video."""
+    from rclpy.qos import DurabilityPolicy, QoSProfile
+    from std_msgs.msg import String
+    from support import read_with_rosbags, run_cli
+
+    truth = render(tmp_path / "camera.avi", n_frames=40)
+    config = tmp_path / "robot.yaml"
+    config.write_text(yaml.safe_dump(truth.config))
+    video = str(tmp_path / "camera.avi")
+    proc = run_cli("track", video, "--config", config, "--out", tmp_path / "bag", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    offline = json.loads(read_with_rosbags(tmp_path / "bag")[2]["/arena"][0].data)
+    live: list[str] = []
+    with Graph(tmp_path) as graph:
+        graph.listener().create_subscription(
+            String, "/arena", lambda m: live.append(m.data),
+            QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        graph.start("tracker", "tracker_node", config=config, source=video)
+        assert graph.spin_until(lambda: live, 30), graph.log("tracker")
+        assert graph.stop("tracker") == 0
+    assert json.loads(live[0]) == offline
+    # Measured, not assumed: the median polyline length of the held frames, not (N − 1)·b.
+    assert offline["contour_length_m"] != pytest.approx(
+        (truth.config["n_beads"] - 1) * truth.config["bead_diameter_m"], rel=1e-3)
