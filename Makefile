@@ -48,8 +48,10 @@ demo: setup
 	echo "  bags:    $$out/sim_bag (with /analysis/*), $$out/toy_bag"; \
 	echo "  reports: $$out/sim_report/report.html, $$out/toy_report/report.html"
 
+# Two workers, each test file on one (its module fixtures built once); ROS tests are isolated
+# by per-worker domain ranges (tests/ros_graph.py).
 test: setup
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n 2 --dist loadfile
 
 bench: setup
 	$(BIN)/pip install --quiet -r bench/requirements.txt

@@ -1,7 +1,7 @@
 """Starting real nodes in tests: a private ROS domain on localhost, processes, a listener.
 
-Each :class:`Graph` gets its own ``ROS_DOMAIN_ID`` (so tests cannot hear each other or anything
-else on the machine), ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` and a ``ROS_HOME`` under the
+Each :class:`Graph` gets its own ``ROS_DOMAIN_ID`` (so tests, also those of parallel pytest-xdist
+workers, cannot hear each other), ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` and a ``ROS_HOME`` under the
 test's tmp_path; every process it starts is its own process group and is stopped by PID.
 """
 
@@ -20,6 +20,15 @@ from typing import Any
 _DOMAINS = itertools.count()
 
 
+def _domain() -> int:
+    """A ROS_DOMAIN_ID of this test process's own: pytest-xdist workers (gw0, gw1, …) take
+    disjoint ranges of 30 in 110…229 (localhost discovery allows up to 232), so concurrent
+    tests never share a domain; successive graphs of one worker cycle through its range."""
+    worker = os.environ.get("PYTEST_XDIST_WORKER", "gw0")
+    index = int(worker[2:]) if worker[2:].isdigit() else 0
+    return 110 + 30 * (index % 4) + next(_DOMAINS) % 30
+
+
 def executable(name: str) -> str:
     """A console script of the venv the tests run in."""
     return str(Path(sys.executable).with_name(name))
@@ -36,7 +45,7 @@ class Graph:
 
     def __init__(self, tmp_path: Path, env: dict[str, str] | None = None):
         self.tmp_path = tmp_path
-        self.domain = str(110 + (os.getpid() * 7 + next(_DOMAINS)) % 80)
+        self.domain = str(_domain())
         self.env = dict(os.environ if env is None else env, ROS_DOMAIN_ID=self.domain,
                         ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
                         ROS_HOME=str(tmp_path / "ros"), RCUTILS_LOGGING_BUFFERED_STREAM="0",

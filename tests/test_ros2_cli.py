@@ -46,17 +46,24 @@ def _cli(graph: Graph, *args: str, timeout: float = 60) -> subprocess.CompletedP
 
 def _param(graph: Graph, verb: str, node: str, *args: str) -> str:
     """``ros2 param get|set`` (without the daemon, which would outlive the test); its output.
-    Discovery of a busy graph can miss the node once, so it is asked up to three times."""
-    for _ in range(3):
-        proc = _cli(graph, "ros2", "param", verb, "--no-daemon", "--spin-time", "3", node, *args)
+    Discovery of a busy graph can miss the node, so it is asked up to four times."""
+    for _ in range(4):
+        proc = _cli(graph, "ros2", "param", verb, "--no-daemon", "--spin-time", "1.5", node,
+                    *args)
         out = (proc.stdout + proc.stderr).strip()
         if "Node not found" not in out:
             return out
     return out
 
 
+def _params(graph: Graph, *calls: tuple[str, ...]) -> list[str]:
+    """Several ``ros2 param`` calls at once (they are independent); their outputs in order."""
+    with ThreadPoolExecutor(len(calls)) as pool:
+        return list(pool.map(lambda call: _param(graph, *call), calls))
+
+
 def _topics(graph: Graph) -> set[str]:
-    proc = _cli(graph, "ros2", "topic", "list", "--no-daemon", "--spin-time", "5")
+    proc = _cli(graph, "ros2", "topic", "list", "--no-daemon", "--spin-time", "2")
     return set(proc.stdout.split())
 
 
@@ -82,12 +89,14 @@ def _hz(graph: Graph, topic: str, reports: int = 3, timeout: float = 40) -> floa
 
 
 def _echo_once(graph: Graph, topic: str) -> dict:
-    """The message ``ros2 topic echo --once`` prints, as YAML."""
-    proc = _cli(graph, "ros2", "topic", "echo", "--once", "--full-length", "--no-daemon",
-                "--spin-time", "5",
-                topic, timeout=60)
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    return next(yaml.safe_load_all(proc.stdout))
+    """The message ``ros2 topic echo --once`` prints, as YAML (asked again while discovery has
+    not yet seen the topic's type)."""
+    for _ in range(4):
+        proc = _cli(graph, "ros2", "topic", "echo", "--once", "--full-length", "--no-daemon",
+                    "--spin-time", "2", topic, timeout=60)
+        if proc.returncode == 0:
+            return next(yaml.safe_load_all(proc.stdout))
+    raise AssertionError(proc.stdout + proc.stderr)
 
 
 def _wait_for(graph: Graph, topics: set[str], timeout: float = 60) -> set[str]:
@@ -165,14 +174,14 @@ def test_ros2_run_of_every_executable(ros2, tmp_path):
         graph.start_command("analysis", ["ros2", "run", "analysis", "analysis_node"])
         graph.start_command("recorder", ["ros2", "run", "bags", "recorder", "--ros-args",
                                          "-p", f"output:={tmp_path / 'bag'}"])
-        assert "Integer value is: 200" in _param(graph, "get", "/analysis_node",
-                                                 "window_frames")
-        assert "Set parameter successful" in _param(graph, "set", "/analysis_node",
-                                                    "refresh_period_s", "0.5")
-        refused = _param(graph, "set", "/analysis_node", "window_frames", "5")
-        assert "Setting parameter failed: window_frames is read at start-up" in refused
-        assert "Set parameter successful" in _param(graph, "set", "/recorder",
-                                                    "flush_every_s", "0.5")
+        got = _params(graph, ("get", "/analysis_node", "window_frames"),
+                      ("set", "/analysis_node", "refresh_period_s", "0.5"),
+                      ("set", "/analysis_node", "window_frames", "5"),
+                      ("set", "/recorder", "flush_every_s", "0.5"))
+        assert "Integer value is: 200" in got[0], got
+        assert "Set parameter successful" in got[1], got
+        assert "Setting parameter failed: window_frames is read at start-up" in got[2], got
+        assert "Set parameter successful" in got[3], got
         for name in ("analysis", "recorder"):
             code, log = _interrupt(graph, name)
             assert code == 0 and "Traceback" not in log, log
@@ -195,22 +204,19 @@ def test_sim_launch(ros2, tmp_path):
         arena = json.loads(_echo_once(graph, "/arena")["data"])
         assert arena["system"] == "sim" and arena["n_tracers"] == 600
         assert _echo_once(graph, "/analysis/mean_cluster_size")["data"] >= 1.0
-        with ThreadPoolExecutor(3) as pool:
-            got = list(pool.map(lambda a: _param(graph, *a), [
-                ("get", "/sim_node", "kappa"), ("get", "/analysis_node", "use_sim_time"),
-                ("get", "/recorder", "output")]))
+        got = _params(graph, ("get", "/sim_node", "kappa"),
+                      ("get", "/analysis_node", "use_sim_time"), ("get", "/recorder", "output"),
+                      ("set", "/sim_node", "kappa", "3.0"),
+                      ("set", "/analysis_node", "marker_period_s", "0.5"),
+                      ("set", "/recorder", "flush_every_s", "2.0"),
+                      ("set", "/sim_node", "real_time_factor", "8.0"))
         assert "Double value is: 1.0" in got[0], got
         assert "Boolean value is: True" in got[1], got
         assert f"String value is: {bag}" in got[2], got
-        assert "Set parameter successful" in _param(graph, "set", "/sim_node",
-                                                    "real_time_factor", "8.0")
+        assert "read at start-up" in got[3], got
+        assert all("Set parameter successful" in g for g in got[4:]), got
         faster = _hz(graph, "/chain")
         assert faster is not None and 6.5 < faster < 9.5, faster
-        assert "read at start-up" in _param(graph, "set", "/sim_node", "kappa", "3.0")
-        assert "Set parameter successful" in _param(graph, "set", "/analysis_node",
-                                                    "marker_period_s", "0.5")
-        assert "Set parameter successful" in _param(graph, "set", "/recorder",
-                                                    "flush_every_s", "2.0")
         code, log = _interrupt(graph, "launch")
     _assert_clean_launch(code, log, ["recorder", "analysis_node", "sim_node"])
     _assert_closed_bag(bag)
@@ -236,12 +242,14 @@ def test_arena_launch_on_a_video(ros2, tmp_path):
         assert rate is not None and rate > 5, rate
         arena = json.loads(_echo_once(graph, "/arena")["data"])
         assert arena["system"] == "robot" and arena["n_tracers"] == len(truth.tracers_px)
-        assert _param(graph, "get", "/tracker_node", "source").endswith("arena.avi")
-        assert "Set parameter successful" in _param(graph, "set", "/tracker_node",
-                                                    "annotate", "false")
-        assert "Integer value is: 200" in _param(graph, "get", "/analysis_node",
-                                                 "window_frames")
-        assert "read at start-up" in _param(graph, "set", "/recorder", "depth", "5")
+        got = _params(graph, ("get", "/tracker_node", "source"),
+                      ("set", "/tracker_node", "annotate", "false"),
+                      ("get", "/analysis_node", "window_frames"),
+                      ("set", "/recorder", "depth", "5"))
+        assert got[0].endswith("arena.avi"), got
+        assert "Set parameter successful" in got[1], got
+        assert "Integer value is: 200" in got[2], got
+        assert "read at start-up" in got[3], got
         code, log = _interrupt(graph, "launch")
     _assert_clean_launch(code, log, ["recorder", "analysis_node", "tracker_node"])
     _assert_closed_bag(bag)
@@ -260,13 +268,16 @@ def test_replay_launch_on_a_reference_bag(ros2, tmp_path):
         assert wanted <= seen, (wanted - seen, graph.log("launch")[-2000:])
         before = _hz(graph, "/chain")
         assert before is not None and before > 2, before
-        assert "Double value is: 1.0" in _param(graph, "get", "/replay", "rate")
+        got = _params(graph, ("get", "/replay", "rate"),
+                      ("get", "/analysis_node", "reliable"), ("get", "/recorder", "output"),
+                      ("set", "/replay", "rate", "-1.0"))
+        assert "Double value is: 1.0" in got[0], got
+        assert "Boolean value is: True" in got[1], got
+        assert f"String value is: {bag}" in got[2], got
+        assert "must be positive" in got[3], got
         assert "Set parameter successful" in _param(graph, "set", "/replay", "rate", "3.0")
         after = _hz(graph, "/chain")
         assert after is not None and 2.2 < after / before < 3.8, (before, after)
-        assert "Boolean value is: True" in _param(graph, "get", "/analysis_node", "reliable")
-        assert "must be positive" in _param(graph, "set", "/replay", "rate", "-1.0")
-        assert "String value is" in _param(graph, "get", "/recorder", "output")
         code, log = _interrupt(graph, "launch")
     _assert_clean_launch(code, log, ["recorder", "analysis_node", "replay"])
     _assert_closed_bag(bag)
