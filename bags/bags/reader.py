@@ -172,6 +172,11 @@ class BagFrames:
 
     def _check_complete(self) -> None:
         name = self.path.name
+        if self.warning is not None and (self.arena is None or not all(self._seen.values())):
+            # Cut before what is missing: say so, not that the bag never had it.
+            missing = "/arena" if self.arena is None else "a whole frame"
+            raise BagError(f"{name}: the bag is truncated or damaged before {missing} (read "
+                           f"{self.bytes_read} of {self.total_bytes} bytes)")
         if self.arena is None:
             raise ContractError(f"{name}: the bag has no /arena message")
         for topic, count in self._seen.items():

@@ -30,7 +30,7 @@ def register_sim(subparsers: argparse._SubParsersAction) -> None:
             "tracer_gamma, k_bond, kT, skin (σ), topology, topology_args (JSON)."
         ),
     )
-    parser.add_argument("--preset", default="paper", help="one of: " + ", ".join(PRESETS))
+    parser.add_argument("--preset", help="one of: " + ", ".join(PRESETS) + " (default paper)")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="override a parameter (repeatable)")
     parser.add_argument("--duration", type=float, required=True, help="simulated time T in τ̃")
@@ -63,14 +63,17 @@ def _sim(args: argparse.Namespace) -> int:
     if args.checkpoint_every < 1:
         raise FilamentLabError("--checkpoint-every must be at least 1")
     refuse_existing(args.out, force=args.force)
+    if args.checkpoint is not None:
+        _check_checkpoint_path(args.checkpoint, resume=args.resume, force=args.force)
     if args.resume is not None:
-        if args.set:
-            raise FilamentLabError("--set cannot change a resumed run")
+        if args.set or args.preset is not None:
+            raise FilamentLabError("--set and --preset cannot change a resumed run (its "
+                                   "parameters come from the checkpoint)")
         if not args.resume.is_file():
             raise FilamentLabError(f"{args.resume}: no such checkpoint")
         sim = Simulation.resume(args.resume)
     else:
-        base = preset(args.preset)
+        base = preset(args.preset or "paper")
         sim = Simulation(base.with_updates(parse_set(args.set, base)))
     steps = int(round(args.duration / sim.params.dt))
     bar = tqdm(total=steps, unit="step", unit_scale=True, disable=args.quiet, file=sys.stderr,
@@ -86,6 +89,20 @@ def _sim(args: argparse.Namespace) -> int:
         print(f"{timing['steps']} steps, t = {sim.time:.1f} τ̃, {timing['steps_per_s']:.0f} "
               f"steps/s -> {args.out}")
     return 0
+
+
+def _check_checkpoint_path(path: Path, *, resume: Path | None, force: bool) -> None:
+    """Before any step: the checkpoint's folder exists, and an existing checkpoint is replaced
+    only with ``--force`` or when it is the one being resumed (a run continued in place).
+
+    Raises:
+        FilamentLabError: The folder is missing, or the file exists.
+    """
+    if not path.parent.is_dir():
+        raise FilamentLabError(f"--checkpoint {path}: the folder {path.parent} does not exist")
+    resumed = resume is not None and path.resolve() == resume.resolve()
+    if path.exists() and not (force or resumed):
+        raise FilamentLabError(f"--checkpoint {path} exists; pass --force to overwrite it")
 
 
 class _Progress:

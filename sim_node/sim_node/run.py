@@ -229,9 +229,15 @@ class Simulation:
     def resume(cls, path: Path | str) -> Simulation:
         """A simulation continued from a checkpoint written by :meth:`checkpoint`."""
         try:
-            data = np.load(Path(path), allow_pickle=False)
+            data = np.load(Path(path), allow_pickle=False)  # never pickle: a file runs code
+        except ValueError:  # not .npy/.npz: numpy would suggest allow_pickle, which is unsafe
+            raise FilamentLabError(f"{path}: not a filament-lab checkpoint (not an .npz "
+                                   "archive)") from None
+        except OSError as err:
+            raise FilamentLabError(f"{path}: not a filament-lab checkpoint ({err})") from None
+        try:
             params = SimParams(**json.loads(str(data["params"])))
-        except (OSError, ValueError, KeyError, TypeError) as err:
+        except (ValueError, KeyError, TypeError, IndexError) as err:
             raise FilamentLabError(f"{path}: not a filament-lab checkpoint ({err})") from None
         sim = cls(params)
         sim.pos[:] = data["pos"]

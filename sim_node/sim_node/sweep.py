@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from bags.errors import FilamentLabError
+from bags.yamlfile import load_yaml
 
 SUMMARY_KEYS = ("s_L", "s_L_err", "s_norm_L", "k_eff", "t_star", "tau_over_t_star", "lp_m",
                 "lp_over_lc", "W_m", "W_over_D", "n_frames")
@@ -39,16 +40,9 @@ class SweepConfigError(FilamentLabError):
 
 def load_config(path: Path) -> dict[str, Any]:
     """Read and check a sweep file; returns it with defaults filled in."""
-    import yaml
-
     from .presets import preset
 
-    if not path.is_file():
-        raise SweepConfigError(f"{path}: no such sweep file")
-    try:
-        config = yaml.safe_load(path.read_text()) or {}
-    except yaml.YAMLError as err:
-        raise SweepConfigError(f"{path}: not valid YAML ({err.__class__.__name__})") from None
+    config = load_yaml(path, error=SweepConfigError, what="sweep file") or {}
     if not isinstance(config, dict):
         raise SweepConfigError(f"{path}: a sweep file is a mapping")
     unknown = sorted(set(config) - ALLOWED)

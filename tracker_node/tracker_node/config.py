@@ -9,6 +9,7 @@ from typing import Any
 
 from bags.contract import SYSTEMS
 from bags.errors import FilamentLabError
+from bags.yamlfile import load_yaml
 
 REQUIRED = ("system", "arena_diameter_m", "tracer_diameter_m", "bead_diameter_m", "n_beads",
             "chain_hsv", "tracer_hsv")
@@ -90,14 +91,7 @@ class TrackConfig:
 
 def load_config(path: Path) -> TrackConfig:
     """Read a YAML tracking configuration."""
-    import yaml
-
-    if not path.is_file():
-        raise TrackConfigError(f"{path}: no such configuration file")
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as err:
-        raise TrackConfigError(f"{path}: not valid YAML ({err.__class__.__name__})") from None
+    data = load_yaml(path, error=TrackConfigError, what="configuration file")
     config = TrackConfig.from_dict(data, source=str(path))
     if config.calibration:
         resolved = (path.parent / config.calibration).resolve()
