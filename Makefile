@@ -51,6 +51,7 @@ demo: setup
 # Two workers, each test file on one (its module fixtures built once); ROS tests are isolated
 # by per-worker domain ranges (tests/ros_graph.py).
 test: setup
+	$(BIN)/ruff check .
 	$(BIN)/python -m pytest -n 2 --dist loadfile
 
 bench: setup

@@ -12,12 +12,14 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    install_requires=['bags', 'numpy', 'numba', 'scipy', 'matplotlib', 'tqdm', 'opencv-python-headless'],
+    install_requires=['bags', 'numpy', 'numba', 'scipy', 'matplotlib', 'tqdm',
+                      'opencv-python-headless', 'foxglove-sdk'],
     extras_require={'test': ['pytest']},
     zip_safe=True,
     maintainer="filament-lab maintainers",
     maintainer_email="maintainers@filament-lab.org",
-    description='Cluster statistics, P(s), growth fits, persistence length, sweep width W and offline reprocessing of filament-lab bags.',
+    description=('Cluster statistics, P(s), growth fits, persistence length, sweep width W '
+                 'and offline reprocessing of filament-lab bags.'),
     license="Apache-2.0",
     python_requires=">=3.10",
     entry_points={

@@ -17,7 +17,8 @@ setup(
     zip_safe=True,
     maintainer="filament-lab maintainers",
     maintainer_email="maintainers@filament-lab.org",
-    description='The filament-lab topic contract, MCAP bag writing and streaming reading, the filament-lab command line.',
+    description=('The filament-lab topic contract, MCAP bag writing and streaming reading, '
+                 'the filament-lab command line.'),
     license="Apache-2.0",
     python_requires=">=3.10",
     entry_points={

@@ -28,7 +28,8 @@ def main() -> int:
     rng = np.random.default_rng(0)
     # The paper's arena: D = 50 σ, 600 tracers of 0.5 σ, uniform and clustered states.
     uniform = [np.sqrt(rng.uniform(0, 24**2, N_TRACERS))[:, None]
-               * np.exp(1j * rng.uniform(0, 2 * np.pi, N_TRACERS))[:, None] for _ in range(N_FRAMES)]
+               * np.exp(1j * rng.uniform(0, 2 * np.pi, N_TRACERS))[:, None]
+               for _ in range(N_FRAMES)]
     frames = [np.column_stack([z.real.ravel(), z.imag.ravel()]) for z in uniform]
     clusters = Clusters(D)
     assert all(clusters.compute(f).n_clusters == scipy_clusters(f) for f in frames[:20])

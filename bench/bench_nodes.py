@@ -26,7 +26,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-
 from common import ros_env, start_node, stop_nodes
 
 RELAY = """
@@ -143,15 +142,18 @@ def main() -> int:
         lat, base = lat[warm:], base[warm:]
         print(f"latency over {len(lat)} frames at {args.latency_hz:g} Hz "
               f"({len(got)}/{len(times)} results back):")
-        print(f"  analysis_node  median {np.median(lat):6.2f} ms   p99 {np.percentile(lat, 99):6.2f} ms")
-        print(f"  relay only     median {np.median(base):6.2f} ms   p99 {np.percentile(base, 99):6.2f} ms")
+        print(f"  analysis_node  median {np.median(lat):6.2f} ms   "
+              f"p99 {np.percentile(lat, 99):6.2f} ms")
+        print(f"  relay only     median {np.median(base):6.2f} ms   "
+              f"p99 {np.percentile(base, 99):6.2f} ms")
         print(f"  ratio          median {np.median(lat) / np.median(base):6.2f}×   "
               f"p99 {np.percentile(lat, 99) / np.percentile(base, 99):6.2f}×")
         import json
 
         inside = json.loads(summaries[-1])["processing_ms"]
         print(f"  inside the node (receipt → results published, its own clock): median "
-              f"{inside['median']:.3f} ms   p99 {inside['p99']:.3f} ms over {inside['frames']} frames")
+              f"{inside['median']:.3f} ms   p99 {inside['p99']:.3f} ms over "
+              f"{inside['frames']} frames")
         best, first_drop = None, None
         for hz in [float(r) for r in args.rates.split(",")]:
             times, start = burst(args.frames, hz)

@@ -18,7 +18,8 @@ setup(
     zip_safe=True,
     maintainer="filament-lab maintainers",
     maintainer_email="maintainers@filament-lab.org",
-    description="Simulated sources for filament-lab: the paper's sweeping model (and the Brownian-dynamics engine).",
+    description=("Simulated sources for filament-lab: the Brownian-dynamics engine and the "
+                 "paper's sweeping model."),
     license="Apache-2.0",
     python_requires=">=3.10",
     entry_points={

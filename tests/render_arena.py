@@ -50,8 +50,10 @@ def _cluster_layout(rng: np.random.Generator, sizes: list[int], d: float, centre
                 continue
             if radii.max() > 0.9 * radius:
                 continue
-            if len(points) and np.hypot(*(row[:, None] - points[None]).transpose(2, 0, 1)).min() < 3 * d:
-                continue
+            if len(points):
+                gaps = np.hypot(*(row[:, None] - points[None]).transpose(2, 0, 1))
+                if gaps.min() < 3 * d:
+                    continue
             points = np.vstack([points, row])
             break
         else:
@@ -101,8 +103,9 @@ def render(path: Path, *, n_frames: int = 40, size: tuple[int, int] = (800, 800)
         cv2.circle(img, tuple(int(v) for v in centre), int(radius + 9), (60, 60, 60), 18,
                    lineType=cv2.LINE_AA)
         for x, y in tracers:
-            cv2.circle(img, (int(round(x * 16)), int(round(y * 16))), int(round(tracer_px / 2 * 16)),
-                       TRACER_BGR, -1, lineType=cv2.LINE_AA, shift=4)
+            cv2.circle(img, (int(round(x * 16)), int(round(y * 16))),
+                       int(round(tracer_px / 2 * 16)), TRACER_BGR, -1, lineType=cv2.LINE_AA,
+                       shift=4)
         for x, y in beads:
             cv2.circle(img, (int(round(x * 16)), int(round(y * 16))), int(round(bot_px / 2 * 16)),
                        BOT_BGR, -1, lineType=cv2.LINE_AA, shift=4)

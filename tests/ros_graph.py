@@ -1,7 +1,8 @@
 """Starting real nodes in tests: a private ROS domain on localhost, processes, a listener.
 
 Each :class:`Graph` gets its own ``ROS_DOMAIN_ID`` (so tests, also those of parallel pytest-xdist
-workers, cannot hear each other), ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` and a ``ROS_HOME`` under the
+workers, cannot hear each other), ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` and a ``ROS_HOME``
+under the
 test's tmp_path; every process it starts is its own process group and is stopped by PID.
 """
 
@@ -141,7 +142,7 @@ class Graph:
 
     def close(self) -> None:
         """Stop everything still running and shut the listener down."""
-        for name, proc in self.procs.items():
+        for proc in self.procs.values():
             if proc.poll() is None:
                 os.killpg(proc.pid, signal.SIGKILL)
                 proc.wait(timeout=10)

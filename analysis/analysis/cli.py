@@ -1,4 +1,5 @@
-"""``filament-lab reprocess`` and ``compare``, registered through the filament_lab.commands group."""
+"""``filament-lab reprocess`` and ``compare``, registered through the filament_lab.commands
+group."""
 
 from __future__ import annotations
 

@@ -95,7 +95,8 @@ class Clusters:
         link_factor: Tracers closer than ``link_factor × d_p`` are linked (design default 1.2).
     """
 
-    def __init__(self, tracer_diameter_m: float, *, link_factor: float = DEFAULT_LINK_FACTOR):
+    def __init__(self, tracer_diameter_m: float, *,
+                 link_factor: float = DEFAULT_LINK_FACTOR) -> None:
         if not tracer_diameter_m > 0 or not link_factor > 0:
             raise ValueError("tracer_diameter_m and link_factor must be positive")
         self.tracer_diameter_m = float(tracer_diameter_m)

@@ -65,7 +65,7 @@ class TangentCorrelation:
             live use); None averages over every frame pushed.
     """
 
-    def __init__(self, n_beads: int, *, window_frames: int | None = None):
+    def __init__(self, n_beads: int, *, window_frames: int | None = None) -> None:
         self.n_beads = int(n_beads)
         self.window_frames = window_frames
         lags = max(self.n_beads - 1, 1)

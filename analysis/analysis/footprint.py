@@ -102,7 +102,7 @@ class SweepWidth:
     """
 
     def __init__(self, bead_diameter_m: float, contour_length_m: float, extent_m: float, *,
-                 pixel_m: float | None = None, max_windows: int | None = None):
+                 pixel_m: float | None = None, max_windows: int | None = None) -> None:
         self.bead_diameter_m = float(bead_diameter_m)
         self.contour_length_m = float(contour_length_m)
         self.extent_m = float(extent_m)

@@ -53,7 +53,7 @@ class FoxgloveView:
     """
 
     def __init__(self, *, host: str, port: int, scalars: list[str], histogram: str,
-                 summary: str):
+                 summary: str) -> None:
         try:
             import foxglove
             from foxglove.channels import SceneUpdateChannel

@@ -73,7 +73,7 @@ class Pipeline:
 
     def __init__(self, arena: Arena, *, link_factor: float = DEFAULT_LINK_FACTOR,
                  window_frames: int | None = None, max_W_windows: int | None = None,
-                 max_rows: int | None = None):
+                 max_rows: int | None = None) -> None:
         self.arena = arena
         self.link_factor = link_factor
         self.window_frames = window_frames

@@ -17,7 +17,8 @@ from .distribution import PowerLawCutoff, size_pdf  # noqa: E402
 from .growth import saturating, smoluchowski  # noqa: E402
 
 FIGURES = {
-    "cluster_size_distribution.png": "P(s) in the paper's three windows, with s^(−γ) e^(−s/s*) fits",
+    "cluster_size_distribution.png":
+        "P(s) in the paper's three windows, with s^(−γ) e^(−s/s*) fits",
     "mean_cluster_size.png": "⟨s⟩(t) with the fit 1 + s_L (1 − e^(−k_eff t))",
     "smoluchowski.png": "Clusters of sizes 1–4 at early times, constant-kernel Smoluchowski fit",
     "mean_radius.png": "⟨r⟩(t) against the uniform and fully centralised references",

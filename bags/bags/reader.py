@@ -69,7 +69,7 @@ def _files_from_metadata(path: Path) -> list[Path]:
 class _CountingStream:
     """File wrapper that reports how many bytes have been read (for progress and warnings)."""
 
-    def __init__(self, raw: IO[bytes], on_read: Callable[[int], None]):
+    def __init__(self, raw: IO[bytes], on_read: Callable[[int], None]) -> None:
         self._raw = raw
         self._on_read = on_read
 
@@ -93,7 +93,7 @@ class BagFrames:
         on_bytes: Called with the number of bytes read, for progress bars.
     """
 
-    def __init__(self, path: Path | str, *, on_bytes: Callable[[int], None] | None = None):
+    def __init__(self, path: Path | str, *, on_bytes: Callable[[int], None] | None = None) -> None:
         self.path = Path(path)
         self.files = bag_files(self.path)
         self.total_bytes = sum(f.stat().st_size for f in self.files)

@@ -260,7 +260,7 @@ class SubscriberGate:
     by one) is waited for when it first comes.
     """
 
-    def __init__(self, node: Node, count: int, *, timeout_s: float, settle_s: float = 0.3):
+    def __init__(self, node: Node, count: int, *, timeout_s: float, settle_s: float = 0.3) -> None:
         self.node, self.count = node, count
         self.timeout_s, self.settle_s = timeout_s, settle_s
         self._ready: set[int] = set()

@@ -115,7 +115,7 @@ class TopicWriter:
     """
 
     def __init__(self, path: Path | str, *, force: bool = False, compress: bool = True,
-                 flush_every_s: float = 1.0):
+                 flush_every_s: float = 1.0) -> None:
         self.path = Path(path)
         prepare_output(self.path, force=force)
         self.flush_every_s = float(flush_every_s)
@@ -184,8 +184,9 @@ class BagWriter:
         flush_every_s: Longest wall time a frame may sit in memory (s); see :class:`TopicWriter`.
     """
 
-    def __init__(self, path: Path | str, *, arena: Arena, force: bool = False, compress: bool = True,
-                 flush_every_s: float = 1.0):
+    def __init__(self, path: Path | str, *, arena: Arena, force: bool = False,
+                 compress: bool = True,
+                 flush_every_s: float = 1.0) -> None:
         self.path = Path(path)
         self.arena = arena
         self._topics = TopicWriter(self.path, force=force, compress=compress,

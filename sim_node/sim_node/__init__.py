@@ -1,1 +1,2 @@
-"""Simulated sources: the sweeping model (sweeping.py) and, with issue 3, the Brownian-dynamics engine."""
+"""Simulated sources: the Brownian-dynamics engine (engine.py, run.py) and the sweeping model
+(sweeping.py)."""

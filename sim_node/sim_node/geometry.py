@@ -28,7 +28,8 @@ def wall_beads(arena_diameter: float) -> np.ndarray:
 
 
 def reinjectors(arena_diameter: float, count: int, *, phase: float = 0.0) -> np.ndarray:
-    """Centres of ``count`` three-bead triangles (base on the wall, apex inwards), shape (3·count, 2)."""
+    """Centres of ``count`` three-bead triangles (base on the wall, apex inwards), shape
+    (3·count, 2)."""
     if count == 0:
         return np.zeros((0, 2))
     radius = arena_diameter / 2 - 0.5

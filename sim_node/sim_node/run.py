@@ -19,7 +19,8 @@ from bags.contract import Arena
 from bags.errors import FilamentLabError
 from bags.writer import BagWriter
 
-from . import engine, topology as topo
+from . import engine
+from . import topology as topo
 from .geometry import WALL_SIGMA, layout, place_tracers, reinjectors, wall_beads
 from .model import ParameterError, SimParams
 
@@ -58,7 +59,7 @@ class Simulation:
         filament: A topology to use instead of the one ``params`` describes (tests, sweeps).
     """
 
-    def __init__(self, params: SimParams, *, filament: topo.Topology | None = None):
+    def __init__(self, params: SimParams, *, filament: topo.Topology | None = None) -> None:
         self.params = params.validate()
         self.filament = filament or build_topology(params)
         p, f = self.params, self.filament

@@ -14,7 +14,6 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
-
 from bags.errors import FilamentLabError
 
 

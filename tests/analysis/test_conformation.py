@@ -51,6 +51,6 @@ def test_decay_length_fit_equals_curve_fit(lp):
     c = np.exp(-s / lp) + rng.normal(0, 0.01, s.size)
     keep = np.arange(len(c)) < (np.nonzero(c <= 0)[0][0] if (c <= 0).any() else len(c))
     s, c = s[keep], c[keep]
-    (expected,), _ = curve_fit(lambda x, l: np.exp(-x / l), s, c, p0=(lp,))
+    (expected,), _ = curve_fit(lambda x, length: np.exp(-x / length), s, c, p0=(lp,))
     assert fit_decay_length(s, c, guess=-s[-1] / np.log(c[-1])) == pytest.approx(expected,
                                                                                   rel=1e-6)

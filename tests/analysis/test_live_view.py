@@ -40,7 +40,7 @@ def _client(url: str, received: list, subscribed: threading.Event, stop: threadi
             while not stop.is_set():
                 try:
                     data = await asyncio.wait_for(ws.recv(), 0.2)
-                except asyncio.TimeoutError:
+                except TimeoutError:
                     continue
                 if isinstance(data, bytes) and data[0] == 1:  # message data
                     sub, stamp = struct.unpack_from("<IQ", data, 1)

@@ -40,5 +40,6 @@ def test_zero_tracers():
     for k in range(5):
         p.push(Frame(k * 10**9, np.zeros((0, 2)), np.array([[k, 0.0], [k - 1, 0], [k - 2, 0]])))
     s = p.summary()
-    assert s["t_star"] == pytest.approx(10.0) and s["s_L"] is None and s["psd"]["late"]["fit"] is None
+    assert s["t_star"] == pytest.approx(10.0) and s["s_L"] is None
+    assert s["psd"]["late"]["fit"] is None
     assert np.isnan(p.timeseries()["mean_cluster_size"]).all()

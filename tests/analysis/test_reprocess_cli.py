@@ -8,7 +8,8 @@ from support import REFERENCE, assert_one_line_error, copy_bag
 
 
 def test_missing_and_not_a_bag(cli, tmp_path):
-    assert_one_line_error(cli("reprocess", tmp_path / "nope", "--out", tmp_path / "o"), "no such file")
+    assert_one_line_error(cli("reprocess", tmp_path / "nope", "--out", tmp_path / "o"),
+                          "no such file")
     (tmp_path / "x.mcap").write_text("not an mcap")
     assert_one_line_error(cli("reprocess", tmp_path / "x.mcap", "--out", tmp_path / "o"),
                     "not an MCAP file")

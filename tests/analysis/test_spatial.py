@@ -1,7 +1,6 @@
 import numpy as np
 import pytest
-from analysis.spatial import (CentreOfMassSpeed, centralised_radius_m, mean_radius,
-                              uniform_radius_m)
+from analysis.spatial import CentreOfMassSpeed, centralised_radius_m, mean_radius, uniform_radius_m
 
 
 def test_mean_radius_exact():

@@ -8,8 +8,13 @@ import time
 import pytest
 from bags import cdr
 from ros_graph import Graph
-from support import (assert_live_scalars_equal, assert_one_line_error, read_with_rosbags,
-                     reprocessed, run_cli)
+from support import (
+    assert_live_scalars_equal,
+    assert_one_line_error,
+    read_with_rosbags,
+    reprocessed,
+    run_cli,
+)
 
 pytest.importorskip("rclpy")
 

@@ -9,8 +9,13 @@ import numpy as np
 import pytest
 from bags import cdr
 from ros_graph import Graph, executable
-from support import (LIVE_SCALARS, assert_live_scalars_equal, assert_one_line_error,
-                     read_with_rosbags, reprocessed)
+from support import (
+    LIVE_SCALARS,
+    assert_live_scalars_equal,
+    assert_one_line_error,
+    read_with_rosbags,
+    reprocessed,
+)
 
 pytest.importorskip("rclpy")
 
@@ -83,7 +88,8 @@ def test_rate_offset_clock_and_loop(tmp_path, reference):
 def test_a_bad_bag_is_one_line(tmp_path):
     (tmp_path / "empty").mkdir()
     with Graph(tmp_path) as graph:
-        for bag, words in ((tmp_path / "missing", "no such file"), (tmp_path / "empty", "not a bag")):
+        for bag, words in ((tmp_path / "missing", "no such file"),
+                           (tmp_path / "empty", "not a bag")):
             proc = subprocess.run([executable("replay"), "--ros-args", "-p", f"bag:={bag}"],
                                   env=graph.env, capture_output=True, text=True, timeout=60)
             assert_one_line_error(proc, words)

@@ -74,4 +74,5 @@ def test_malformed_ros_args_exit_cleanly(tmp_path):
                               env=graph.env, capture_output=True, text=True, timeout=60)
     # rcl logs its own "[ERROR] [rcl]" line before ours.
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
-    assert "sim_node: error: failed to initialize rcl: Couldn't parse parameter override" in proc.stderr
+    assert ("sim_node: error: failed to initialize rcl: Couldn't parse parameter override"
+            in proc.stderr)

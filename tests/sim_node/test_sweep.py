@@ -1,4 +1,5 @@
-"""`filament-lab sweep` on a Dask LocalCluster: every grid point runs, is recorded and reprocessed."""
+"""`filament-lab sweep` on a Dask LocalCluster: every grid point runs, is recorded and
+reprocessed."""
 
 import csv
 

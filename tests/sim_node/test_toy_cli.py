@@ -16,7 +16,8 @@ def test_csv_follows_the_design(cli, tmp_path):
     assert list(rows[0]) == ["sweep", "mean_cluster_size", "n_clusters"]
     assert len(rows) == 41 and rows[0]["sweep"] == "0"
     for row in rows:
-        assert float(row["mean_cluster_size"]) == pytest.approx(800 / int(row["n_clusters"]), rel=1e-8)
+        assert float(row["mean_cluster_size"]) == pytest.approx(800 / int(row["n_clusters"]),
+                                                                rel=1e-8)
     again = cli("toy", "--sweeps", "40", "--out", tmp_path / "toy.csv")
     assert again.returncode != 0 and "--force" in again.stderr
 

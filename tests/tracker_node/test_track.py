@@ -85,13 +85,13 @@ def test_bad_input(cli, tmp_path):
     (tmp_path / "ok.yaml").write_text(yaml.safe_dump(good))
     (tmp_path / "bad.yaml").write_text(yaml.safe_dump({k: v for k, v in good.items()
                                                       if k != "chain_hsv"}))
-    assert_one_line_error(cli("track", tmp_path / "v.avi", "--config", tmp_path / "bad.yaml", "--out",
-                  tmp_path / "b"), "missing keys chain_hsv")
+    assert_one_line_error(cli("track", tmp_path / "v.avi", "--config", tmp_path / "bad.yaml",
+                              "--out", tmp_path / "b"), "missing keys chain_hsv")
     (tmp_path / "junk.avi").write_text("not a video")
-    assert_one_line_error(cli("track", tmp_path / "junk.avi", "--config", tmp_path / "ok.yaml", "--out",
-                  tmp_path / "b"), "junk.avi")
-    assert_one_line_error(cli("track", tmp_path / "none.avi", "--config", tmp_path / "ok.yaml", "--out",
-                  tmp_path / "b"), "no such video")
+    assert_one_line_error(cli("track", tmp_path / "junk.avi", "--config", tmp_path / "ok.yaml",
+                              "--out", tmp_path / "b"), "junk.avi")
+    assert_one_line_error(cli("track", tmp_path / "none.avi", "--config", tmp_path / "ok.yaml",
+                              "--out", tmp_path / "b"), "no such video")
     blank = cv2.VideoWriter(str(tmp_path / "blank.avi"), cv2.VideoWriter_fourcc(*"MJPG"), 20,
                             (320, 240))
     for _ in range(3):

@@ -1,4 +1,5 @@
-"""colcon test: every module of tracker_node imports here, and package.xml declares what they import."""
+"""colcon test: every module of tracker_node imports here, and package.xml declares what they
+import."""
 
 from pathlib import Path
 

@@ -84,14 +84,15 @@ def load_calibration(path: Path) -> dict:
         matrix = np.array(data["camera_matrix"], dtype=np.float64).reshape(3, 3)
         dist = np.array(data["dist_coeffs"], dtype=np.float64).ravel()
     except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError) as err:
-        raise CalibrationError(f"{path}: not a calibration file ({err.__class__.__name__})") from None
+        raise CalibrationError(
+            f"{path}: not a calibration file ({err.__class__.__name__})") from None
     return {**data, "camera_matrix": matrix, "dist_coeffs": dist}
 
 
 class Undistorter:
     """Precomputed undistortion maps for frames of one size (a remap per frame)."""
 
-    def __init__(self, calibration: dict, shape: tuple[int, int]):
+    def __init__(self, calibration: dict, shape: tuple[int, int]) -> None:
         h, w = shape
         self.maps = cv2.initUndistortRectifyMap(calibration["camera_matrix"],
                                                 calibration["dist_coeffs"], None,

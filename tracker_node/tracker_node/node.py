@@ -162,7 +162,8 @@ class TrackerNode(Node):
         return self.tracker.detect(frame)
 
 
-def _annotated(frame: np.ndarray, tracers_px: np.ndarray, line_px, stamp: int) -> Image:
+def _annotated(frame: np.ndarray, tracers_px: np.ndarray, line_px: np.ndarray | None,
+               stamp: int) -> Image:
     image = frame.copy()
     for x, y in tracers_px:
         cv2.circle(image, (int(x), int(y)), 4, (0, 0, 255), 1)

@@ -1,9 +1,10 @@
 """Colour segmentation and tracers from blobs, with touching tracers split into individuals.
 
 The HSV bounds of the configuration select the filament and the tracers (after an optional blur,
-``blur_px``, for noisy cameras); blobs far smaller than one tracer are dropped as speckle. A blob of touching tracers counts as
-round(area / one tracer's area) tracers, and k-means on its pixels (OpenCV) places them, so that
-a cluster of three touching grains is three tracers, not one.
+``blur_px``, for noisy cameras); blobs far smaller than one tracer are dropped as speckle. A
+blob of touching tracers counts as round(area / one tracer's area) tracers, and k-means on its
+pixels (OpenCV) places them, so that a cluster of three touching grains is three tracers, not
+one.
 """
 
 from __future__ import annotations

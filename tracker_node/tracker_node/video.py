@@ -47,7 +47,8 @@ class FrameTracker:
         shape: Image shape (rows, columns).
     """
 
-    def __init__(self, config: TrackConfig, calibration: Calibration, shape: tuple[int, int]):
+    def __init__(self, config: TrackConfig, calibration: Calibration,
+                 shape: tuple[int, int]) -> None:
         self.config = config
         self.calibration = calibration
         # Only the arena's bounding square is looked at.
@@ -166,7 +167,7 @@ class HeadFirst:
     :class:`HeadHold` holds frames until :meth:`update` decides.
     """
 
-    def __init__(self, width_m: float):
+    def __init__(self, width_m: float) -> None:
         self.width_m = width_m
         self.start: np.ndarray | None = None
         self.flip: bool | None = None
@@ -289,7 +290,7 @@ class HeadHold:
     """
 
     def __init__(self, config: TrackConfig, calibration: Calibration, *, source: str,
-                 fps: float):
+                 fps: float) -> None:
         self.config, self.calibration = config, calibration
         self.source, self.fps = source, fps
         self.head = HeadFirst(config.bead_diameter_m)
