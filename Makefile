@@ -52,6 +52,7 @@ demo: setup
 # by per-worker domain ranges (tests/ros_graph.py).
 test: setup
 	$(BIN)/ruff check .
+	$(BIN)/mypy
 	$(BIN)/python -m pytest -n 2 --dist loadfile
 
 bench: setup

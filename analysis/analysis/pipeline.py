@@ -181,7 +181,7 @@ class Pipeline:
     def _roll_counts(self, counts: np.ndarray) -> None:
         self._recent_counts.append(counts)
         self._window_counts = _add_counts(self._window_counts, counts)
-        if len(self._recent_counts) > self.window_frames:
+        if self.window_frames is not None and len(self._recent_counts) > self.window_frames:
             self._window_counts = _add_counts(self._window_counts, -self._recent_counts.popleft())
 
     def _finite(self, xy: np.ndarray) -> np.ndarray:
@@ -266,10 +266,11 @@ class Pipeline:
             half = np.nonzero(ts["mean_cluster_size"] - 1 >= 0.5 * growth.s_L)[0]
             t_max = ts["t"][half[0]] if len(half) else ts["t"][-1]
             counts = np.column_stack([ts[f"n_s{n}"] for n in range(1, 5)])
-            fit = fit_smoluchowski(ts["t"], counts, t_max_s=t_max)
-            if fit is not None:
-                smol = {"n_tot": fit.n_tot, "tau_s": fit.tau_s, "tau_err_s": fit.tau_err_s,
-                        "t0_s": fit.t0_s, "k_per_s": fit.k, "t_max_s": fit.t_max_s}
+            kernel = fit_smoluchowski(ts["t"], counts, t_max_s=t_max)
+            if kernel is not None:
+                smol = {"n_tot": kernel.n_tot, "tau_s": kernel.tau_s,
+                        "tau_err_s": kernel.tau_err_s, "t0_s": kernel.t0_s, "k_per_s": kernel.k,
+                        "t_max_s": kernel.t_max_s}
         radius = ts["mean_radius_m"]
         summary = {
             "system": arena.system,

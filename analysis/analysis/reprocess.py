@@ -66,6 +66,7 @@ def reprocess(
     try:
         for frame in frames:
             if pipeline is None:
+                assert frames.arena is not None  # frames come only once /arena has
                 pipeline = Pipeline(frames.arena, link_factor=link_factor)
             pipeline.push(frame)
     finally:
@@ -76,7 +77,7 @@ def reprocess(
     warnings = [w for w in (frames.warning,) if w]
     if frames.foreign_frame_ids:
         warnings.append(f"messages in frame(s) {sorted(frames.foreign_frame_ids)}, not 'arena'")
-    summary.update(bag=str(bag), arena=frames.arena.to_dict(), warnings=warnings)
+    summary.update(bag=str(bag), arena=pipeline.arena.to_dict(), warnings=warnings)
     for text in warnings:
         print(f"filament-lab reprocess: warning: {text}", file=sys.stderr)
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import IO
+from typing import IO, cast
 
 from mcap.stream_reader import Channel, Message, StreamReader
 
@@ -115,7 +115,8 @@ class BagFrames:
         for file in self.files:
             with file.open("rb") as raw:
                 topics: dict[int, str] = {}
-                reader = StreamReader(_CountingStream(raw, self._count), record_size_limit=None)
+                counting = cast(IO[bytes], _CountingStream(raw, self._count))
+                reader = StreamReader(counting, record_size_limit=None)
                 try:
                     for record in reader.records:
                         if isinstance(record, Message):

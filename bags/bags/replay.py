@@ -24,6 +24,7 @@ import sys
 import time
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 from mcap.stream_reader import Channel, Message, Schema, StreamReader
 from rclpy.node import Node
@@ -65,8 +66,8 @@ class ReplayNode(Node):
         self.gate = rosnode.SubscriberGate(
             self, min_subscribers, timeout_s=rosnode.number(self, "wait_timeout_s", 10.0))
         self.clock_pub = self.create_publisher(Clock, CLOCK_TOPIC, rosnode.FRAMES_OUT)
-        self.publishers_by_channel: dict[int, object] = {}
-        self.publishers_by_topic: dict[str, object] = {}
+        self.publishers_by_channel: dict[int, Any] = {}
+        self.publishers_by_topic: dict[str, Any] = {}
         self.n_published = 0
         self.warning: str | None = None
         self.start_ns: int | None = None
@@ -87,7 +88,7 @@ class ReplayNode(Node):
                     self.warning = f"{file.name} is truncated or damaged ({type(err).__name__})"
                     return
 
-    def _publisher(self, channel: Channel, schemas: dict[int, str]) -> object | None:
+    def _publisher(self, channel: Channel, schemas: dict[int, str]) -> Any:
         if channel.topic == CLOCK_TOPIC or (self.wanted and channel.topic not in self.wanted):
             return None
         if channel.topic in self.publishers_by_topic:

@@ -122,7 +122,7 @@ class TopicWriter:
         self._writer = Writer(self.path, version=9, storage_plugin=StoragePlugin.MCAP)
         if compress:
             self._writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
-        self._connections: dict[str, object] = {}
+        self._connections: dict[str, Any] = {}
         self._flushed_at = time.monotonic()
         self.n_messages = 0
 
@@ -160,7 +160,7 @@ class TopicWriter:
 
     def flush(self) -> None:
         """Close the open chunk and hand the file to the operating system."""
-        storage = self._writer.storage
+        storage: Any = self._writer.storage  # rosbags' MCAP storage: its chunk is internal
         if storage is not None:
             if storage.chunk.bio.tell():
                 storage.close_chunk()

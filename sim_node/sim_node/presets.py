@@ -57,6 +57,6 @@ def preset(name: str) -> SimParams:
 
 def paper_grid(*, replicas: int = 5) -> list[SimParams]:
     """Every run of the paper's sweep: 4 N × 10 κ × 5 N_t × ``replicas`` seeds."""
-    return [SimParams(n_beads=n, kappa=k, n_tracers=nt, seed=seed, preset="paper")
+    return [SimParams(n_beads=int(n), kappa=k, n_tracers=int(nt), seed=seed, preset="paper")
             for n in PAPER_GRID["n_beads"] for k in PAPER_GRID["kappa"]
             for nt in PAPER_GRID["n_tracers"] for seed in range(replicas)]

@@ -33,8 +33,8 @@ class SimulationError(FilamentLabError):
 
 def build_topology(params: SimParams) -> topo.Topology:
     """The filament of ``params`` (its topology, κ, f_p and extra arguments)."""
-    args = dict(params.topology_args)
-    kw = dict(kappa=params.kappa, f_p=params.f_p)
+    args: dict[str, Any] = dict(params.topology_args)
+    kw: dict[str, Any] = dict(kappa=params.kappa, f_p=params.f_p)
     try:
         if params.topology == "linear":
             return topo.linear(params.n_beads, **kw)
@@ -141,7 +141,8 @@ class Simulation:
                                         (self.ref_b, 0, n_beads, bead_lists)):
             if not engine.build_neighbours(ref, self.sig, self.static, self.static_sig,
                                            self.excl_start, self.excl, self.params.skin,
-                                           self.half_box, first, last, *lists, *self.cells):
+                                           self.half_box, first, last, *lists,
+                                           *self.cells):  # type: ignore[call-arg]
                 self.capacity *= 2
                 self._allocate_lists()
                 self._build()

@@ -55,7 +55,9 @@ def calibrate(paths: list[Path], *, pattern: tuple[int, int], square_m: float,
     """
     board = np.zeros((pattern[0] * pattern[1], 3), np.float32)
     board[:, :2] = np.mgrid[0 : pattern[0], 0 : pattern[1]].T.reshape(-1, 2) * square_m
-    object_points, image_points, size = [], [], None
+    object_points: list[np.ndarray] = []
+    image_points: list[np.ndarray] = []
+    size: tuple[int, int] = (0, 0)
     criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 30, 1e-3)
     for image in _views(paths, every):
         gray = cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)

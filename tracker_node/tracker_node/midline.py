@@ -60,7 +60,7 @@ def midline(mask: np.ndarray, n_beads: int, *, close_px: int,
     points = np.column_stack([cols[path], rows[path]]).astype(np.float64) + offset
     touching = (previous is not None
                 and polyline_length(points) < 0.8 * polyline_length(previous))
-    if touching:
+    if touching and previous is not None:
         every = np.column_stack([cols, rows]).astype(np.float64) + offset
         points = _snap(advance(previous, advance_px), every)
     return resample(points, n_beads), touching

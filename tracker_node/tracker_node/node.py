@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import sys
 import time
+from collections.abc import Callable
 
 import cv2
 import numpy as np
@@ -66,7 +67,7 @@ class TrackerNode(Node):
         self.pub_image = self.create_publisher(Image, IMAGE_TOPIC, qos_profile_sensor_data)
         self.capture: cv2.VideoCapture | None = None
         self.tracker: FrameTracker | None = None
-        self.undistort = None
+        self.undistort: Callable[[np.ndarray], np.ndarray] | None = None
         self.hold: HeadHold | None = None
         self.arena_published = False
         self.backoff = 0.5
@@ -116,6 +117,7 @@ class TrackerNode(Node):
                 return
             self.get_logger().info(f"source {self.source!r} reconnected")
             self.lost_logged, self.backoff = False, 0.5
+        assert self.capture is not None  # opened above
         ok, frame = self.capture.read()
         if not ok:
             self._lost("no frame")
@@ -123,12 +125,10 @@ class TrackerNode(Node):
         if self.undistort is None:
             self.undistort = _undistorter(self.config, frame.shape[:2])
         frame = self.undistort(frame)
-        if self.tracker is None:
-            detected = self._calibrate(frame)
-            if detected is None:
-                return
-        else:
-            detected = self.tracker.detect(frame)
+        detected = (self._calibrate(frame) if self.tracker is None
+                    else self.tracker.detect(frame))
+        if detected is None or self.tracker is None or self.hold is None:
+            return  # no arena yet
         tracers_px, line_px = detected
         stamp = self.get_clock().now().nanoseconds
         if self.annotate and self.pub_image.get_subscription_count():
@@ -138,7 +138,7 @@ class TrackerNode(Node):
             return  # as offline: a frame without the filament is not a frame of the contract
         to_metres = self.tracker.calibration.to_metres
         ready = self.hold.push(Tracked(stamp, to_metres(tracers_px), to_metres(line_px)))
-        if ready and not self.arena_published:
+        if ready and not self.arena_published and self.hold.arena is not None:
             self.pub_arena.publish(String(data=self.hold.arena.to_json()))
             self.arena_published = True
         for t in ready:

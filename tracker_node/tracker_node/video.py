@@ -223,6 +223,7 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
         nonlocal writer, written
         for t in ready:
             if writer is None:
+                assert hold.arena is not None  # released frames come after their /arena
                 writer = BagWriter(out, arena=hold.arena, force=force).__enter__()
             writer.write_frame(t.stamp_ns, tracers_m=t.tracers_m, beads_m=t.beads_m)
             written += 1
@@ -332,7 +333,8 @@ def undistorted_frames(capture: cv2.VideoCapture, config: TrackConfig) -> Iterat
         ok, frame = capture.read()
 
 
-def iter_tracked(video: Path, config: TrackConfig) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+def iter_tracked(video: Path,
+                 config: TrackConfig) -> Iterator[tuple[np.ndarray, np.ndarray | None]]:
     """Raw detections (tracers px, midline px or None) of every frame, for tests and tools."""
     capture, _, _ = frames_of(video)
     frames = undistorted_frames(capture, config)
