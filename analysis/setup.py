@@ -24,7 +24,7 @@ setup(
     python_requires=">=3.10",
     entry_points={
         'console_scripts': [
-            'analysis_node = analysis.node:main',
+            'analysis_node = bags.nodestart:analysis_node',
         ],
         'filament_lab.commands': [
             'reprocess = analysis.cli:register_reprocess',

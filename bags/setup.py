@@ -24,8 +24,8 @@ setup(
     entry_points={
         'console_scripts': [
             'filament-lab = bags.cli:main',
-            'recorder = bags.recorder:main',
-            'replay = bags.replay:main',
+            'recorder = bags.nodestart:recorder',
+            'replay = bags.nodestart:replay',
         ],
     },
 )

@@ -24,7 +24,7 @@ setup(
     python_requires=">=3.10",
     entry_points={
         'console_scripts': [
-            'sim_node = sim_node.node:main',
+            'sim_node = bags.nodestart:sim_node',
         ],
         'filament_lab.commands': [
             'sim = sim_node.cli:register_sim',

@@ -28,6 +28,8 @@ from support import REFERENCE, ROOT
 #: The design's executables, as `ros2 pkg executables` lists them.
 EXECUTABLES = {("analysis", "analysis_node"), ("bags", "filament-lab"), ("bags", "recorder"),
                ("bags", "replay"), ("sim_node", "sim_node"), ("tracker_node", "tracker_node")}
+#: How `ros2 topic echo` must ask for /arena to get the message latched before it started.
+LATCHED = ("--qos-durability", "transient_local", "--qos-reliability", "reliable")
 ANALYSIS_TOPICS = {"/analysis/mean_cluster_size", "/analysis/n_clusters",
                    "/analysis/mean_radius_m", "/analysis/cluster_size_histogram",
                    "/analysis/summary"}
@@ -88,12 +90,12 @@ def _hz(graph: Graph, topic: str, reports: int = 3, timeout: float = 40) -> floa
     return rates[-1] if rates else None
 
 
-def _echo_once(graph: Graph, topic: str) -> dict:
+def _echo_once(graph: Graph, topic: str, *qos: str) -> dict:
     """The message ``ros2 topic echo --once`` prints, as YAML (asked again while discovery has
     not yet seen the topic's type)."""
     for _ in range(4):
         proc = _cli(graph, "ros2", "topic", "echo", "--once", "--full-length", "--no-daemon",
-                    "--spin-time", "2", topic, timeout=60)
+                    "--spin-time", "2", "--timeout", "20", *qos, topic, timeout=60)
         if proc.returncode == 0:
             return next(yaml.safe_load_all(proc.stdout))
     raise AssertionError(proc.stdout + proc.stderr)
@@ -201,7 +203,7 @@ def test_sim_launch(ros2, tmp_path):
         assert wanted <= seen, (wanted - seen, graph.log("launch")[-2000:])
         rate = _hz(graph, "/chain")  # a frame per τ̃ at 4 τ̃ per second
         assert rate is not None and 3 < rate < 5, rate
-        arena = json.loads(_echo_once(graph, "/arena")["data"])
+        arena = json.loads(_echo_once(graph, "/arena", *LATCHED)["data"])
         assert arena["system"] == "sim" and arena["n_tracers"] == 600
         assert _echo_once(graph, "/analysis/mean_cluster_size")["data"] >= 1.0
         got = _params(graph, ("get", "/sim_node", "kappa"),
@@ -209,17 +211,52 @@ def test_sim_launch(ros2, tmp_path):
                       ("set", "/sim_node", "kappa", "3.0"),
                       ("set", "/analysis_node", "marker_period_s", "0.5"),
                       ("set", "/recorder", "flush_every_s", "2.0"),
+                      ("set", "/sim_node", "use_sim_time", "true"),
                       ("set", "/sim_node", "real_time_factor", "8.0"))
         assert "Double value is: 1.0" in got[0], got
         assert "Boolean value is: True" in got[1], got
         assert f"String value is: {bag}" in got[2], got
         assert "read at start-up" in got[3], got
-        assert all("Set parameter successful" in g for g in got[4:]), got
+        assert "this node publishes /clock; it does not follow one" in got[6], got
+        assert all("Set parameter successful" in g for g in (*got[4:6], got[7])), got
         faster = _hz(graph, "/chain")
         assert faster is not None and 6.5 < faster < 9.5, faster
         code, log = _interrupt(graph, "launch")
     _assert_clean_launch(code, log, ["recorder", "analysis_node", "sim_node"])
     _assert_closed_bag(bag)
+
+
+def test_sim_launch_with_a_duration_ends_by_itself_with_every_frame_recorded(ros2, tmp_path):
+    """The source's end shuts the launch down; the recorder, which the simulation waits for,
+    holds every frame and the analysis of every frame (a recorder used to miss the first
+    seconds: it looked for topics on /clock's time, which had not started)."""
+    from rosbags.highlevel import AnyReader
+
+    bag = tmp_path / "sim-bag"
+    with Graph(tmp_path, env=ros2) as graph:
+        graph.start_command("launch", ["ros2", "launch", "filament_lab_bringup", "sim.launch.py",
+                                       "duration:=20.0", "real_time_factor:=10.0",
+                                       f"output:={bag}"])
+        code = graph.wait("launch", timeout=180)
+        log = graph.log("launch")
+    _assert_clean_launch(code, log, ["recorder", "analysis_node", "sim_node"])
+    assert "fewer than" not in log and "sim_node: published 21 frames" in log, log[-3000:]
+    with AnyReader([bag]) as reader:
+        topics = [c.topic for c, _, _ in reader.messages()]
+    for topic in ("/chain", "/tracers", "/clock", "/analysis/mean_cluster_size"):
+        assert topics.count(topic) == 21, (topic, topics.count(topic))
+
+
+def test_a_node_that_fails_at_start_stops_the_launch(ros2, tmp_path):
+    with Graph(tmp_path, env=ros2) as graph:
+        graph.start_command("launch", ["ros2", "launch", "filament_lab_bringup", "sim.launch.py",
+                                       "preset:=nonsense", f"output:={tmp_path / 'bag'}"])
+        graph.wait("launch", timeout=120)
+        log = graph.log("launch")
+    assert "sim_node: error: unknown preset 'nonsense'" in log, log[-3000:]
+    assert "Traceback" not in log
+    for node in ("recorder", "analysis_node"):
+        assert re.search(rf"\[{node}-\d+\]: process has finished cleanly", log), log[-3000:]
 
 
 def test_arena_launch_on_a_video(ros2, tmp_path):
@@ -240,7 +277,7 @@ def test_arena_launch_on_a_video(ros2, tmp_path):
         assert wanted <= seen, (wanted - seen, graph.log("launch")[-2000:])
         rate = _hz(graph, "/tracers")
         assert rate is not None and rate > 5, rate
-        arena = json.loads(_echo_once(graph, "/arena")["data"])
+        arena = json.loads(_echo_once(graph, "/arena", *LATCHED)["data"])
         assert arena["system"] == "robot" and arena["n_tracers"] == len(truth.tracers_px)
         got = _params(graph, ("get", "/tracker_node", "source"),
                       ("set", "/tracker_node", "annotate", "false"),

@@ -23,7 +23,7 @@ setup(
     python_requires=">=3.10",
     entry_points={
         'console_scripts': [
-            'tracker_node = tracker_node.node:main',
+            'tracker_node = bags.nodestart:tracker_node',
         ],
         'filament_lab.commands': [
             'track = tracker_node.cli:register_track',

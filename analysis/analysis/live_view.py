@@ -85,7 +85,8 @@ class FoxgloveView:
     @property
     def url(self) -> str:
         """What the Foxglove app opens (Open connection → Foxglove WebSocket)."""
-        return f"ws://{self.host}:{self.port}"
+        host = f"[{self.host}]" if ":" in self.host else self.host  # IPv6
+        return f"ws://{host}:{self.port}"
 
     def scalar(self, topic: str, value: float, stamp_ns: int) -> None:
         """One scalar of a frame (or of a refresh)."""

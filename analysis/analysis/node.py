@@ -65,22 +65,39 @@ class AnalysisNode(Node):
     def __init__(self) -> None:
         super().__init__("analysis_node")
         self.link_factor = rosnode.number(self, "link_factor", DEFAULT_LINK_FACTOR)
-        self.window_frames = int(self.declare_parameter("window_frames", 200).value)
-        self.max_W_windows = int(self.declare_parameter("max_W_windows", 20).value)
-        self.max_rows = int(self.declare_parameter("max_rows", 4096).value)
-        self.max_held = int(self.declare_parameter("max_held_frames", 50).value)
+        ints = {name: self.declare_parameter(name, default).value for name, default in (
+            ("window_frames", 200), ("max_W_windows", 20), ("max_rows", 4096),
+            ("max_held_frames", 50), ("queue_depth", 100), ("foxglove_port", 8765))}
         reliable = bool(self.declare_parameter("reliable", False).value)
-        depth = int(self.declare_parameter("queue_depth", 100).value)
         refresh = rosnode.number(self, "refresh_period_s", 1.0)
         markers = rosnode.number(self, "marker_period_s", 0.2)
         foxglove = bool(self.declare_parameter("foxglove", False).value)
         foxglove_host = str(self.declare_parameter("foxglove_host", "127.0.0.1").value)
-        foxglove_port = int(self.declare_parameter("foxglove_port", 8765).value)
-        if min(self.window_frames, self.max_W_windows, self.max_rows) < 1 or refresh <= 0:
-            raise ValueError("window_frames, max_W_windows, max_rows and refresh_period_s "
-                             "must be positive")
+        rosnode.refuse_undeclared(self)
+        self.window_frames, self.max_W_windows, self.max_rows, depth = (
+            rosnode.integer(name, ints[name], minimum=1)
+            for name in ("window_frames", "max_W_windows", "max_rows", "queue_depth"))
+        self.max_held = rosnode.integer("max_held_frames", ints["max_held_frames"], minimum=0)
+        foxglove_port = rosnode.integer("foxglove_port", ints["foxglove_port"], minimum=0)
+        if foxglove_port > 65535:
+            raise ValueError(f"parameter foxglove_port must be a TCP port (0–65535), got "
+                             f"{foxglove_port}")
+        if not self.link_factor > 0:
+            raise ValueError(f"parameter link_factor must be positive, got {self.link_factor}")
+        if not refresh > 0:
+            raise ValueError(f"parameter refresh_period_s must be positive, got {refresh}")
+        if markers < 0:
+            raise ValueError(f"parameter marker_period_s must be 0 (off) or positive, got "
+                             f"{markers}")
         frames_qos = rosnode.frames_in(reliable=reliable, depth=depth)
         _warm_up()
+        # Outputs before inputs: a source that waits for this node's subscriptions finds its
+        # /analysis topics already in the graph, for a recorder to pick up.
+        self.pub = {name: self.create_publisher(Float64, PREFIX + name, 10)
+                    for name in (*PER_FRAME, *REFRESHED)}
+        self.pub_histogram = self.create_publisher(Float64MultiArray, HISTOGRAM, 10)
+        self.pub_summary = self.create_publisher(String, SUMMARY, 10)
+        self.pub_markers = self.create_publisher(MarkerArray, MARKERS, 2)
         # /arena latched (a late start still gets it) and volatile (a lab's own node that does
         # not latch): a volatile subscription matches both kinds of publisher, a latched one
         # only latched publishers; the same /arena twice is ignored.
@@ -93,11 +110,6 @@ class AnalysisNode(Node):
             self.create_subscription(
                 PoseArray, topic, callback, frames_qos, raw=True,
                 event_callbacks=rosnode.qos_mismatch_line(self, topic, frames_qos, hint))
-        self.pub = {name: self.create_publisher(Float64, PREFIX + name, 10)
-                    for name in (*PER_FRAME, *REFRESHED)}
-        self.pub_histogram = self.create_publisher(Float64MultiArray, HISTOGRAM, 10)
-        self.pub_summary = self.create_publisher(String, SUMMARY, 10)
-        self.pub_markers = self.create_publisher(MarkerArray, MARKERS, 2)
         self.assembler = FrameAssembler()
         self.pipeline: Pipeline | None = None
         self.held: deque[Frame] = deque(maxlen=self.max_held)
@@ -132,6 +144,8 @@ class AnalysisNode(Node):
 
     def _set_marker_period(self, value: object) -> None:
         seconds = rosnode.as_number("marker_period_s", value)
+        if seconds < 0:
+            raise ValueError(f"must be 0 (off) or positive, got {seconds}")
         if seconds > 0:
             self.marker_timer.timer_period_ns = int(seconds * 1e9)
             self.marker_timer.reset()

@@ -40,13 +40,20 @@ class RecorderNode(Node):
         discovery_period_s = rosnode.number(self, "discovery_period_s", 0.5)
         self.declare_parameter("depth", 100)
         self.declare_parameter("compress", True)
+        self.wanted = rosnode.topic_set(self, "topics")
+        # Nothing is created before every parameter is known and valid: a typo (`outptu:=`)
+        # is named as such, and a bad value leaves no bag behind.
+        rosnode.refuse_undeclared(self)
         output = str(self.get_parameter("output").value or "")
         if not output:
             raise ValueError("parameter 'output' (the bag directory to write) is required")
         self.output = Path(output)
-        self.wanted = rosnode.topic_set(self, "topics")
-        self.depth = int(self.get_parameter("depth").value)
-        rosnode.refuse_undeclared(self)  # a typo must not leave a bag behind
+        self.depth = rosnode.integer("depth", self.get_parameter("depth").value, minimum=1)
+        for name, seconds in (("flush_every_s", flush_every_s),
+                              ("discovery_period_s", discovery_period_s)):
+            if not 0 < seconds < float("inf"):
+                raise ValueError(f"parameter {name} must be a positive number of seconds, "
+                                 f"got {seconds}")
         try:  # refuses an existing output before anything is created
             self.writer = TopicWriter(self.output,
                                       compress=bool(self.get_parameter("compress").value),
@@ -59,9 +66,12 @@ class RecorderNode(Node):
         self._skipped: set[str] = set()
         self._closed = False
         self._discover()
-        self.create_timer(discovery_period_s, self._discover)
+        # Wall time even under use_sim_time: topics must be found (and the file flushed) before
+        # and without any /clock.
+        self.create_timer(discovery_period_s, self._discover, clock=rosnode.steady())
         # Flushing also on a timer: a quiet topic must not hold its last message in memory.
-        self.flush_timer = self.create_timer(self.writer.flush_every_s, self.writer.flush)
+        self.flush_timer = self.create_timer(self.writer.flush_every_s, self.writer.flush,
+                                             clock=rosnode.steady())
         #: What ``ros2 param set`` changes while it records.
         self.live_parameters = {"flush_every_s": self._set_flush_every}
         what = ", ".join(sorted(self.wanted)) if self.wanted else "every topic"

@@ -50,21 +50,24 @@ class ReplayNode(Node):
         self.declare_parameter("bag", "")
         self.declare_parameter("loop", False)
         self.declare_parameter("wait_for_subscribers", 0)
+        self.rate = rosnode.number(self, "rate", 1.0)
+        start_offset_s = rosnode.number(self, "start_offset", 0.0)
+        wait_timeout_s = rosnode.number(self, "wait_timeout_s", 10.0)
+        self.wanted = rosnode.topic_set(self, "topics")
+        rosnode.refuse_undeclared(self)  # a typo (`bg:=`) is named before 'bag' is missed
         bag = str(self.get_parameter("bag").value or "")
         if not bag:
             raise ValueError("parameter 'bag' (a rosbag2 directory or .mcap file) is required")
         self.files = bag_files(Path(bag))
-        self.rate = rosnode.number(self, "rate", 1.0)
-        if not self.rate > 0:
+        if not 0 < self.rate < float("inf"):
             raise ValueError(f"rate must be positive, got {self.rate}")
         self.loop = bool(self.get_parameter("loop").value)
-        self.start_offset_ns = int(rosnode.number(self, "start_offset", 0.0) * 1e9)
-        if self.start_offset_ns < 0:
+        if not 0 <= start_offset_s < float("inf"):
             raise ValueError("start_offset must be non-negative")
-        self.wanted = rosnode.topic_set(self, "topics")
-        min_subscribers = int(self.get_parameter("wait_for_subscribers").value)
-        self.gate = rosnode.SubscriberGate(
-            self, min_subscribers, timeout_s=rosnode.number(self, "wait_timeout_s", 10.0))
+        self.start_offset_ns = int(start_offset_s * 1e9)
+        min_subscribers = rosnode.integer(
+            "wait_for_subscribers", self.get_parameter("wait_for_subscribers").value, minimum=0)
+        self.gate = rosnode.SubscriberGate(self, min_subscribers, timeout_s=wait_timeout_s)
         self.clock_pub = self.create_publisher(Clock, CLOCK_TOPIC, rosnode.FRAMES_OUT)
         self.publishers_by_channel: dict[int, Any] = {}
         self.publishers_by_topic: dict[str, Any] = {}
@@ -77,7 +80,9 @@ class ReplayNode(Node):
         self.player = self._play()
         #: What ``ros2 param set`` changes while the bag plays.
         self.live_parameters = {"rate": self._set_rate, "loop": self._set_loop}
-        self.create_timer(_PERIOD_S, self._tick)
+        self.fixed_parameters = rosnode.CLOCK_SOURCE
+        # Wall time, whatever use_sim_time says: this node is where /clock comes from.
+        self.create_timer(_PERIOD_S, self._tick, clock=rosnode.steady())
 
     def _records(self) -> Iterator[object]:
         for file in self.files:
@@ -126,6 +131,7 @@ class ReplayNode(Node):
         """The bag as a generator: it publishes every message that is due and yields when the
         next one lies in the future (the timer comes back), again and again with ``loop``."""
         while True:
+            published = self.n_published
             schemas: dict[int, str] = {}
             channel_topics: dict[int, str] = {}
             self.start_ns, self.wall0 = None, None
@@ -171,6 +177,11 @@ class ReplayNode(Node):
             if self.warning:
                 self.get_logger().warning(self.warning)
                 self.warning = None
+            if self.n_published == published and self.start_offset_ns:
+                self.get_logger().warning(
+                    f"start_offset {self.start_offset_ns / 1e9:g} s is past the end of the bag: "
+                    "nothing to replay")
+                return
             if not self.loop:
                 return
 

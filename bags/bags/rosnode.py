@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import difflib
 import importlib
+import math
 import os
-import signal
 import sys
 import time
 from collections.abc import Callable
@@ -34,6 +34,7 @@ from rclpy.signals import SignalHandlerOptions
 
 from .contract import ARENA_TOPIC
 from .errors import FilamentLabError
+from .nodestart import stop_flag
 
 
 def reliable_qos(depth: int) -> QoSProfile:
@@ -121,18 +122,21 @@ def run(name: str, factory: Callable[[], Node], args: list[str] | None = None) -
     (``-p kapa:=3``), bad parameters and other failures give one line on stderr and exit status
     2 (``FILAMENT_LAB_DEBUG=1`` shows the traceback instead).
     """
-    stop = _StopOnSignal()
+    stop = stop_flag()  # installed before the imports by bags.nodestart, else now
     node = None
     status = 0
     try:
         try:
             rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
         except Exception as err:  # noqa: BLE001 - rcl rejects malformed --ros-args
-            raise ValueError(str(err).split(", at ")[0]) from None
+            text = str(err).split(", at ")[0]
+            if type(err).__name__ == "UnknownROSArgsError":
+                text = f"unknown --ros-args arguments {text}"
+            raise ValueError(text) from None
         node = factory()
         refuse_undeclared(node)
-        live = getattr(node, "live_parameters", None)
-        node.add_on_set_parameters_callback(_on_set(live or {}))
+        node.add_on_set_parameters_callback(_on_set(getattr(node, "live_parameters", {}),
+                                                    getattr(node, "fixed_parameters", {})))
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         while not stop.requested and rclpy.ok() and not getattr(node, "done", False):
@@ -161,24 +165,6 @@ def run(name: str, factory: Callable[[], Node], args: list[str] | None = None) -
     return status
 
 
-class _StopOnSignal:
-    """SIGINT and SIGTERM request a stop (a flag the spin loop reads) instead of raising
-    KeyboardInterrupt wherever the main thread happens to be; after :meth:`ignore_further`
-    both are ignored, so a second Ctrl-C cannot cut the shutdown short."""
-
-    def __init__(self) -> None:
-        self.requested = False
-        for sig in (signal.SIGINT, signal.SIGTERM):
-            signal.signal(sig, self._handle)
-
-    def _handle(self, signum: int, frame: object) -> None:
-        self.requested = True
-
-    def ignore_further(self) -> None:
-        for sig in (signal.SIGINT, signal.SIGTERM):
-            signal.signal(sig, signal.SIG_IGN)
-
-
 def refuse_undeclared(node: Node) -> None:
     """Refuse parameter overrides (``-p``, ``--params-file``) that the node never declared.
 
@@ -198,16 +184,29 @@ def refuse_undeclared(node: Node) -> None:
 
 #: Parameters rclpy itself handles at run time (the clock source).
 _RCLPY_LIVE = ("use_sim_time",)
+#: For the nodes that publish /clock (``fixed_parameters``).
+CLOCK_SOURCE = {"use_sim_time": "this node publishes /clock; it does not follow one"}
 
 
-def _on_set(live: dict[str, Callable[[Any], None]]) -> Callable[[list[Any]], Any]:
+def steady() -> Any:
+    """A steady clock for the timers of nodes that publish /clock (they never follow one)."""
+    from rclpy.clock import Clock, ClockType
+
+    return Clock(clock_type=ClockType.STEADY_TIME)
+
+
+def _on_set(live: dict[str, Callable[[Any], None]],
+            fixed: dict[str, str]) -> Callable[[list[Any]], Any]:
     """An on-set-parameters callback: names in ``live`` are applied by their setter (which
-    raises ValueError to refuse a value); every other parameter is read at start-up only, and
-    ``ros2 param set`` gets a reason instead of a silent change that does nothing."""
+    raises ValueError to refuse a value); ``fixed`` ones (even rclpy's own) are refused with
+    their reason; every other parameter is read at start-up only, and ``ros2 param set`` gets a
+    reason instead of a silent change that does nothing."""
     from rcl_interfaces.msg import SetParametersResult
 
     def callback(params: list[Any]) -> SetParametersResult:
         for param in params:
+            if param.name in fixed:
+                return SetParametersResult(successful=False, reason=fixed[param.name])
             if param.name in _RCLPY_LIVE:
                 continue
             setter = live.get(param.name)
@@ -255,12 +254,14 @@ class SubscriberGate:
     so that a recorder or an analysis started beside a source misses nothing.
 
     Each publisher is waited for once: the first time it is polled, until the count is reached
-    (then ``settle_s`` more, for the subscribers' side of the match) or ``timeout_s`` has passed
+    (then ``settle_s`` more, for the subscribers' side of the match and for a recorder to find
+    the analysis topics of the subscriber it waits for) or ``timeout_s`` has passed
     (with one warning). A publisher that appears later (a replayed bag whose channels come one
     by one) is waited for when it first comes.
     """
 
-    def __init__(self, node: Node, count: int, *, timeout_s: float, settle_s: float = 0.3) -> None:
+    def __init__(self, node: Node, count: int, *, timeout_s: float,
+                 settle_s: float = 1.0) -> None:
         self.node, self.count = node, count
         self.timeout_s, self.settle_s = timeout_s, settle_s
         self._ready: set[int] = set()
@@ -306,13 +307,28 @@ def number(node: Node, name: str, default: float) -> float:
     return as_number(name, node.declare_parameter(name, float(default), DYNAMIC).value)
 
 
+def integer(name: str, value: Any, *, minimum: int) -> int:
+    """``value`` as an integer of at least ``minimum`` (a whole float is accepted, 2.5 and true
+    are not: they used to become 2 and 1 silently).
+
+    Raises:
+        ValueError: Not a whole number, or below ``minimum``.
+    """
+    if isinstance(value, bool) or not isinstance(value, (int, float)) \
+            or not float(value).is_integer():
+        raise ValueError(f"parameter {name} must be a whole number, got {value!r}")
+    if value < minimum:
+        raise ValueError(f"parameter {name} must be at least {minimum}, got {int(value)}")
+    return int(value)
+
+
 def as_number(name: str, value: Any) -> float:
     """``value`` as a float (an integer is accepted).
 
     Raises:
         ValueError: ``value`` is not a number.
     """
-    try:
-        return float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"parameter {name} must be a number, got {value!r}") from None
+    if isinstance(value, bool) or not isinstance(value, (int, float)) \
+            or not math.isfinite(value):
+        raise ValueError(f"parameter {name} must be a finite number, got {value!r}")
+    return float(value)

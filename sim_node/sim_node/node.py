@@ -65,11 +65,16 @@ class SimNode(Node):
         for key in parameter_names():
             default = getattr(base, key)
             value = self.declare_parameter(key, default, rosnode.DYNAMIC).value
-            try:
-                updates[key] = type(default)(value)
-            except (TypeError, ValueError):
-                raise ValueError(f"parameter {key} needs {type(default).__name__}, "
-                                 f"got {value!r}") from None
+            if isinstance(default, bool) or not isinstance(default, (int, float)):
+                try:
+                    updates[key] = type(default)(value)
+                except (TypeError, ValueError):
+                    raise ValueError(f"parameter {key} needs {type(default).__name__}, "
+                                     f"got {value!r}") from None
+            elif isinstance(default, int):
+                updates[key] = rosnode.integer(key, value, minimum=0)
+            else:
+                updates[key] = rosnode.as_number(key, value)
         args = self.declare_parameter("topology_args", json.dumps(base.topology_args)).value
         try:
             updates["topology_args"] = json.loads(args or "{}")
@@ -77,8 +82,11 @@ class SimNode(Node):
             raise ValueError(f"topology_args must be JSON, got {args!r}") from None
         self.duration = rosnode.number(self, "duration", 0.0)
         self.rtf = rosnode.number(self, "real_time_factor", 0.0)
-        self.min_subscribers = int(self.declare_parameter("wait_for_subscribers", 0).value)
+        self.min_subscribers = rosnode.integer(
+            "wait_for_subscribers", self.declare_parameter("wait_for_subscribers", 0).value,
+            minimum=0)
         self.wait_timeout_s = rosnode.number(self, "wait_timeout_s", 10.0)
+        rosnode.refuse_undeclared(self)  # before the engine is built
         if self.duration < 0 or self.rtf < 0:
             raise ValueError("duration and real_time_factor must be non-negative")
         self.params = base.with_updates(updates).validate()
@@ -101,9 +109,11 @@ class SimNode(Node):
         self.logged, self.logged_step = time.monotonic(), self.sim.step
         self.started = self.done = False
         #: What ``ros2 param set`` changes while the node runs; the engine's are fixed.
+        self.fixed_parameters = rosnode.CLOCK_SOURCE
         self.live_parameters = {"duration": self._set_duration,
                                 "real_time_factor": self._set_rtf}
-        self.timer = self.create_timer(self._period_s(), self._tick)
+        # Wall time, whatever use_sim_time says: this node is where /clock comes from.
+        self.timer = self.create_timer(self._period_s(), self._tick, clock=rosnode.steady())
 
     def _publish(self) -> None:
         stamp, beads, tracers = self.sim.frame_si()

@@ -31,3 +31,45 @@ def test_an_undeclared_parameter_is_refused(tmp_path, exe, needed, typo, nearest
         proc = subprocess.run(args, env=graph.env, capture_output=True, text=True, timeout=120)
     assert_one_line_error(proc, f"{exe} has no parameter '{typo}'; did you mean '{nearest}'?")
     assert not (tmp_path / "bag").exists()  # refused before the recorder creates its bag
+
+
+@pytest.mark.parametrize("exe,args,words", [
+    ("sim_node", ["n_beads:=2.5"], "parameter n_beads must be a whole number, got 2.5"),
+    ("sim_node", ["n_tracers:=true"], "parameter n_tracers must be a whole number, got True"),
+    ("sim_node", ["seed:=-1"], "parameter seed must be at least 0, got -1"),
+    ("sim_node", ["real_time_factor:=inf"], "parameter real_time_factor must be a finite number"),
+    ("analysis_node", ["link_factor:=-1.0"], "parameter link_factor must be positive"),
+    ("analysis_node", ["queue_depth:=0"], "parameter queue_depth must be at least 1, got 0"),
+    ("analysis_node", ["foxglove_port:=70000"], "foxglove_port must be a TCP port (0–65535)"),
+    ("analysis_node", ["marker_period_s:=-1.0"], "marker_period_s must be 0 (off) or positive"),
+    ("recorder", ["output:=BAG", "flush_every_s:=0.0"], "flush_every_s must be a positive number"),
+    ("recorder", ["output:=BAG", "depth:=-1"], "parameter depth must be at least 1, got -1"),
+    ("replay", [f"bag:={REFERENCE / 'glide'}", "wait_for_subscribers:=-1"],
+     "wait_for_subscribers must be at least 0"),
+])
+def test_a_bad_value_is_refused_at_start(tmp_path, exe, args, words):
+    argv = [executable(exe), "--ros-args"]
+    for arg in args:
+        argv += ["-p", arg.replace("BAG", str(tmp_path / "bag"))]
+    with Graph(tmp_path) as graph:
+        proc = subprocess.run(argv, env=graph.env, capture_output=True, text=True, timeout=120)
+    assert_one_line_error(proc, words)
+    assert not (tmp_path / "bag").exists()
+
+
+@pytest.mark.parametrize("after_s", [0.05, 0.3, 0.7])
+def test_ctrl_c_while_a_node_is_still_importing_is_a_clean_exit(tmp_path, after_s):
+    """The handlers are installed before numpy, numba and rclpy load (bags.nodestart)."""
+    import os
+    import signal
+    import time
+
+    with Graph(tmp_path) as graph:
+        proc = subprocess.Popen([executable("analysis_node")], env=graph.env, text=True,
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                start_new_session=True)
+        time.sleep(after_s)
+        os.killpg(proc.pid, signal.SIGINT)
+        os.killpg(proc.pid, signal.SIGINT)  # the terminal's and launch's
+        out = proc.communicate(timeout=60)[0]
+    assert proc.returncode == 0 and "Traceback" not in out, out

@@ -52,6 +52,7 @@ class TrackerNode(Node):
         self.declare_parameter("fps", 30.0, rosnode.DYNAMIC)
         self.declare_parameter("annotate", True)
         self.declare_parameter("reconnect_max_s", 8.0)
+        rosnode.refuse_undeclared(self)  # before 'config' is missed or the camera opened
         path = self.get_parameter("config").value
         if not path:
             raise ValueError("parameter 'config' (tracking YAML) is required")

@@ -13,7 +13,7 @@ Time is the wall clock (no /clock from a camera).
 import time
 
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument
+from launch.actions import DeclareLaunchArgument, Shutdown
 from launch.conditions import IfCondition
 from launch.substitutions import LaunchConfiguration, PathJoinSubstitution
 from launch_ros.actions import Node
@@ -35,13 +35,15 @@ def generate_launch_description() -> LaunchDescription:
             description="bag directory to write (must not exist)"),
         DeclareLaunchArgument("record", default_value="true", description="run the recorder"),
         Node(package="bags", executable="recorder", name="recorder", output="screen",
+             on_exit=Shutdown(),
              condition=IfCondition(LaunchConfiguration("record")),
              parameters=[PathJoinSubstitution([config, "recorder.yaml"]),
                          {"output": LaunchConfiguration("output")}]),
         Node(package="analysis", executable="analysis_node", name="analysis_node",
-             output="screen", parameters=[PathJoinSubstitution([config, "analysis.yaml"])]),
+             output="screen", on_exit=Shutdown(),
+             parameters=[PathJoinSubstitution([config, "analysis.yaml"])]),
         Node(package="tracker_node", executable="tracker_node", name="tracker_node",
-             output="screen",
+             output="screen", on_exit=Shutdown(),
              parameters=[PathJoinSubstitution([config, "tracker.yaml"]),
                          {"config": LaunchConfiguration("track_config"),
                           "source": LaunchConfiguration("source")}]),

@@ -11,15 +11,22 @@ the replayed /clock, so its results equal ``filament-lab reprocess`` of the same
 import time
 
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument
+from launch.actions import DeclareLaunchArgument, Shutdown
 from launch.conditions import IfCondition
-from launch.substitutions import LaunchConfiguration, PathJoinSubstitution
+from launch.substitutions import (
+    LaunchConfiguration,
+    PathJoinSubstitution,
+    PythonExpression,
+)
 from launch_ros.actions import Node
 from launch_ros.substitutions import FindPackageShare
 
 
 def generate_launch_description() -> LaunchDescription:
     config = PathJoinSubstitution([FindPackageShare("filament_lab_bringup"), "config"])
+    # The source starts once the analysis, and the recorder when there is one, subscribe.
+    subscribers = PythonExpression(["2 if '", LaunchConfiguration("record"),
+                                    "'.lower() in ('true', '1') else 1"])
     return LaunchDescription([
         DeclareLaunchArgument("bag", description="rosbag2 directory or .mcap file"),
         DeclareLaunchArgument("rate", default_value="1.0", description="playback speed factor"),
@@ -32,17 +39,19 @@ def generate_launch_description() -> LaunchDescription:
             "output", default_value=time.strftime("runs/replay-%Y%m%d-%H%M%S"),
             description="bag directory to write when record is true (must not exist)"),
         Node(package="bags", executable="recorder", name="recorder", output="screen",
+             on_exit=Shutdown(),
              condition=IfCondition(LaunchConfiguration("record")),
              parameters=[PathJoinSubstitution([config, "recorder.yaml"]),
                          {"output": LaunchConfiguration("output"), "use_sim_time": True}]),
         Node(package="analysis", executable="analysis_node", name="analysis_node",
-             output="screen",
+             output="screen", on_exit=Shutdown(),
              parameters=[PathJoinSubstitution([config, "analysis.yaml"]),
                          {"use_sim_time": True, "reliable": True, "queue_depth": 1000}]),
         Node(package="bags", executable="replay", name="replay", output="screen",
+             on_exit=Shutdown(),
              parameters=[{"bag": LaunchConfiguration("bag"),
                           "rate": LaunchConfiguration("rate"),
                           "loop": LaunchConfiguration("loop"),
                           "start_offset": LaunchConfiguration("start_offset"),
-                          "wait_for_subscribers": 1}]),
+                          "wait_for_subscribers": subscribers}]),
     ])

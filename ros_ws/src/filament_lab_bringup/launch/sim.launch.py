@@ -14,15 +14,22 @@ Arguments: ``preset`` (picks config/sim_<preset>.yaml), ``params_file`` (another
 import time
 
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument
+from launch.actions import DeclareLaunchArgument, Shutdown
 from launch.conditions import IfCondition
-from launch.substitutions import LaunchConfiguration, PathJoinSubstitution
+from launch.substitutions import (
+    LaunchConfiguration,
+    PathJoinSubstitution,
+    PythonExpression,
+)
 from launch_ros.actions import Node
 from launch_ros.substitutions import FindPackageShare
 
 
 def generate_launch_description() -> LaunchDescription:
     config = PathJoinSubstitution([FindPackageShare("filament_lab_bringup"), "config"])
+    # The source starts once the analysis, and the recorder when there is one, subscribe.
+    subscribers = PythonExpression(["2 if '", LaunchConfiguration("record"),
+                                    "'.lower() in ('true', '1') else 1"])
     preset = LaunchConfiguration("preset")
     use_sim_time = LaunchConfiguration("use_sim_time")
     return LaunchDescription([
@@ -42,18 +49,20 @@ def generate_launch_description() -> LaunchDescription:
         DeclareLaunchArgument("use_sim_time", default_value="true",
                               description="analysis and recorder follow /clock"),
         Node(package="bags", executable="recorder", name="recorder", output="screen",
+             on_exit=Shutdown(),
              condition=IfCondition(LaunchConfiguration("record")),
              parameters=[PathJoinSubstitution([config, "recorder.yaml"]),
                          {"output": LaunchConfiguration("output"),
                           "use_sim_time": use_sim_time}]),
         Node(package="analysis", executable="analysis_node", name="analysis_node",
-             output="screen",
+             output="screen", on_exit=Shutdown(),
              parameters=[PathJoinSubstitution([config, "analysis.yaml"]),
                          {"use_sim_time": use_sim_time}]),
         Node(package="sim_node", executable="sim_node", name="sim_node", output="screen",
+             on_exit=Shutdown(),
              parameters=[LaunchConfiguration("params_file"),
                          {"preset": preset,
                           "duration": LaunchConfiguration("duration"),
                           "real_time_factor": LaunchConfiguration("real_time_factor"),
-                          "wait_for_subscribers": 1}]),
+                          "wait_for_subscribers": subscribers}]),
     ])
