@@ -21,7 +21,8 @@ CONFIG = BRINGUP / "config"
 
 
 def _console_scripts() -> dict[str, str]:
-    return {ep.name: ep.value.split(".")[0] for ep in entry_points(group="console_scripts")}
+    """Console script → the distribution (package) that installs it into lib/PACKAGE/."""
+    return {ep.name: ep.dist.name for ep in entry_points(group="console_scripts") if ep.dist}
 
 
 def _call_kwargs(tree: ast.AST, name: str) -> list[dict[str, ast.AST]]:

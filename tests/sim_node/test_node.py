@@ -55,7 +55,7 @@ def test_publishes_the_contract_topics_paced_and_stamped(tmp_path):
 @pytest.mark.parametrize("params,words", [
     (["preset:=nonsense"], "unknown preset"),
     (["kappa:=-1.0"], "kappa must be non-negative"),
-    (["n_tracers:=many"], "n_tracers needs int"),
+    (["n_tracers:=many"], "parameter n_tracers must be a whole number, got 'many'"),
     (["duration:=-5.0"], "non-negative"),
     (["topology_args:=oops"], "topology_args must be JSON"),
 ])
