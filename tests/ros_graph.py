@@ -159,10 +159,12 @@ class Graph:
         self.close()
 
 
-def publish_frames(graph: Graph, *, arena_qos, frames_qos, n: int = 5) -> list:
+def publish_frames(graph: Graph, *, arena_qos, frames_qos, n: int = 5,
+                   listen_first: bool = True) -> list:
     """An in-test source for analysis_node: /arena with ``arena_qos`` once it subscribes, then
     ``n`` frames (every 0.1 s) of three tracers, a touching pair and a single (⟨s⟩ = 1.5), and
-    a straight 4-bead filament moving along x; the ⟨s⟩ values analysis_node publishes back."""
+    a straight 4-bead filament moving along x; the ⟨s⟩ values analysis_node publishes back
+    (listened to from the start, or with ``listen_first=False`` only after the frames)."""
     import numpy as np
     from bags import cdr
     from bags.contract import Arena
@@ -172,9 +174,14 @@ def publish_frames(graph: Graph, *, arena_qos, frames_qos, n: int = 5) -> list:
 
     node = graph.listener()
     got: list[float] = []
-    node.create_subscription(Float64, "/analysis/mean_cluster_size",
-                             lambda m: got.append(m.data),
-                             QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+
+    def listen() -> None:
+        node.create_subscription(Float64, "/analysis/mean_cluster_size",
+                                 lambda m: got.append(m.data),
+                                 QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+
+    if listen_first:
+        listen()
     arena = node.create_publisher(String, "/arena", arena_qos)
     chain = node.create_publisher(PoseArray, "/chain", frames_qos)
     tracers = node.create_publisher(PoseArray, "/tracers", frames_qos)
@@ -192,5 +199,7 @@ def publish_frames(graph: Graph, *, arena_qos, frames_qos, n: int = 5) -> list:
         tracers.publish(cdr.serialize_pose_array(stamp, xy))
         chain.publish(cdr.serialize_pose_array(stamp, beads + [0.01 * k, 0]))
         graph.spin(0.1)
+    if not listen_first:
+        listen()
     graph.spin_until(lambda: len(got) >= n, 10)
     return got

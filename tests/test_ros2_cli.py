@@ -109,6 +109,12 @@ def _wait_for(graph: Graph, topics: set[str], timeout: float = 60) -> set[str]:
     return seen
 
 
+def _wait_for_nodes(graph: Graph, names: set[str], timeout: float = 90) -> None:
+    """Until the graph has these nodes (a busy machine can take seconds to import one)."""
+    node = graph.listener()
+    assert graph.spin_until(lambda: names <= set(node.get_node_names()), timeout), names
+
+
 def _interrupt(graph: Graph, name: str) -> tuple[int, str]:
     """Ctrl-C: SIGINT to the process group, as a terminal sends it; exit status and log."""
     code = graph.stop(name, signal.SIGINT, timeout=60)
@@ -176,6 +182,7 @@ def test_ros2_run_of_every_executable(ros2, tmp_path):
         graph.start_command("analysis", ["ros2", "run", "analysis", "analysis_node"])
         graph.start_command("recorder", ["ros2", "run", "bags", "recorder", "--ros-args",
                                          "-p", f"output:={tmp_path / 'bag'}"])
+        _wait_for_nodes(graph, {"analysis_node", "recorder"})
         got = _params(graph, ("get", "/analysis_node", "window_frames"),
                       ("set", "/analysis_node", "refresh_period_s", "0.5"),
                       ("set", "/analysis_node", "window_frames", "5"),

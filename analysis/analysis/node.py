@@ -73,7 +73,12 @@ class AnalysisNode(Node):
         markers = rosnode.number(self, "marker_period_s", 0.2)
         foxglove = bool(self.declare_parameter("foxglove", False).value)
         foxglove_host = str(self.declare_parameter("foxglove_host", "127.0.0.1").value)
+        wait = self.declare_parameter("wait_for_subscribers", 0).value
         rosnode.refuse_undeclared(self)
+        # Frames are held (up to max_held_frames) until a recorder subscribes to the results.
+        self.gate = rosnode.SubscriberGate(
+            self, rosnode.integer("wait_for_subscribers", wait, minimum=0), timeout_s=10.0,
+            settle_s=0.3)
         self.window_frames, self.max_W_windows, self.max_rows, depth = (
             rosnode.integer(name, ints[name], minimum=1)
             for name in ("window_frames", "max_W_windows", "max_rows", "queue_depth"))
@@ -218,9 +223,13 @@ class AnalysisNode(Node):
 
     def _analyse(self, frame: Frame) -> bool:
         self.latest = frame
-        if self.pipeline is None:
+        if self.pipeline is None or not self.gate.poll([self.pub["mean_cluster_size"]]):
             self.held.append(frame)
             return False
+        if self.held:  # the gate has just opened
+            held, self.held = list(self.held), deque(maxlen=self.max_held)
+            for early in held:
+                self._analyse(early)
         if self.last_stamp_ns is not None and frame.stamp_ns < self.last_stamp_ns:
             self.get_logger().info("time went backwards (a looped replay?): a new analysis")
             self._restart(self.pipeline.arena)
@@ -243,6 +252,9 @@ class AnalysisNode(Node):
         return True
 
     def _refresh(self) -> None:
+        if self.held and self.pipeline is not None and self.latest is not None \
+                and self.gate.poll([self.pub["mean_cluster_size"]]):
+            self._analyse(self.held.pop())  # a source that stopped while frames were held
         pipeline = self.pipeline
         if pipeline is None or pipeline.n_frames == self.refreshed_at:
             return

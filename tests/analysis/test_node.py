@@ -177,3 +177,18 @@ def test_time_going_backwards_starts_a_new_analysis(tmp_path):
         graph.stop("analysis")
     assert summaries[-1]["n_frames"] == 7  # the second pass alone
     assert graph.log("analysis").count("time went backwards") == 1
+
+
+def test_results_are_held_until_a_recorder_subscribes(tmp_path):
+    """With wait_for_subscribers, frames that arrive before anyone listens to the results are
+    analysed once someone does, none lost (the launch files' recorder)."""
+    from ros_graph import publish_frames
+
+    reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+    for wait, expected in ((1, [1.5] * 5), (0, [])):
+        with Graph(tmp_path) as graph:
+            graph.start("analysis", "analysis_node", reliable=True, wait_for_subscribers=wait)
+            got = publish_frames(graph, arena_qos=reliable, frames_qos=reliable,
+                                 listen_first=False)
+            assert graph.stop("analysis") == 0, graph.log("analysis")
+        assert got == expected, (wait, got)

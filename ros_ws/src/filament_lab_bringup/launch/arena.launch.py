@@ -15,7 +15,11 @@ import time
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, Shutdown
 from launch.conditions import IfCondition
-from launch.substitutions import LaunchConfiguration, PathJoinSubstitution
+from launch.substitutions import (
+    LaunchConfiguration,
+    PathJoinSubstitution,
+    PythonExpression,
+)
 from launch_ros.actions import Node
 from launch_ros.substitutions import FindPackageShare
 
@@ -23,6 +27,9 @@ from launch_ros.substitutions import FindPackageShare
 def generate_launch_description() -> LaunchDescription:
     config = PathJoinSubstitution([FindPackageShare("filament_lab_bringup"), "config"])
     system = LaunchConfiguration("system")
+    # The analysis holds its first results until the recorder, when there is one, subscribes.
+    analysis_waits = PythonExpression(["1 if '", LaunchConfiguration("record"),
+                                       "'.lower() in ('true', '1') else 0"])
     return LaunchDescription([
         DeclareLaunchArgument("system", default_value="robot", description="robot or worm"),
         DeclareLaunchArgument(
@@ -41,7 +48,8 @@ def generate_launch_description() -> LaunchDescription:
                          {"output": LaunchConfiguration("output")}]),
         Node(package="analysis", executable="analysis_node", name="analysis_node",
              output="screen", on_exit=Shutdown(),
-             parameters=[PathJoinSubstitution([config, "analysis.yaml"])]),
+             parameters=[PathJoinSubstitution([config, "analysis.yaml"]),
+                         {"wait_for_subscribers": analysis_waits}]),
         Node(package="tracker_node", executable="tracker_node", name="tracker_node",
              output="screen", on_exit=Shutdown(),
              parameters=[PathJoinSubstitution([config, "tracker.yaml"]),

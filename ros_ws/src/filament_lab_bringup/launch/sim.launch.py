@@ -27,9 +27,11 @@ from launch_ros.substitutions import FindPackageShare
 
 def generate_launch_description() -> LaunchDescription:
     config = PathJoinSubstitution([FindPackageShare("filament_lab_bringup"), "config"])
-    # The source starts once the analysis, and the recorder when there is one, subscribe.
-    subscribers = PythonExpression(["2 if '", LaunchConfiguration("record"),
-                                    "'.lower() in ('true', '1') else 1"])
+    # The source starts once the analysis, and the recorder when there is one, subscribe; the
+    # analysis holds its first results until the recorder subscribes to them too.
+    recording = ["'", LaunchConfiguration("record"), "'.lower() in ('true', '1')"]
+    subscribers = PythonExpression(["2 if ", *recording, " else 1"])
+    analysis_waits = PythonExpression(["1 if ", *recording, " else 0"])
     preset = LaunchConfiguration("preset")
     use_sim_time = LaunchConfiguration("use_sim_time")
     return LaunchDescription([
@@ -57,7 +59,8 @@ def generate_launch_description() -> LaunchDescription:
         Node(package="analysis", executable="analysis_node", name="analysis_node",
              output="screen", on_exit=Shutdown(),
              parameters=[PathJoinSubstitution([config, "analysis.yaml"]),
-                         {"use_sim_time": use_sim_time}]),
+                         {"use_sim_time": use_sim_time,
+                          "wait_for_subscribers": analysis_waits}]),
         Node(package="sim_node", executable="sim_node", name="sim_node", output="screen",
              on_exit=Shutdown(),
              parameters=[LaunchConfiguration("params_file"),
