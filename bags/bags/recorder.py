@@ -51,7 +51,7 @@ class RecorderNode(Node):
         self.depth = rosnode.integer("depth", self.get_parameter("depth").value, minimum=1)
         for name, seconds in (("flush_every_s", flush_every_s),
                               ("discovery_period_s", discovery_period_s)):
-            if not 0 < seconds < float("inf"):
+            if not seconds > 0:  # rosnode.number has refused a non-finite one
                 raise ValueError(f"parameter {name} must be a positive number of seconds, "
                                  f"got {seconds}")
         try:  # refuses an existing output before anything is created

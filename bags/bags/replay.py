@@ -59,10 +59,10 @@ class ReplayNode(Node):
         if not bag:
             raise ValueError("parameter 'bag' (a rosbag2 directory or .mcap file) is required")
         self.files = bag_files(Path(bag))
-        if not 0 < self.rate < float("inf"):
+        if not self.rate > 0:  # rosnode.number has refused a non-finite one
             raise ValueError(f"rate must be positive, got {self.rate}")
         self.loop = bool(self.get_parameter("loop").value)
-        if not 0 <= start_offset_s < float("inf"):
+        if start_offset_s < 0:
             raise ValueError("start_offset must be non-negative")
         self.start_offset_ns = int(start_offset_s * 1e9)
         min_subscribers = rosnode.integer(
