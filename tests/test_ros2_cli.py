@@ -146,8 +146,9 @@ def test_colcon_test_and_pkg_executables(ros2, tmp_path):
          "--install-base", str(build.parent / "install"), "--return-code-on-test-failure"],
         cwd=ROOT / "ros_ws", env=ros2, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-2000:]
-    result = subprocess.run(["colcon", "test-result", "--test-result-base", str(build),
-                             "--verbose"], env=ros2, capture_output=True, text=True)
+    result = subprocess.run(["colcon", "--log-base", str(tmp_path / "log"), "test-result",
+                             "--test-result-base", str(build), "--verbose"],
+                            cwd=tmp_path, env=ros2, capture_output=True, text=True)
     summary = re.search(r"Summary: (\d+) tests, (\d+) errors, (\d+) failures", result.stdout)
     assert summary and int(summary[1]) >= 8 and summary[2] == summary[3] == "0", result.stdout
     out = subprocess.run(["ros2", "pkg", "executables"], env=ros2, capture_output=True,
