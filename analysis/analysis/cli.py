@@ -4,6 +4,7 @@ group."""
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 from .clusters import DEFAULT_LINK_FACTOR
@@ -47,6 +48,11 @@ def _reprocess(args: argparse.Namespace) -> int:
         print(f"{summary['n_frames']} frames, ⟨s⟩_L − 1 = s_L = {_f(summary['s_L'])}, "
               f"t* = {_f(summary['t_star'])} s, ℓ_p/ℓ_c = {_f(summary['lp_over_lc'])}, "
               f"W = {_f(summary['W_m'])} m -> {args.out}")
+        growth = summary["growth"]
+        if growth.get("s_L") is not None and not growth["saturated"]:
+            print(f"warning: s_L is null: {growth['reason']} (fitted s_L = "
+                  f"{growth['s_L']:.3g} ± {growth['s_L_err']:.2g} is at best a lower bound)",
+                  file=sys.stderr)
     return 0
 
 

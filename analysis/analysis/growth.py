@@ -1,7 +1,9 @@
 """Growth of the mean cluster size: the paper's saturating exponential and Smoluchowski.
 
 ⟨s(t)⟩ = 1 + s_L (1 − e^(−k_eff t)) gives the long-time size s_L (⟨s⟩_L − 1 in the paper's
-normalisation ⟨s̃⟩_L = s_L / N_t) and the rate k_eff = k_a + k_f, τ = 1/k_eff. Early times are
+normalisation ⟨s̃⟩_L = s_L / N_t) and the rate k_eff = k_a + k_f, τ = 1/k_eff. The start is fitted
+too (s_0 for the 1), and a fit counts only when the series has saturated: a series that is still
+rising gives a lower bound, not a plateau. Early times are
 compared with Smoluchowski's constant-kernel solution (SI section 6):
 s_n(t) = N_tot (t/τ_s)^(n−1) / (1 + t/τ_s)^(n+1), τ_s = 2 / (k N_tot), shifted by t0 ≥ 0
 because a random initial state already holds some pairs.
@@ -16,26 +18,52 @@ import numpy as np
 from scipy.optimize import OptimizeWarning, curve_fit, minimize_scalar
 
 
-def saturating(t: np.ndarray, s_l: float, k_eff: float) -> np.ndarray:
-    """1 + s_L (1 − e^(−k_eff t))."""
-    return 1.0 + s_l * (1.0 - np.exp(-k_eff * np.asarray(t, dtype=np.float64)))
+def saturating(t: np.ndarray, s_l: float, k_eff: float, s_0: float = 1.0) -> np.ndarray:
+    """s_0 + (1 + s_L − s_0)(1 − e^(−k_eff t)): 1 + s_L (1 − e^(−k_eff t)) when s_0 = 1."""
+    rise = 1.0 + s_l - s_0
+    return s_0 + rise * -np.expm1(-k_eff * np.asarray(t, dtype=np.float64))
+
+
+#: Saturation criterion (docs/analysis.md): the run covers at least this many 1/k_eff …
+MIN_K_T = 3.0
+#: … the relative standard error of s_L is at most this …
+MAX_REL_ERR = 0.25
+#: … and over the last third of the run ⟨s⟩ rises by at most this fraction of the fitted rise
+#: (plus two standard errors of that late rise).
+MAX_LATE_RISE = 0.10
 
 
 @dataclass(frozen=True)
 class GrowthFit:
-    """Fit of ⟨s(t)⟩ = 1 + s_L (1 − e^(−k_eff t)).
+    """Fit of ⟨s(t)⟩ = s_0 + (1 + s_L − s_0)(1 − e^(−k_eff t)) and its saturation verdict.
+
+    s_L keeps the paper's meaning, ⟨s⟩_L − 1 with ⟨s⟩_L the long-time size; s_0 is the fitted
+    size at the first frame (a random initial state already holds pairs, ⟨s(0)⟩ ≈ 1.02–1.04).
+    With s_0 = 1 this is the design's 1 + s_L (1 − e^(−k_eff t)).
 
     Attributes:
-        s_L: Fitted long-time size s_L (dimensionless).
+        s_L: Long-time size minus one (dimensionless).
         s_L_err: Its standard error.
         k_eff: Rate k_eff (1/s).
         k_eff_err: Its standard error (1/s).
+        s_0: Fitted ⟨s⟩ at the first frame.
+        k_T: k_eff times the fitted span of the run: how many relaxation times it covers.
+        late_rise: Rise of ⟨s⟩ over the last third of the run from a straight-line fit to it,
+            as a fraction of the fitted rise 1 + s_L − s_0.
+        saturated: Whether the series shows saturation (docs/analysis.md); only then are s_L
+            and k_eff the run's plateau and rate rather than a lower bound and a guess.
+        reason: Why it is not saturated, one line; None when saturated.
     """
 
     s_L: float
     s_L_err: float
     k_eff: float
     k_eff_err: float
+    s_0: float = 1.0
+    k_T: float = float("inf")
+    late_rise: float = 0.0
+    saturated: bool = True
+    reason: str | None = None
 
     @property
     def tau_s(self) -> float:
@@ -43,50 +71,69 @@ class GrowthFit:
         return 1.0 / self.k_eff
 
     def __call__(self, t: np.ndarray) -> np.ndarray:
-        """The fitted ⟨s(t)⟩."""
-        return saturating(t, self.s_L, self.k_eff)
+        """The fitted ⟨s(t)⟩, t in s since the first frame."""
+        return saturating(t, self.s_L, self.k_eff, self.s_0)
+
+    def to_dict(self) -> dict[str, float | bool | str | None]:
+        """Every field, for summary.json's ``growth`` and /analysis/summary."""
+        return {"saturated": self.saturated, "reason": self.reason, "s_L": self.s_L,
+                "s_L_err": self.s_L_err, "k_eff": self.k_eff, "k_eff_err": self.k_eff_err,
+                "s_0": self.s_0, "k_T": self.k_T, "late_rise": self.late_rise}
 
 
-def _saturating_jacobian(t: np.ndarray, s_l: float, k_eff: float) -> np.ndarray:
-    decay = np.exp(-k_eff * t)
-    return np.column_stack([1.0 - decay, s_l * t * decay])
+def _late_rise(t: np.ndarray, s: np.ndarray) -> tuple[float, float]:
+    """Rise of a straight line fitted to the last third of the run, over that third, and its
+    standard error."""
+    late = t >= t[0] + (t[-1] - t[0]) * 2.0 / 3.0
+    tl, sl = t[late], s[late]
+    if len(tl) < 3 or np.ptp(tl) == 0:
+        return 0.0, np.inf
+    x = tl - tl.mean()
+    sxx = float(np.dot(x, x))
+    slope = float(np.dot(x, sl - sl.mean())) / sxx
+    resid = sl - sl.mean() - slope * x
+    se = np.sqrt(float(np.dot(resid, resid)) / max(len(tl) - 2, 1) / sxx)
+    span = float(np.ptp(tl))
+    return slope * span, float(se * span)
 
 
 def fit_growth(t_s: np.ndarray, mean_size: np.ndarray) -> GrowthFit | None:
     """Least-squares fit of the saturating exponential to a ⟨s⟩(t) time series.
 
-    For a given k_eff the best s_L is linear, s_L(k) = Σ y·u / Σ u² with y = ⟨s⟩ − 1 and
-    u = 1 − e^(−k t), so the fit is a one-dimensional bounded minimisation over log k_eff
-    (scipy's ``minimize_scalar``, "variable projection"): the same optimum as a
-    two-parameter least squares, in a few ms for thousands of points, and it cannot run away.
-    Standard errors come from the Jacobian at the optimum, as in ``curve_fit``.
+    For a given k_eff the model is linear in s_0 and the rise, so the fit is a one-dimensional
+    bounded minimisation over log k_eff (scipy's ``minimize_scalar``, "variable projection"):
+    the same optimum as a three-parameter least squares, in a few ms for thousands of points,
+    and it cannot run away. Standard errors come from the Jacobian at the optimum, as in
+    ``curve_fit``. The fit is then judged (docs/analysis.md): it is ``saturated`` only when
+    k_eff·T ≥ 3, s_L_err ≤ s_L/4, and the last third of the series rises by at most a tenth of
+    the fitted rise (beyond two standard errors).
 
     Args:
         t_s: Times (s), shape (n,).
         mean_size: ⟨s⟩ at those times, shape (n,); NaN entries are skipped.
 
     Returns:
-        The fit, or None when the series is too short or flat, or has not begun to saturate:
-        the best k_eff lies at the edge of the searched range (10⁻⁴ to 10⁴ per run length), or
-        the standard error of s_L exceeds s_L.
+        The fit, or None when there is nothing to fit: fewer than five points, a flat series, a
+        series that falls, or a best k_eff at the edge of the searched range (10⁻⁴ to 10⁴ per
+        run length).
     """
     t = np.asarray(t_s, dtype=np.float64)
     s = np.asarray(mean_size, dtype=np.float64)
     keep = np.isfinite(t) & np.isfinite(s)
     t, s = t[keep], s[keep]
-    if len(t) < 4 or t[-1] <= t[0] or np.ptp(s) == 0:
+    if len(t) < 5 or t[-1] <= t[0] or np.ptp(s) == 0:
         return None
-    y = s - 1.0
+    t = t - t[0]
     span = float(t[-1])
 
-    def s_l_of(k: float) -> tuple[float, np.ndarray]:
+    def linear(k: float) -> tuple[np.ndarray, np.ndarray]:
         u = -np.expm1(-k * t)
-        uu = float(np.dot(u, u))
-        return (max(float(np.dot(y, u)) / uu, 0.0) if uu > 0 else 0.0), u
+        design = np.column_stack([np.ones_like(t), u])
+        coef, *_ = np.linalg.lstsq(design, s, rcond=None)
+        return coef, s - design @ coef
 
     def residual(log_k: float) -> float:
-        s_l, u = s_l_of(np.exp(log_k))
-        r = y - s_l * u
+        _, r = linear(np.exp(log_k))
         return float(np.dot(r, r))
 
     lo, hi = np.log(1e-4 / span), np.log(1e4 / span)
@@ -97,19 +144,32 @@ def fit_growth(t_s: np.ndarray, mean_size: np.ndarray) -> GrowthFit | None:
     found = minimize_scalar(residual, bounds=(grid[best - 1], grid[best + 1]), method="bounded",
                             options={"xatol": 1e-10})
     k = float(np.exp(found.x))
-    s_l, _ = s_l_of(k)
-    if not s_l > 0:
+    (s_0, rise), _ = linear(k)
+    if not rise > 0:
         return None
-    jac = _saturating_jacobian(t, s_l, k)
-    dof = max(len(t) - 2, 1)
+    decay = np.exp(-k * t)
+    jac = np.column_stack([np.ones_like(t), 1.0 - decay, rise * t * decay])
+    dof = max(len(t) - 3, 1)
     try:
         cov = np.linalg.inv(jac.T @ jac) * (found.fun / dof)
     except np.linalg.LinAlgError:
         return None
-    err = np.sqrt(np.abs(np.diag(cov)))
-    if not err[0] < s_l:  # not constrained: the series has not begun to saturate
-        return None
-    return GrowthFit(s_L=s_l, s_L_err=float(err[0]), k_eff=k, k_eff_err=float(err[1]))
+    s_l = float(s_0 + rise - 1.0)
+    s_l_err = float(np.sqrt(abs(cov[0, 0] + cov[1, 1] + 2 * cov[0, 1])))
+    k_err = float(np.sqrt(abs(cov[2, 2])))
+    k_t = k * span
+    late, late_err = _late_rise(t, s)
+    reason = None
+    if k_t < MIN_K_T:
+        reason = f"the run covers {k_t:.2g} of the {MIN_K_T:g} relaxation times 1/k_eff needed"
+    elif not (s_l > 0 and s_l_err <= MAX_REL_ERR * s_l):
+        reason = f"s_L = {s_l:.3g} ± {s_l_err:.2g} is not determined to {MAX_REL_ERR:.0%}"
+    elif late > MAX_LATE_RISE * rise + 2 * late_err:
+        reason = (f"⟨s⟩ still rises by {late / rise:.0%} of the fitted rise over the last third "
+                  "of the run")
+    return GrowthFit(s_L=s_l, s_L_err=s_l_err, k_eff=k, k_eff_err=k_err, s_0=float(s_0),
+                     k_T=float(k_t), late_rise=float(late / rise), saturated=reason is None,
+                     reason=reason)
 
 
 def smoluchowski(t: np.ndarray, n: int, n_tot: float, tau: float, t0: float = 0.0) -> np.ndarray:

@@ -14,7 +14,8 @@ Foxglove or PlotJuggler): ``/analysis/mean_cluster_size`` (⟨s⟩), ``/analysis
 ``refresh_period_s`` of the node's clock (so ``use_sim_time`` paces it with /clock):
 ``/analysis/persistence_length_m`` (ℓ_p), ``/analysis/sweep_width_m`` (W),
 ``/analysis/t_star_s`` (t*), ``/analysis/s_L`` and ``/analysis/k_eff_per_s`` (the ⟨s⟩(t)
-fit), each only once it can be computed, and ``/analysis/summary`` (String, JSON, nulls for
+fit, only once the series has saturated: docs/analysis.md), each only once it can be computed,
+and ``/analysis/summary`` (String, JSON, nulls for
 what cannot be computed yet, plus ``processing_ms``: median and p99 of the time from receiving
 the message that completes a frame to having published its results, over the latest 2 000
 frames). Every ``marker_period_s``: ``/analysis/markers``
@@ -48,7 +49,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from .clusters import DEFAULT_LINK_FACTOR
 from .live_view import FoxgloveView, tracer_colours
-from .pipeline import TIMESERIES_COLUMNS, Pipeline, dimensionless
+from .pipeline import TIMESERIES_COLUMNS, Pipeline, dimensionless, growth_record
 
 PREFIX = "/analysis/"
 PER_FRAME = ("mean_cluster_size", "n_clusters", "mean_radius_m")
@@ -260,9 +261,11 @@ class AnalysisNode(Node):
             return
         self.refreshed_at = pipeline.n_frames
         fit = pipeline.growth()
+        plateau = fit if fit is not None and fit.saturated else None
         values = {"persistence_length_m": pipeline.lp_m, "sweep_width_m": pipeline.W_m,
                   "t_star_s": pipeline.t_star_s,
-                  "s_L": fit.s_L if fit else None, "k_eff_per_s": fit.k_eff if fit else None}
+                  "s_L": plateau.s_L if plateau else None,
+                  "k_eff_per_s": plateau.k_eff if plateau else None}
         stamp = self.latest.stamp_ns if self.latest is not None else 0
         for name, value in values.items():
             if value is not None and math.isfinite(value):
@@ -274,6 +277,7 @@ class AnalysisNode(Node):
             **dimensionless(pipeline.arena, lp_m=values["persistence_length_m"],
                             W_m=values["sweep_width_m"], growth=fit,
                             t_star_s=values["t_star_s"]),
+            "growth": growth_record(fit, has_tracers=bool(pipeline.arena.n_tracers)),
             "warnings": sorted(self.warned),
             "processing_ms": _percentiles(self.processing_ms),
         }

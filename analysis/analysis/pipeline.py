@@ -130,7 +130,8 @@ class Pipeline:
         return self._speed.t_star_s(self.arena.arena_diameter_m)
 
     def growth(self) -> GrowthFit | None:
-        """The ⟨s⟩(t) fit over the stored (possibly thinned) time series; None if it fails."""
+        """The ⟨s⟩(t) fit over the stored (possibly thinned) time series, saturated or not
+        (``GrowthFit.saturated``); None if nothing fits."""
         if not self.arena.n_tracers or len(self._rows) < 3:
             return None
         ts = self.timeseries()
@@ -261,6 +262,7 @@ class Pipeline:
                 "t_from_s": window["t_from_s"], "t_to_s": window["t_to_s"],
                 "fit": None if fit is None else fit.to_dict(),
             }
+        plateau = growth if growth is not None and growth.saturated else None
         smol = None
         if growth is not None and len(ts["t"]):
             half = np.nonzero(ts["mean_cluster_size"] - 1 >= 0.5 * growth.s_L)[0]
@@ -280,12 +282,13 @@ class Pipeline:
             "n_beads": arena.n_beads,
             "arena_diameter_m": arena.arena_diameter_m,
             "link_factor": self.link_factor,
-            "s_L": growth.s_L if growth else None,
-            "s_L_err": growth.s_L_err if growth else None,
+            "s_L": plateau.s_L if plateau else None,
+            "s_L_err": plateau.s_L_err if plateau else None,
             "s_norm_L": scaled["s_norm_L"],
-            "k_eff": growth.k_eff if growth else None,
-            "k_eff_err": growth.k_eff_err if growth else None,
-            "tau_s": growth.tau_s if growth else None,
+            "k_eff": plateau.k_eff if plateau else None,
+            "k_eff_err": plateau.k_eff_err if plateau else None,
+            "tau_s": plateau.tau_s if plateau else None,
+            "growth": growth_record(growth, has_tracers=bool(arena.n_tracers)),
             "t_star": t_star,
             "tau_over_t_star": scaled["tau_over_t_star"],
             "com_speed_m_s": self._speed.speed_m_s,
@@ -322,14 +325,27 @@ def dimensionless(arena: Arena, *, lp_m: float | None, W_m: float | None,
                   growth: GrowthFit | None, t_star_s: float | None) -> dict[str, float | None]:
     """The paper's scaled quantities, the same offline (summary.json) and live
     (/analysis/summary): ``s_norm_L`` = s_L / N_t, ``tau_over_t_star`` = τ/t*,
-    ``lp_over_lc`` = ℓ_p/ℓ_c and ``W_over_D`` = W/D; None where an input is None."""
+    ``lp_over_lc`` = ℓ_p/ℓ_c and ``W_over_D`` = W/D; None where an input is None or the growth
+    fit has not saturated."""
     lc = arena.contour_length_m
+    if growth is not None and not growth.saturated:
+        growth = None
     return {
         "s_norm_L": growth.s_L / arena.n_tracers if growth and arena.n_tracers else None,
         "tau_over_t_star": growth.tau_s / t_star_s if growth and t_star_s else None,
         "lp_over_lc": lp_m / lc if lp_m is not None and lc > 0 else None,
         "W_over_D": W_m / arena.arena_diameter_m if W_m is not None else None,
     }
+
+
+def growth_record(fit: GrowthFit | None, *, has_tracers: bool = True) -> dict[str, Any]:
+    """The ⟨s⟩(t) fit as summary.json's and /analysis/summary's ``growth``: the verdict, the
+    reason when it is not saturated, and the fitted values with their errors either way (an
+    unsaturated s_L is a lower bound of the plateau, not the plateau)."""
+    if fit is None:
+        return {"saturated": False, "reason": "no tracers" if not has_tracers else
+                "no saturating exponential fits ⟨s⟩(t): too short, flat or still accelerating"}
+    return fit.to_dict()
 
 
 def _add_counts(a: np.ndarray, b: np.ndarray) -> np.ndarray:

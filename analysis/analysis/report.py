@@ -86,9 +86,15 @@ def _growth(ax: Any, t: np.ndarray, ts: dict[str, np.ndarray], summary: dict[str
         _nothing(ax, "no tracers")
         return
     ax.plot(t, ts["mean_cluster_size"], lw=0.8, label="⟨s⟩")
-    if summary["s_L"] is not None:
-        ax.plot(t, saturating(t, summary["s_L"], summary["k_eff"]), "k--", lw=1,
-                label=f"s_L = {summary['s_L']:.2f}, 1/k_eff = {1 / summary['k_eff']:.3g} s")
+    fit = summary.get("growth") or {}
+    if fit.get("s_L") is not None:
+        curve = saturating(t - t[0], fit["s_L"], fit["k_eff"], fit["s_0"])
+        if fit["saturated"]:
+            ax.plot(t, curve, "k--", lw=1, label=f"s_L = {fit['s_L']:.2f} ± {fit['s_L_err']:.2g}, "
+                    f"1/k_eff = {1 / fit['k_eff']:.3g} s")
+        else:
+            ax.plot(t, curve, ":", color="0.5", lw=1,
+                    label=f"not saturated (s_L ≥ {fit['s_L']:.2f}?): {fit['reason']}")
     ax.set_xlabel("t (s)")
     ax.set_ylabel("⟨s⟩")
     ax.legend(fontsize=7)

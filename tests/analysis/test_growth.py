@@ -43,20 +43,77 @@ def test_smoluchowski_fit_recovers_tau():
 
 @pytest.mark.parametrize("seed", range(4))
 def test_growth_fit_equals_scipy_curve_fit(seed):
-    """The one-dimensional (variable projection) fit reaches curve_fit's optimum and errors."""
+    """The one-dimensional (variable projection) fit reaches curve_fit's three-parameter
+    optimum (s_L, k_eff, s_0) and its errors."""
     from scipy.optimize import curve_fit
 
     rng = np.random.default_rng(seed)
     t = np.linspace(0, 500, 2000)
-    s = saturating(t, 3.0 + seed, 0.004 * (seed + 1)) + rng.normal(0, 0.2, t.size)
+    s = saturating(t, 3.0 + seed, 0.01 * (seed + 1), 1.03) + rng.normal(0, 0.2, t.size)
     fit = fit_growth(t, s)
-    popt, pcov = curve_fit(saturating, t, s, p0=(2.0, 0.01))
-    assert (fit.s_L, fit.k_eff) == pytest.approx(tuple(popt), rel=1e-6)
-    assert (fit.s_L_err, fit.k_eff_err) == pytest.approx(tuple(np.sqrt(np.diag(pcov))),
+    popt, pcov = curve_fit(saturating, t, s, p0=(2.0, 0.02, 1.0))
+    assert (fit.s_L, fit.k_eff, fit.s_0) == pytest.approx(tuple(popt), rel=1e-6)
+    assert (fit.s_L_err, fit.k_eff_err) == pytest.approx(tuple(np.sqrt(np.diag(pcov))[:2]),
                                                          rel=1e-3)
+    assert fit.saturated and fit.reason is None
+
+
+T = np.linspace(0, 100, 400)
+NOISE = np.random.default_rng(1).normal(0, 0.05, T.size)
+
+
+def test_a_random_start_above_one_does_not_bias_the_fit():
+    """The initial state holds pairs (⟨s(0)⟩ ≈ 1.04): the fitted start takes that, and k_eff
+    and s_L come out right. A fit forced through 1 bends to reach 1 at t = 0 and misses k_eff
+    by more than 10 of its own standard errors."""
+    s = 1.04 + 0.6 * -np.expm1(-T / 60) + NOISE / 5
+    fit = fit_growth(T, s)
+    assert fit.s_0 == pytest.approx(1.04, abs=0.01)
+    assert fit.s_L == pytest.approx(0.64, abs=3 * fit.s_L_err)
+    assert fit.k_eff == pytest.approx(1 / 60, abs=3 * fit.k_eff_err)
+    assert not fit.saturated  # 1.7 relaxation times
+    from scipy.optimize import curve_fit
+    forced, cov = curve_fit(saturating, T, s, p0=(0.5, 0.1))
+    assert abs(forced[1] - 1 / 60) > 10 * np.sqrt(cov[1, 1])
+
+
+@pytest.mark.parametrize(("name", "series", "reason"), [
+    ("exponential, 2 relaxation times", 1.03 + 7.5 * -np.expm1(-0.02 * T), "relaxation times"),
+    ("exponential, half a relaxation time", 1.03 + 7.5 * -np.expm1(-0.005 * T),
+     "relaxation times"),
+    ("a quick rise, then a steady climb", 1.03 + 5 * -np.expm1(-T / 8) + 0.02 * T, "still rises"),
+    ("S-shaped, levelling off late", 1.03 + 5 / (1 + np.exp(-(T - 30) / 6)), "relaxation times"),
+])
+def test_an_unsaturated_series_is_not_a_plateau(name, series, reason):
+    """docs/analysis.md's criterion: each series is fitted (a lower bound, with its error) but
+    not saturated, with the reason named."""
+    fit = fit_growth(T, series + NOISE)
+    assert fit is not None and not fit.saturated, name
+    assert reason in fit.reason, fit.reason
+    assert fit.s_L_err > 0
+
+
+@pytest.mark.parametrize("series", [
+    1.03 + 0.01 * T,  # a straight climb
+    1.03 + 5 / (1 + np.exp(-(T - 90) / 10)),  # S-shaped, cut off mid-rise
+    1.03 + 0.02 * T ** 2 / 100,  # accelerating
+])
+def test_a_series_with_no_saturating_shape_has_no_fit(series):
+    fit = fit_growth(T, series + NOISE)
+    assert fit is None or not fit.saturated
+
+
+@pytest.mark.parametrize("k", [0.035, 0.08, 0.3])
+def test_a_saturated_series_is_a_plateau(k):
+    """Three or more relaxation times, flat at the end: saturated, s_L and k_eff recovered."""
+    fit = fit_growth(T, saturating(T, 6.5, k, 1.03) + NOISE)
+    assert fit.saturated, fit.reason
+    assert fit.s_L == pytest.approx(6.5, abs=4 * fit.s_L_err)
+    assert fit.k_eff == pytest.approx(k, abs=4 * fit.k_eff_err)
 
 
 def test_a_series_that_has_not_begun_to_saturate_has_no_fit():
     rng = np.random.default_rng(1)
     t = np.linspace(0, 2000, 4096)
-    assert fit_growth(t, 1 + 5e-4 * t + rng.normal(0, 0.02, t.size)) is None
+    fit = fit_growth(t, 1 + 5e-4 * t + rng.normal(0, 0.02, t.size))
+    assert fit is None or not fit.saturated
