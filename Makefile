@@ -7,7 +7,7 @@ PACKAGES := bags analysis sim_node tracker_node ros_ws/src/filament_lab_bringup
 PACKAGE_FILES := $(shell find $(PACKAGES) -path '*/reference' -prune -o -path '*/build' -prune -o \( -name '*.py' -o -name 'setup.cfg' -o -name 'package.xml' -o -name '*.yaml' -o -name '*.json' \) -print)
 RUNS := runs
 
-.PHONY: all setup demo test bench bench-memory bench-collection clean
+.PHONY: all setup demo test bench bench-memory bench-collection mutation clean
 
 all: setup
 
@@ -68,6 +68,12 @@ bench-memory: setup
 # The paper-length collection run at κ = 1 (20 000 τ̃, about 20 min), fitted against the paper.
 bench-collection: setup
 	$(BIN)/python bench/bench_collection.py
+
+# mutmut over the science core, each module against its own tests, in copies under
+# runs/mutation/ (resumable); scores into mutation/scores.json, quoted in docs/mutation.md.
+mutation: setup
+	$(BIN)/pip install --quiet -r mutation/requirements.txt
+	$(BIN)/python mutation/run.py $(MODULES)
 
 clean:
 	rm -rf $(VENV) $(RUNS) ros_ws/build ros_ws/install ros_ws/log

@@ -1,0 +1,125 @@
+"""``make mutation``: mutmut over the science core, each module against its own tests.
+
+Each module is mutated in its own copy of the work tree under ``runs/mutation/`` (mutmut 2
+edits files in place, and tests run against the copy's sources through PYTHONPATH, with a
+numba cache of its own). mutmut's cache there makes a rerun continue where it stopped. The
+scores go to ``mutation/scores.json``; docs/mutation.md quotes them with the survivors judged
+equivalent (``mutation/equivalent.yaml``).
+
+Usage: python mutation/run.py [MODULE_NAME ...]   (default: all, in the order below)
+"""
+
+from __future__ import annotations
+
+import ast
+import json
+import os
+import shutil
+import sqlite3
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+RUNS = ROOT / "runs" / "mutation"
+PACKAGES = ("analysis", "bags", "sim_node", "tracker_node")
+
+#: name: (file, tests, functions to mutate or None for the whole file)
+MODULES: dict[str, tuple[str, list[str], tuple[str, ...] | None]] = {
+    "cdr": ("bags/bags/cdr.py", ["tests/bags/test_cdr.py"], None),
+    "clusters": ("analysis/analysis/clusters.py", ["tests/analysis/test_clusters.py"], None),
+    "growth": ("analysis/analysis/growth.py", ["tests/analysis/test_growth.py"], None),
+    "conformation": ("analysis/analysis/conformation.py",
+                     ["tests/analysis/test_conformation.py"], None),
+    "footprint": ("analysis/analysis/footprint.py", ["tests/analysis/test_footprint.py"], None),
+    "sweeping": ("sim_node/sim_node/sweeping.py", ["tests/sim_node/test_sweeping.py"], None),
+    "engine_forces": ("sim_node/sim_node/engine.py", ["tests/sim_node/test_forces.py"],
+                      ("_wca", "_rows", "compute_forces", "total_energy")),
+}
+
+
+def _function_ranges(path: Path, names: tuple[str, ...]) -> list[list[int]]:
+    tree = ast.parse(path.read_text())
+    found = [[node.lineno, node.end_lineno] for node in tree.body
+             if isinstance(node, ast.FunctionDef) and node.name in names]
+    missing = set(names) - {n.name for n in tree.body if isinstance(n, ast.FunctionDef)}
+    if missing:
+        raise SystemExit(f"mutation: {path} has no function {sorted(missing)}")
+    return found
+
+
+def _copy_tree(dest: Path) -> None:
+    files = subprocess.run(["git", "ls-files", "-co", "--exclude-standard"], cwd=ROOT,
+                           capture_output=True, text=True, check=True).stdout.split()
+    for name in files:
+        src = ROOT / name
+        if src.is_file():
+            target = dest / name
+            target.parent.mkdir(parents=True, exist_ok=True)
+            if not target.exists() or target.read_bytes() != src.read_bytes():
+                shutil.copy2(src, target)
+
+
+def _counts(work: Path) -> dict[str, int]:
+    db = sqlite3.connect(work / ".mutmut-cache")
+    rows = db.execute("SELECT status, COUNT(*) FROM Mutant GROUP BY status").fetchall()
+    return {status: n for status, n in rows}
+
+
+def _survivors(work: Path, env: dict[str, str]) -> list[str]:
+    db = sqlite3.connect(work / ".mutmut-cache")
+    ids = [r[0] for r in db.execute("SELECT id FROM Mutant WHERE status = 'bad_survived'")]
+    diffs = []
+    for i in ids:
+        out = subprocess.run([sys.executable, "-m", "mutmut", "show", str(i)], cwd=work,
+                             env=env, capture_output=True, text=True).stdout
+        diffs.append("\n".join(line for line in out.splitlines()
+                               if line.startswith(("+", "-", "@@")) and
+                               not line.startswith(("+++", "---"))))
+    return diffs
+
+
+def run(name: str) -> dict[str, object]:
+    path, tests, functions = MODULES[name]
+    work = RUNS / name
+    work.mkdir(parents=True, exist_ok=True)
+    _copy_tree(work)
+    scope = {path: _function_ranges(ROOT / path, functions)} if functions else {}
+    (work / "scope.json").write_text(json.dumps(scope))
+    shutil.copy2(ROOT / "mutation" / "mutmut_config.py", work / "mutmut_config.py")
+    env = {**os.environ, "PYTHONPATH": ":".join(str(work / p) for p in PACKAGES),
+           "NUMBA_CACHE_DIR": str(work / ".numba-cache"), "PYTHONDONTWRITEBYTECODE": "1"}
+    runner = (f"{sys.executable} -m pytest -x -q -p no:cacheprovider -p no:xdist "
+              + " ".join(tests))
+    subprocess.run([sys.executable, "-m", "mutmut", "run", "--paths-to-mutate", path,
+                    "--tests-dir", "tests", "--runner", runner, "--simple-output"],
+                   cwd=work, env=env)
+    counts = _counts(work)
+    killed = counts.get("ok_killed", 0)
+    survived = counts.get("bad_survived", 0)
+    timeout = counts.get("bad_timeout", 0) + counts.get("ok_suspicious", 0)
+    result = {"file": path, "tests": tests, "functions": list(functions or []),
+              "killed": killed, "survived": survived, "timeout_or_suspicious": timeout,
+              "untested": counts.get("untested", 0), "skipped": counts.get("skipped", 0),
+              "survivors": _survivors(work, env)}
+    print(f"{name}: {killed} killed, {survived} survived, {timeout} timeout/suspicious")
+    return result
+
+
+def main(argv: list[str]) -> int:
+    names = argv or list(MODULES)
+    unknown = set(names) - set(MODULES)
+    if unknown:
+        print(f"mutation: unknown module {sorted(unknown)}; known: {', '.join(MODULES)}",
+              file=sys.stderr)
+        return 2
+    scores_path = ROOT / "mutation" / "scores.json"
+    scores = json.loads(scores_path.read_text()) if scores_path.exists() else {}
+    for name in names:
+        scores[name] = run(name)
+        scores_path.write_text(json.dumps(scores, indent=1, ensure_ascii=False) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main(sys.argv[1:]))

@@ -1,0 +1,153 @@
+"""The engine's forces and energy against a plain-numpy potential written here from the design
+card (WCA between all pairs with σ_ij the arithmetic mean, cut at 2^(1/6) σ_ij, directly bonded
+beads excluded; harmonic bonds (k_b/2)(r − 1)²; bending (κ/2)(ψ − ψ₀)²; the active force
+f_p,i/deg_i along each bond of bead i), differentiated by central differences, and hand cases of
+the active force on branched filaments. Fast, so mutation/run.py uses it for engine.py."""
+
+import numpy as np
+import pytest
+from sim_node import engine, topology
+from sim_node.model import SimParams
+from sim_node.run import Simulation
+
+CUT = 2 ** (1 / 6)
+
+
+def _sim(filament, **kw):
+    return Simulation(SimParams(n_beads=filament.n_beads, **kw), filament=filament)
+
+
+def _place(sim, pos):
+    sim.pos[:] = pos
+    sim.ref_b[:] = pos
+    sim.ref_t[:] = pos
+    sim._build()
+
+
+def _forces(sim):
+    engine.compute_forces(sim.pos, sim.sig, sim.static, sim.static_sig, sim.lists, sim.bonds,
+                          sim.params.k_bond, sim.triplets, sim.kappa, sim.psi0, sim.fp_share,
+                          sim.force)
+    return sim.force.copy()
+
+
+def _reference_energy(pos, sim, filament):
+    """(U_WCA, U_bond, U_bend) from the design card, every pair by numpy broadcasting."""
+    sig = sim.sig
+    bonded = {tuple(sorted(b)) for b in filament.bonds.tolist()}
+    d = pos[:, None, :] - pos[None, :, :]
+    r = np.hypot(d[..., 0], d[..., 1])
+    s = 0.5 * (sig[:, None] + sig[None, :])
+    i, j = np.triu_indices(len(pos), 1)
+    keep = np.array([(a, b) not in bonded for a, b in zip(i.tolist(), j.tolist())], dtype=bool)
+    rs, ss = r[i, j][keep], s[i, j][keep]
+    ds = np.hypot(*(pos[:, None, :] - sim.static[None, :, :]).transpose(2, 0, 1))
+    sw = 0.5 * (sig[:, None] + sim.static_sig[None, :])
+    rs, ss = np.concatenate([rs, ds.ravel()]), np.concatenate([ss, sw.ravel()])
+    near = rs < CUT * ss
+    x = (ss[near] / rs[near]) ** 6
+    u_wca = float(np.sum(4 * (x * x - x) + 1))
+    b = filament.bonds
+    length = np.hypot(*(pos[b[:, 1]] - pos[b[:, 0]]).T)
+    u_bond = float(np.sum(0.5 * sim.params.k_bond * (length - 1.0) ** 2))
+    t = filament.triplets
+    u = pos[t[:, 1]] - pos[t[:, 0]]
+    v = pos[t[:, 2]] - pos[t[:, 1]]
+    psi = np.arctan2(u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0], np.sum(u * v, axis=1))
+    u_bend = float(np.sum(0.5 * filament.kappa * (psi - filament.psi0) ** 2))
+    return np.array([u_wca, u_bond, u_bend])
+
+
+def _reference_active(pos, filament, n):
+    """f_p,i/deg_i along each bond i → j (unit vector from i to j), on both of its beads."""
+    out = np.zeros((n, 2))
+    degree = np.bincount(filament.bonds.ravel(), minlength=filament.n_beads)
+    for i, j in filament.bonds.tolist():
+        unit = (pos[j] - pos[i]) / np.linalg.norm(pos[j] - pos[i])
+        out[i] += filament.f_p[i] / degree[i] * unit
+        out[j] += filament.f_p[j] / degree[j] * unit
+    return out
+
+
+def _numeric_gradient(energy, pos, h=1e-6):
+    grad = np.zeros_like(pos)
+    for i in range(len(pos)):
+        for a in range(2):
+            plus, minus = pos.copy(), pos.copy()
+            plus[i, a] += h
+            minus[i, a] -= h
+            grad[i, a] = (energy(plus) - energy(minus)) / (2 * h)
+    return grad
+
+
+def _crowded(filament_kw=None):
+    """A pre-curved, stiff 6-bead scoop with an active force, three tracers (σ = 0.5) pressed
+    against it and against each other, a bead and a tracer inside the wall's reach."""
+    filament = topology.scoop(6, kappa=2.3, f_p=0.8, curvature_rad=0.4)
+    sim = _sim(filament, n_tracers=3, arena_diameter=12, n_reinjectors=3, f_p=0.8)
+    rng = np.random.default_rng(7)
+    beads = np.column_stack([np.arange(6) * 0.95, 0.3 * np.sin(np.arange(6))]) - [2.4, 0]
+    beads += rng.normal(0, 0.02, beads.shape)
+    beads[5] = [5.3, 0.2]
+    tracers = np.array([[0.0 - 2.4, 0.78], [0.45 - 2.4, 0.95], [0.0, -5.55]])
+    _place(sim, np.vstack([beads, tracers]))
+    return sim, filament
+
+
+def test_energy_equals_the_design_cards_potential():
+    sim, filament = _crowded()
+    numba_u = engine.total_energy(sim.pos, sim.sig, sim.static, sim.static_sig, sim.excl_start,
+                                  sim.excl, sim.bonds, sim.params.k_bond, sim.triplets,
+                                  sim.kappa, sim.psi0)
+    reference = _reference_energy(sim.pos, sim, filament)
+    assert (reference > 1.0).all(), "each term must be exercised"
+    assert numba_u == pytest.approx(reference, rel=1e-12)
+
+
+def test_forces_are_minus_the_gradient_plus_the_active_force():
+    """Beads and tracers, pairs bead–bead, bead–tracer, tracer–tracer and with the wall."""
+    sim, filament = _crowded()
+    pos = sim.pos.copy()
+    force = _forces(sim)
+    expected = -_numeric_gradient(lambda p: _reference_energy(p, sim, filament).sum(), pos)
+    expected += _reference_active(pos, filament, len(pos))
+    tracer_force = np.abs(expected[6:]).max(axis=1)
+    assert (tracer_force > 1.0).all(), "every tracer must be pushed"
+    assert np.allclose(force, expected, rtol=1e-6, atol=1e-6 * np.abs(expected).max())
+
+
+def _straight_starfish(arms, arm_beads, f_p=0.9):
+    filament = topology.starfish(arms, arm_beads, kappa=0.0, f_p=f_p)
+    pos = np.zeros((filament.n_beads, 2))
+    for a in range(arms):
+        angle = 2 * np.pi * a / arms + 0.3
+        for k in range(arm_beads):
+            pos[1 + a * arm_beads + k] = (k + 1) * np.array([np.cos(angle), np.sin(angle)])
+    return filament, pos, f_p
+
+
+def test_active_force_of_a_starfish_by_hand():
+    """Straight arms at 120°, bonds at rest: the hub's three pushes cancel; every arm bead is
+    pushed outwards along its arm with f_p (halves from two bonds, or the tip's one bond)."""
+    filament, pos, f_p = _straight_starfish(3, 2)
+    sim = _sim(filament, n_tracers=0, arena_diameter=20, n_reinjectors=0, f_p=f_p,
+               kappa=0.0)
+    _place(sim, pos)
+    force = _forces(sim)
+    assert np.allclose(force[0], 0.0, atol=1e-12)
+    outward = pos[1:] / np.linalg.norm(pos[1:], axis=1)[:, None]
+    assert np.allclose(force[1:], f_p * outward, atol=1e-12)
+
+
+def test_active_force_of_a_split_tail_by_hand():
+    """A straight chain 0→1→2→3 and a branch 4→5→1 at right angles into bead 1, bonds at rest.
+    Bead 1 has three bonds: f_p/3 along each of 0→1, 1→2 and 5→1; bead 4 (the branch's free
+    end) f_p along 4→5."""
+    filament = topology.split_tail(4, branch=2, kappa=0.0, f_p=0.6)
+    pos = np.array([[0.0, 0], [1, 0], [2, 0], [3, 0], [1, -2], [1, -1]])
+    sim = _sim(filament, n_tracers=0, arena_diameter=20, n_reinjectors=0, f_p=0.6, kappa=0.0)
+    _place(sim, pos)
+    force = _forces(sim)
+    x, y = np.array([1.0, 0]), np.array([0.0, 1])
+    expected = 0.6 * np.array([x, (2 * x + y) / 3, x, x, y, y])
+    assert np.allclose(force, expected, atol=1e-12)
