@@ -57,23 +57,66 @@ def test_recovers_the_camera(cli, tmp_path):
     assert bad.returncode == 2 and "need at least 4" in bad.stderr
 
 
+def _distort_video(src, dst, camera, dist):
+    """What a lens with ``dist`` shows of the rendered scene: each output pixel samples the
+    scene at its undistorted position (cv2.undistortPoints, point by point, not the tracker's
+    initUndistortRectifyMap)."""
+    cap = cv2.VideoCapture(str(src))
+    frames = []
+    while True:
+        ok, frame = cap.read()
+        if not ok:
+            break
+        frames.append(frame)
+    h, w = frames[0].shape[:2]
+    u, v = np.meshgrid(np.arange(w, dtype=np.float64), np.arange(h, dtype=np.float64))
+    scene = cv2.undistortPoints(np.stack([u.ravel(), v.ravel()], 1)[:, None], camera, dist,
+                                P=camera)[:, 0]
+    map_x = scene[:, 0].reshape(h, w).astype(np.float32)
+    map_y = scene[:, 1].reshape(h, w).astype(np.float32)
+    writer = cv2.VideoWriter(str(dst), cv2.VideoWriter_fourcc(*"MJPG"), 20.0, (w, h))
+    for frame in frames:
+        writer.write(cv2.remap(frame, map_x, map_y, cv2.INTER_LINEAR))
+    writer.release()
+
+
+def _tracer_error_m(truth, frames):
+    true_m = np.column_stack([(truth.tracers_px[:, 0] - truth.centre_px[0]),
+                              -(truth.tracers_px[:, 1] - truth.centre_px[1])])
+    true_m = true_m * truth.metres_per_px
+    worst = []
+    for frame in frames:
+        dist = np.hypot(*(true_m[:, None] - frame.tracers[None]).transpose(2, 0, 1))
+        worst.append(dist.min(axis=1).max())
+    return float(np.max(worst))
+
+
 def test_track_undistorts_with_a_calibration(cli, tmp_path):
-    truth = render(tmp_path / "v.avi", n_frames=12)
-    identity = {"camera_matrix": [[800.0, 0, 400.0], [0, 800.0, 400.0], [0, 0, 1]],
-                "dist_coeffs": [0.0] * 5, "image_width": 800, "image_height": 800}
-    (tmp_path / "camera.yaml").write_text(yaml.safe_dump(identity))
+    """A barrel-distorted video: tracked with its calibration, tracers land where the scene has
+    them (worst error 1.9 mm measured, < 0.15 d = 3 mm asserted); tracked without it, 9.2 mm off
+    near the edge (> 0.2 d asserted). An undistortion that returns the frame fails it."""
+    truth = render(tmp_path / "scene.avi", n_frames=6)
+    camera = np.array([[900.0, 0, 396.0], [0, 900.0, 405.0], [0, 0, 1]])
+    dist = np.array([-0.22, 0.05, 0.0, 0.0, 0.0])
+    _distort_video(tmp_path / "scene.avi", tmp_path / "v.avi", camera, dist)
+    lens = {"camera_matrix": camera.tolist(), "dist_coeffs": dist.tolist(),
+            "image_width": 800, "image_height": 800}
+    (tmp_path / "camera.yaml").write_text(yaml.safe_dump(lens))
     plain = dict(truth.config)
     (tmp_path / "plain.yaml").write_text(yaml.safe_dump(plain))
     (tmp_path / "calibrated.yaml").write_text(yaml.safe_dump({**plain,
                                                               "calibration": "camera.yaml"}))
+    error = {}
     for name in ("plain", "calibrated"):
         proc = cli("track", tmp_path / "v.avi", "--config", tmp_path / f"{name}.yaml", "--out",
                    tmp_path / name, "--quiet")
         assert proc.returncode == 0, proc.stderr
-    a, b = list(BagFrames(tmp_path / "plain")), list(BagFrames(tmp_path / "calibrated"))
-    assert len(a) == len(b)
-    for fa, fb in zip(a, b):
-        assert np.abs(fa.tracers - fb.tracers).max() < 1e-3
+        frames = list(BagFrames(tmp_path / name))
+        assert len(frames) == 6
+        error[name] = _tracer_error_m(truth, frames)
+    d = truth.config["tracer_diameter_m"]
+    assert error["calibrated"] < 0.15 * d, error
+    assert error["plain"] > 0.2 * d, error
     (tmp_path / "missing.yaml").write_text(yaml.safe_dump({**plain, "calibration": "nope.yaml"}))
     proc = cli("track", tmp_path / "v.avi", "--config", tmp_path / "missing.yaml", "--out",
                tmp_path / "m", "--quiet")
