@@ -89,8 +89,10 @@ def run(name: str) -> dict[str, object]:
     shutil.copy2(ROOT / "mutation" / "mutmut_config.py", work / "mutmut_config.py")
     env = {**os.environ, "PYTHONPATH": ":".join(str(work / p) for p in PACKAGES),
            "NUMBA_CACHE_DIR": str(work / ".numba-cache"), "PYTHONDONTWRITEBYTECODE": "1"}
-    runner = (f"{sys.executable} -m pytest -x -q -p no:cacheprovider -p no:xdist "
-              + " ".join(tests))
+    # mutmut 2 counts only exit status 1 as killed; pytest's 2 (a collection error: the
+    # mutant broke the import) must count too.
+    pytest = f"{sys.executable} -m pytest -x -q -p no:cacheprovider -p no:xdist " + " ".join(tests)
+    runner = f"sh -c '{pytest} || exit 1'"
     subprocess.run([sys.executable, "-m", "mutmut", "run", "--paths-to-mutate", path,
                     "--tests-dir", "tests", "--runner", runner, "--simple-output"],
                    cwd=work, env=env)
