@@ -37,6 +37,26 @@ def scipy_cluster_labels(xy: np.ndarray, link_distance: float) -> tuple[int, np.
     return connected_components(graph, directed=False)
 
 
+def periodic_cluster_sizes(cells: np.ndarray, L: int) -> np.ndarray:
+    """Reference clustering of occupied cells on an L × L torus, independent of
+    sim_node.sweeping: scipy.ndimage.label (4-connectivity), then the labels touching across
+    each pair of opposite edges merged. Returns the cluster sizes."""
+    import numpy as np
+    from scipy import ndimage
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    grid = np.zeros((L, L), bool)
+    grid[cells[:, 0], cells[:, 1]] = True
+    labels, n = ndimage.label(grid)
+    edges = np.vstack([np.column_stack([labels[0], labels[-1]]),
+                       np.column_stack([labels[:, 0], labels[:, -1]])])
+    edges = edges[(edges > 0).all(axis=1)] - 1
+    graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n, n))
+    _, merged = connected_components(graph, directed=False)
+    return np.bincount(merged, weights=np.bincount(labels[grid] - 1, minlength=n)).astype(int)
+
+
 def copy_bag(src: Path, dst: Path, *, drop: str | None = None,
              arena_json: str | None = None) -> None:
     """Copy a bag message by message, leaving out topic ``drop`` or replacing /arena's JSON."""

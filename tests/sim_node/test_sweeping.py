@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
-from scipy import ndimage
 from sim_node.sweeping import SweepHalted, count_clusters, run_sweeping, sweep_once
+from support import periodic_cluster_sizes
 
 
 def test_the_si_rule_by_hand():
@@ -31,29 +31,12 @@ def test_halts_when_no_free_site_is_left():
         sweep_once(np.array(row), L=10, w=2, vertical=True, x=5)
 
 
-def _periodic_components(cells, L):
-    grid = np.zeros((L, L), bool)
-    grid[cells[:, 0], cells[:, 1]] = True
-    labels, n = ndimage.label(grid)
-    parent = list(range(n + 1))
-
-    def find(a):
-        while parent[a] != a:
-            a = parent[a]
-        return a
-
-    for a, b in list(zip(labels[0], labels[-1])) + list(zip(labels[:, 0], labels[:, -1])):
-        if a and b and find(a) != find(b):
-            parent[find(a)] = find(b)
-    return len({find(a) for a in range(1, n + 1)})
-
-
 def test_cluster_count_matches_scipy_on_the_torus():
     rng = np.random.default_rng(0)
     for density in (0.05, 0.3, 0.55):
         sites = rng.choice(400, int(400 * density), replace=False)
         cells = np.column_stack([sites // 20, sites % 20])
-        assert count_clusters(cells, L=20) == _periodic_components(cells, 20)
+        assert count_clusters(cells, L=20) == len(periodic_cluster_sizes(cells, 20))
 
 
 def test_run_is_deterministic_and_conserves_tracers():
@@ -63,9 +46,10 @@ def test_run_is_deterministic_and_conserves_tracers():
     assert a.positions.shape == (5, 300, 2) and a.bands.shape == (200, 2)
     for cells in a.positions:
         assert len({tuple(c) for c in cells}) == 300
-    assert a.mean_cluster_size[0] == 300 / a.n_clusters[0]
-    for k, cells in enumerate(a.positions):
-        assert count_clusters(cells, L=50) == a.n_clusters[50 * k]
+    for k, cells in enumerate(a.positions):  # against scipy's labelling, not the run's own
+        sizes = periodic_cluster_sizes(cells, 50)
+        assert a.n_clusters[50 * k] == len(sizes) and sizes.sum() == 300
+        assert a.mean_cluster_size[50 * k] == pytest.approx(sizes.mean(), rel=1e-12)
 
 
 def test_mean_size_saturates():

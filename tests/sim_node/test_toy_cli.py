@@ -5,19 +5,25 @@ import numpy as np
 import pytest
 from bags.reader import BagFrames
 from scipy import ndimage
-from support import assert_one_line_error
+from support import assert_one_line_error, periodic_cluster_sizes
 
 
 def test_csv_follows_the_design(cli, tmp_path):
+    """The CSV's counts against scipy's periodic labelling of the grids in the bag written by
+    the same run (not the model's own counter)."""
     proc = cli("toy", "--L", "100", "--nt", "800", "--w", "5", "--sweeps", "40", "--seed", "0",
-               "--out", tmp_path / "toy.csv")
+               "--out", tmp_path / "toy.csv", "--bag", tmp_path / "bag", "--cell-m", "0.01")
     assert proc.returncode == 0, proc.stderr
     rows = list(csv.DictReader((tmp_path / "toy.csv").open()))
     assert list(rows[0]) == ["sweep", "mean_cluster_size", "n_clusters"]
     assert len(rows) == 41 and rows[0]["sweep"] == "0"
-    for row in rows:
-        assert float(row["mean_cluster_size"]) == pytest.approx(800 / int(row["n_clusters"]),
-                                                                rel=1e-8)
+    frames = list(BagFrames(tmp_path / "bag"))
+    assert len(frames) == len(rows)
+    for row, frame in zip(rows, frames):
+        cells = np.rint(frame.tracers / 0.01 + 49.5).astype(int)
+        sizes = periodic_cluster_sizes(cells, 100)
+        assert int(row["n_clusters"]) == len(sizes) and sizes.sum() == 800
+        assert float(row["mean_cluster_size"]) == pytest.approx(sizes.mean(), rel=1e-8)
     again = cli("toy", "--sweeps", "40", "--out", tmp_path / "toy.csv")
     assert again.returncode != 0 and "--force" in again.stderr
 
