@@ -32,8 +32,11 @@ def reprocessed(tmp_path_factory):
 
 
 def test_reference_bags_are_small():
-    for path in REFERENCE.rglob("*.mcap"):
-        assert path.stat().st_size < 2e6
+    """The README: each reference bag under 200 kB (a bag directory counted whole)."""
+    for name in KNOWN:
+        path = REFERENCE / name
+        files = [path] if path.is_file() else [p for p in path.rglob("*") if p.is_file()]
+        assert sum(f.stat().st_size for f in files) < 200e3, name
 
 
 def test_outputs_follow_the_design(reprocessed):
@@ -43,8 +46,23 @@ def test_outputs_follow_the_design(reprocessed):
         assert rows[0]["t"] == "0"
         for png in ("cluster_size_distribution", "mean_cluster_size", "mean_radius",
                     "sweep_width", "tangent_correlation", "smoluchowski"):
-            assert (target / f"{png}.png").stat().st_size > 2000
+            _assert_a_drawn_figure(target / f"{png}.png")
         assert "summary.json" in (target / "report.html").read_text()
+
+
+def _assert_a_drawn_figure(path):
+    """Decoded by OpenCV (not the library that drew it): a figure of at least 400 × 300 px with
+    axes and curves, not a blank canvas."""
+    import cv2
+    import numpy as np
+
+    image = cv2.imread(str(path))
+    assert image is not None, f"{path.name} does not decode"
+    height, width = image.shape[:2]
+    assert width >= 400 and height >= 300, (path.name, width, height)
+    ink = (image.min(axis=2) < 200).mean()
+    assert 0.002 < ink < 0.6, (path.name, ink)  # a "no tracers" panel has only its text
+    assert len(np.unique(image.reshape(-1, 3), axis=0)) > 20, path.name
 
 
 def test_glide(reprocessed):
@@ -69,7 +87,17 @@ def test_growth(reprocessed):
     assert summary["lp_kappa_m"] == pytest.approx(summary["lp_m"] / 2)
     assert summary["t_star"] == pytest.approx(known["t_star"], rel=1e-9)
     assert summary["tau_over_t_star"] == pytest.approx(1 / summary["k_eff"] / summary["t_star"])
-    assert summary["psd"]["late"]["fit"] is None or summary["psd"]["late"]["t_from_s"] > 0
+    # The P(s) windows of docs/analysis.md: start = [0, t*/2]; late = the last fifth; 15 t*
+    # null, the run (23.9 s) being shorter than 14.5 t*.
+    psd, duration = summary["psd"], 23.9
+    assert (psd["start"]["t_from_s"], psd["start"]["t_to_s"]) == pytest.approx(
+        (0.0, known["t_star"] / 2), rel=1e-9)
+    assert (psd["late"]["t_from_s"], psd["late"]["t_to_s"]) == pytest.approx(
+        (0.8 * duration, duration), rel=1e-9)
+    assert psd["15 t*"] is None
+    # At the start the clusters are mostly single: P(s) falls steeply over its four sizes.
+    assert psd["start"]["fit"]["n_sizes"] >= 4
+    assert psd["start"]["fit"]["inv_s_star"] > 0
 
 
 def test_filament_alone(reprocessed):

@@ -2,9 +2,11 @@
 reprocessed."""
 
 import csv
+import json
 
 import pytest
-from sim_node.sweep import SweepConfigError, expand, load_config
+import yaml
+from sim_node.sweep import SUMMARY_KEYS, SweepConfigError, expand, load_config
 
 CONFIG = """
 preset: paper
@@ -28,7 +30,19 @@ def test_sweep_runs_every_point(cli, tmp_path):
                                                "kappa=5.0_seed=0", "kappa=5.0_seed=1"]
     for row in rows:
         assert row["n_frames"] == "5" and float(row["steps_per_s"]) > 0
-        assert (tmp_path / "out" / row["name"] / "report" / "summary.json").is_file()
+        # Each row is its own run's summary (not a neighbour's), at its own grid point.
+        summary = json.loads((tmp_path / "out" / row["name"] / "report" /
+                              "summary.json").read_text())
+        for key in SUMMARY_KEYS:
+            assert row[key] == ("" if summary[key] is None else str(summary[key])), key
+        kappa, seed = row["name"].removeprefix("kappa=").split("_seed=")
+        assert float(row["kappa"]) == float(kappa) and int(row["seed"]) == int(seed)
+        bag = yaml.safe_load((tmp_path / "out" / row["name"] / "bag" /
+                              "metadata.yaml").read_text())
+        assert bag["rosbag2_bagfile_information"]["message_count"] > 0
+    lp = {r["name"]: float(r["lp_m"]) for r in rows}
+    assert min(lp["kappa=5.0_seed=0"], lp["kappa=5.0_seed=1"]) > \
+        max(lp["kappa=0.5_seed=0"], lp["kappa=0.5_seed=1"])  # stiffer, straighter
     again = cli("sweep", tmp_path / "sweep.yaml", "--quiet")
     assert again.returncode == 2 and "--force" in again.stderr
 
