@@ -52,13 +52,17 @@ def test_node_publishes_and_survives_a_lost_source(tmp_path):
                 signs.append(np.dot(after[0] - after[-1], motion) > 0)
         # The first frames are held until the head is known, so every frame is head first.
         assert len(signs) >= 10 and all(signs), signs
-        # The camera goes away: the node keeps running and retries, then comes back.
+        # The camera goes away: the node keeps running and retries (every 0.5 s, so about
+        # seven times in 4 s), then comes back. The loss and the recovery are logged once each.
+        mark = len(graph.log("tracker"))
         (tmp_path / "camera.avi").rename(tmp_path / "away.avi")
         graph.spin(4.0)
         assert graph.procs["tracker"].poll() is None
         before = len(got["tracers"])
         (tmp_path / "away.avi").rename(tmp_path / "camera.avi")
         assert graph.spin_until(lambda: len(got["tracers"]) > before + 5, 20)
+        away = graph.log("tracker")[mark:]
+        assert away.count("lost (") == 1 and away.count("reconnected") == 1, away
         code = graph.stop("tracker")
     text = graph.log("tracker")
     assert "arena found" in text and "reconnecting" in text and "reconnected" in text, text
