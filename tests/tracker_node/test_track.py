@@ -155,8 +155,8 @@ def test_self_touching_filament(cli, tmp_path, n_frames):
     the video: the mask is then a closed ring that hides both ends. The midline follows the
     body head first through every frame: the previous midline slid along itself by the
     measured slide of the pattern of bots and gaps, snapped sideways onto the skeleton.
-    Measured: within 0.14 width for every frame of both videos (0.7 and 2.2 widths at the
-    end before the hidden ends were predicted)."""
+    Measured: the worst frame's mean error 0.148 width (40 frames) and 0.177 width (60 frames);
+    asserted ≤ 0.20. Before the hidden ends were predicted: 0.7 and 2.2 widths at the end."""
     truth = render(tmp_path / "curl.avi", n_frames=n_frames, curl=True, n_bots=10)
     config = {**truth.config, "n_beads": 10}
     (tmp_path / "curl.yaml").write_text(yaml.safe_dump(config))
@@ -171,4 +171,4 @@ def test_self_touching_filament(cli, tmp_path, n_frames):
         true = _truth_m(truth, truth.beads_px[k])
         errors.append(np.hypot(*(frame.beads - true).T).mean() / 0.045)
         assert np.hypot(*(frame.beads[0] - true[0])) < np.hypot(*(frame.beads[0] - true[-1]))
-    assert max(errors) <= 0.25, np.round(errors, 2)
+    assert max(errors) <= 0.20, np.round(errors, 2)
