@@ -6,7 +6,9 @@ angle_style harmonic K = κ/2 at 180°, special_bonds lj 0 1 1, walls as uninteg
 share dt = 1e-4 and a 0.3 σ bin neighbour skin rebuilt on displacement (`check yes`). LAMMPS
 uses fix brownian, with `rng none` for the athermal tracers. Its build has no fix propel/bond,
 so fix propel/self (velocity mode) stands in as a per-bead active force of the same cost. Sizes
-are N = 37 with N_t = 600, 2 000 and 6 000, the arena scaled to keep the tracer area fraction.
+are N = 37 with N_t = 600, 2 000 and 6 000, the arena scaled to keep the tracer area fraction,
+all from fresh (uniform) states, and N_t = 600 from a developed one (the plateau at 20 000 τ̃,
+tracers packed in clusters against the wall), since a whole run is not a fresh state.
 Target: at least 2× LAMMPS at every size. Each engine runs three times, alternating, and its
 best rate counts: the machines are shared and single runs vary by ±30 %.
 
@@ -20,6 +22,7 @@ import argparse
 import ctypes
 import glob
 import os
+import subprocess
 import sys
 import tempfile
 import time
@@ -31,6 +34,8 @@ from sim_node.presets import PAPER_GRID
 from sim_node.run import Simulation
 
 SIZES = (600, 2000, 6000)
+PLATEAU = Path(__file__).resolve().parents[1] / "tests" / "sim_node" / "data" / \
+    "steady_paper_20000.npz"
 
 
 def params_for(n_tracers: int) -> SimParams:
@@ -135,7 +140,11 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--paper-length", action="store_true",
                         help="also time a full 25 M-step paper run (about 2.5 min)")
+    parser.add_argument("--rate-only", type=int, metavar="STEPS", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
+    if args.rate_only:  # one worker of the two-core measurement below
+        print(time_ours(Simulation(params_for(600)), args.rate_only))
+        return 0
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     lammps = load_lammps()
     if lammps is None:
@@ -158,6 +167,27 @@ def main(argv: list[str] | None = None) -> int:
                   f"filament-lab {ours:9.0f} steps/s, LAMMPS "
                   f"{theirs if theirs else float('nan'):9.0f} steps/s, ratio {ratio} "
                   "(target >= 2x)")
+        # A developed state (the plateau at 20 000 τ̃, clusters against the wall; the
+        # committed test checkpoint), both engines from the same positions.
+        ours, theirs = 0.0, 0.0
+        for _ in range(REPEATS):
+            if lammps:
+                theirs = max(theirs, time_lammps(lammps, Simulation.resume(PLATEAU), 30_000,
+                                                 Path(tmp)))
+            ours = max(ours, time_ours(Simulation.resume(PLATEAU), 300_000))
+        rates["plateau"] = ours
+        ratio = f"{ours / theirs:5.2f}x" if theirs else "  n/a"
+        print(f"N_t =   600 on the plateau (20 000 τ̃): filament-lab {ours:9.0f} steps/s, LAMMPS "
+              f"{theirs if theirs else float('nan'):9.0f} steps/s, ratio {ratio}")
+    # Two runs at once, one per core (as `filament-lab sweep` runs them): each one's rate
+    # against one run alone, measured, not assumed.
+    workers = [subprocess.Popen([sys.executable, __file__, "--rate-only", "300000"],
+                                stdout=subprocess.PIPE, text=True) for _ in range(2)]
+    pair = [float(w.communicate()[0]) for w in workers]
+    alone = time_ours(Simulation(params_for(600)), 300_000)
+    both = sum(pair) / alone
+    print(f"two runs at once: {pair[0]:.0f} and {pair[1]:.0f} steps/s against {alone:.0f} alone: "
+          f"the two cores give {both:.2f}x one core")
     if args.paper_length:
         sim = Simulation(params_for(600))
         start = time.perf_counter()
@@ -174,11 +204,12 @@ def main(argv: list[str] | None = None) -> int:
             sim = Simulation(SimParams(n_beads=n, n_tracers=nt, seed=1))
             grid_s += 25e6 / time_ours(sim, 50_000) * len(PAPER_GRID["kappa"]) * 5
     print(f"the paper's sweep (1 000 runs of 25 M steps) from its 20 sizes' fresh-state rates: "
-          f"{grid_s / 3600:.1f} h on one core, {grid_s / 7200:.1f} h on both (one run per core)")
-    if "paper" in rates:
-        slow = rates[600] / rates["paper"]
-        print(f"a whole paper-length run averages {slow:.2f}x the fresh time per step: allow "
-              f"{slow * grid_s / 3600:.1f} h and {slow * grid_s / 7200:.1f} h")
+          f"{grid_s / 3600:.1f} h on one core, {grid_s / 3600 / both:.1f} h on both (one run "
+          f"per core, at the measured {both:.2f}x)")
+    slow = rates[600] / rates["paper"] if "paper" in rates else rates[600] / rates["plateau"]
+    what = "a whole paper-length run" if "paper" in rates else "the plateau state"
+    print(f"{what} averages {slow:.2f}x the fresh time per step: allow "
+          f"{slow * grid_s / 3600:.1f} h and {slow * grid_s / 3600 / both:.1f} h")
     return 0
 
 

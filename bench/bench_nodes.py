@@ -90,13 +90,15 @@ def main() -> int:
         depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
         reliability=ReliabilityPolicy.RELIABLE))
     back: list[float] = []
-    relayed: list[float] = []
+    relayed: dict[int, float] = {}
     node.create_subscription(Float64, "/analysis/mean_cluster_size",
                              lambda _m: back.append(time.perf_counter()), reliable)
     summaries: list[str] = []
     node.create_subscription(String, "/analysis/summary", lambda m: summaries.append(m.data), 10)
-    node.create_subscription(PoseArray, "/relay",
-                             lambda _d: relayed.append(time.perf_counter()), reliable, raw=True)
+    node.create_subscription(  # paired by the header stamp inside the relayed bytes
+        PoseArray, "/relay",
+        lambda d: relayed.setdefault(cdr.pose_array_xy(d)[0], time.perf_counter()), reliable,
+        raw=True)
 
     def spin_for(seconds: float) -> None:
         end = time.perf_counter() + seconds
@@ -113,6 +115,8 @@ def main() -> int:
     spin_for(1.0)
     stamp = [0]
 
+    sent: dict[int, float] = {}
+
     def publish(k: int) -> float:
         beads, tracers = pool[k % len(pool)]
         stamp[0] += 10_000_000
@@ -120,9 +124,10 @@ def main() -> int:
         data = cdr.serialize_pose_array(stamp[0], tracers)
         t = time.perf_counter()
         pub_tracers.publish(data)
+        sent[stamp[0]] = t
         return t
 
-    def burst(n: int, hz: float) -> list[float]:
+    def burst(n: int, hz: float) -> tuple[list[float], int]:
         start = len(back)
         times, t0 = [], time.perf_counter()
         for k in range(n):
@@ -136,10 +141,15 @@ def main() -> int:
     try:
         times, start = burst(args.latency_frames, args.latency_hz)
         got = back[start:]
-        lat = (np.array(got[: len(times)]) - np.array(times[: len(got)])) * 1e3
-        base = (np.array(relayed[: len(times)]) - np.array(times[: len(relayed)])) * 1e3
+        # /analysis/mean_cluster_size carries no stamp: its results pair with the frames by
+        # order, which is only right when none was lost. The relay's pair by stamp.
+        if len(got) != len(times):
+            print(f"the latency run lost {len(times) - len(got)} of {len(times)} results: "
+                  "results cannot be paired with their frames; no latency reported")
+            return 1
         warm = 50
-        lat, base = lat[warm:], base[warm:]
+        lat = (np.array(got) - np.array(times))[warm:] * 1e3
+        base = np.array([relayed[k] - t for k, t in sent.items() if k in relayed])[warm:] * 1e3
         print(f"latency over {len(lat)} frames at {args.latency_hz:g} Hz "
               f"({len(got)}/{len(times)} results back):")
         print(f"  analysis_node  median {np.median(lat):6.2f} ms   "

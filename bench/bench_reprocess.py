@@ -60,6 +60,27 @@ def baseline(path: Path) -> float:
     return frames / (time.perf_counter() - start)
 
 
+def profile(bag: Path, out: Path, top: int = 8) -> list[tuple[str, float]]:
+    """Own time per frame (µs) of the costliest functions of one reprocess, by module."""
+    import cProfile
+    import pstats
+
+    profiler = cProfile.Profile()
+    profiler.enable()
+    reprocess(bag, out, progress=False, report=False)
+    profiler.disable()
+    stats = pstats.Stats(profiler).stats  # type: ignore[attr-defined]
+    by_place: dict[str, float] = {}
+    for (filename, _, name), (_, _, own, _, _) in stats.items():
+        parts = Path(filename).parts
+        module = "/".join(parts[-2:]) if len(parts) > 1 else filename
+        key = f"{module}:{name}"
+        by_place[key] = by_place.get(key, 0.0) + own
+    frames = FRAMES // 5
+    ranked = sorted(by_place.items(), key=lambda kv: -kv[1])[:top]
+    return [(where, 1e6 * own / frames) for where, own in ranked]
+
+
 def peak_rss_mb(bag: Path, out: Path) -> float:
     """Peak resident memory of `filament-lab reprocess` on ``bag`` in a fresh process (MB)."""
     cli = Path(sys.executable).with_name("filament-lab")
@@ -88,15 +109,20 @@ def main() -> int:
         reprocess(bag, work / "out_report", progress=False, report=True)
         with_report = FRAMES / (time.perf_counter() - start)
         base = baseline(bag)
+        breakdown = profile(short, work / "profiled")
     finally:
         shutil.rmtree(work, ignore_errors=True)
     print(f"bag: {size:.0f} MB")
     print(f"filament-lab reprocess (no figures): {ours:8.0f} frames/s")
     print(f"filament-lab reprocess (with report): {with_report:8.0f} frames/s")
     print(f"rosbags + scipy baseline:            {base:8.0f} frames/s")
-    print(f"ratio: {ours / base:.1f}x (target >= 5000 frames/s, about 16x)")
+    print(f"ratio: {ours / base:.1f}x (target >= 5000 frames/s)")
     print(f"peak memory: {rss_short:.0f} MB for {FRAMES // 5} frames, {rss_long:.0f} MB for "
           f"{FRAMES} frames (streaming: flat in bag length)")
+    print(f"where the time goes ({FRAMES // 5} frames under cProfile, which slows Python calls; "
+          "own time per frame):")
+    for where, us in breakdown:
+        print(f"  {us:6.1f} µs  {where}")
     return 0
 
 

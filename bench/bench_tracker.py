@@ -4,7 +4,9 @@ The video comes from the synthetic renderer of the tests (tests/render_arena.py)
 with 39 tracers (some touching) and a filament of 8 bots, MJPG-compressed. filament-lab's
 FrameTracker (segmentation, tracer splitting, midline) is timed from decoding to detections;
 trackpy's ``locate`` (bench/requirements.txt) finds the tracers alone on the same decoded,
-grey frames for comparison. OpenCV is held to one thread. Target: at least 60 frames/s at
+grey frames for comparison. Both are timed warm (the first frame, which compiles trackpy's numba
+code, outside the timer), on the same first 40 frames, best of two passes; filament-lab is also
+timed over all 120 frames. OpenCV is held to one thread. Target: at least 60 frames/s at
 1000×1000.
 """
 
@@ -14,9 +16,11 @@ import sys
 import tempfile
 import time
 import warnings
+from collections.abc import Callable
 from pathlib import Path
 
 import cv2
+import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from render_arena import render  # noqa: E402
@@ -24,38 +28,45 @@ from tracker_node.arena import find_arena  # noqa: E402
 from tracker_node.config import TrackConfig  # noqa: E402
 from tracker_node.video import FrameTracker  # noqa: E402
 
-FRAMES = 120
+FRAMES, COMPARED = 120, 40
 
 
-def ours(video: Path, config: TrackConfig) -> float:
+def _rate(video: Path, per_frame: Callable[[np.ndarray], object], limit: int) -> float:
+    """Frames/s of decoding + ``per_frame`` over the first ``limit`` frames after the first,
+    which warms up (JIT compilation, caches) outside the timer."""
     capture = cv2.VideoCapture(str(video))
     ok, frame = capture.read()
-    tracker = FrameTracker(config, find_arena(frame, config.arena_diameter_m), frame.shape[:2])
+    per_frame(frame)
     start, count = time.perf_counter(), 0
-    while ok:
-        tracker.detect(frame)
+    ok, frame = capture.read()
+    while ok and count < limit:
+        per_frame(frame)
         count += 1
         ok, frame = capture.read()
     return count / (time.perf_counter() - start)
 
 
-def trackpy_rate(video: Path, diameter_px: int) -> float | None:
+def ours(video: Path, config: TrackConfig, limit: int) -> float:
+    capture = cv2.VideoCapture(str(video))
+    ok, frame = capture.read()
+    tracker = FrameTracker(config, find_arena(frame, config.arena_diameter_m), frame.shape[:2])
+    return _rate(video, tracker.detect, limit)
+
+
+def trackpy_rate(video: Path, diameter_px: int, limit: int) -> float | None:
     try:
         import trackpy
     except ImportError:
         return None
     trackpy.quiet()
-    capture = cv2.VideoCapture(str(video))
-    start, count = time.perf_counter(), 0
-    ok, frame = capture.read()
-    while ok and count < 30:
+
+    def locate(frame: np.ndarray) -> None:
         gray = 255 - cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY)  # dark tracers as bright features
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             trackpy.locate(gray, diameter_px | 1, minmass=2000)
-        count += 1
-        ok, frame = capture.read()
-    return count / (time.perf_counter() - start)
+
+    return _rate(video, locate, limit)
 
 
 def main() -> int:
@@ -65,11 +76,15 @@ def main() -> int:
             video = Path(tmp) / f"{size[0]}x{size[1]}.avi"
             truth = render(video, n_frames=FRAMES, size=size)
             config = TrackConfig.from_dict(truth.config)
-            rate = max(ours(video, config) for _ in range(2))
+            rate = max(ours(video, config, FRAMES) for _ in range(2))
             d_px = int(round(0.020 / truth.metres_per_px))
-            theirs = trackpy_rate(video, d_px)
-            other = (f"trackpy.locate (tracers only) {theirs:6.1f} frames/s, ratio "
-                     f"{rate / theirs:4.1f}x" if theirs else "trackpy not installed")
+            pair = [(ours(video, config, COMPARED), trackpy_rate(video, d_px, COMPARED))
+                    for _ in range(2)]
+            mine, theirs = max(p[0] for p in pair), max(p[1] or 0.0 for p in pair)
+            other = (f"on the first {COMPARED} frames, both warm, best of two: "
+                     f"filament-lab {mine:6.1f}, trackpy.locate (tracers only) {theirs:6.1f} "
+                     f"frames/s, ratio {mine / theirs:4.1f}x" if theirs else
+                     "trackpy not installed")
             print(f"{size[0]}x{size[1]}: filament-lab {rate:6.1f} frames/s (decoding "
                   f"included); {other}" + ("  (target >= 60)" if size == (1000, 1000) else ""))
     return 0

@@ -89,10 +89,9 @@ def run(name: str) -> dict[str, object]:
     shutil.copy2(ROOT / "mutation" / "mutmut_config.py", work / "mutmut_config.py")
     env = {**os.environ, "PYTHONPATH": ":".join(str(work / p) for p in PACKAGES),
            "NUMBA_CACHE_DIR": str(work / ".numba-cache"), "PYTHONDONTWRITEBYTECODE": "1"}
-    # mutmut 2 counts only exit status 1 as killed; pytest's 2 (a collection error: the
-    # mutant broke the import) must count too.
-    pytest = f"{sys.executable} -m pytest -x -q -p no:cacheprovider -p no:xdist " + " ".join(tests)
-    runner = f"sh -c '{pytest} || exit 1'"
+    shutil.copy2(ROOT / "mutation" / "pytest_killed_is_1.py", work / "pytest_killed_is_1.py")
+    runner = (f"{sys.executable} pytest_killed_is_1.py -x -q -p no:cacheprovider -p no:xdist "
+              + " ".join(tests))
     subprocess.run([sys.executable, "-m", "mutmut", "run", "--paths-to-mutate", path,
                     "--tests-dir", "tests", "--runner", runner, "--simple-output"],
                    cwd=work, env=env)

@@ -53,8 +53,9 @@ def serialize_pose_array(
 
     The inverse of :func:`pose_array_xy`; tests/bags/test_cdr.py checks the bytes equal
     rosbags' (:func:`serialize_pose_array_rosbags`) for every message of the reference bags.
-    rosbags builds one object per pose (about 2 ms for 600 poses); this takes a few µs, which is
-    what lets the simulator and the tracker publish at hundreds of frames per second.
+    rosbags builds one object per pose (1.2 ms for 600 poses); this takes about 20 µs
+    (bench/bench_cdr.py), which is what lets the simulator and the tracker publish at hundreds
+    of frames per second.
 
     Args:
         stamp_ns: Header stamp (ns).

@@ -54,4 +54,5 @@ def test_opencv_transform_agrees_with_scipy():
     rng = np.random.default_rng(2)
     mask = ndimage.binary_dilation(rng.uniform(size=(120, 150)) > 0.97, iterations=6)
     expected = 2 * (ndimage.distance_transform_edt(np.pad(mask, 1)).max() - 0.25) * 0.01
-    assert inscribed_diameter(mask, 0.01) == pytest.approx(expected, abs=1e-6)
+    # abs 1e-7 m = 5e-6 px: OpenCV's float32 transform (bench_footprint.py: ≤ 1.6e-6 px apart)
+    assert inscribed_diameter(mask, 0.01) == pytest.approx(expected, abs=1e-7)
