@@ -24,17 +24,23 @@ ROOT = Path(__file__).resolve().parents[1]
 RUNS = ROOT / "runs" / "mutation"
 PACKAGES = ("analysis", "bags", "sim_node", "tracker_node")
 
-#: name: (file, tests, functions to mutate or None for the whole file)
-MODULES: dict[str, tuple[str, list[str], tuple[str, ...] | None]] = {
-    "cdr": ("bags/bags/cdr.py", ["tests/bags/test_cdr.py"], None),
-    "clusters": ("analysis/analysis/clusters.py", ["tests/analysis/test_clusters.py"], None),
-    "growth": ("analysis/analysis/growth.py", ["tests/analysis/test_growth.py"], None),
+#: name: (file, tests, functions to mutate or None for the whole file, numba JIT on).
+#: With the JIT off (NUMBA_DISABLE_JIT=1) the kernels run as the Python they are written in,
+#: which is fast enough for these tests and saves a compilation per mutant; footprint's and
+#: sweeping's tests need the compiled kernels.
+MODULES: dict[str, tuple[str, list[str], tuple[str, ...] | None, bool]] = {
+    "cdr": ("bags/bags/cdr.py", ["tests/bags/test_cdr.py"], None, False),
+    "clusters": ("analysis/analysis/clusters.py", ["tests/analysis/test_clusters.py"], None,
+                 False),
+    "growth": ("analysis/analysis/growth.py", ["tests/analysis/test_growth.py"], None, False),
     "conformation": ("analysis/analysis/conformation.py",
-                     ["tests/analysis/test_conformation.py"], None),
-    "footprint": ("analysis/analysis/footprint.py", ["tests/analysis/test_footprint.py"], None),
-    "sweeping": ("sim_node/sim_node/sweeping.py", ["tests/sim_node/test_sweeping.py"], None),
+                     ["tests/analysis/test_conformation.py"], None, False),
+    "footprint": ("analysis/analysis/footprint.py", ["tests/analysis/test_footprint.py"], None,
+                  True),
+    "sweeping": ("sim_node/sim_node/sweeping.py", ["tests/sim_node/test_sweeping.py"], None,
+                 True),
     "engine_forces": ("sim_node/sim_node/engine.py", ["tests/sim_node/test_forces.py"],
-                      ("_wca", "_rows", "compute_forces", "total_energy")),
+                      ("_wca", "_rows", "compute_forces", "total_energy"), False),
 }
 
 
@@ -80,7 +86,7 @@ def _survivors(work: Path, env: dict[str, str]) -> list[str]:
 
 
 def run(name: str) -> dict[str, object]:
-    path, tests, functions = MODULES[name]
+    path, tests, functions, jit = MODULES[name]
     work = RUNS / name
     work.mkdir(parents=True, exist_ok=True)
     _copy_tree(work)
@@ -88,7 +94,8 @@ def run(name: str) -> dict[str, object]:
     (work / "scope.json").write_text(json.dumps(scope))
     shutil.copy2(ROOT / "mutation" / "mutmut_config.py", work / "mutmut_config.py")
     env = {**os.environ, "PYTHONPATH": ":".join(str(work / p) for p in PACKAGES),
-           "NUMBA_CACHE_DIR": str(work / ".numba-cache"), "PYTHONDONTWRITEBYTECODE": "1"}
+           "NUMBA_CACHE_DIR": str(work / ".numba-cache"), "PYTHONDONTWRITEBYTECODE": "1",
+           "NUMBA_DISABLE_JIT": "0" if jit else "1"}
     shutil.copy2(ROOT / "mutation" / "pytest_killed_is_1.py", work / "pytest_killed_is_1.py")
     runner = (f"{sys.executable} pytest_killed_is_1.py -x -q -p no:cacheprovider -p no:xdist "
               + " ".join(tests))
@@ -99,7 +106,7 @@ def run(name: str) -> dict[str, object]:
     killed = counts.get("ok_killed", 0)
     survived = counts.get("bad_survived", 0)
     timeout = counts.get("bad_timeout", 0) + counts.get("ok_suspicious", 0)
-    result = {"file": path, "tests": tests, "functions": list(functions or []),
+    result = {"file": path, "tests": tests, "functions": list(functions or []), "jit": jit,
               "killed": killed, "survived": survived, "timeout_or_suspicious": timeout,
               "untested": counts.get("untested", 0), "skipped": counts.get("skipped", 0),
               "survivors": _survivors(work, env)}
