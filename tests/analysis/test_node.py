@@ -179,6 +179,48 @@ def test_time_going_backwards_starts_a_new_analysis(tmp_path):
     assert graph.log("analysis").count("time went backwards") == 1
 
 
+def test_a_new_arena_starts_a_new_analysis(tmp_path):
+    """The same /arena again changes nothing; a different one (a new experiment: tracers of
+    twice the diameter) starts the analysis over with its own link distance: two tracers
+    0.035 m apart are two clusters at d = 0.02 m (link 0.024 m), one at d = 0.04 m."""
+    from std_msgs.msg import Float64, String
+
+    summaries, sizes = [], []
+    with Graph(tmp_path) as graph:
+        node, chain, tracers, arena = _source(graph)
+        node.create_subscription(String, "/analysis/summary",
+                                 lambda m: summaries.append(json.loads(m.data)), 10)
+        node.create_subscription(Float64, "/analysis/n_clusters",
+                                 lambda m: sizes.append(m.data), RELIABLE)
+        arena.publish(String(data=ARENA.to_json()))
+        graph.start("analysis", "analysis_node", reliable=True, refresh_period_s=0.2)
+        assert graph.spin_until(lambda: chain.get_subscription_count() > 0, 30)
+        graph.spin(0.5)
+        spread = np.array([[0.0, 0.0], [0.035, 0.0], [0.3, 0.3], [-0.3, 0.1]])
+
+        def send(first, n):
+            for k in range(first, first + n):
+                t = 10**9 + k * 10**8
+                chain.publish(cdr.serialize_pose_array(t, BEADS + [0.01 * k, 0.0]))
+                tracers.publish(cdr.serialize_pose_array(t, spread))
+                graph.spin(0.03)
+            graph.spin(0.6)
+
+        send(0, 6)
+        arena.publish(String(data=ARENA.to_json()))  # the same again: nothing changes
+        send(6, 4)
+        before = summaries[-1]["n_frames"]
+        bigger = Arena(**{**ARENA.to_dict(), "tracer_diameter_m": 0.04})
+        arena.publish(String(data=bigger.to_json()))
+        graph.spin(0.5)
+        send(10, 5)
+        graph.stop("analysis")
+    assert before == 10
+    assert summaries[-1]["n_frames"] == 5
+    assert sizes[:10] == [4.0] * 10 and sizes[-5:] == [3.0] * 5
+    assert graph.log("analysis").count("a new /arena: starting a new analysis") == 1
+
+
 def test_results_are_held_until_a_recorder_subscribes(tmp_path):
     """With wait_for_subscribers, frames that arrive before anyone listens to the results are
     analysed once someone does, none lost (the launch files' recorder)."""
