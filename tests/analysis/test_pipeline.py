@@ -67,7 +67,7 @@ def _smoluchowski_frames(n_tot, tau_s, t0_s, times_s, d=1.0):
     from analysis.growth import smoluchowski
 
     frames = []
-    for k, t in enumerate(times_s):
+    for t in times_s:
         rows = []
         for n in range(1, 5):
             rows += [n] * int(round(smoluchowski(t, n, n_tot, tau_s, t0_s)))

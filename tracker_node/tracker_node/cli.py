@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 
@@ -17,7 +18,7 @@ def register_track(subparsers: argparse._SubParsersAction) -> None:
             "Required configuration keys: system, arena_diameter_m, tracer_diameter_m, "
             "bead_diameter_m (m), n_beads, chain_hsv and tracer_hsv (OpenCV HSV bounds, "
             "e.g. [[90, 80, 40], [130, 255, 255]]). Optional: tracer_shape (disc or square), "
-            "wall_margin (fraction of the radius, default 0.03), gap_close (fraction of the "
+            "wall_margin (fraction of the radius, default 0.005), gap_close (fraction of the "
             "filament width, default 0.6), fps, contour_length_m."
         ),
     )
@@ -39,6 +40,8 @@ def _track(args: argparse.Namespace) -> int:
     if not args.video.is_file():
         raise BagError(f"{args.video}: no such video file")
     report = track(args.video, config, args.out, force=args.force, progress=not args.quiet)
+    if report["footprint_note"]:
+        print(f"warning: {report['footprint_note']}", file=sys.stderr)
     if not args.quiet:
         print(f"{report['written']} of {report['frames']} frames tracked "
               f"({report['metres_per_px'] * 1e3:.3f} mm/px) -> {args.out}")

@@ -33,6 +33,7 @@ class TrackConfig:
         tracer_hsv: The same for the tracers.
         tracer_shape: ``disc`` or ``square`` (the footprint seen from above).
         wall_margin: Fraction of the radius masked inside the wall (the wall itself is dark).
+            Keep it below (tracer radius / arena radius), or tracers against the wall are lost.
         gap_close: Gaps up to this fraction of the filament width are closed (between bots).
         fps: Frame rate if the video does not carry one.
         blur_px: Gaussian blur before thresholding (pixels, 0 = none) for noisy cameras.
@@ -49,7 +50,7 @@ class TrackConfig:
     chain_hsv: tuple
     tracer_hsv: tuple
     tracer_shape: str = "disc"
-    wall_margin: float = 0.03
+    wall_margin: float = 0.005
     gap_close: float = 0.6
     fps: float = 0.0
     blur_px: int = 0

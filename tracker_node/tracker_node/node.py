@@ -74,6 +74,7 @@ class TrackerNode(Node):
         self.backoff = 0.5
         self.retry_at = 0.0
         self.lost_logged = False
+        self.footprint_logged = False
         self.arena_logged = False
         self.frames = 0
         self._open()
@@ -128,6 +129,7 @@ class TrackerNode(Node):
         frame = self.undistort(frame)
         detected = (self._calibrate(frame) if self.tracker is None
                     else self.tracker.detect(frame))
+        self._note_footprint()
         if detected is None or self.tracker is None or self.hold is None:
             return  # no arena yet
         tracers_px, line_px = detected
@@ -160,7 +162,14 @@ class TrackerNode(Node):
         self.hold = HeadHold(self.config, calibration, source=self.source, fps=self.fps)
         self.get_logger().info(f"arena found: {calibration.metres_per_px * 1e3:.3f} mm/px; "
                                "/arena follows once the head is known")
-        return self.tracker.detect(frame)
+        detected = self.tracker.detect(frame)
+        self._note_footprint()
+        return detected
+
+    def _note_footprint(self) -> None:
+        if self.tracker is not None and self.tracker.footprint_note and not self.footprint_logged:
+            self.get_logger().warning(self.tracker.footprint_note)
+            self.footprint_logged = True
 
 
 def _annotated(frame: np.ndarray, tracers_px: np.ndarray, line_px: np.ndarray | None,

@@ -4,7 +4,10 @@ The HSV bounds of the configuration select the filament and the tracers (after a
 ``blur_px``, for noisy cameras); blobs far smaller than one tracer are dropped as speckle. A
 blob of touching tracers counts as round(area / one tracer's area) tracers, and k-means on its
 pixels (OpenCV) places them, so that a cluster of three touching grains is three tracers, not
-one.
+one. One tracer's area is measured from the footage (:func:`measured_tracer_area`), not taken
+from the configured size and shape: a digitised footprint covers more pixels than its nominal
+area (a 14 px disc 1.10×, a 14 px square 1.15×), and that excess, summed over a cluster of six,
+adds a tracer; a wrong shape or size in the configuration would do worse.
 """
 
 from __future__ import annotations
@@ -24,6 +27,31 @@ def hsv_mask(hsv: np.ndarray, bounds: tuple, *, inside: np.ndarray | None = None
     """uint8 mask (0/255) of pixels within the HSV ``bounds`` = (lower, upper)."""
     mask = cv2.inRange(hsv, np.array(bounds[0], np.uint8), np.array(bounds[1], np.uint8))
     return mask if inside is None else cv2.bitwise_and(mask, inside)
+
+
+def blob_areas(mask: np.ndarray) -> np.ndarray:
+    """Pixel areas of the mask's 8-connected blobs, shape (n,)."""
+    _, _, stats, _ = cv2.connectedComponentsWithStatsWithAlgorithm(mask, 8, cv2.CV_32S,
+                                                                    cv2.CCL_BBDT)
+    return stats[1:, cv2.CC_STAT_AREA].astype(np.float64)
+
+
+def measured_tracer_area(areas: np.ndarray, nominal_px: float, *, min_blobs: int = 5,
+                         min_fraction: float = 0.35) -> float | None:
+    """One tracer's footprint (px²) from the blob areas of a frame, robustly: the isolated
+    tracers are the smallest common blobs. The 20th percentile of the blobs that are not
+    speckle (at least ``min_fraction`` of the nominal area) falls among them; the median of the
+    blobs within −25 % … +50 % of it is the area. None with fewer than ``min_blobs`` blobs or
+    fewer than three singles."""
+    areas = np.asarray(areas, dtype=np.float64)
+    areas = areas[areas >= min_fraction * nominal_px]
+    if len(areas) < min_blobs:
+        return None
+    low = float(np.percentile(areas, 20))
+    singles = areas[(areas >= 0.75 * low) & (areas <= 1.5 * low)]
+    if len(singles) < 3:
+        return None
+    return float(np.median(singles))
 
 
 def tracer_centres(mask: np.ndarray, tracer_area_px: float, *,

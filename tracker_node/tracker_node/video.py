@@ -24,9 +24,11 @@ from bags.writer import BagWriter, refuse_existing
 from .arena import ArenaNotFound, Calibration, find_arena
 from .config import TrackConfig
 from .midline import midline, polyline_length, resample
-from .segment import hsv_mask, to_hsv, tracer_centres
+from .segment import blob_areas, hsv_mask, measured_tracer_area, to_hsv, tracer_centres
 
 HOLD_FRAMES = 200
+#: Frames tried for measuring one tracer's footprint, and the mismatch that is reported.
+FOOTPRINT_FRAMES, FOOTPRINT_TOLERANCE = 10, 0.15
 
 
 @dataclass
@@ -59,8 +61,14 @@ class FrameTracker:
         inside = calibration.inside_mask(shape, config.wall_margin)
         self.inside = np.ascontiguousarray(inside[self.y0 : self.y1, self.x0 : self.x1])
         self._offset = np.array([self.x0, self.y0], dtype=np.float64)
-        d_px = config.tracer_diameter_m / calibration.metres_per_px
-        self.tracer_area_px = d_px**2 if config.tracer_shape == "square" else np.pi * d_px**2 / 4
+        # A pixel is in the mask when the footprint covers enough of it: the blob of a tracer d
+        # across is about d + 1 px across (measured: a 14 px square 15 × 15 px, a disc 169 px²).
+        d_px = config.tracer_diameter_m / calibration.metres_per_px + 1.0
+        self.nominal_area_px = d_px**2 if config.tracer_shape == "square" else np.pi * d_px**2 / 4
+        self.tracer_area_px = self.nominal_area_px
+        #: One line when the measured footprint differs from the configured one by > 15 %.
+        self.footprint_note: str | None = None
+        self._footprint_tries = 0
         width_px = config.bead_diameter_m / calibration.metres_per_px
         self.close_px = max(int(round(config.gap_close * width_px)), 1)
         self._previous: np.ndarray | None = None
@@ -73,8 +81,10 @@ class FrameTracker:
         cfg = self.config
         roi = frame_bgr[self.y0 : self.y1, self.x0 : self.x1]
         hsv = to_hsv(roi, blur_px=cfg.blur_px)
-        tracers = tracer_centres(hsv_mask(hsv, cfg.tracer_hsv, inside=self.inside),
-                                 self.tracer_area_px) + self._offset
+        tracer_mask = hsv_mask(hsv, cfg.tracer_hsv, inside=self.inside)
+        if self._footprint_tries < FOOTPRINT_FRAMES:
+            self._measure_footprint(tracer_mask)
+        tracers = tracer_centres(tracer_mask, self.tracer_area_px) + self._offset
         previous = None if self._previous is None else self._previous - self._offset
         chain = hsv_mask(hsv, cfg.chain_hsv, inside=self.inside)
         advance_px = self._advance_px
@@ -104,6 +114,26 @@ class FrameTracker:
                 self._advance_px = 0.5 * self._advance_px + 0.5 * measured
             self._previous = line
         return tracers, line
+
+
+    def _measure_footprint(self, tracer_mask: np.ndarray) -> None:
+        """One tracer's area from the first frame with enough isolated tracers (up to
+        ``FOOTPRINT_FRAMES`` are tried; the configured size and shape are kept otherwise)."""
+        self._footprint_tries += 1
+        area = measured_tracer_area(blob_areas(tracer_mask), self.nominal_area_px)
+        if area is None:
+            return
+        self._footprint_tries = FOOTPRINT_FRAMES
+        self.tracer_area_px = area
+        ratio = area / self.nominal_area_px
+        if abs(ratio - 1) > FOOTPRINT_TOLERANCE:
+            hint = (" (check tracer_diameter_m and arena_diameter_m)" if not 0.5 < ratio < 2
+                    else f" (tracer_shape is {self.config.tracer_shape})")
+            self.footprint_note = (
+                f"a single tracer covers {area:.0f} px², {ratio:.2f}× the "
+                f"{self.nominal_area_px:.0f} px² expected of the configured "
+                f"{self.config.tracer_diameter_m * 1e3:.3g} mm {self.config.tracer_shape}"
+                f"{hint}; counting with the measured footprint")
 
 
 def slide_along(before: np.ndarray, after: np.ndarray, line: np.ndarray, *,
@@ -247,7 +277,8 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
     if writer is None:
         raise BagError(f"{video}: the filament was not found in any frame (check chain_hsv)")
     return {"frames": seen, "written": written, "without_filament": stale,
-            "metres_per_px": calibration.metres_per_px}
+            "metres_per_px": calibration.metres_per_px,
+            "tracer_area_px": tracker.tracer_area_px, "footprint_note": tracker.footprint_note}
 
 
 def _undistorter(config: TrackConfig, shape: tuple[int, int]):  # noqa: ANN202
