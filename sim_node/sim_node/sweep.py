@@ -110,16 +110,15 @@ def run_one(preset_name: str, overrides: dict[str, Any], duration: float, run_di
 def run_sweep(config: dict[str, Any], *, scheduler: str | None = None, force: bool = False,
               progress: bool = True) -> Path:
     """Run every point of ``config`` on Dask; returns the path of ``sweep.csv``."""
-    from bags.writer import prepare_output
+    from bags.writer import prepare_output, refuse_existing
     from distributed import Client, LocalCluster, as_completed
     from tqdm import tqdm
 
     out = Path(config["out"])
-    prepare_output(out, force=force)
-    out.mkdir(parents=True)
     runs = expand(config)
     cluster = None
-    try:
+    refuse_existing(out, force=force)  # before any worker starts
+    try:  # connected before anything is created: an unreachable scheduler leaves nothing
         if scheduler is None:
             cluster = LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1,
                                    processes=True, dashboard_address=None)
@@ -127,7 +126,16 @@ def run_sweep(config: dict[str, Any], *, scheduler: str | None = None, force: bo
         else:
             client = Client(scheduler, timeout="10s")
     except OSError as err:
-        raise FilamentLabError(f"cannot reach the Dask scheduler {scheduler}: {err}") from None
+        raise FilamentLabError(f"cannot reach the Dask scheduler {scheduler}: "
+                               f"{str(err).splitlines()[0]}") from None
+    try:
+        prepare_output(out, force=force)
+        out.mkdir(parents=True)
+    except BaseException:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+        raise
     rows = []
     try:
         futures = {client.submit(run_one, config["preset"], run["overrides"],

@@ -60,3 +60,42 @@ def test_expand_and_bad_configs(tmp_path):
         path.write_text(text)
         with pytest.raises(SweepConfigError, match=words):
             load_config(path)
+
+
+def test_sweep_on_a_separately_started_scheduler(cli, tmp_path):
+    """`--scheduler` with a real `dask scheduler` and one `dask worker` process, as on a
+    cluster: every point runs there. An unreachable scheduler is one line and creates nothing."""
+    import socket
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    dask = str(Path(sys.executable).with_name("dask"))
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    address = f"tcp://127.0.0.1:{port}"
+    procs = [subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                               "--no-dashboard"], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL)]
+    try:
+        time.sleep(2.0)
+        procs.append(subprocess.Popen([dask, "worker", address, "--nthreads", "1",
+                                       "--nworkers", "1", "--no-dashboard"],
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        config = CONFIG.format(out=tmp_path / "out").replace("replicas: 2", "replicas: 1")
+        (tmp_path / "sweep.yaml").write_text(config)
+        proc = cli("sweep", tmp_path / "sweep.yaml", "--scheduler", address, "--quiet")
+        assert proc.returncode == 0, proc.stderr
+        rows = list(csv.DictReader((tmp_path / "out" / "sweep.csv").open()))
+        assert sorted(r["name"] for r in rows) == ["kappa=0.5_seed=0", "kappa=5.0_seed=0"]
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+            p.wait(timeout=30)
+    (tmp_path / "other.yaml").write_text(CONFIG.format(out=tmp_path / "other"))
+    proc = cli("sweep", tmp_path / "other.yaml", "--scheduler", address, "--quiet")
+    assert proc.returncode != 0 and "cannot reach the Dask scheduler" in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+    assert not (tmp_path / "other").exists()
