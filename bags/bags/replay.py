@@ -177,6 +177,9 @@ class ReplayNode(Node):
             if self.warning:
                 self.get_logger().warning(self.warning)
                 self.warning = None
+            missing = sorted(set(self.wanted or ()) - set(channel_topics.values()))
+            if missing and published == 0:
+                self.get_logger().warning(f"topics not in the bag: {', '.join(missing)}")
             if self.n_published == published and self.start_offset_ns:
                 self.get_logger().warning(
                     f"start_offset {self.start_offset_ns / 1e9:g} s is past the end of the bag: "

@@ -96,3 +96,25 @@ def test_a_bad_bag_is_one_line(tmp_path):
         proc = subprocess.run([executable("replay")], env=graph.env, capture_output=True,
                               text=True, timeout=60)
         assert_one_line_error(proc, "bag")
+
+
+def test_topics_replays_only_those(tmp_path, reference):
+    """`topics`: /chain and /arena only; no /tracers goes out, every /chain does. A topic the
+    bag does not hold is named in one warning."""
+    from geometry_msgs.msg import PoseArray
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+    reliable = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+    got = {"/chain": 0, "/tracers": 0}
+    with Graph(tmp_path) as graph:
+        node = graph.listener()
+        for topic in got:
+            node.create_subscription(PoseArray, topic,
+                                     lambda _d, t=topic: got.__setitem__(t, got[t] + 1),
+                                     reliable, raw=True)
+        graph.start("replay", "replay", bag=reference / "glide", rate=20.0,
+                    topics=["/chain", "/arena", "/nothing"], wait_for_subscribers=1)
+        assert graph.wait("replay", timeout=60) == 0, graph.log("replay")
+        graph.spin(0.5)
+    assert got == {"/chain": 160, "/tracers": 0}, got
+    assert "/nothing" in graph.log("replay")

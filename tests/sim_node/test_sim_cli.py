@@ -92,3 +92,22 @@ def test_paper_grid_is_the_papers_sweep():
     assert {p.n_tracers for p in grid} == {50, 100, 250, 500, 600}
     kappas = sorted({p.kappa for p in grid})
     assert kappas[0] == 0.01 and kappas[-1] == 10.0 and len(kappas) == 10
+
+
+def test_a_guard_stops_the_run_and_keeps_the_bag(cli, tmp_path):
+    """dt = 1.26e-4 τ̃ is just past the bonds' Euler stability limit: the run blows up within
+    a few hundred steps. The guard names the step and the bead in one line, the exit status is
+    non-zero, and the bag holds every frame up to the fault, closed and readable."""
+    import re
+
+    proc = cli("sim", "--set", "dt=0.000126", "--set", "n_tracers=100", "--set",
+               "record_every=0.005", "--duration", "1", "--out", tmp_path / "bag", "--quiet")
+    assert proc.returncode == 2
+    assert_one_line_error(proc, "blown-up overlap")
+    fault = re.search(r"t = ([\d.]+) τ̃", proc.stderr)
+    assert fault, proc.stderr
+    assert (tmp_path / "bag" / "metadata.yaml").is_file()
+    frames = list(BagFrames(tmp_path / "bag"))
+    assert len(frames) >= 3
+    stamps = [f.stamp_ns for f in frames]
+    assert stamps == sorted(stamps) and stamps[-1] <= float(fault[1]) * 1e9

@@ -39,6 +39,16 @@ def test_node_publishes_and_survives_a_lost_source(tmp_path):
                                 and got["arena"], 30), {k: len(v) for k, v in got.items()}
         arena = json.loads(got["arena"][0])
         assert arena["system"] == "robot" and arena["n_tracers"] == len(truth.tracers_px)
+        assert arena["fps"] == 20.0  # the video's own rate, not the fps parameter's 30
+        # /tracker/image: the camera frame with a red ring on each tracer found and the
+        # midline in green.
+        image = got["image"][-1]
+        assert (image.height, image.width, image.encoding) == (800, 800, "bgr8")
+        pixels = np.frombuffer(bytes(image.data), np.uint8).reshape(800, 800, 3)
+        red = np.argwhere((pixels == [0, 0, 255]).all(axis=2))[:, ::-1]
+        near = np.hypot(*(truth.tracers_px[:, None] - red[None]).transpose(2, 0, 1)).min(axis=1)
+        assert (near < 6).all()  # a ring of radius 4 px around every true tracer
+        assert (pixels == [0, 255, 0]).all(axis=2).sum() > 100
         counts = {len(cdr.pose_array_xy(m)[2]) for m in got["tracers"][-10:]}
         assert counts == {len(truth.tracers_px)}
         chains = [cdr.pose_array_xy(m)[2] for m in got["chain"]]
@@ -67,6 +77,30 @@ def test_node_publishes_and_survives_a_lost_source(tmp_path):
     text = graph.log("tracker")
     assert "arena found" in text and "reconnecting" in text and "reconnected" in text, text
     assert code == 0 and "Traceback" not in text, text
+
+
+def test_annotate_false_publishes_no_image(tmp_path):
+    from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data
+    from sensor_msgs.msg import Image
+    from std_msgs.msg import String
+
+    truth = render(tmp_path / "camera.avi", n_frames=20)
+    (tmp_path / "robot.yaml").write_text(yaml.safe_dump(truth.config))
+    got = {"image": 0, "arena": 0}
+    with Graph(tmp_path) as graph:
+        listener = graph.listener()
+        listener.create_subscription(Image, "/tracker/image",
+                                     lambda _m: got.__setitem__("image", got["image"] + 1),
+                                     qos_profile_sensor_data)
+        listener.create_subscription(
+            String, "/arena", lambda _m: got.__setitem__("arena", 1),
+            QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        graph.start("tracker", "tracker_node", config=tmp_path / "robot.yaml",
+                    source=tmp_path / "camera.avi", annotate=False)
+        assert graph.spin_until(lambda: got["arena"], 30)
+        graph.spin(1.0)
+        assert graph.stop("tracker") == 0
+    assert got["image"] == 0
 
 
 def test_missing_config_is_one_line(tmp_path):
