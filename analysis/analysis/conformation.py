@@ -48,6 +48,8 @@ def fit_decay_length(s: np.ndarray, c: np.ndarray, *, guess: float) -> float | N
         r = c - np.exp(-s / np.exp(log_l))
         return float(np.dot(r, r))
 
+    if not (np.isfinite(guess) and guess > 0):
+        return None
     lo, hi = np.log(1e-3 * guess), np.log(1e3 * guess)
     found = minimize_scalar(residual, bounds=(lo, hi), method="bounded",
                             options={"xatol": 1e-10})

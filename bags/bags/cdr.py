@@ -117,8 +117,15 @@ def serialize_clock(stamp_ns: int) -> bytes:
 
 
 def deserialize(data: bytes, msgtype: str) -> Any:
-    """Deserialise any contract message through rosbags."""
-    return typestore().deserialize_cdr(data, msgtype)
+    """Deserialise any contract message through rosbags.
+
+    Raises:
+        ContractError: The payload is not a valid ``msgtype`` (truncated or corrupted).
+    """
+    try:
+        return typestore().deserialize_cdr(data, msgtype)
+    except Exception as err:  # noqa: BLE001 - rosbags raises SerdeError, struct, index errors
+        raise ContractError(f"malformed {msgtype} payload: {err}") from None
 
 
 def pose_array_xy(data: bytes | memoryview) -> tuple[int, str, np.ndarray]:

@@ -7,7 +7,9 @@ Lengths are in σ (bead diameter), times in τ̃ = σ²γ/kT, energies in kT; ``
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import json
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -72,6 +74,15 @@ class SimParams:
         Raises:
             ParameterError: A value is out of range.
         """
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if f.type in ("int", int) and not (isinstance(value, int)
+                                               and not isinstance(value, bool)):
+                raise ParameterError(f"{f.name} must be a whole number, got {value!r}")
+            if f.type in ("float", float) and not (
+                    isinstance(value, (int, float)) and not isinstance(value, bool)
+                    and math.isfinite(value)):
+                raise ParameterError(f"{f.name} must be a finite number, got {value!r}")
         positive = ("arena_diameter", "record_every", "length_unit_m", "time_unit_s", "dt",
                     "tracer_diameter", "tracer_gamma", "k_bond", "skin")
         for name in positive:
@@ -91,6 +102,16 @@ class SimParams:
                                  f"of diameter {self.arena_diameter} σ")
         if self.record_every < self.dt:
             raise ParameterError("record_every must be at least one time step dt")
+        if not isinstance(self.topology_args, dict):
+            raise ParameterError("topology_args must be a mapping")
+        # The tracers must fit: at most half the arena's area covered (random placement
+        # fails well before close packing).
+        cover = self.n_tracers * self.tracer_diameter**2 / self.arena_diameter**2
+        if cover > MAX_TRACER_COVER:
+            raise ParameterError(
+                f"{self.n_tracers} tracers of diameter {self.tracer_diameter:g} σ do not fit in "
+                f"an arena of {self.arena_diameter:g} σ (they would cover {cover:.0%} of it; at "
+                f"most {MAX_TRACER_COVER:.0%})")
         return self
 
     def with_updates(self, updates: dict[str, Any]) -> SimParams:
@@ -105,6 +126,42 @@ class SimParams:
     def to_dict(self) -> dict[str, Any]:
         """Plain dictionary (JSON-ready)."""
         return dataclasses.asdict(self)
+
+
+#: Largest N_t d² / D² (the tracers' area over the arena's, both times 4/π) that is accepted.
+MAX_TRACER_COVER = 0.5
+
+
+def coerce_updates(updates: dict[str, Any], base: SimParams, *,
+                   where: str = "") -> dict[str, Any]:
+    """Parameter values from YAML (a sweep file's ``set`` and ``grid``), typed as ``base``'s
+    fields: whole numbers (``6e2`` too) for int fields, finite numbers for float fields, text
+    for text, a mapping for ``topology_args``.
+
+    Raises:
+        ParameterError: An unknown key or a value of the wrong type, named with ``where``.
+    """
+    names = {f.name: type(getattr(base, f.name)) for f in dataclasses.fields(base)}
+    out: dict[str, Any] = {}
+    for key, value in updates.items():
+        if key not in names:
+            near = difflib.get_close_matches(str(key), list(names), n=1)
+            raise ParameterError(f"{where}unknown parameter {key!r}"
+                                 + (f"; did you mean {near[0]!r}?" if near else ""))
+        kind = names[key]
+        ok = False
+        if kind in (int, float) and isinstance(value, (int, float)) \
+                and not isinstance(value, bool) and math.isfinite(value):
+            ok = kind is float or float(value).is_integer()
+            value = kind(value)
+        elif kind is str or kind is dict:
+            ok = isinstance(value, kind)
+        if not ok:
+            what = {int: "a whole number", float: "a finite number", str: "text",
+                    dict: "a mapping"}.get(kind, kind.__name__)
+            raise ParameterError(f"{where}{key} must be {what}, got {value!r}")
+        out[key] = value
+    return out
 
 
 def parse_set(items: list[str], base: SimParams) -> dict[str, Any]:

@@ -22,6 +22,7 @@ from __future__ import annotations
 import csv
 import itertools
 import json
+import math
 import os
 from pathlib import Path
 from typing import Any
@@ -40,7 +41,9 @@ class SweepConfigError(FilamentLabError):
 
 def load_config(path: Path) -> dict[str, Any]:
     """Read and check a sweep file; returns it with defaults filled in."""
+    from .model import coerce_updates
     from .presets import preset
+    from .run import build_topology
 
     config = load_yaml(path, error=SweepConfigError, what="sweep file") or {}
     if not isinstance(config, dict):
@@ -57,21 +60,39 @@ def load_config(path: Path) -> dict[str, Any]:
     config.setdefault("report", False)
     config.setdefault("set", {})
     config.setdefault("grid", {})
-    base = preset(config["preset"])
-    names = set(base.to_dict())
+    if not isinstance(config["preset"], str):
+        raise SweepConfigError(f"{path}: preset must be a preset's name")
+    if not isinstance(config["out"], str) or not config["out"]:
+        raise SweepConfigError(f"{path}: out must be a folder name")
+    try:
+        base = preset(config["preset"])
+    except FilamentLabError as err:
+        raise SweepConfigError(f"{path}: {err}") from None
     for section in ("set", "grid"):
         if not isinstance(config[section], dict):
             raise SweepConfigError(f"{path}: {section!r} must be a mapping")
-        bad = sorted(set(config[section]) - names)
-        if bad:
-            raise SweepConfigError(f"{path}: unknown parameters in {section}: {', '.join(bad)}")
     for key, values in config["grid"].items():
         if not isinstance(values, list) or not values:
             raise SweepConfigError(f"{path}: grid {key!r} must be a non-empty list")
-    if not (isinstance(config["duration"], (int, float)) and config["duration"] > 0):
+    duration = config["duration"]
+    if not (isinstance(duration, (int, float)) and not isinstance(duration, bool)
+            and math.isfinite(duration) and duration > 0):
         raise SweepConfigError(f"{path}: duration must be a positive number of τ̃")
-    if not (isinstance(config["replicas"], int) and config["replicas"] >= 1):
+    replicas = config["replicas"]
+    if not (isinstance(replicas, int) and not isinstance(replicas, bool) and replicas >= 1):
         raise SweepConfigError(f"{path}: replicas must be a positive integer")
+    if not isinstance(config["report"], bool):
+        raise SweepConfigError(f"{path}: report must be true or false")
+    try:
+        config["set"] = coerce_updates(config["set"], base, where="set: ")
+        config["grid"] = {key: [coerce_updates({key: v}, base, where="grid: ")[key]
+                                for v in values] for key, values in config["grid"].items()}
+        # Every run is checked here, before anything is created or submitted.
+        for run in expand(config):
+            params = base.with_updates(run["overrides"]).validate()
+            build_topology(params)
+    except FilamentLabError as err:
+        raise SweepConfigError(f"{path}: {err}") from None
     return config
 
 

@@ -117,3 +117,71 @@ def test_a_series_that_has_not_begun_to_saturate_has_no_fit():
     t = np.linspace(0, 2000, 4096)
     fit = fit_growth(t, 1 + 5e-4 * t + rng.normal(0, 0.02, t.size))
     assert fit is None or not fit.saturated
+
+
+def test_late_rise_of_a_hand_series():
+    """The late-rise check by hand: a series flat at 2 until two thirds of the run, then a
+    straight line of slope 0.03 over the last third (t = 20…30 s): a rise of exactly 0.3 with
+    zero standard error; its standard error on noise equals numpy.polyfit's."""
+    from analysis.growth import _late_rise
+
+    t = np.linspace(0, 30, 31)
+    s = np.where(t < 20, 2.0, 2.0 + 0.03 * (t - 20))
+    rise, err = _late_rise(t, s)
+    assert rise == pytest.approx(0.3, rel=1e-12) and err == pytest.approx(0.0, abs=1e-12)
+    noisy = s + np.random.default_rng(0).normal(0, 0.05, t.size)
+    rise, err = _late_rise(t, noisy)
+    late = t >= 20
+    (slope, _), cov = np.polyfit(t[late], noisy[late], 1, cov="unscaled")
+    resid = noisy[late] - np.polyval((slope, _), t[late])
+    sigma2 = resid @ resid / (late.sum() - 2)
+    assert rise == pytest.approx(slope * 10, rel=1e-9)
+    assert err == pytest.approx(np.sqrt(cov[0, 0] * sigma2) * 10, rel=1e-9)
+    assert _late_rise(np.array([0.0, 1, 2, 3]), np.ones(4)) == (0.0, np.inf)  # 2 late points
+
+
+def test_the_record_and_the_defaults():
+    fit = fit_growth(T, saturating(T, 6.5, 0.08, 1.03) + NOISE)
+    record = fit.to_dict()
+    assert set(record) == {"saturated", "reason", "s_L", "s_L_err", "k_eff", "k_eff_err", "s_0",
+                           "k_T", "late_rise"}
+    assert record == {"saturated": fit.saturated, "reason": fit.reason, "s_L": fit.s_L,
+                      "s_L_err": fit.s_L_err, "k_eff": fit.k_eff, "k_eff_err": fit.k_eff_err,
+                      "s_0": fit.s_0, "k_T": fit.k_T, "late_rise": fit.late_rise}
+    assert fit.k_T == pytest.approx(fit.k_eff * 100.0)
+    assert fit(np.array([0.0]))[0] == pytest.approx(fit.s_0)
+    from analysis.growth import GrowthFit
+    plain = GrowthFit(s_L=2.0, s_L_err=0.1, k_eff=0.5, k_eff_err=0.01)  # the design's form
+    assert (plain.s_0, plain.saturated, plain.reason, plain.late_rise) == (1.0, True, None, 0.0)
+    assert plain.k_T == float("inf")
+    assert plain(np.array([0.0, np.log(2) / 0.5])) == pytest.approx([1.0, 2.0])
+    with pytest.raises(AttributeError):
+        plain.s_L = 3.0  # frozen
+
+
+def test_an_undetermined_plateau_is_not_saturated():
+    """Five relaxation times but noise ten times the rise: s_L is fitted but not determined to
+    25 %, so it is not a plateau."""
+    rng = np.random.default_rng(4)
+    t = np.linspace(0, 100, 60)
+    fit = fit_growth(t, saturating(t, 0.3, 0.05, 1.0) + rng.normal(0, 0.3, t.size))
+    assert fit is not None and not fit.saturated
+    assert "is not determined to 25%" in fit.reason
+
+
+def test_nan_entries_are_skipped():
+    s = saturating(T, 6.5, 0.08, 1.03) + NOISE
+    with_gaps = s.copy()
+    with_gaps[::7] = np.nan
+    times = T.copy()
+    times[3] = np.nan
+    keep = np.isfinite(with_gaps) & np.isfinite(times)
+    a = fit_growth(times, with_gaps)
+    b = fit_growth(T[keep], s[keep])
+    assert (a.s_L, a.k_eff, a.s_0) == pytest.approx((b.s_L, b.k_eff, b.s_0), rel=1e-12)
+
+
+def test_a_falling_or_reversed_series_has_no_fit():
+    assert fit_growth(T, 5.0 - 0.03 * T) is None  # falls: no positive rise
+    assert fit_growth(T[::-1], saturating(T, 6.5, 0.08)) is None  # time runs backwards
+    assert fit_growth(T[:4], saturating(T[:4], 6.5, 0.08)) is None  # four points

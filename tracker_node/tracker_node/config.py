@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import dataclasses
+import difflib
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -62,32 +64,86 @@ class TrackConfig:
         """Validate a decoded configuration.
 
         Raises:
-            TrackConfigError: A key is missing or a value is out of range.
+            TrackConfigError: A key is missing or unknown (named with the nearest known one), or
+                a value is of the wrong type or out of range.
         """
         if not isinstance(data, dict):
             raise TrackConfigError(f"{source}: a tracking configuration is a mapping")
+        known = [f for f in cls.__dataclass_fields__ if f != "extra"]
+        for key in data:
+            if key not in known and key not in EXTRA_KEYS:
+                near = difflib.get_close_matches(str(key), [*known, *EXTRA_KEYS], n=1)
+                hint = f"; did you mean {near[0]!r}?" if near else ""
+                raise TrackConfigError(f"{source}: unknown key {key!r}{hint} (lab notes go "
+                                       "under 'metadata')")
         missing = [k for k in REQUIRED if k not in data]
         if missing:
             raise TrackConfigError(f"{source}: missing keys {', '.join(missing)}")
         if data["system"] not in SYSTEMS:
             raise TrackConfigError(f"{source}: system must be one of {', '.join(SYSTEMS)}")
         for key in ("arena_diameter_m", "tracer_diameter_m", "bead_diameter_m"):
-            if not (isinstance(data[key], (int, float)) and data[key] > 0):
-                raise TrackConfigError(f"{source}: {key} must be a positive number")
-        if not (isinstance(data["n_beads"], int) and data["n_beads"] >= 2):
+            _number(data[key], key, source, low=0.0, low_open=True)
+        if "contour_length_m" in data:
+            _number(data["contour_length_m"], "contour_length_m", source, low=0.0, low_open=True)
+        if not (_is_int(data["n_beads"]) and data["n_beads"] >= 2):
             raise TrackConfigError(f"{source}: n_beads must be an integer >= 2")
         for key in ("chain_hsv", "tracer_hsv"):
-            bounds = data[key]
-            if not (isinstance(bounds, list) and len(bounds) == 2
-                    and all(isinstance(b, list) and len(b) == 3 for b in bounds)):
-                raise TrackConfigError(f"{source}: {key} must be [[h, s, v], [h, s, v]]")
-        known = {f for f in cls.__dataclass_fields__} - {"extra"}
+            _hsv(data[key], key, source)
+        if data.get("tracer_shape", "disc") not in ("disc", "square"):
+            raise TrackConfigError(f"{source}: tracer_shape must be disc or square")
+        if "wall_margin" in data:
+            _number(data["wall_margin"], "wall_margin", source, low=0.0, high=0.5)
+        for key in ("gap_close", "fps"):
+            if key in data:
+                _number(data[key], key, source, low=0.0)
+        if "blur_px" in data and not (_is_int(data["blur_px"]) and 0 <= data["blur_px"] <= 99):
+            raise TrackConfigError(f"{source}: blur_px must be a whole number of pixels, 0–99")
+        if not isinstance(data.get("calibration", ""), str):
+            raise TrackConfigError(f"{source}: calibration must be a file name")
+        if not isinstance(data.get("metadata", {}), dict):
+            raise TrackConfigError(f"{source}: metadata must be a mapping")
         values = {k: v for k, v in data.items() if k in known}
+        for key in ("arena_diameter_m", "tracer_diameter_m", "bead_diameter_m", "wall_margin",
+                    "gap_close", "fps"):
+            if key in values:
+                values[key] = float(values[key])
         values["chain_hsv"] = tuple(tuple(int(x) for x in b) for b in data["chain_hsv"])
         values["tracer_hsv"] = tuple(tuple(int(x) for x in b) for b in data["tracer_hsv"])
-        if values.get("tracer_shape", "disc") not in ("disc", "square"):
-            raise TrackConfigError(f"{source}: tracer_shape must be disc or square")
         return cls(**values, extra={k: v for k, v in data.items() if k not in known})
+
+
+#: Keys beyond the fields, copied into /arena: a measured contour length, and lab notes.
+EXTRA_KEYS = ("contour_length_m", "metadata")
+
+
+def _is_int(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _number(value: Any, key: str, source: str, *, low: float, high: float = math.inf,
+            low_open: bool = False) -> None:
+    ok = (isinstance(value, (int, float)) and not isinstance(value, bool)
+          and math.isfinite(value) and (value > low if low_open else value >= low)
+          and value <= high)
+    if not ok:
+        span = f"above {low:g}" if low_open else f"at least {low:g}"
+        if math.isfinite(high):
+            span += f" and at most {high:g}"
+        raise TrackConfigError(f"{source}: {key} must be a number {span}, got {value!r}")
+
+
+def _hsv(bounds: Any, key: str, source: str) -> None:
+    shape_ok = (isinstance(bounds, list) and len(bounds) == 2
+                and all(isinstance(b, list) and len(b) == 3 and all(_is_int(x) for x in b)
+                        for b in bounds))
+    if not shape_ok:
+        raise TrackConfigError(f"{source}: {key} must be [[h, s, v], [h, s, v]] (whole numbers)")
+    for bound in bounds:
+        if not (0 <= bound[0] <= 179 and 0 <= bound[1] <= 255 and 0 <= bound[2] <= 255):
+            raise TrackConfigError(f"{source}: {key}: OpenCV's HSV is h 0–179, s and v 0–255, "
+                                   f"got {bound}")
+    if any(lo > hi for lo, hi in zip(bounds[0], bounds[1])):
+        raise TrackConfigError(f"{source}: {key}: a lower bound is above its upper bound")
 
 
 def load_config(path: Path) -> TrackConfig:

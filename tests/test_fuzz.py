@@ -1,0 +1,204 @@
+"""Bad input from a generated corpus (hypothesis), not hand-picked cases: YAML files for
+`track --config` and `sweep`, `--set` values for `sim` (and sim_node, which reads the same
+parameters), node parameter values, and bag bytes cut and corrupted. The property is the
+project's rule for bad input: a clear error of the project's own type (one line from the CLI,
+exit status 2), never another exception (a traceback). Each example runs in-process.
+"""
+
+from __future__ import annotations
+
+import math
+import shutil
+from pathlib import Path
+
+import pytest
+import yaml
+from bags.errors import FilamentLabError
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from support import REFERENCE
+
+FAST = settings(max_examples=400, deadline=None,
+                suppress_health_check=[HealthCheck.function_scoped_fixture,
+                                       HealthCheck.too_slow])
+
+scalars = st.one_of(
+    st.none(), st.booleans(), st.integers(-10**12, 10**12),
+    st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=12),
+    st.just("1e400"), st.just("nan"), st.just(""), st.just("-0"))
+values = st.recursive(scalars, lambda inner: st.one_of(
+    st.lists(inner, max_size=4), st.dictionaries(st.text(max_size=8), inner, max_size=4)),
+    max_leaves=8)
+
+TRACK_KEYS = ["system", "arena_diameter_m", "tracer_diameter_m", "bead_diameter_m", "n_beads",
+              "chain_hsv", "tracer_hsv", "tracer_shape", "wall_margin", "gap_close", "blur_px",
+              "calibration", "fps", "contour_length_m", "wal_margin"]
+GOOD_TRACK = {"system": "robot", "arena_diameter_m": 1.2, "tracer_diameter_m": 0.02,
+              "bead_diameter_m": 0.045, "n_beads": 8,
+              "chain_hsv": [[95, 120, 80], [125, 255, 255]],
+              "tracer_hsv": [[0, 0, 0], [179, 255, 90]]}
+
+
+def _yaml_text(data: object) -> str:
+    try:
+        return yaml.safe_dump(data, allow_unicode=True)
+    except yaml.YAMLError:
+        return "{"
+
+
+@FAST
+@given(changes=st.dictionaries(st.sampled_from(TRACK_KEYS), values, min_size=1, max_size=4),
+       drop=st.lists(st.sampled_from(list(GOOD_TRACK)), max_size=2))
+def test_tracking_configs(tmp_path_factory, changes, drop):
+    from tracker_node.config import load_config
+
+    config = {k: v for k, v in {**GOOD_TRACK, **changes}.items() if k not in drop}
+    path = tmp_path_factory.mktemp("cfg") / "c.yaml"
+    path.write_text(_yaml_text(config))
+    try:
+        loaded = load_config(path)
+    except FilamentLabError as err:
+        assert "\n" not in str(err).strip()
+        return
+    assert loaded.arena_diameter_m > 0 and loaded.n_beads >= 1
+
+
+@FAST
+@given(text=st.one_of(st.text(max_size=200), st.binary(max_size=200).map(
+    lambda b: b.decode("latin-1"))))
+def test_any_text_as_a_tracking_config(tmp_path_factory, text):
+    from tracker_node.config import load_config
+
+    path = tmp_path_factory.mktemp("cfg") / "c.yaml"
+    path.write_text(text, encoding="utf-8", errors="surrogateescape")
+    with pytest.raises(FilamentLabError):
+        load_config(path)
+
+
+SWEEP_KEYS = ["preset", "duration", "out", "replicas", "report", "set", "grid", "extra"]
+
+
+@FAST
+@given(config=st.dictionaries(st.sampled_from(SWEEP_KEYS), values, max_size=6),
+       grid=st.dictionaries(st.sampled_from(["kappa", "n_beads", "n_tracers", "f_p", "seed",
+                                             "nope"]),
+                            st.lists(scalars, min_size=1, max_size=3), max_size=2))
+def test_sweep_files_are_checked_before_anything_runs(tmp_path_factory, config, grid):
+    """load_config + expand either accept a file whose every run is valid, or refuse it with a
+    SweepConfigError: nothing is left to fail on the workers."""
+    from sim_node.model import SimParams
+    from sim_node.sweep import expand, load_config
+
+    folder = tmp_path_factory.mktemp("sweep")
+    data = {"duration": 1, "out": str(folder / "out"), **config}
+    if grid:
+        data["grid"] = grid
+    path = folder / "s.yaml"
+    path.write_text(_yaml_text(data))
+    try:
+        runs = expand(load_config(path))
+    except FilamentLabError as err:
+        assert "\n" not in str(err).strip()
+        return
+    from sim_node.presets import preset
+    base = preset(load_config(path)["preset"])
+    for run in runs:
+        params = base.with_updates(run["overrides"])
+        assert isinstance(params, SimParams)
+    assert not (folder / "out").exists()
+
+
+SIM_KEYS = ["n_beads", "n_tracers", "kappa", "f_p", "arena_diameter", "n_reinjectors", "seed",
+            "record_every", "length_unit_m", "time_unit_s", "dt", "tracer_diameter",
+            "tracer_gamma", "k_bond", "kT", "skin", "topology", "topology_args", "kapa"]
+set_values = st.one_of(
+    st.text(max_size=10), st.integers(-10**6, 10**9).map(str),
+    st.floats(allow_nan=True, allow_infinity=True).map(repr),
+    st.sampled_from(["1e400", "nan", "-inf", "0", "-1", "2.5", "true", "[]", "{}",
+                     '{"branch": -3}', "starfish", "linear", "1_000"]))
+
+
+@FAST
+@given(items=st.lists(st.tuples(st.sampled_from(SIM_KEYS), set_values), min_size=1,
+                      max_size=3))
+def test_sim_set_values(items):
+    """`sim --set K=V` (and sim_node's parameters, parsed the same way): a bad value is a
+    FilamentLabError before the simulation is built; a good set of values validates."""
+    from sim_node.model import parse_set
+    from sim_node.presets import preset
+    from sim_node.run import build_topology
+
+    base = preset("paper")
+    try:
+        params = base.with_updates(parse_set([f"{k}={v}" for k, v in items], base)).validate()
+        build_topology(params)
+    except FilamentLabError as err:
+        assert "\n" not in str(err).strip()
+        return
+    assert params.n_beads >= 1 and params.dt > 0 and math.isfinite(params.kappa)
+
+
+@FAST
+@given(value=st.one_of(scalars, st.lists(scalars, max_size=3)))
+def test_node_parameter_validators(value):
+    """The validators every node applies to its numeric parameters: a number within range, or
+    ValueError with the parameter's name (rclpy reports it as one refusal)."""
+    from bags.rosnode import as_number, integer
+
+    for check in (lambda v: integer("count", v, minimum=0), lambda v: as_number("rate", v)):
+        try:
+            result = check(value)
+        except ValueError as err:
+            assert "count" in str(err) or "rate" in str(err)
+            continue
+        assert math.isfinite(result) and not isinstance(result, bool)
+
+
+@pytest.fixture(scope="module")
+def glide_bytes():
+    bag = REFERENCE / "glide"
+    return {p.name: p.read_bytes() for p in bag.iterdir()}
+
+
+@settings(max_examples=300, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(cut=st.floats(0, 1), flips=st.lists(st.tuples(st.floats(0, 1), st.integers(0, 255)),
+                                           max_size=6),
+       yaml_text=st.one_of(st.none(), st.text(max_size=80)))
+def test_corrupted_bags_are_one_error(tmp_path_factory, glide_bytes, cut, flips, yaml_text):
+    """The reference bag cut at any length, bytes overwritten anywhere, metadata.yaml replaced
+    by any text: reprocess finishes, or stops with a BagError/ContractError (FilamentLabError)."""
+    from analysis.reprocess import reprocess
+
+    folder = tmp_path_factory.mktemp("bag")
+    bag = folder / "glide"
+    bag.mkdir()
+    for name, data in glide_bytes.items():
+        if name.endswith(".mcap"):
+            data = bytearray(data[: max(1, int(cut * len(data)))])
+            for where, byte in flips:
+                data[min(int(where * len(data)), len(data) - 1)] = byte
+            data = bytes(data)
+        elif yaml_text is not None:
+            data = yaml_text.encode("utf-8", "surrogateescape")
+        (bag / name).write_bytes(data)
+    try:
+        reprocess(bag, folder / "out", progress=False, report=False)
+    except FilamentLabError as err:
+        assert "\n" not in str(err).strip()
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def test_the_cli_turns_these_errors_into_one_line(tmp_path, capsys):
+    """The same errors through the CLI: exit 2 and one stderr line (the dispatcher's)."""
+    from bags.cli import main
+
+    (tmp_path / "c.yaml").write_text("n_beads: [1, 2]\n")
+    assert main(["track", str(REFERENCE / "make_reference.py"), "--config",
+                 str(tmp_path / "c.yaml"), "--out", str(tmp_path / "o")]) == 2
+    assert main(["sim", "--set", "kappa=nan", "--duration", "1", "--out",
+                 str(tmp_path / "s")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 2 and all(line.startswith("filament-lab ") for line in err), err
+    assert not Path(tmp_path / "s").exists()
