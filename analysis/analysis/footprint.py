@@ -19,6 +19,10 @@ import numpy as np
 PIXELS_PER_WIDTH = 16
 
 
+#: Largest raster side (pixels): beyond it the pixel grows (16 MB of uint8 at most).
+MAX_PIXELS = 4096
+
+
 @numba.njit(cache=True)
 def _rasterise(grid: np.ndarray, beads: np.ndarray, x0: float, y0: float, pixel: float,
                radius: float, bbox: np.ndarray) -> None:
@@ -107,7 +111,10 @@ class SweepWidth:
         self.contour_length_m = float(contour_length_m)
         self.extent_m = float(extent_m)
         self.pixel_m = float(pixel_m or bead_diameter_m / PIXELS_PER_WIDTH)
-        n = int(np.ceil(2 * (self.extent_m + self.bead_diameter_m) / self.pixel_m)) + 2
+        span = 2 * (self.extent_m + self.bead_diameter_m)
+        if not span / self.pixel_m <= MAX_PIXELS:  # an arena of thousands of widths: coarser
+            self.pixel_m = span / MAX_PIXELS
+        n = int(np.ceil(span / self.pixel_m)) + 2
         self._origin = -(self.extent_m + self.bead_diameter_m) - self.pixel_m
         self._grid = np.zeros((n, n), dtype=np.uint8)
         self._bbox = np.array([n, -1, n, -1], dtype=np.int64)

@@ -106,12 +106,12 @@ class SimParams:
             raise ParameterError("topology_args must be a mapping")
         # The tracers must fit: at most half the arena's area covered (random placement
         # fails well before close packing).
-        cover = self.n_tracers * self.tracer_diameter**2 / self.arena_diameter**2
-        if cover > MAX_TRACER_COVER:
+        ratio = self.tracer_diameter / self.arena_diameter
+        if self.n_tracers and ratio > math.sqrt(MAX_TRACER_COVER / self.n_tracers):
             raise ParameterError(
                 f"{self.n_tracers} tracers of diameter {self.tracer_diameter:g} σ do not fit in "
-                f"an arena of {self.arena_diameter:g} σ (they would cover {cover:.0%} of it; at "
-                f"most {MAX_TRACER_COVER:.0%})")
+                f"an arena of {self.arena_diameter:g} σ (at most "
+                f"{int(MAX_TRACER_COVER / ratio**2) if ratio < 1 else 0} fit)")
         return self
 
     def with_updates(self, updates: dict[str, Any]) -> SimParams:

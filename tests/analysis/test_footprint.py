@@ -56,3 +56,11 @@ def test_opencv_transform_agrees_with_scipy():
     expected = 2 * (ndimage.distance_transform_edt(np.pad(mask, 1)).max() - 0.25) * 0.01
     # abs 1e-7 m = 5e-6 px: OpenCV's float32 transform (bench_footprint.py: ≤ 1.6e-6 px apart)
     assert inscribed_diameter(mask, 0.01) == pytest.approx(expected, abs=1e-7)
+
+
+def test_the_raster_is_bounded_for_a_huge_arena():
+    """An arena of 10⁵ filament widths (a corrupted or mistyped /arena) would need a raster of
+    1.6 M × 1.6 M pixels: the pixel grows instead, so memory stays within 16 MB."""
+    sw = SweepWidth(0.01, 0.1, 1000.0)
+    assert max(sw.footprint().shape) <= 4098
+    assert sw.pixel_m == pytest.approx(2 * 1000.01 / 4096)

@@ -151,8 +151,13 @@ def load_config(path: Path) -> TrackConfig:
     data = load_yaml(path, error=TrackConfigError, what="configuration file")
     config = TrackConfig.from_dict(data, source=str(path))
     if config.calibration:
-        resolved = (path.parent / config.calibration).resolve()
-        if not resolved.is_file():
-            raise TrackConfigError(f"{path}: calibration file {resolved} does not exist")
+        try:
+            resolved = (path.parent / config.calibration).resolve()
+            exists = resolved.is_file()
+        except (OSError, ValueError):  # a NUL byte, a name too long
+            exists = False
+        if not exists:
+            raise TrackConfigError(f"{path}: calibration file {config.calibration!r} does not "
+                                   "exist")
         config = dataclasses.replace(config, calibration=str(resolved))
     return config
