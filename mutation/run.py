@@ -114,7 +114,40 @@ def run(name: str) -> dict[str, object]:
     return result
 
 
+def _equivalent() -> dict[str, list[dict[str, str]]]:
+    """mutation/equivalent.yaml: per module, survivors judged equivalent (a substring of the
+    mutant's '+' line, and why)."""
+    import yaml
+
+    path = ROOT / "mutation" / "equivalent.yaml"
+    return (yaml.safe_load(path.read_text()) or {}) if path.exists() else {}
+
+
+def table(scores: dict[str, dict]) -> str:
+    """The Markdown table of docs/mutation.md: killed / (mutants − equivalent)."""
+    equivalent = _equivalent()
+    lines = ["| module | tests | mutants | killed | survived | equivalent | score |",
+             "|---|---|---|---|---|---|---|"]
+    for name, r in scores.items():
+        marks = equivalent.get(name, [])
+        same = [d for d in r["survivors"]
+                if any(m["plus"] in line for m in marks for line in d.splitlines()
+                       if line.startswith("+"))]
+        total = r["killed"] + r["survived"] + r["timeout_or_suspicious"]
+        judged = total - len(same)
+        killed = r["killed"] + r["timeout_or_suspicious"]
+        scope = f" ({', '.join(r['functions'])})" if r["functions"] else ""
+        lines.append(f"| `{r['file']}`{scope} "
+                     f"| {', '.join('`' + t + '`' for t in r['tests'])} | {total} | {killed} "
+                     f"| {r['survived'] - len(same)} | {len(same)} "
+                     f"| {100 * killed / judged:.0f} % |")
+    return "\n".join(lines)
+
+
 def main(argv: list[str]) -> int:
+    if argv[:1] == ["--table"]:
+        print(table(json.loads((ROOT / "mutation" / "scores.json").read_text())))
+        return 0
     names = argv or list(MODULES)
     unknown = set(names) - set(MODULES)
     if unknown:

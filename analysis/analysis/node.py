@@ -111,11 +111,15 @@ class AnalysisNode(Node):
                                  event_callbacks=rosnode.quiet())
         self.create_subscription(String, ARENA_TOPIC, self._on_arena, rosnode.reliable_qos(1),
                                  event_callbacks=rosnode.quiet())
-        hint = "reliable:=false takes both" if reliable else ""
-        for topic, callback in ((CHAIN_TOPIC, self._on_chain), (TRACERS_TOPIC, self._on_tracers)):
-            self.create_subscription(
-                PoseArray, topic, callback, frames_qos, raw=True,
-                event_callbacks=rosnode.qos_mismatch_line(self, topic, frames_qos, hint))
+        self._frames_qos, self._hint = frames_qos, "reliable:=false takes both" if reliable else ""
+        self.inputs_open = False
+        if self.gate.count:
+            # Inputs only once the outputs have their subscribers (a recording launch's
+            # recorder): a source that waits for this node's subscription then cannot start
+            # before the recorder takes /analysis, however slow discovery is.
+            self.input_timer = self.create_timer(0.05, self._open_inputs, clock=rosnode.steady())
+        else:
+            self._open_inputs()
         self.assembler = FrameAssembler()
         self.pipeline: Pipeline | None = None
         self.held: deque[Frame] = deque(maxlen=self.max_held)
@@ -157,6 +161,19 @@ class AnalysisNode(Node):
             self.marker_timer.reset()
         else:
             self.marker_timer.cancel()
+
+    def _open_inputs(self) -> None:
+        if self.inputs_open or (self.gate.count
+                                and not self.gate.poll([self.pub["mean_cluster_size"]])):
+            return
+        self.inputs_open = True
+        if self.gate.count:
+            self.input_timer.cancel()
+        for topic, callback in ((CHAIN_TOPIC, self._on_chain), (TRACERS_TOPIC, self._on_tracers)):
+            self.create_subscription(
+                PoseArray, topic, callback, self._frames_qos, raw=True,
+                event_callbacks=rosnode.qos_mismatch_line(self, topic, self._frames_qos,
+                                                          self._hint))
 
     def _warn_once(self, kind: str, text: str) -> None:
         if kind not in self.warned:

@@ -222,15 +222,23 @@ def test_a_new_arena_starts_a_new_analysis(tmp_path):
 
 
 def test_results_are_held_until_a_recorder_subscribes(tmp_path):
-    """With wait_for_subscribers, frames that arrive before anyone listens to the results are
-    analysed once someone does, none lost (the launch files' recorder)."""
+    """With wait_for_subscribers, the node takes its inputs only once its results have a
+    subscriber (the launch files' recorder), so a source that waits for it loses nothing.
+    Without, it takes them at once and results go to whoever listens."""
     from ros_graph import publish_frames
 
     reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-    for wait, expected in ((1, [1.5] * 5), (0, [])):
-        with Graph(tmp_path) as graph:
-            graph.start("analysis", "analysis_node", reliable=True, wait_for_subscribers=wait)
-            got = publish_frames(graph, arena_qos=reliable, frames_qos=reliable,
-                                 listen_first=False)
-            assert graph.stop("analysis") == 0, graph.log("analysis")
-        assert got == expected, (wait, got)
+    with Graph(tmp_path) as graph:
+        graph.start("analysis", "analysis_node", reliable=True, wait_for_subscribers=1)
+        probe = graph.listener()
+        assert graph.spin_until(lambda: probe.count_publishers("/analysis/mean_cluster_size"), 30)
+        graph.spin(2.0)
+        assert probe.count_subscribers("/chain") == 0  # no results subscriber yet: no inputs
+        got = publish_frames(graph, arena_qos=reliable, frames_qos=reliable, listen_first=True)
+        assert graph.stop("analysis") == 0, graph.log("analysis")
+    assert got == [1.5] * 5
+    with Graph(tmp_path) as graph:  # without: inputs at once, results to whoever listens
+        graph.start("analysis", "analysis_node", reliable=True, wait_for_subscribers=0)
+        got = publish_frames(graph, arena_qos=reliable, frames_qos=reliable, listen_first=False)
+        assert graph.stop("analysis") == 0, graph.log("analysis")
+    assert got == []

@@ -78,3 +78,46 @@ def test_yaw_is_stored_as_quaternion():
     data = cdr.serialize_pose_array(0, np.zeros((1, 2)), np.array([np.pi / 2]))
     q = cdr.deserialize(data, POSE_ARRAY).poses[0].orientation
     assert np.isclose(q.z, np.sin(np.pi / 4)) and np.isclose(q.w, np.cos(np.pi / 4))
+
+
+def test_big_endian_stamp_and_several_poses():
+    store = cdr.typestore()
+    xy = np.array([[1.0, 2.0], [3.0, 4.0], [5.0, 6.0]])
+    msg = store.deserialize_cdr(cdr.serialize_pose_array(3_000_000_007, xy), POSE_ARRAY)
+    big = bytes(store.serialize_cdr(msg, POSE_ARRAY, little_endian=False))
+    stamp, frame_id, got = cdr.pose_array_xy(big)
+    assert (stamp, frame_id) == (3_000_000_007, "arena") and np.array_equal(got, xy)
+
+
+def test_little_endian_never_takes_the_rosbags_path(monkeypatch):
+    """The numpy path is the point (about 160× faster): rosbags is only the big-endian
+    fallback."""
+    def refuse(_data):
+        raise AssertionError("rosbags path taken")
+
+    monkeypatch.setattr(cdr, "_pose_array_xy_rosbags", refuse)
+    data = cdr.serialize_pose_array(7, np.ones((4, 2)))
+    assert cdr.pose_array_xy(data)[0] == 7
+
+
+@pytest.mark.parametrize("frame_id", ["BOX", "aXX", "X"])
+def test_frame_ids_keep_every_character(frame_id):
+    data = cdr.serialize_pose_array(1, np.zeros((2, 2)), frame_id=frame_id)
+    assert cdr.pose_array_xy(data)[1] == frame_id == _via_rosbags(data)[1]
+
+
+def test_a_truncated_payload_is_a_contract_error():
+    from bags.errors import ContractError
+
+    data = cdr.serialize_pose_array(1, np.zeros((10, 2)))
+    with pytest.raises(ContractError, match="^PoseArray payload is shorter than its pose count$"):
+        cdr.pose_array_xy(data[:-8])
+    with pytest.raises(ContractError, match="^malformed PoseArray payload: "):
+        cdr.pose_array_xy(data[:10])
+
+
+@pytest.mark.parametrize("stamp", [0, 999_999_999, 1_000_000_000, 1_234_567_890_123])
+def test_clock_encoding_against_rosbags(stamp):
+    msg = cdr.deserialize(cdr.serialize_clock(stamp), "rosgraph_msgs/msg/Clock")
+    assert msg.clock.sec * 10**9 + msg.clock.nanosec == stamp
+    assert 0 <= msg.clock.nanosec < 10**9

@@ -62,7 +62,7 @@ def test_resume_continues_bit_identically(cli, tmp_path):
     (["--set", "arena_diameter=-5"], "arena_diameter must be positive"),
     (["--set", "n_beads=0"], "n_beads"),
     (["--set", "n_tracers=2.5"], "n_tracers needs int"),
-    (["--set", "n_tracers=100000"], "could not place"),
+    (["--set", "n_tracers=100000"], "do not fit"),
     (["--set", "n_beads"], "key=value"),
 ])
 def test_bad_input_is_one_line(cli, tmp_path, args, words):

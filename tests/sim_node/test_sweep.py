@@ -53,7 +53,7 @@ def test_expand_and_bad_configs(tmp_path):
     assert len(expand(load_config(path))) == 4
     cases = [("duration: 1\n", "missing key 'out'"),
              ("duration: 1\nout: x\ncolour: 3\n", "unknown keys colour"),
-             ("duration: 1\nout: x\ngrid: {zeta: [1]}\n", "unknown parameters"),
+             ("duration: 1\nout: x\ngrid: {zeta: [1]}\n", "unknown parameter .zeta."),
              ("duration: -1\nout: x\n", "duration must be a positive"),
              ("duration: [1\n", "not valid YAML")]
     for text, words in cases:
