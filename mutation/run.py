@@ -2,11 +2,13 @@
 
 Each module is mutated in its own copy of the work tree under ``runs/mutation/`` (mutmut 2
 edits files in place, and tests run against the copy's sources through PYTHONPATH, with a
-numba cache of its own). mutmut's cache there makes a rerun continue where it stopped. The
-scores go to ``mutation/scores.json``; docs/mutation.md quotes them with the survivors judged
-equivalent (``mutation/equivalent.yaml``).
+numba cache of its own). Each module starts afresh: mutmut 2 keeps a mutant's earlier status
+when the tests change, so its cache is removed first. The scores go to
+``mutation/scores.json``; docs/mutation.md quotes them with the survivors judged equivalent
+(``mutation/equivalent.yaml``).
 
 Usage: python mutation/run.py [MODULE_NAME ...]   (default: all, in the order below)
+       python mutation/run.py --table             (the Markdown table of docs/mutation.md)
 """
 
 from __future__ import annotations
@@ -89,6 +91,8 @@ def run(name: str) -> dict[str, object]:
     path, tests, functions, jit = MODULES[name]
     work = RUNS / name
     work.mkdir(parents=True, exist_ok=True)
+    # mutmut 2 keeps a mutant's old status when the tests change: start each module afresh.
+    (work / ".mutmut-cache").unlink(missing_ok=True)
     _copy_tree(work)
     scope = {path: _function_ranges(ROOT / path, functions)} if functions else {}
     (work / "scope.json").write_text(json.dumps(scope))

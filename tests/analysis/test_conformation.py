@@ -54,3 +54,47 @@ def test_decay_length_fit_equals_curve_fit(lp):
     (expected,), _ = curve_fit(lambda x, length: np.exp(-x / length), s, c, p0=(lp,))
     assert fit_decay_length(s, c, guess=-s[-1] / np.log(c[-1])) == pytest.approx(expected,
                                                                                   rel=1e-6)
+
+
+def _wormlike(rng, n, lp, b=1.0):
+    return _chain(np.cumsum(rng.normal(0, np.sqrt(b / lp), n - 1)), b=b)
+
+
+@pytest.mark.parametrize("window", [1, 5, 12])
+def test_rolling_window_equals_a_fresh_count_of_the_last_frames(window):
+    """window_frames: after 30 frames the running sums equal those of a fresh object given the
+    last `window` frames only (frames of different lengths and bond lengths)."""
+    rng = np.random.default_rng(window)
+    frames = [_wormlike(rng, 10, 6.0, b=rng.uniform(0.8, 1.2)) for _ in range(30)]
+    rolling = TangentCorrelation(10, window_frames=window)
+    for frame in frames:
+        rolling.push(frame)
+    fresh = TangentCorrelation(10).compute(np.array(frames[-window:]))
+    assert rolling.bond_length_m == pytest.approx(fresh.bond_length_m, rel=1e-12)
+    np.testing.assert_allclose(rolling.s_m, fresh.s_m, rtol=1e-12)
+    np.testing.assert_allclose(rolling.correlation, fresh.correlation, rtol=1e-9, atol=1e-12)
+    assert (rolling.lp_m is None) == (fresh.lp_m is None)
+    if fresh.lp_m is not None:
+        assert rolling.lp_m == pytest.approx(fresh.lp_m, rel=1e-6)
+
+
+def test_empty_short_and_degenerate_chains():
+    tc = TangentCorrelation(5)
+    assert np.isnan(tc.bond_length_m) and tc.lp_m is None and len(tc.s_m) == 0
+    tc.push(np.array([[0.0, 0.0]]))  # one bead: no bond, ignored
+    assert np.isnan(tc.bond_length_m)
+    tc.push(np.array([[0.0, 0.0], [1.0, 0.0]]))  # two beads: one bond, lag 0 only
+    assert tc.bond_length_m == 1.0 and tc.correlation.tolist() == [1.0] and tc.lp_m is None
+    tc = TangentCorrelation(5)
+    tc.push(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [2.0, 0.0]]))  # a zero-length bond
+    assert tc.bond_length_m == pytest.approx(2.0 / 3)
+    # The zero-length bond has no tangent (0): its lags count with correlation 0.
+    assert tc.correlation[0] == pytest.approx(2 / 3)
+    assert eval(repr(TangentCorrelation(7, window_frames=3)),
+                {"TangentCorrelation": TangentCorrelation}).window_frames == 3
+
+
+def test_lp_kappa_is_half_lp():
+    rng = np.random.default_rng(2)
+    tc = TangentCorrelation(30).compute(np.array([_wormlike(rng, 30, 8.0) for _ in range(50)]))
+    assert tc.lp_kappa_m == pytest.approx(tc.lp_m / 2)
