@@ -6,7 +6,7 @@ import os
 import subprocess
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     import numpy as np
@@ -127,3 +127,21 @@ def assert_live_scalars_equal(messages: dict, rows: list[dict]) -> None:
         assert len(live) == len(rows), name
         np.testing.assert_allclose(live, [float(r[name] or "nan") for r in rows], rtol=1e-8,
                                    equal_nan=True)
+
+
+def place(sim: Any, pos: np.ndarray) -> None:
+    """Set a Simulation's positions from outside, with both neighbour lists rebuilt there."""
+    sim.pos[:] = pos
+    sim.ref_b[:] = pos
+    sim.ref_t[:] = pos
+    sim._build()
+
+
+def engine_forces(sim: Any) -> np.ndarray:
+    """The engine's deterministic forces on every particle of ``sim`` now (a copy)."""
+    from sim_node import engine
+
+    engine.compute_forces(sim.pos, sim.sig, sim.static, sim.static_sig, sim.lists, sim.bonds,
+                          sim.params.k_bond, sim.triplets, sim.kappa, sim.psi0, sim.fp_share,
+                          sim.force)
+    return sim.force.copy()

@@ -8,6 +8,7 @@ from scipy import integrate
 from sim_node import engine, topology
 from sim_node.model import SimParams
 from sim_node.run import Simulation, SimulationError
+from support import engine_forces, place
 
 
 def _sim(**kw):
@@ -15,18 +16,6 @@ def _sim(**kw):
     return Simulation(SimParams(**kw), filament=filament)
 
 
-def _set_positions(sim, pos):
-    sim.pos[:] = pos
-    sim.ref_b[:] = pos
-    sim.ref_t[:] = pos
-    sim._build()
-
-
-def _forces(sim):
-    engine.compute_forces(sim.pos, sim.sig, sim.static, sim.static_sig, sim.lists, sim.bonds,
-                          sim.params.k_bond, sim.triplets, sim.kappa, sim.psi0, sim.fp_share,
-                          sim.force)
-    return sim.force.copy()
 
 
 def _energy(sim, pos):
@@ -45,15 +34,15 @@ def test_forces_are_minus_the_energy_gradient(term):
     pos = np.column_stack([np.arange(6) * 0.95, 0.3 * np.sin(np.arange(6))]) - [2.4, 0]
     pos += rng.normal(0, 0.02, pos.shape)
     pos[5] = [5.3, 0.2]  # within WCA reach of the wall at radius 6, its bond stretched
-    _set_positions(sim, pos)
+    place(sim, pos)
     k_bond, kappa = sim.params.k_bond, sim.kappa.copy()
     sim.params.k_bond, sim.kappa[:] = 0.0, 0.0
-    wca = _forces(sim)
+    wca = engine_forces(sim)
     if term == 1:
         sim.params.k_bond = k_bond
     if term == 2:
         sim.kappa[:] = kappa
-    force = _forces(sim) - wca if term else wca
+    force = engine_forces(sim) - wca if term else wca
     h = 1e-6
     numeric = np.zeros_like(pos)
     for i in range(len(pos)):
@@ -68,9 +57,9 @@ def test_forces_are_minus_the_energy_gradient(term):
 
 def test_active_force_of_a_straight_chain_is_f_p_along_it():
     sim = _sim(n_beads=5, n_tracers=0, arena_diameter=20, n_reinjectors=0, kappa=0.0, f_p=0.7)
-    _set_positions(sim, np.column_stack([np.arange(5.0) - 2, np.zeros(5)]))
+    place(sim, np.column_stack([np.arange(5.0) - 2, np.zeros(5)]))
     sim.params.k_bond = 0.0
-    force = _forces(sim)
+    force = engine_forces(sim)
     assert np.allclose(force, [[0.7, 0.0]] * 5)
 
 
@@ -140,7 +129,7 @@ def test_tracers_do_not_move_unless_touched():
     pusher = _sim(n_beads=8, n_tracers=1, arena_diameter=40, n_reinjectors=0, kT=0.0,
                   kappa=50.0)
     line = np.column_stack([np.arange(8.0) - 10, np.zeros(8)])
-    _set_positions(pusher, np.vstack([line, [[0.0, 0.0]]]))
+    place(pusher, np.vstack([line, [[0.0, 0.0]]]))
     pusher.run(60_000)
     assert pusher.tracers[0, 0] > 1.0  # pushed ahead of the head
 
@@ -199,7 +188,7 @@ def test_guards_name_the_step_and_particle():
     sim = _sim(n_beads=5, n_tracers=10, arena_diameter=20)
     pos = sim.pos.copy()
     pos[5] = pos[2] + [0.05, 0.0]  # a tracer inside a bead
-    _set_positions(sim, pos)
+    place(sim, pos)
     with pytest.raises(SimulationError, match=r"step 0 .*(tracer 0|bead 2).*blown-up overlap"):
         sim.run(10)
     sim = _sim(n_beads=5, n_tracers=10, arena_diameter=20)

@@ -9,6 +9,7 @@ import pytest
 from sim_node import engine, topology
 from sim_node.model import SimParams
 from sim_node.run import Simulation
+from support import engine_forces, place
 
 CUT = 2 ** (1 / 6)
 
@@ -17,18 +18,6 @@ def _sim(filament, **kw):
     return Simulation(SimParams(n_beads=filament.n_beads, **kw), filament=filament)
 
 
-def _place(sim, pos):
-    sim.pos[:] = pos
-    sim.ref_b[:] = pos
-    sim.ref_t[:] = pos
-    sim._build()
-
-
-def _forces(sim):
-    engine.compute_forces(sim.pos, sim.sig, sim.static, sim.static_sig, sim.lists, sim.bonds,
-                          sim.params.k_bond, sim.triplets, sim.kappa, sim.psi0, sim.fp_share,
-                          sim.force)
-    return sim.force.copy()
 
 
 def _reference_energy(pos, sim, filament):
@@ -90,7 +79,7 @@ def _crowded(filament_kw=None):
     beads += rng.normal(0, 0.02, beads.shape)
     beads[5] = [5.3, 0.2]
     tracers = np.array([[0.0 - 2.4, 0.78], [0.45 - 2.4, 0.95], [0.0, -5.55]])
-    _place(sim, np.vstack([beads, tracers]))
+    place(sim, np.vstack([beads, tracers]))
     return sim, filament
 
 
@@ -108,7 +97,7 @@ def test_forces_are_minus_the_gradient_plus_the_active_force():
     """Beads and tracers, pairs bead–bead, bead–tracer, tracer–tracer and with the wall."""
     sim, filament = _crowded()
     pos = sim.pos.copy()
-    force = _forces(sim)
+    force = engine_forces(sim)
     expected = -_numeric_gradient(lambda p: _reference_energy(p, sim, filament).sum(), pos)
     expected += _reference_active(pos, filament, len(pos))
     tracer_force = np.abs(expected[6:]).max(axis=1)
@@ -132,8 +121,8 @@ def test_active_force_of_a_starfish_by_hand():
     filament, pos, f_p = _straight_starfish(3, 2)
     sim = _sim(filament, n_tracers=0, arena_diameter=20, n_reinjectors=0, f_p=f_p,
                kappa=0.0)
-    _place(sim, pos)
-    force = _forces(sim)
+    place(sim, pos)
+    force = engine_forces(sim)
     assert np.allclose(force[0], 0.0, atol=1e-12)
     outward = pos[1:] / np.linalg.norm(pos[1:], axis=1)[:, None]
     assert np.allclose(force[1:], f_p * outward, atol=1e-12)
@@ -146,8 +135,8 @@ def test_active_force_of_a_split_tail_by_hand():
     filament = topology.split_tail(4, branch=2, kappa=0.0, f_p=0.6)
     pos = np.array([[0.0, 0], [1, 0], [2, 0], [3, 0], [1, -2], [1, -1]])
     sim = _sim(filament, n_tracers=0, arena_diameter=20, n_reinjectors=0, f_p=0.6, kappa=0.0)
-    _place(sim, pos)
-    force = _forces(sim)
+    place(sim, pos)
+    force = engine_forces(sim)
     x, y = np.array([1.0, 0]), np.array([0.0, 1])
     expected = 0.6 * np.array([x, (2 * x + y) / 3, x, x, y, y])
     assert np.allclose(force, expected, atol=1e-12)
