@@ -93,6 +93,8 @@ def run(name: str) -> dict[str, object]:
     work.mkdir(parents=True, exist_ok=True)
     # mutmut 2 keeps a mutant's old status when the tests change: start each module afresh.
     (work / ".mutmut-cache").unlink(missing_ok=True)
+    for stale in work.rglob("*.py.bak"):  # a run that was killed mid-mutant
+        stale.unlink()
     _copy_tree(work)
     scope = {path: _function_ranges(ROOT / path, functions)} if functions else {}
     (work / "scope.json").write_text(json.dumps(scope))
