@@ -108,6 +108,14 @@ def run(name: str) -> dict[str, object]:
     subprocess.run([sys.executable, "-m", "mutmut", "run", "--paths-to-mutate", path,
                     "--tests-dir", "tests", "--runner", runner, "--simple-output"],
                    cwd=work, env=env)
+    return collect(name)
+
+
+def collect(name: str) -> dict[str, object]:
+    """The score of one module from the mutmut cache of its work tree."""
+    path, tests, functions, jit = MODULES[name]
+    work = RUNS / name
+    env = {**os.environ, "PYTHONPATH": ":".join(str(work / p) for p in PACKAGES)}
     counts = _counts(work)
     killed = counts.get("ok_killed", 0)
     survived = counts.get("bad_survived", 0)
@@ -151,6 +159,13 @@ def table(scores: dict[str, dict]) -> str:
 
 
 def main(argv: list[str]) -> int:
+    if argv[:1] == ["--collect"]:  # rebuild scores.json entries from the work trees' caches
+        scores_path = ROOT / "mutation" / "scores.json"
+        scores = json.loads(scores_path.read_text()) if scores_path.exists() else {}
+        for name in argv[1:]:
+            scores[name] = collect(name)
+        scores_path.write_text(json.dumps(scores, indent=1, ensure_ascii=False) + "\n")
+        return 0
     if argv[:1] == ["--table"]:
         print(table(json.loads((ROOT / "mutation" / "scores.json").read_text())))
         return 0
@@ -161,9 +176,11 @@ def main(argv: list[str]) -> int:
               file=sys.stderr)
         return 2
     scores_path = ROOT / "mutation" / "scores.json"
-    scores = json.loads(scores_path.read_text()) if scores_path.exists() else {}
     for name in names:
-        scores[name] = run(name)
+        result = run(name)
+        # Read again: another runner may have written other modules meanwhile.
+        scores = json.loads(scores_path.read_text()) if scores_path.exists() else {}
+        scores[name] = result
         scores_path.write_text(json.dumps(scores, indent=1, ensure_ascii=False) + "\n")
     return 0
 
