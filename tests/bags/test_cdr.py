@@ -121,3 +121,10 @@ def test_clock_encoding_against_rosbags(stamp):
     msg = cdr.deserialize(cdr.serialize_clock(stamp), "rosgraph_msgs/msg/Clock")
     assert msg.clock.sec * 10**9 + msg.clock.nanosec == stamp
     assert 0 <= msg.clock.nanosec < 10**9
+
+
+def test_a_corrupted_message_is_a_contract_error():
+    from bags.errors import ContractError
+
+    with pytest.raises(ContractError, match="^malformed std_msgs/msg/String payload: "):
+        cdr.deserialize(b"\x00\x01\x00\x00\xff\xff\xff\x7fabc", "std_msgs/msg/String")

@@ -93,16 +93,37 @@ def test_energy_equals_the_design_cards_potential():
     assert numba_u == pytest.approx(reference, rel=1e-12)
 
 
-def test_forces_are_minus_the_gradient_plus_the_active_force():
-    """Beads and tracers, pairs bead–bead, bead–tracer, tracer–tracer and with the wall."""
+@pytest.mark.parametrize("term", ["wca", "bond", "bend", "active"])
+def test_forces_are_minus_the_gradient_plus_the_active_force(term):
+    """Each term alone (the others switched off in the engine), so that a small one is not
+    hidden beside a large one: WCA over bead–bead, bead–tracer, tracer–tracer and wall pairs,
+    bonds, pre-curved bending, and the active force."""
     sim, filament = _crowded()
     pos = sim.pos.copy()
-    force = engine_forces(sim)
-    expected = -_numeric_gradient(lambda p: _reference_energy(p, sim, filament).sum(), pos)
-    expected += _reference_active(pos, filament, len(pos))
-    tracer_force = np.abs(expected[6:]).max(axis=1)
-    assert (tracer_force > 1.0).all(), "every tracer must be pushed"
-    assert np.allclose(force, expected, rtol=1e-6, atol=1e-6 * np.abs(expected).max())
+    saved = sim.params.k_bond, sim.kappa.copy(), sim.fp_share.copy()
+
+    def switch(on: str) -> None:  # WCA is always on in the engine
+        sim.params.k_bond = saved[0] if on == "bond" else 0.0
+        sim.kappa[:] = saved[1] if on == "bend" else 0.0
+        sim.fp_share[:] = saved[2] if on == "active" else 0.0
+
+    switch("wca")
+    wca_only = engine_forces(sim)
+    switch(term)
+    force = engine_forces(sim) - (0.0 if term == "wca" else wca_only)
+    index = {"wca": 0, "bond": 1, "bend": 2}
+    if term == "active":
+        expected = _reference_active(pos, filament, len(pos))
+    else:
+        def energy(p):
+            return _reference_energy(p, sim, filament)[index[term]]
+        expected = -_numeric_gradient(energy, pos, h=1e-7 if term == "wca" else 1e-6)
+    scale = np.abs(expected).max()
+    assert scale > 0.5, "the configuration must exercise this term"
+    if term == "wca":
+        assert (np.abs(expected[6:]).max(axis=1) > 1.0).all(), "every tracer must be pushed"
+    assert np.allclose(force, expected, rtol=1e-6, atol=1e-6 * scale), np.abs(
+        force - expected).max()
 
 
 def _straight_starfish(arms, arm_beads, f_p=0.9):
