@@ -57,3 +57,12 @@ clusters:
   why: as above, larger or equal cells.
 - plus: cell_y = max((ymax + ymin) / ny, radius)
   why: as above.
+- plus: xmax = max(xmax, xy[i, 1])
+  why: 'a wrong extent only changes the grid: cell indices are clipped into the last cell and each
+    cell stays at least one radius wide, so the 3 × 3 search still sees every pair (the offset strips
+    of test_agrees_with_scipy exercise it).'
+- plus: cx = min(int((xy[i, 0] - xmin) * cell_x), nx - 1)
+  why: 'the same clipping: every point lands in a consistent cell, the last one holding the overflow,
+    and neighbours of the same or adjacent cells are all compared.'
+- plus: cy = min(int((xy[i, 1] - ymin) * cell_y), ny - 1)
+  why: as above.

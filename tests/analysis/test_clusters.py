@@ -46,7 +46,7 @@ def test_size_counts_up_to_a_given_size():
                                     dict(tracer_diameter_m=1.0, link_factor=0.0),
                                     dict(tracer_diameter_m=-1.0, link_factor=1.2)])
 def test_sizes_must_be_positive(kwargs):
-    with pytest.raises(ValueError, match="tracer_diameter_m and link_factor must be positive"):
+    with pytest.raises(ValueError, match="^tracer_diameter_m and link_factor must be positive$"):
         Clusters(**kwargs)
     assert Clusters(1.0, link_factor=0.5).link_distance_m == 0.5
 
