@@ -236,8 +236,8 @@ def test_default_preset_collects_tracers():
     """The paper preset (N = 37, N_t = 600, κ = 1): ⟨s⟩ grows over 300 τ̃.
 
     The whole curve is ``bench/bench_collection.py``: ⟨s⟩ goes 1.04 → 2.2 by 2 500 τ̃, rises
-    fastest between 2 500 and 5 000 τ̃ and levels off at about 16 from 10 000 τ̃ on (fit ⟨s⟩_L =
-    19.0, τ = 9 600 τ̃ = 42 t*).
+    fastest between 2 500 and 5 000 τ̃ and levels off at about 16 from 10 000 τ̃ on (fit
+    s_L = 17.2, τ = 6 640 τ̃ = 29 t*).
     """
     from analysis.clusters import Clusters
 
