@@ -185,3 +185,45 @@ def test_a_falling_or_reversed_series_has_no_fit():
     assert fit_growth(T, 5.0 - 0.03 * T) is None  # falls: no positive rise
     assert fit_growth(T[::-1], saturating(T, 6.5, 0.08)) is None  # time runs backwards
     assert fit_growth(T[:4], saturating(T[:4], 6.5, 0.08)) is None  # four points
+
+
+def test_reasons_and_late_rise_exactly():
+    from analysis.growth import _late_rise
+
+    s = 1.03 + 5 * -np.expm1(-T / 8) + 0.02 * T + NOISE
+    fit = fit_growth(T, s)
+    rise = 1 + fit.s_L - fit.s_0
+    assert fit.late_rise == pytest.approx(_late_rise(T, s)[0] / rise, rel=1e-12)
+    assert fit.reason == (f"⟨s⟩ still rises by {fit.late_rise:.0%} of the fitted rise over the "
+                          "last third of the run")
+    short = fit_growth(T, 1.03 + 7.5 * -np.expm1(-0.005 * T) + NOISE)
+    assert short.reason == (f"the run covers {short.k_T:.2g} of the 3 relaxation times 1/k_eff "
+                            "needed")
+    rng = np.random.default_rng(4)
+    t = np.linspace(0, 100, 60)
+    vague = fit_growth(t, saturating(t, 0.3, 0.05, 1.0) + rng.normal(0, 0.3, t.size))
+    assert vague.reason == (f"s_L = {vague.s_L:.3g} ± {vague.s_L_err:.2g} is not determined to "
+                            "25%")
+
+
+def test_the_clock_origin_does_not_matter():
+    """t is taken from the first frame: a series stamped 1000 s later fits the same."""
+    s = saturating(T, 6.5, 0.08, 1.03) + NOISE
+    a, b = fit_growth(T, s), fit_growth(T + 1000.0, s)
+    assert (a.s_L, a.k_eff, a.s_0, a.k_T) == pytest.approx((b.s_L, b.k_eff, b.s_0, b.k_T),
+                                                          rel=1e-9)
+    t = np.linspace(0, 4, 60)
+    counts = np.column_stack([smoluchowski(t, n, 600.0, 2.0, 0.3) for n in range(1, 5)])
+    c, d = fit_smoluchowski(t, counts), fit_smoluchowski(t + 50.0, counts)
+    assert (c.tau_s, c.t0_s, c.n_tot) == pytest.approx((d.tau_s, d.t0_s, d.n_tot), rel=1e-6)
+
+
+def test_five_points_are_enough():
+    t = np.array([0.0, 10, 20, 40, 80])
+    assert fit_growth(t, saturating(t, 3.0, 0.1, 1.0)) is not None
+    assert fit_growth(t[:4], saturating(t[:4], 3.0, 0.1, 1.0)) is None
+    tt = np.linspace(0, 4, 5)
+    counts = np.column_stack([smoluchowski(tt, n, 600.0, 2.0, 0.3) for n in range(1, 5)])
+    assert fit_smoluchowski(tt, counts) is not None
+    assert fit_smoluchowski(tt[:4], counts[:4]) is None
+    assert fit_smoluchowski(tt, counts, t_max_s=tt[3]) is None  # only four frames up to t_max
