@@ -75,7 +75,8 @@ def main(argv: list[str] | None = None) -> int:
                 return 1
             print(f"κ = {kappa:g}, {args.duration:g} τ̃ in {r['wall_s']:.0f} s: "
                   f"⟨s⟩ {r['first_s']:.2f} → {r['half_s']:.2f} (third quarter) → "
-                  f"{r['plateau_s']:.2f} (last quarter); fit s_L = ⟨s⟩_L − 1 = {_f(r['s_L'], '.2f')} ± "
+                  f"{r['plateau_s']:.2f} (last quarter); fit s_L = ⟨s⟩_L − 1 = "
+                  f"{_f(r['s_L'], '.2f')} ± "
                   f"{_f(r['s_L_err'], '.2f')}, τ = {_f(r['tau'], '.0f')} τ̃, "
                   f"t* = {_f(r['t_star'], '.0f')} τ̃ (paper ≈ {PAPER_T_STAR:.0f}), "
                   f"τ/t* = {_f(r['tau_over_t_star'], '.1f')} (paper ≈ "
