@@ -145,3 +145,17 @@ def engine_forces(sim: Any) -> np.ndarray:
                           sim.params.k_bond, sim.triplets, sim.kappa, sim.psi0, sim.fp_share,
                           sim.force)
     return sim.force.copy()
+
+
+def numeric_gradient(energy: Any, pos: np.ndarray, h: float = 1e-6) -> np.ndarray:
+    """Central-difference gradient of ``energy(positions)`` at ``pos``, shape of ``pos``."""
+    import numpy as np
+
+    grad = np.zeros_like(pos)
+    for i in range(len(pos)):
+        for a in range(pos.shape[1]):
+            plus, minus = pos.copy(), pos.copy()
+            plus[i, a] += h
+            minus[i, a] -= h
+            grad[i, a] = (energy(plus) - energy(minus)) / (2 * h)
+    return grad

@@ -8,7 +8,7 @@ from scipy import integrate
 from sim_node import engine, topology
 from sim_node.model import SimParams
 from sim_node.run import Simulation, SimulationError
-from support import engine_forces, place
+from support import engine_forces, numeric_gradient, place
 
 
 def _sim(**kw):
@@ -43,14 +43,7 @@ def test_forces_are_minus_the_energy_gradient(term):
     if term == 2:
         sim.kappa[:] = kappa
     force = engine_forces(sim) - wca if term else wca
-    h = 1e-6
-    numeric = np.zeros_like(pos)
-    for i in range(len(pos)):
-        for a in range(2):
-            plus, minus = pos.copy(), pos.copy()
-            plus[i, a] += h
-            minus[i, a] -= h
-            numeric[i, a] = -(_energy(sim, plus)[term] - _energy(sim, minus)[term]) / (2 * h)
+    numeric = -numeric_gradient(lambda p: _energy(sim, p)[term], pos)
     assert np.abs(numeric).max() > 1.0, "the configuration must exercise this term"
     assert np.allclose(force, numeric, rtol=1e-5, atol=1e-5 * np.abs(numeric).max())
 

@@ -9,7 +9,7 @@ import pytest
 from sim_node import engine, topology
 from sim_node.model import SimParams
 from sim_node.run import Simulation
-from support import engine_forces, place
+from support import engine_forces, numeric_gradient, place
 
 CUT = 2 ** (1 / 6)
 
@@ -56,17 +56,6 @@ def _reference_active(pos, filament, n):
         out[i] += filament.f_p[i] / degree[i] * unit
         out[j] += filament.f_p[j] / degree[j] * unit
     return out
-
-
-def _numeric_gradient(energy, pos, h=1e-6):
-    grad = np.zeros_like(pos)
-    for i in range(len(pos)):
-        for a in range(2):
-            plus, minus = pos.copy(), pos.copy()
-            plus[i, a] += h
-            minus[i, a] -= h
-            grad[i, a] = (energy(plus) - energy(minus)) / (2 * h)
-    return grad
 
 
 def _crowded(filament_kw=None):
@@ -117,7 +106,7 @@ def test_forces_are_minus_the_gradient_plus_the_active_force(term):
     else:
         def energy(p):
             return _reference_energy(p, sim, filament)[index[term]]
-        expected = -_numeric_gradient(energy, pos, h=1e-7 if term == "wca" else 1e-6)
+        expected = -numeric_gradient(energy, pos, h=1e-7 if term == "wca" else 1e-6)
     scale = np.abs(expected).max()
     assert scale > 0.5, "the configuration must exercise this term"
     if term == "wca":
