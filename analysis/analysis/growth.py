@@ -81,6 +81,12 @@ class GrowthFit:
                 "s_0": self.s_0, "k_T": self.k_T, "late_rise": self.late_rise}
 
 
+def plateau(fit: GrowthFit | None) -> GrowthFit | None:
+    """The fit when it is the run's plateau (saturated), else None: what s_L, k_eff and their
+    scaled forms are reported from, offline and live."""
+    return fit if fit is not None and fit.saturated else None
+
+
 def _late_rise(t: np.ndarray, s: np.ndarray) -> tuple[float, float]:
     """Rise of a straight line fitted to the last third of the run, over that third, and its
     standard error."""

@@ -48,6 +48,7 @@ from std_msgs.msg import ColorRGBA, Float64, Float64MultiArray, String
 from visualization_msgs.msg import Marker, MarkerArray
 
 from .clusters import DEFAULT_LINK_FACTOR
+from .growth import plateau
 from .live_view import FoxgloveView, tracer_colours
 from .pipeline import TIMESERIES_COLUMNS, Pipeline, dimensionless, growth_record
 
@@ -278,11 +279,11 @@ class AnalysisNode(Node):
             return
         self.refreshed_at = pipeline.n_frames
         fit = pipeline.growth()
-        plateau = fit if fit is not None and fit.saturated else None
+        saturated = plateau(fit)
         values = {"persistence_length_m": pipeline.lp_m, "sweep_width_m": pipeline.W_m,
                   "t_star_s": pipeline.t_star_s,
-                  "s_L": plateau.s_L if plateau else None,
-                  "k_eff_per_s": plateau.k_eff if plateau else None}
+                  "s_L": saturated.s_L if saturated else None,
+                  "k_eff_per_s": saturated.k_eff if saturated else None}
         stamp = self.latest.stamp_ns if self.latest is not None else 0
         for name, value in values.items():
             if value is not None and math.isfinite(value):

@@ -26,7 +26,7 @@ from .clusters import DEFAULT_LINK_FACTOR, Clusters
 from .conformation import TangentCorrelation
 from .distribution import fit_power_law_cutoff
 from .footprint import SweepWidth
-from .growth import GrowthFit, fit_growth, fit_smoluchowski
+from .growth import GrowthFit, fit_growth, fit_smoluchowski, plateau
 from .spatial import CentreOfMassSpeed, centralised_radius_m, mean_radius, uniform_radius_m
 
 TIMESERIES_COLUMNS = (
@@ -262,7 +262,7 @@ class Pipeline:
                 "t_from_s": window["t_from_s"], "t_to_s": window["t_to_s"],
                 "fit": None if fit is None else fit.to_dict(),
             }
-        plateau = growth if growth is not None and growth.saturated else None
+        saturated = plateau(growth)
         smol = None
         if growth is not None and len(ts["t"]):
             half = np.nonzero(ts["mean_cluster_size"] - 1 >= 0.5 * growth.s_L)[0]
@@ -282,12 +282,12 @@ class Pipeline:
             "n_beads": arena.n_beads,
             "arena_diameter_m": arena.arena_diameter_m,
             "link_factor": self.link_factor,
-            "s_L": plateau.s_L if plateau else None,
-            "s_L_err": plateau.s_L_err if plateau else None,
+            "s_L": saturated.s_L if saturated else None,
+            "s_L_err": saturated.s_L_err if saturated else None,
             "s_norm_L": scaled["s_norm_L"],
-            "k_eff": plateau.k_eff if plateau else None,
-            "k_eff_err": plateau.k_eff_err if plateau else None,
-            "tau_s": plateau.tau_s if plateau else None,
+            "k_eff": saturated.k_eff if saturated else None,
+            "k_eff_err": saturated.k_eff_err if saturated else None,
+            "tau_s": saturated.tau_s if saturated else None,
             "growth": growth_record(growth, has_tracers=bool(arena.n_tracers)),
             "t_star": t_star,
             "tau_over_t_star": scaled["tau_over_t_star"],
@@ -328,8 +328,7 @@ def dimensionless(arena: Arena, *, lp_m: float | None, W_m: float | None,
     ``lp_over_lc`` = ℓ_p/ℓ_c and ``W_over_D`` = W/D; None where an input is None or the growth
     fit has not saturated."""
     lc = arena.contour_length_m
-    if growth is not None and not growth.saturated:
-        growth = None
+    growth = plateau(growth)
     return {
         "s_norm_L": growth.s_L / arena.n_tracers if growth and arena.n_tracers else None,
         "tau_over_t_star": growth.tau_s / t_star_s if growth and t_star_s else None,
