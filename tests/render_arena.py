@@ -33,6 +33,19 @@ class Truth:
     config: dict
 
 
+def wall_ring(img: np.ndarray, centre: np.ndarray, r_in: float, r_out: float,
+              bgr: tuple[int, int, int]) -> np.ndarray:
+    """The wall as an annulus whose inner edge lies at exactly ``r_in`` px (pixel coverage
+    clip(r_in − r + ½) at pixel centres). OpenCV's thick ``circle`` puts the inner edge of a
+    ring of radius R and thickness T about 0.9 px inside R − T/2, which made the truth's scale
+    0.26 % off the wall as drawn."""
+    yy, xx = np.indices(img.shape[:2], dtype=np.float64)
+    r = np.hypot(xx - centre[0], yy - centre[1])
+    cover = np.clip(r - r_in + 0.5, 0, 1) * np.clip(r_out - r + 0.5, 0, 1)
+    out = img * (1 - cover[..., None]) + np.array(bgr, dtype=np.float64) * cover[..., None]
+    return np.round(out).astype(np.uint8)
+
+
 def _cluster_layout(rng: np.random.Generator, sizes: list[int], d: float, centre: np.ndarray,
                     radius: float, keep_out: tuple[float, float]) -> np.ndarray:
     """Clusters of touching tracers (rows at spacing d), every cluster at least 3 d from the
@@ -100,8 +113,7 @@ def render(path: Path, *, n_frames: int = 40, size: tuple[int, int] = (800, 800)
             beads = centre + orbit * np.column_stack([np.cos(angles), np.sin(angles)])
         beads_per_frame.append(beads)
         img = np.clip(frame, 0, 255).astype(np.uint8)
-        cv2.circle(img, tuple(int(v) for v in centre), int(radius + 9), (60, 60, 60), 18,
-                   lineType=cv2.LINE_AA)
+        img = wall_ring(img, centre, radius, radius + 18, (60, 60, 60))
         for x, y in tracers:
             cv2.circle(img, (int(round(x * 16)), int(round(y * 16))),
                        int(round(tracer_px / 2 * 16)), TRACER_BGR, -1, lineType=cv2.LINE_AA,
@@ -180,8 +192,7 @@ def render_worm(path: Path, *, n_frames: int = 40, size: tuple[int, int] = (800,
         bodies.append(np.column_stack([np.interp(pick, np.arange(len(body)), body[:, 0]),
                                        np.interp(pick, np.arange(len(body)), body[:, 1])]))
         img = np.clip(np.repeat(light[:, :, None], 3, axis=2), 0, 255).astype(np.uint8)
-        cv2.circle(img, tuple(int(v) for v in centre), int(radius + 6), (90, 90, 90), 12,
-                   lineType=cv2.LINE_AA)
+        img = wall_ring(img, centre, radius, radius + 12, (90, 90, 90))
         for x, y in grains:
             cv2.circle(img, (int(round(x * 16)), int(round(y * 16))),
                        int(round(grain_px / 2 * 16)), GRAIN_BGR, -1, cv2.LINE_AA, shift=4)

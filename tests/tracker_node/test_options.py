@@ -80,12 +80,12 @@ def test_the_footprint_is_measured_whatever_tracer_shape_says(square, shape):
     assert _sizes(found) == sorted(SIZES)
     # k-means places the tracers of a row within 5 px (0.36 d) of their centres here.
     assert np.hypot(*(found[:, None] - truth[None]).transpose(2, 0, 1)).min(axis=0).max() < 6.0
-    # Against the blob expected of the configured tracer, d + 1 px across: a wrong shape is
-    # named in one warning (beyond 15 %), a right one is within 5 %.
-    d = D_PX + 1
+    # Against the blob expected of the configured tracer, d + ½ px across: a wrong shape is
+    # named in one warning (beyond 15 %), a right one is within 8 %.
+    d = D_PX + 0.5
     expected = d**2 if shape == "square" else np.pi * d**2 / 4
-    ratio = {(True, "square"): 1.00, (True, "disc"): 1.27, (False, "square"): 0.75,
-             (False, "disc"): 0.96}[square, shape]
+    ratio = {(True, "square"): 1.07, (True, "disc"): 1.36, (False, "square"): 0.80,
+             (False, "disc"): 1.03}[square, shape]
     assert tracker.tracer_area_px / expected == pytest.approx(ratio, abs=0.02)
     wrong = square != (shape == "square")
     assert (tracker.footprint_note is not None) == wrong
@@ -102,9 +102,9 @@ def test_a_wrong_arena_diameter_is_named_and_counts_stay_right():
     tracker = _tracker(frame, arena_diameter_m=2.4)
     assert _sizes(tracker.detect(frame)[0]) == sorted(SIZES)
     assert "check tracer_diameter_m and arena_diameter_m" in tracker.footprint_note
-    # 169 px² measured, a 7 + 1 px disc (50 px²) expected.
+    # 169 px² measured, a 7 + ½ px disc (44 px²) expected.
     ratio = float(re.search(r"([\d.]+)× the", tracker.footprint_note)[1])
-    assert 3.2 < ratio < 3.5, tracker.footprint_note
+    assert 3.6 < ratio < 4.0, tracker.footprint_note
 
 
 def test_wall_margin_keeps_or_masks_tracers_against_the_wall():

@@ -1,7 +1,7 @@
 """`filament-lab track` on synthetic videos of known truth (tests/render_arena.py).
 
 Thresholds a user would accept, stated in the README: arena centre within 1 px and scale
-within 1 %; tracer recall ≥ 98 % with mean position error ≤ 10 % of a tracer diameter; cluster
+within 1 %; tracer recall ≥ 98 % with mean position error ≤ 3 % of a tracer diameter; cluster
 sizes exact; midline within a quarter of a bot width on average; head first in every frame.
 """
 
@@ -37,12 +37,19 @@ def _truth_m(truth, points_px):
                             -(p[:, 1] - truth.centre_px[1]) * truth.metres_per_px])
 
 
-def test_arena_is_found_and_calibrated(tmp_path):
-    truth = render(tmp_path / "v.avi", n_frames=1)
+@pytest.mark.parametrize("kind", ["robot", "worm"])
+def test_arena_is_found_and_calibrated(tmp_path, kind):
+    """The arena's inner edge gives the centre and the scale. Measured: centre within 0.02 px,
+    scale within 0.01 % of the wall as drawn (asserted 0.1 px and 0.1 %). A wall drawn with
+    OpenCV's thick circle has its inner edge 0.9 px inside the nominal radius, and the scale
+    then came out 0.26 % off: the tolerance is set to catch that."""
+    from render_arena import render_worm
+
+    truth = (render if kind == "robot" else render_worm)(tmp_path / "v.avi", n_frames=1)
     frame = cv2.VideoCapture(str(tmp_path / "v.avi")).read()[1]
-    calibration = find_arena(frame, 1.2)
-    assert np.hypot(*(np.array(calibration.centre_px) - truth.centre_px)) < 1.0
-    assert calibration.metres_per_px == pytest.approx(truth.metres_per_px, rel=0.01)
+    calibration = find_arena(frame, truth.config["arena_diameter_m"])
+    assert np.hypot(*(np.array(calibration.centre_px) - truth.centre_px)) < 0.1
+    assert calibration.metres_per_px == pytest.approx(truth.metres_per_px, rel=1e-3)
 
 
 def test_tracers_recall_position_and_clusters(tracked):
@@ -53,7 +60,8 @@ def test_tracers_recall_position_and_clusters(tracked):
         dist = np.hypot(*(frame.tracers[:, None] - true_m[None]).transpose(2, 0, 1))
         recall = (dist.min(axis=0) < d / 2).mean()
         assert recall >= 0.98
-        assert dist.min(axis=1).mean() <= 0.1 * d
+        # Measured: 0.13 px = 0.22 mm (1.1 % of d) on average over the frames.
+        assert dist.min(axis=1).mean() <= 0.03 * d
         sizes = sorted(Clusters(d).compute(frame.tracers).sizes.tolist())
         assert sizes == sorted(truth.cluster_sizes)
 
@@ -140,7 +148,8 @@ def test_worm_mode(cli, tmp_path):
     for frame in frames:
         dist = np.hypot(*(frame.tracers[:, None] - true_grains[None]).transpose(2, 0, 1))
         assert (dist.min(axis=0) < 0.00035).mean() >= 0.98
-        assert dist.min(axis=1).mean() <= 0.1 * 0.0007
+        # Measured: 0.24 px = 12 µm (1.6 % of d) on average over the frames.
+        assert dist.min(axis=1).mean() <= 0.03 * 0.0007
         assert sorted(Clusters(0.0007).compute(frame.tracers).sizes.tolist()) == sorted(
             truth.cluster_sizes)
         k = int(round(frame.stamp_ns * 20 / 1e9))

@@ -61,9 +61,10 @@ class FrameTracker:
         inside = calibration.inside_mask(shape, config.wall_margin)
         self.inside = np.ascontiguousarray(inside[self.y0 : self.y1, self.x0 : self.x1])
         self._offset = np.array([self.x0, self.y0], dtype=np.float64)
-        # A pixel is in the mask when the footprint covers enough of it: the blob of a tracer d
-        # across is about d + 1 px across (measured: a 14 px square 15 × 15 px, a disc 169 px²).
-        d_px = config.tracer_diameter_m / calibration.metres_per_px + 1.0
+        # Where the HSV bound cuts a tracer's blurred edge sets its blob: d − 0.1 px across (a
+        # dark 12 px disc under a bound at a third of the contrast) to d + 1 px (a 14 px square
+        # cut at half, 15 × 15 px). The expected blob is the middle, d + ½ px across.
+        d_px = config.tracer_diameter_m / calibration.metres_per_px + 0.5
         self.nominal_area_px = d_px**2 if config.tracer_shape == "square" else np.pi * d_px**2 / 4
         self.tracer_area_px = self.nominal_area_px
         #: One line when the measured footprint differs from the configured one by > 15 %.
