@@ -18,8 +18,6 @@ from scipy.optimize import minimize_scalar
 def _accumulate(beads: np.ndarray, sums: np.ndarray, counts: np.ndarray) -> float:
     """Add one frame's ⟨t̂_i·t̂_{i+k}⟩ sums per lag k; return the summed bond length."""
     m = beads.shape[0] - 1
-    if m < 1:
-        return 0.0
     tx = np.empty(m)
     ty = np.empty(m)
     total = 0.0

@@ -98,3 +98,87 @@ def test_lp_kappa_is_half_lp():
     rng = np.random.default_rng(2)
     tc = TangentCorrelation(30).compute(np.array([_wormlike(rng, 30, 8.0) for _ in range(50)]))
     assert tc.lp_kappa_m == pytest.approx(tc.lp_m / 2)
+
+
+def test_three_beads_give_the_exact_decay_length():
+    """N = 3: lags 0 and 1 only, c = [1, cos θ], so ℓ_p = −b / ln cos θ exactly (b in m)."""
+    theta, b = 0.4, 0.012
+    tc = TangentCorrelation(3).compute(_chain(np.array([0.7, 0.7 + theta]), b=b))
+    assert tc.lp_m == pytest.approx(-b / np.log(np.cos(theta)), rel=1e-8)
+
+
+def test_correlation_is_blind_to_scale_rotation_and_translation():
+    """Tangents are unit vectors: a chain in mm, rotated and shifted, has the same c(s), and
+    s scales with the bond length."""
+    rng = np.random.default_rng(5)
+    chain = _wormlike(rng, 15, 4.0)
+    rot = np.array([[np.cos(1.1), -np.sin(1.1)], [np.sin(1.1), np.cos(1.1)]])
+    moved = 1e-3 * chain @ rot.T + np.array([0.3, -0.2])
+    a, m = TangentCorrelation(15).compute(chain), TangentCorrelation(15).compute(moved)
+    np.testing.assert_allclose(m.correlation, a.correlation, rtol=1e-9)
+    np.testing.assert_allclose(m.s_m, 1e-3 * a.s_m, rtol=1e-9)
+    assert m.lp_m == pytest.approx(1e-3 * a.lp_m, rel=1e-6)
+
+
+def test_the_fit_stops_at_the_first_lag_where_correlation_reaches_zero():
+    """Bonds (2, 0), (1, 1), (0, 2), (−1, 1) turn by 45° each, in integer coordinates so that
+    c at lag 2 is exactly 0 (lag 3 is negative). Only lags 0 and 1 are fitted: c(1) = cos 45°,
+    so ℓ_p = −b / ln cos 45° with b the mean bond length."""
+    beads = np.cumsum([[0, 0], [2, 0], [1, 1], [0, 2], [-1, 1]], axis=0).astype(float)
+    tc = TangentCorrelation(5).compute(beads)
+    assert tc.correlation[2] == 0.0 and tc.correlation[3] < 0
+    b = (4 + 2 * np.sqrt(2)) / 4
+    assert tc.lp_m == pytest.approx(-b / np.log(np.cos(np.pi / 4)), rel=1e-8)
+
+
+def test_all_beads_at_one_point_have_no_lp():
+    tc = TangentCorrelation(4).compute(np.zeros((4, 2)))
+    assert tc.correlation[0] == 0.0 and tc.lp_m is None
+
+
+@pytest.mark.parametrize(("one_minus_c", "is_rod"), [(0.5e-9, True), (1.5e-9, False)])
+def test_a_correlation_within_1e_9_of_one_is_a_rod(one_minus_c, is_rod):
+    """The rigid-rod threshold: c at the last lag within 10⁻⁹ of 1 gives None, beyond it a
+    decay length (an arc of angle θ per bond, c(k) = cos kθ)."""
+    n = 6
+    theta = np.arccos(1 - one_minus_c) / (n - 2)
+    tc = TangentCorrelation(n).compute(_chain(theta * np.arange(n - 1)))
+    assert 1 - tc.correlation[-1] == pytest.approx(one_minus_c, rel=1e-3)
+    assert (tc.lp_m is None) == is_rod
+
+
+def test_a_stiff_worm_in_metres_is_fitted():
+    """ℓ_p ≫ L in metres: 1 mm bonds and ℓ_p = 1 m, as an exact exponential and as a
+    three-bead chain bent by arccos(e^(−b/ℓ_p)); the guess from the last lag must bracket ℓ_p."""
+    from analysis.conformation import fit_decay_length
+
+    s = 1e-3 * np.arange(20)
+    assert fit_decay_length(s, np.exp(-s / 1.0), guess=-s[-1] / np.log(np.exp(-s[-1] / 1.0))) \
+        == pytest.approx(1.0, rel=1e-7)
+    theta = np.arccos(np.exp(-1e-3 / 1.0))
+    tc = TangentCorrelation(3).compute(_chain(np.array([0.0, theta]), b=1e-3))
+    assert tc.lp_m == pytest.approx(1.0, rel=1e-6)
+
+
+@pytest.mark.parametrize("guess", [0.0, -1.0, np.nan, np.inf])
+def test_a_guess_that_is_not_a_positive_length_gives_none(guess):
+    from analysis.conformation import fit_decay_length
+
+    s = np.arange(5.0)
+    assert fit_decay_length(s, np.exp(-s / 2.0), guess=guess) is None
+
+
+@pytest.mark.parametrize(("factor", "found"), [(2e-3, True), (0.5e-3, False), (999.0, True),
+                                               (1001.0, False)])
+def test_the_search_spans_1e_minus_3_to_1e3_times_the_guess(factor, found):
+    """An exact exponential of decay length factor × guess is found inside the documented range
+    and gives None beyond either edge."""
+    from analysis.conformation import fit_decay_length
+
+    guess = 1e-3
+    s = np.linspace(0.0, 5.0, 30) * factor * guess
+    ell = fit_decay_length(s, np.exp(-s / (factor * guess)), guess=guess)
+    if found:
+        assert ell == pytest.approx(factor * guess, rel=1e-7)
+    else:
+        assert ell is None
