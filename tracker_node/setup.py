@@ -12,7 +12,7 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    install_requires=['bags', 'numpy', 'opencv-python-headless', 'scikit-image', 'scipy',
+    install_requires=['bags', 'numba', 'numpy', 'opencv-python-headless', 'scikit-image', 'scipy',
                       'pyyaml', 'tqdm'],
     extras_require={'test': ['pytest']},
     zip_safe=True,

@@ -25,19 +25,27 @@ def _frame(tracers_px, *, square=False, noise=0.0, seed=0):
     img = np.full((SIZE, SIZE, 3), 215, np.uint8)
     cv2.circle(img, (400, 400), int(RADIUS + 9), (60, 60, 60), 18, lineType=cv2.LINE_AA)
     for x, y in tracers_px:
-        if square:
-            h = D_PX / 2
-            cv2.fillConvexPoly(img, np.round(16 * np.array(
-                [[x - h, y - h], [x + h, y - h], [x + h, y + h], [x - h, y + h]])).astype(
-                np.int32), (35, 35, 35), lineType=cv2.LINE_AA, shift=4)
-        else:
-            cv2.circle(img, (int(round(16 * x)), int(round(16 * y))), int(round(8 * D_PX)),
-                       (35, 35, 35), -1, lineType=cv2.LINE_AA, shift=4)
+        _paint(img, x, y, square)
     for k in range(4):  # the filament, far from the tracers
         cv2.circle(img, (300 + 27 * k, 250), 13, (200, 90, 30), -1, lineType=cv2.LINE_AA)
     if noise:
         img = np.clip(img + rng.normal(0, noise, img.shape), 0, 255).astype(np.uint8)
     return img
+
+
+def _paint(img, x, y, square, *, sub=8):
+    """One tracer D_PX across at (x, y), by its exact coverage of each pixel (sub × sub
+    samples): OpenCV's anti-aliased shapes cover 1.15× (discs) and 1.21× (squares) their
+    nominal area, which would make every configured size look wrong."""
+    x0, y0 = int(x - D_PX), int(y - D_PX)
+    n = int(2 * D_PX) + 2
+    s = (np.arange(n * sub) + 0.5) / sub
+    gx, gy = np.meshgrid(x0 - 0.5 + s - x, y0 - 0.5 + s - y)
+    inside = (np.maximum(np.abs(gx), np.abs(gy)) < D_PX / 2 if square
+              else gx * gx + gy * gy < (D_PX / 2) ** 2)
+    cover = inside.reshape(n, sub, n, sub).mean(axis=(1, 3))[..., None]
+    box = img[y0 : y0 + n, x0 : x0 + n].astype(np.float64)
+    img[y0 : y0 + n, x0 : x0 + n] = np.round(box * (1 - cover) + 35 * cover).astype(np.uint8)
 
 
 def _rows(sizes, *, spacing=D_PX):
@@ -70,9 +78,8 @@ SIZES = [1, 1, 2, 3, 4, 5, 6, 2, 3, 1]
 def test_the_footprint_is_measured_whatever_tracer_shape_says(square, shape):
     """Rows of up to six touching tracers, cubes or discs, with `tracer_shape` right or wrong:
     one tracer's area is measured from the frame, so every cluster size is exact. Counting with
-    the configured area instead (the fault) miscounts rows of three or more even when the shape
-    is right: a 14 px disc covers 1.10× its nominal pixels, a 14 px square 1.15×. A wrong
-    shape is named in one warning."""
+    the configured area instead (the fault) miscounts every row when the shape is wrong. A
+    wrong shape is named in one warning."""
     truth = _rows(SIZES)
     frame = _frame(truth, square=square)
     tracker = _tracker(frame, tracer_shape=shape)
@@ -80,12 +87,13 @@ def test_the_footprint_is_measured_whatever_tracer_shape_says(square, shape):
     assert _sizes(found) == sorted(SIZES)
     # k-means places the tracers of a row within 5 px (0.36 d) of their centres here.
     assert np.hypot(*(found[:, None] - truth[None]).transpose(2, 0, 1)).min(axis=0).max() < 6.0
-    # Against the blob expected of the configured tracer, d + ½ px across: a wrong shape is
-    # named in one warning (beyond 15 %), a right one is within 8 %.
-    d = D_PX + 0.5
-    expected = d**2 if shape == "square" else np.pi * d**2 / 4
-    ratio = {(True, "square"): 1.07, (True, "disc"): 1.36, (False, "square"): 0.80,
-             (False, "disc"): 1.03}[square, shape]
+    # One tracer's footprint is measured to 2 % of its drawn area; against the configured
+    # tracer a wrong shape is named in one warning (beyond 15 %).
+    drawn = D_PX**2 if square else np.pi * D_PX**2 / 4
+    assert tracker.tracer_area_px == pytest.approx(drawn, rel=0.02)
+    expected = D_PX**2 if shape == "square" else np.pi * D_PX**2 / 4
+    ratio = {(True, "square"): 1.0, (True, "disc"): 4 / np.pi, (False, "square"): np.pi / 4,
+             (False, "disc"): 1.0}[square, shape]
     assert tracker.tracer_area_px / expected == pytest.approx(ratio, abs=0.02)
     wrong = square != (shape == "square")
     assert (tracker.footprint_note is not None) == wrong
@@ -102,9 +110,9 @@ def test_a_wrong_arena_diameter_is_named_and_counts_stay_right():
     tracker = _tracker(frame, arena_diameter_m=2.4)
     assert _sizes(tracker.detect(frame)[0]) == sorted(SIZES)
     assert "check tracer_diameter_m and arena_diameter_m" in tracker.footprint_note
-    # 169 px² measured, a 7 + ½ px disc (44 px²) expected.
+    # A 14 px disc measured, a 7 px disc expected.
     ratio = float(re.search(r"([\d.]+)× the", tracker.footprint_note)[1])
-    assert 3.6 < ratio < 4.0, tracker.footprint_note
+    assert ratio == pytest.approx(4.0, abs=0.1), tracker.footprint_note
 
 
 def test_wall_margin_keeps_or_masks_tracers_against_the_wall():

@@ -41,6 +41,9 @@ class TrackConfig:
         blur_px: Gaussian blur before thresholding (pixels, 0 = none) for noisy cameras.
         calibration: Camera calibration YAML (``filament-lab calibrate``), relative to the
             configuration file; frames are undistorted before tracking.
+        n_tracers: Tracers in the arena, when known (0: not given). Each frame's per-blob
+            counts are then rounded to this total where the blobs allow, and ``track`` reports
+            the per-frame count against it.
         extra: Every other key, stored in /arena.
     """
 
@@ -57,6 +60,7 @@ class TrackConfig:
     fps: float = 0.0
     blur_px: int = 0
     calibration: str = ""
+    n_tracers: int = 0
     extra: dict[str, Any] = field(default_factory=dict)
 
     @classmethod
@@ -98,6 +102,9 @@ class TrackConfig:
                 _number(data[key], key, source, low=0.0)
         if "blur_px" in data and not (_is_int(data["blur_px"]) and 0 <= data["blur_px"] <= 99):
             raise TrackConfigError(f"{source}: blur_px must be a whole number of pixels, 0–99")
+        if "n_tracers" in data and not (_is_int(data["n_tracers"]) and data["n_tracers"] >= 0):
+            raise TrackConfigError(f"{source}: n_tracers must be a whole number >= 0 (0: not "
+                                   "known)")
         if not isinstance(data.get("calibration", ""), str):
             raise TrackConfigError(f"{source}: calibration must be a file name")
         if not isinstance(data.get("metadata", {}), dict):

@@ -24,7 +24,7 @@ from bags.writer import BagWriter, refuse_existing
 from .arena import ArenaNotFound, Calibration, find_arena
 from .config import TrackConfig
 from .midline import midline, polyline_length, resample
-from .segment import blob_areas, hsv_mask, measured_tracer_area, to_hsv, tracer_centres
+from .segment import TracerCounter, hsv_mask, to_hsv
 
 HOLD_FRAMES = 200
 #: Frames tried for measuring one tracer's footprint, and the mismatch that is reported.
@@ -61,12 +61,9 @@ class FrameTracker:
         inside = calibration.inside_mask(shape, config.wall_margin)
         self.inside = np.ascontiguousarray(inside[self.y0 : self.y1, self.x0 : self.x1])
         self._offset = np.array([self.x0, self.y0], dtype=np.float64)
-        # Where the HSV bound cuts a tracer's blurred edge sets its blob: d − 0.1 px across (a
-        # dark 12 px disc under a bound at a third of the contrast) to d + 1 px (a 14 px square
-        # cut at half, 15 × 15 px). The expected blob is the middle, d + ½ px across.
-        d_px = config.tracer_diameter_m / calibration.metres_per_px + 0.5
+        d_px = config.tracer_diameter_m / calibration.metres_per_px
         self.nominal_area_px = d_px**2 if config.tracer_shape == "square" else np.pi * d_px**2 / 4
-        self.tracer_area_px = self.nominal_area_px
+        self.counter = TracerCounter(self.nominal_area_px, n_tracers=config.n_tracers)
         #: One line when the measured footprint differs from the configured one by > 15 %.
         self.footprint_note: str | None = None
         self._footprint_tries = 0
@@ -83,11 +80,11 @@ class FrameTracker:
         roi = frame_bgr[self.y0 : self.y1, self.x0 : self.x1]
         hsv = to_hsv(roi, blur_px=cfg.blur_px)
         tracer_mask = hsv_mask(hsv, cfg.tracer_hsv, inside=self.inside)
-        if self._footprint_tries < FOOTPRINT_FRAMES:
-            self._measure_footprint(tracer_mask)
-        tracers = tracer_centres(tracer_mask, self.tracer_area_px) + self._offset
-        previous = None if self._previous is None else self._previous - self._offset
         chain = hsv_mask(hsv, cfg.chain_hsv, inside=self.inside)
+        if self._footprint_tries < FOOTPRINT_FRAMES:
+            self._measure_footprint(roi, tracer_mask, chain)
+        tracers = self.counter.centres(roi, tracer_mask, chain, self.inside) + self._offset
+        previous = None if self._previous is None else self._previous - self._offset
         advance_px = self._advance_px
         seen = None
         if previous is not None and self._chain is not None:
@@ -117,22 +114,27 @@ class FrameTracker:
         return tracers, line
 
 
-    def _measure_footprint(self, tracer_mask: np.ndarray) -> None:
-        """One tracer's area from the first frame with enough isolated tracers (up to
+    @property
+    def tracer_area_px(self) -> float:
+        """One tracer's footprint (px²): measured from the footage once it has been."""
+        return self.counter.tracer_area_px
+
+    def _measure_footprint(self, roi: np.ndarray, tracer_mask: np.ndarray,
+                           chain: np.ndarray) -> None:
+        """One tracer's footprint from the first frame with enough isolated tracers (up to
         ``FOOTPRINT_FRAMES`` are tried; the configured size and shape are kept otherwise)."""
         self._footprint_tries += 1
-        area = measured_tracer_area(blob_areas(tracer_mask), self.nominal_area_px)
-        if area is None:
+        if not self.counter.measure(roi, tracer_mask, chain, self.inside):
             return
         self._footprint_tries = FOOTPRINT_FRAMES
-        self.tracer_area_px = area
+        area = self.counter.tracer_area_px
         ratio = area / self.nominal_area_px
         if abs(ratio - 1) > FOOTPRINT_TOLERANCE:
             hint = (" (check tracer_diameter_m and arena_diameter_m)" if not 0.5 < ratio < 2
                     else f" (tracer_shape is {self.config.tracer_shape})")
             self.footprint_note = (
                 f"a single tracer covers {area:.0f} px², {ratio:.2f}× the "
-                f"{self.nominal_area_px:.0f} px² expected of the configured "
+                f"{self.nominal_area_px:.0f} px² of the configured "
                 f"{self.config.tracer_diameter_m * 1e3:.3g} mm {self.config.tracer_shape}"
                 f"{hint}; counting with the measured footprint")
 
@@ -295,11 +297,11 @@ def arena_of(config: TrackConfig, calibration: Calibration, held: list[Tracked],
     """The /arena of a tracked camera, the same live (tracker_node) and offline (``track``).
 
     ``n_tracers`` and ``contour_length_m`` are medians over ``held``, the frames seen before the
-    head was known (a configured ``contour_length_m`` wins); ``source`` is the video file,
-    camera index or stream URL.
+    head was known (a configured ``n_tracers`` or ``contour_length_m`` wins); ``source`` is the
+    video file, camera index or stream URL.
     """
     lengths = [polyline_length(t.beads_m) for t in held]
-    n_tracers = int(np.median([len(t.tracers_m) for t in held]))
+    n_tracers = config.n_tracers or int(np.median([len(t.tracers_m) for t in held]))
     return Arena(
         system=config.system, arena_diameter_m=config.arena_diameter_m,
         tracer_diameter_m=config.tracer_diameter_m, n_tracers=n_tracers,

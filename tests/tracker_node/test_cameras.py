@@ -1,0 +1,143 @@
+"""The tracker on footage it was not tuned to: ``tests/render_camera.py``, one condition at a time.
+
+Each condition changes one thing a camera or an arena varies, from a base scene of 160 tracers in
+compact clusters of up to 8 (squares touching at faces and at corners, at random rotations)
+and a chain of 10 bots that pushes them. The configuration is the one a lab would write with
+the default keys: ``tracer_shape`` is left at ``disc`` whatever the tracers are, and sizes are
+the nominal ones. The truth is the renderer's, in metres. Per condition the measured figures are
+in ``MEASURED`` (the README's camera table quotes them) and the thresholds in ``CONDITIONS``:
+
+- recall: tracers less than half hidden found within d/2, worst frame;
+- error: mean distance of those from their truth, over d;
+- clear: frames in which every cluster clear of the filament (one d or more from it) has
+  exactly its size, with the pinned link rule (1.2 d, scipy on the true centres);
+- exact: frames in which every cluster has its size, those the filament is pushing included.
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+import yaml
+from bags.reader import BagFrames
+from render_camera import GRAIN_BGR, Scene, cluster_labels, render, variant
+from scipy.spatial import cKDTree
+
+N_FRAMES = 20
+BASE = Scene(oversample=2)
+WORM = variant(BASE, system="worm", arena_diameter_m=0.035, tracer_diameter_m=0.0007,
+               bead_diameter_m=0.0008, n_beads=30, tracer_shape="disc", n_tracers=200,
+               tracer_bgr=GRAIN_BGR)
+
+#: name: (scene, least recall, largest error / d, least clear fraction, least exact fraction)
+CONDITIONS: dict[str, tuple[Scene, float, float, float, float]] = {
+    "squares at random rotations": (BASE, 0.98, 0.05, 0.95, 0.95),
+    "squares aligned": (variant(BASE, rotate=False), 0.98, 0.05, 0.95, 0.95),
+    "discs": (variant(BASE, tracer_shape="disc"), 0.98, 0.05, 0.95, 0.95),
+    "tracers 20 % smaller": (variant(BASE, size_factor=0.8), 0.98, 0.05, 0.95, 0.95),
+    "tracers 20 % larger": (variant(BASE, size_factor=1.2), 0.98, 0.05, 0.95, 0.95),
+    "600 tracers": (variant(BASE, n_tracers=600, tracer_diameter_m=0.015), 0.98, 0.05, 0.95,
+                    0.95),
+    "partly hidden under the filament": (variant(BASE, hide=0.3), 0.98, 0.05, 0.95, 0.5),
+    "uneven light and a shadow": (variant(BASE, light=0.5, shadow=True), 0.98, 0.05, 0.95,
+                                  0.95),
+    "motion blur": (variant(BASE, blur_subframes=5, speed_beads_per_frame=0.6), 0.98, 0.05,
+                    0.95, 0.8),
+    "tracers close to the floor's colour": (variant(BASE, tracer_bgr=(150, 175, 190)), 0.98,
+                                            0.06, 0.95, 0.95),
+    "worm dish (35 mm, 0.7 mm grains)": (WORM, 0.98, 0.05, 0.95, 0.95),
+}
+
+
+def _clusters_found(truth_m, found_m, link_m, d_m, which):
+    """Whether each true cluster in ``which`` (labels) has exactly one tracked cluster of its
+    size among the tracked tracers within 0.6 d of its members."""
+    true_labels = cluster_labels(truth_m, link_m)
+    found_labels = cluster_labels(found_m, link_m)
+    tree = cKDTree(found_m) if len(found_m) else None
+    for label in which:
+        members = truth_m[true_labels == label]
+        near = ([] if tree is None else
+                sorted({int(i) for p in members for i in tree.query_ball_point(p, 0.6 * d_m)}))
+        tracked = set(found_labels[near].tolist())
+        if len(tracked) != 1 or (found_labels == tracked.pop()).sum() != len(members):
+            return False
+    return True
+
+
+def measure(truth, frames) -> dict[str, float]:
+    """The condition's figures (module docstring) from the tracked bag's frames."""
+    scene = truth.scene
+    d = scene.tracer_diameter_m * scene.size_factor
+    recall, error, clear, exact, count = [], [], [], [], []
+    for frame in frames:
+        k = int(round(frame.stamp_ns * scene.fps / 1e9))
+        true = truth.tracers_m[k]
+        visible = truth.hidden[k] < 0.5
+        if len(frame.tracers):
+            dist = cKDTree(frame.tracers).query(true)[0]
+        else:
+            dist = np.full(len(true), np.inf)
+        hit = visible & (dist < d / 2)
+        recall.append(hit.sum() / visible.sum())
+        error.append(dist[hit].mean() / d)
+        labels = cluster_labels(true, truth.link_m)
+        body = cKDTree(truth.body_m[k])
+        gap = body.query(true)[0] - scene.bead_diameter_m / 2 - truth.diameters_m / 2
+        near_body = set(labels[gap < d].tolist())
+        every = sorted(set(labels.tolist()))
+        clear.append(_clusters_found(true, frame.tracers, truth.link_m, d,
+                                     [c for c in every if c not in near_body]))
+        exact.append(_clusters_found(true, frame.tracers, truth.link_m, d, every)
+                     and len(frame.tracers) == len(true))
+        count.append(len(frame.tracers) - len(true))
+    return {"frames": len(frames), "recall": float(np.min(recall)),
+            "error_d": float(np.mean(error)), "clear": float(np.mean(clear)),
+            "exact": float(np.mean(exact)), "count_min": int(np.min(count)),
+            "count_max": int(np.max(count))}
+
+
+@pytest.fixture(scope="module")
+def footage(tmp_path_factory):
+    """Each condition rendered and tracked once, on demand."""
+    from support import run_cli
+
+    done: dict[str, tuple] = {}
+
+    def get(name):
+        if name not in done:
+            work = tmp_path_factory.mktemp("camera")
+            truth = render(work / "v.avi", CONDITIONS[name][0], n_frames=N_FRAMES)
+            (work / "c.yaml").write_text(yaml.safe_dump(truth.config))
+            proc = run_cli("track", work / "v.avi", "--config", work / "c.yaml", "--out",
+                           work / "bag", "--quiet")
+            assert proc.returncode == 0, proc.stderr
+            done[name] = truth, list(BagFrames(work / "bag")), proc.stderr
+        return done[name]
+
+    return get
+
+
+@pytest.mark.parametrize("name", list(CONDITIONS))
+def test_condition(footage, name):
+    _, least_recall, most_error, least_clear, least_exact = CONDITIONS[name]
+    truth, frames, _ = footage(name)
+    assert len(frames) >= N_FRAMES - 1
+    got = measure(truth, frames)
+    assert got["recall"] >= least_recall, got
+    assert got["error_d"] <= most_error, got
+    assert got["clear"] >= least_clear, got
+    assert got["exact"] >= least_exact, got
+
+
+def test_a_wrong_shape_or_size_is_named_once(footage):
+    """The defaults say disc: square tracers are named, and tracers 20 % larger than
+    configured are measured at 1.2² of the configured area; discs of the right size are not."""
+    assert "tracer_shape is disc" in footage("squares aligned")[2]
+    larger = footage("tracers 20 % larger")[2]
+    assert larger.count("warning") == 1
+    ratio = float(re.search(r"([\d.]+)× the", larger)[1])
+    assert ratio == pytest.approx(1.2**2 * 4 / np.pi, abs=0.04)
+    assert "warning" not in footage("discs")[2]
