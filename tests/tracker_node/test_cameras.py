@@ -141,3 +141,61 @@ def test_a_wrong_shape_or_size_is_named_once(footage):
     ratio = float(re.search(r"([\d.]+)× the", larger)[1])
     assert ratio == pytest.approx(1.2**2 * 4 / np.pi, abs=0.04)
     assert "warning" not in footage("discs")[2]
+
+
+def test_n_tracers_rounds_each_frame_to_the_known_total(tmp_path):
+    """Discs of ±15 % in size, one by one: counted by coverage alone the frames read 164–165
+    of 160 (measured); with `n_tracers: 160` every frame's counts are rounded to 160 and the
+    clusters come out right in more frames. `track` ends with the tracers per frame against
+    it, and /arena carries the configured number."""
+    from support import run_cli
+
+    scene = variant(BASE, tracer_shape="disc", polydispersity=0.15)
+    truth = render(tmp_path / "v.avi", scene, n_frames=12)
+    got = {}
+    for known in (0, scene.n_tracers):
+        config = {**truth.config, **({"n_tracers": known} if known else {})}
+        (tmp_path / "c.yaml").write_text(yaml.safe_dump(config))
+        proc = run_cli("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml", "--out",
+                       tmp_path / f"bag{known}")
+        assert proc.returncode == 0, proc.stderr
+        got[known] = measure(truth, list(BagFrames(tmp_path / f"bag{known}"))), proc.stdout
+    alone, constrained = got[0][0], got[scene.n_tracers][0]
+    assert alone["count_min"] > 0
+    assert constrained["count_min"] == constrained["count_max"] == 0
+    assert constrained["exact"] > alone["exact"]
+    assert "tracers per frame 160, 160, 160 (min, median, max) against n_tracers 160 " \
+        "(error +0 … +0)" in got[scene.n_tracers][1]
+    assert f"tracers per frame {160 + alone['count_min']}" in got[0][1]
+    frames = BagFrames(tmp_path / "bag160")
+    next(iter(frames))
+    assert frames.arena is not None and frames.arena.n_tracers == 160
+
+
+def test_no_tracer_found_is_said(tmp_path):
+    """Tracer bounds that match nothing: the frames are still tracked (a filament alone is an
+    experiment), and one warning says no tracer was found."""
+    from support import run_cli
+
+    truth = render(tmp_path / "v.avi", BASE, n_frames=3)
+    config = {**truth.config, "tracer_hsv": [[90, 250, 250], [91, 255, 255]]}
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(config))
+    proc = run_cli("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml", "--out",
+                   tmp_path / "bag")
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr.count("no tracer was found in any frame") == 1
+    assert "tracers per frame 0, 0, 0" in proc.stdout
+
+
+def test_a_tracer_colour_that_catches_the_floor_is_skipped_and_named(tmp_path):
+    """Bounds wide enough to take the floor make one blob of thousands of tracers' area: it is
+    skipped (not split by k-means for minutes) and named in one warning."""
+    from support import run_cli
+
+    truth = render(tmp_path / "v.avi", BASE, n_frames=3)
+    config = {**truth.config, "tracer_hsv": [[0, 0, 0], [179, 255, 255]]}
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(config))
+    proc = run_cli("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml", "--out",
+                   tmp_path / "bag")
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr.count("skipped as not tracers") == 1, proc.stderr

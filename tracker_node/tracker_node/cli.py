@@ -19,7 +19,8 @@ def register_track(subparsers: argparse._SubParsersAction) -> None:
             "bead_diameter_m (m), n_beads, chain_hsv and tracer_hsv (OpenCV HSV bounds, "
             "e.g. [[90, 80, 40], [130, 255, 255]]). Optional: tracer_shape (disc or square), "
             "wall_margin (fraction of the radius, default 0.005), gap_close (fraction of the "
-            "filament width, default 0.6), fps, contour_length_m."
+            "filament width, default 0.6), fps, contour_length_m, n_tracers (how many tracers "
+            "are in the arena: each frame's counts are rounded to it where the blobs allow)."
         ),
     )
     parser.add_argument("video", type=Path, help="video file (anything OpenCV decodes)")
@@ -40,11 +41,19 @@ def _track(args: argparse.Namespace) -> int:
     if not args.video.is_file():
         raise BagError(f"{args.video}: no such video file")
     report = track(args.video, config, args.out, force=args.force, progress=not args.quiet)
-    if report["footprint_note"]:
-        print(f"warning: {report['footprint_note']}", file=sys.stderr)
+    for note in (report["footprint_note"], report["skipped_note"]):
+        if note:
+            print(f"warning: {note}", file=sys.stderr)
+    low, median, high = report["tracers_per_frame"]
+    if high == 0:
+        print("warning: no tracer was found in any frame (check tracer_hsv; a run without "
+              "tracers is still tracked)", file=sys.stderr)
     if not args.quiet:
+        against = (f" against n_tracers {report['n_tracers']} (error {low - report['n_tracers']:+d}"
+                   f" … {high - report['n_tracers']:+d})" if report["n_tracers"] else "")
         print(f"{report['written']} of {report['frames']} frames tracked "
-              f"({report['metres_per_px'] * 1e3:.3f} mm/px) -> {args.out}")
+              f"({report['metres_per_px'] * 1e3:.3f} mm/px); tracers per frame {low}, "
+              f"{median:g}, {high} (min, median, max){against} -> {args.out}")
     return 0
 
 

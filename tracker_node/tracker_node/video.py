@@ -251,6 +251,7 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
     hold = HeadHold(config, calibration, source=str(video), fps=fps)
     writer: BagWriter | None = None
     seen = written = stale = 0
+    counts: list[int] = []
 
     def emit(ready: list[Tracked]) -> None:
         nonlocal writer, written
@@ -266,6 +267,7 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
             seen += 1
             bar.update(1)
             tracers_px, line_px = tracker.detect(frame)
+            counts.append(len(tracers_px))
             if line_px is None:
                 stale += 1
                 continue
@@ -279,9 +281,16 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
             writer.__exit__(None, None, None)
     if writer is None:
         raise BagError(f"{video}: the filament was not found in any frame (check chain_hsv)")
+    skipped = tracker.counter.largest_skipped
     return {"frames": seen, "written": written, "without_filament": stale,
             "metres_per_px": calibration.metres_per_px,
-            "tracer_area_px": tracker.tracer_area_px, "footprint_note": tracker.footprint_note}
+            "tracer_area_px": tracker.tracer_area_px, "footprint_note": tracker.footprint_note,
+            "tracers_per_frame": [int(np.min(counts)), float(np.median(counts)),
+                                  int(np.max(counts))],
+            "n_tracers": config.n_tracers,
+            "skipped_note": (f"blobs of up to {skipped:.0f} tracers' area were skipped as not "
+                             "tracers (does tracer_hsv catch the floor or the wall?)"
+                             if skipped else None)}
 
 
 def _undistorter(config: TrackConfig, shape: tuple[int, int]):  # noqa: ANN202
