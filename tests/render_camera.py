@@ -514,6 +514,28 @@ def board_views(scene: Scene, directory: Path, *, n: int = 10, square_m: float =
     return paths
 
 
+def floor_board(scene: Scene, path: Path, *, square_m: float = 0.08,
+                pattern: tuple[int, int] = (9, 6)) -> Path:
+    """The camera's image of a checkerboard lying on the floor, centred in the arena (PNG)."""
+    cols, rows = pattern
+    s = scene.oversample
+    sub = (np.arange(scene.size_px * s) + 0.5) / s - 0.5
+    u, v = np.meshgrid(sub, sub)
+    x, y = _floor_of_pixels(scene, u, v)
+    bx = x + (cols + 1) / 2 * square_m - square_m
+    by = y + (rows + 1) / 2 * square_m - square_m
+    inside = (bx > -square_m) & (bx < cols * square_m) & (by > -square_m) & (
+        by < rows * square_m)
+    dark = ((np.floor(bx / square_m) + np.floor(by / square_m)) % 2 == 0) & inside
+    margin = (bx > -2 * square_m) & (bx < (cols + 1) * square_m) & (by > -2 * square_m) & (
+        by < (rows + 1) * square_m)
+    grey = np.where(dark, 30.0, np.where(margin, 225.0, 140.0))
+    image = cv2.resize(grey.astype(np.float32), (scene.size_px, scene.size_px),
+                       interpolation=cv2.INTER_AREA)
+    cv2.imwrite(str(path), np.clip(np.round(image), 0, 255).astype(np.uint8))
+    return path
+
+
 def variant(base: Scene, **changes: object) -> Scene:
     """``base`` with some fields changed (one condition at a time)."""
     return replace(base, **changes)

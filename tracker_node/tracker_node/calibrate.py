@@ -5,6 +5,13 @@ a video), solves for the camera matrix and distortion coefficients, and writes t
 ``camera_matrix`` (3×3), ``dist_coeffs``, ``image_width``, ``image_height``, ``rms_px``. A
 tracking configuration that names this file under ``calibration`` has every frame undistorted
 before tracking.
+
+A camera a few degrees off vertical sees the round arena as an ellipse, and its scale changes
+across the floor (by about tilt × arena radius / camera height: 1.7 % over a 1.2 m arena at 3°
+from 1.8 m), which moves tracers near the wall by a third of a 2 cm tracer. ``--floor IMAGE``,
+one image of the same board lying flat on the arena floor, adds ``floor_homography``: the map
+from the floor (m, the board's frame) to the undistorted image. Frames are then rectified into
+a top view, a similarity of the floor, before tracking.
 """
 
 from __future__ import annotations
@@ -43,8 +50,16 @@ def _views(paths: list[Path], every: int) -> list[np.ndarray]:
     return images
 
 
+def _corners(gray: np.ndarray, pattern: tuple[int, int]) -> np.ndarray | None:
+    criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 30, 1e-3)
+    found, corners = cv2.findChessboardCorners(gray, pattern)
+    if not found:
+        return None
+    return cv2.cornerSubPix(gray, corners, (5, 5), (-1, -1), criteria)
+
+
 def calibrate(paths: list[Path], *, pattern: tuple[int, int], square_m: float,
-              every: int = 10) -> dict:
+              every: int = 10, floor: Path | None = None) -> dict:
     """Solve for the camera from checkerboard views.
 
     Args:
@@ -52,29 +67,49 @@ def calibrate(paths: list[Path], *, pattern: tuple[int, int], square_m: float,
         pattern: Inner corners (columns, rows).
         square_m: Side of one square (m).
         every: Use every this many frames of a video.
+        floor: An image of the board lying on the arena floor, for ``floor_homography``.
     """
     board = np.zeros((pattern[0] * pattern[1], 3), np.float32)
     board[:, :2] = np.mgrid[0 : pattern[0], 0 : pattern[1]].T.reshape(-1, 2) * square_m
     object_points: list[np.ndarray] = []
     image_points: list[np.ndarray] = []
     size: tuple[int, int] = (0, 0)
-    criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 30, 1e-3)
     for image in _views(paths, every):
         gray = cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)
         size = gray.shape[::-1]
-        found, corners = cv2.findChessboardCorners(gray, pattern)
-        if not found:
+        corners = _corners(gray, pattern)
+        if corners is None:
             continue
-        corners = cv2.cornerSubPix(gray, corners, (5, 5), (-1, -1), criteria)
         object_points.append(board)
         image_points.append(corners)
     if len(image_points) < 4:
         raise CalibrationError(f"the board was found in {len(image_points)} views; need at "
                                "least 4 (check --pattern: inner corners, columns x rows)")
     rms, matrix, dist, _, _ = cv2.calibrateCamera(object_points, image_points, size, None, None)
-    return {"camera_matrix": matrix.tolist(), "dist_coeffs": dist.ravel().tolist(),
-            "image_width": int(size[0]), "image_height": int(size[1]), "rms_px": float(rms),
-            "views": len(image_points)}
+    result = {"camera_matrix": matrix.tolist(), "dist_coeffs": dist.ravel().tolist(),
+              "image_width": int(size[0]), "image_height": int(size[1]), "rms_px": float(rms),
+              "views": len(image_points)}
+    if floor is not None:
+        result.update(_floor(floor, board[:, :2], pattern, matrix, dist))
+    return result
+
+
+def _floor(path: Path, board_m: np.ndarray, pattern: tuple[int, int], matrix: np.ndarray,
+           dist: np.ndarray) -> dict:
+    """The homography floor (m) → undistorted image (px) from the board lying on the floor."""
+    images = _views([path], 1)
+    if len(images) != 1:
+        raise CalibrationError(f"{path}: --floor takes one image of the board on the floor")
+    corners = _corners(cv2.cvtColor(images[0], cv2.COLOR_BGR2GRAY), pattern)
+    if corners is None:
+        raise CalibrationError(f"{path}: the board was not found on the floor image")
+    flat = cv2.undistortPoints(corners, matrix, dist, P=matrix).reshape(-1, 2)
+    homography, _ = cv2.findHomography(board_m.astype(np.float64), flat, 0)
+    if homography is None:
+        raise CalibrationError(f"{path}: no floor homography from the board's corners")
+    seen = cv2.perspectiveTransform(board_m.reshape(-1, 1, 2).astype(np.float64), homography)
+    rms = float(np.sqrt(np.mean(np.sum((seen.reshape(-1, 2) - flat) ** 2, axis=1))))
+    return {"floor_homography": homography.tolist(), "floor_rms_px": rms}
 
 
 def load_calibration(path: Path) -> dict:
@@ -88,18 +123,59 @@ def load_calibration(path: Path) -> dict:
     except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError) as err:
         raise CalibrationError(
             f"{path}: not a calibration file ({err.__class__.__name__})") from None
-    return {**data, "camera_matrix": matrix, "dist_coeffs": dist}
+    out = {**data, "camera_matrix": matrix, "dist_coeffs": dist}
+    if "floor_homography" in data:
+        try:
+            out["floor_homography"] = np.array(data["floor_homography"],
+                                               dtype=np.float64).reshape(3, 3)
+        except (TypeError, ValueError):
+            raise CalibrationError(f"{path}: floor_homography is not a 3×3 matrix") from None
+    return out
+
+
+def top_view(homography: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """The map from top-view pixels to undistorted image pixels (3×3): a similarity of the floor
+    (equal scale on both axes, no shear) that matches the image at its centre in scale and
+    orientation, followed by ``homography``.
+
+    Top-view pixel q goes to floor point X = X_c + Q (q − c) / s, where c is the image centre,
+    X_c the floor point it sees, s the local pixels per metre and Q the rotation (or
+    reflection) nearest to the local inverse Jacobian (polar decomposition)."""
+    h, w = shape
+    c = np.array([(w - 1) / 2, (h - 1) / 2])
+    inverse = np.linalg.inv(homography)
+
+    def to_floor(p: np.ndarray) -> np.ndarray:
+        v = inverse @ np.array([p[0], p[1], 1.0])
+        return v[:2] / v[2]
+
+    x_c = to_floor(c)
+    step = 1.0
+    jac_inv = np.column_stack([(to_floor(c + [step, 0]) - to_floor(c - [step, 0])) / (2 * step),
+                               (to_floor(c + [0, step]) - to_floor(c - [0, step])) / (2 * step)])
+    u, sigma, vt = np.linalg.svd(jac_inv)
+    rotation = u @ vt
+    metres_per_px = float(np.sqrt(abs(np.linalg.det(jac_inv))))
+    similarity = np.eye(3)
+    similarity[:2, :2] = rotation * metres_per_px
+    similarity[:2, 2] = x_c - similarity[:2, :2] @ c
+    return homography @ similarity
 
 
 class Undistorter:
-    """Precomputed undistortion maps for frames of one size (a remap per frame)."""
+    """Precomputed undistortion maps for frames of one size (a remap per frame); with a
+    ``floor_homography``, frames are also rectified into a top view (:func:`top_view`)."""
 
     def __init__(self, calibration: dict, shape: tuple[int, int]) -> None:
         h, w = shape
-        self.maps = cv2.initUndistortRectifyMap(calibration["camera_matrix"],
-                                                calibration["dist_coeffs"], None,
-                                                calibration["camera_matrix"], (w, h),
-                                                cv2.CV_16SC2)
+        matrix = calibration["camera_matrix"]
+        target = matrix
+        if calibration.get("floor_homography") is not None:
+            # OpenCV maps a target pixel through inv(target) to normalised coordinates.
+            target = np.linalg.inv(np.linalg.inv(matrix) @ top_view(
+                calibration["floor_homography"], shape))
+        self.maps = cv2.initUndistortRectifyMap(matrix, calibration["dist_coeffs"], None,
+                                                target, (w, h), cv2.CV_16SC2)
 
     def __call__(self, frame: np.ndarray) -> np.ndarray:
         return cv2.remap(frame, self.maps[0], self.maps[1], cv2.INTER_LINEAR)

@@ -64,8 +64,9 @@ def register_calibrate(subparsers: argparse._SubParsersAction) -> None:
         description=(
             "Find a checkerboard's inner corners in images or video frames and solve for the "
             "camera matrix and distortion (OpenCV). Writes YAML with camera_matrix, "
-            "dist_coeffs, image_width, image_height, rms_px; name it under 'calibration' in a "
-            "track configuration to undistort frames before tracking."
+            "dist_coeffs, image_width, image_height, rms_px (and floor_homography with "
+            "--floor); name it under 'calibration' in a track configuration to undistort (and "
+            "rectify) frames before tracking."
         ),
     )
     parser.add_argument("views", type=Path, nargs="+", help="images and/or videos of the board")
@@ -73,6 +74,10 @@ def register_calibrate(subparsers: argparse._SubParsersAction) -> None:
                         help="inner corners as COLUMNSxROWS, e.g. 9x6")
     parser.add_argument("--square-m", type=float, required=True, help="square side in metres")
     parser.add_argument("--every", type=int, default=10, help="use every Nth video frame")
+    parser.add_argument("--floor", type=Path, default=None,
+                        help="one image of the same board lying flat on the arena floor: adds "
+                        "floor_homography, so that a tilted camera's frames are rectified into "
+                        "a top view before tracking")
     parser.add_argument("--out", type=Path, required=True, help="calibration YAML to write")
     parser.add_argument("--force", action="store_true", help="replace an existing --out")
     parser.set_defaults(func=_calibrate)
@@ -94,8 +99,11 @@ def _calibrate(args: argparse.Namespace) -> int:
                                "--every >= 1")
     refuse_existing(args.out, force=args.force)
     result = calibrate(args.views, pattern=(columns, rows), square_m=args.square_m,
-                       every=args.every)
+                       every=args.every, floor=args.floor)
     prepare_output(args.out, force=args.force)
     args.out.write_text(yaml.safe_dump(result, sort_keys=False))
-    print(f"{result['views']} views, reprojection error {result['rms_px']:.3f} px -> {args.out}")
+    floor = (f"; floor homography {result['floor_rms_px']:.3f} px"
+             if "floor_rms_px" in result else "")
+    print(f"{result['views']} views, reprojection error {result['rms_px']:.3f} px{floor} "
+          f"-> {args.out}")
     return 0
