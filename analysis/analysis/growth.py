@@ -26,7 +26,7 @@ def saturating(t: np.ndarray, s_l: float, k_eff: float, s_0: float = 1.0) -> np.
 
 #: Saturation criterion (docs/analysis.md): the run covers at least this many 1/k_eff …
 MIN_K_T = 3.0
-#: … the relative standard error of s_L is at most this …
+#: … the relative standard errors of s_L and of k_eff are at most this …
 MAX_REL_ERR = 0.25
 #: … and over the last third of the run ⟨s⟩ rises by at most this fraction of the fitted rise
 #: (plus two standard errors of that late rise).
@@ -87,6 +87,27 @@ def plateau(fit: GrowthFit | None) -> GrowthFit | None:
     return fit if fit is not None and fit.saturated else None
 
 
+def _in_time_order(t: np.ndarray) -> bool:
+    """At least five times, never decreasing, and spanning a positive interval."""
+    return len(t) >= 5 and bool(np.all(np.diff(t) >= 0)) and t[-1] > t[0]
+
+
+def _verdict(k_t: float, s_l: float, s_l_err: float, late: float, late_err: float,
+             rise: float, *, k_eff: float, k_eff_err: float) -> str | None:
+    """Why a fit is not the run's plateau (docs/analysis.md), one line; None when it is."""
+    if k_t < MIN_K_T:
+        return f"the run covers {k_t:.2g} of the {MIN_K_T:g} relaxation times 1/k_eff needed"
+    if not (s_l > 0 and s_l_err <= MAX_REL_ERR * s_l):
+        return f"s_L = {s_l:.3g} ± {s_l_err:.2g} is not determined to {MAX_REL_ERR:.0%}"
+    if not k_eff_err <= MAX_REL_ERR * k_eff:
+        return (f"k_eff = {k_eff:.3g} ± {k_eff_err:.2g} /s is not determined to "
+                f"{MAX_REL_ERR:.0%} (a rise faster than the frames resolve?)")
+    if late > MAX_LATE_RISE * rise + 2 * late_err:
+        return (f"⟨s⟩ still rises by {late / rise:.0%} of the fitted rise over the last third "
+                "of the run")
+    return None
+
+
 def _late_rise(t: np.ndarray, s: np.ndarray) -> tuple[float, float]:
     """Rise of a straight line fitted to the last third of the run, over that third, and its
     standard error."""
@@ -111,23 +132,23 @@ def fit_growth(t_s: np.ndarray, mean_size: np.ndarray) -> GrowthFit | None:
     the same optimum as a three-parameter least squares, in a few ms for thousands of points,
     and it cannot run away. Standard errors come from the Jacobian at the optimum, as in
     ``curve_fit``. The fit is then judged (docs/analysis.md): it is ``saturated`` only when
-    k_eff·T ≥ 3, s_L_err ≤ s_L/4, and the last third of the series rises by at most a tenth of
-    the fitted rise (beyond two standard errors).
+    k_eff·T ≥ 3, s_L_err ≤ s_L/4, k_eff_err ≤ k_eff/4, and the last third of the series rises
+    by at most a tenth of the fitted rise (beyond two standard errors).
 
     Args:
         t_s: Times (s), shape (n,).
         mean_size: ⟨s⟩ at those times, shape (n,); NaN entries are skipped.
 
     Returns:
-        The fit, or None when there is nothing to fit: fewer than five points, a flat series, a
-        series that falls, or a best k_eff at the edge of the searched range (10⁻⁴ to 10⁴ per
-        run length).
+        The fit, or None when there is nothing to fit: fewer than five points, times out of
+        order or all equal, a flat series, a series that falls, or a best k_eff at the edge of
+        the searched range (10⁻⁴ to 10⁴ per run length).
     """
     t = np.asarray(t_s, dtype=np.float64)
     s = np.asarray(mean_size, dtype=np.float64)
     keep = np.isfinite(t) & np.isfinite(s)
     t, s = t[keep], s[keep]
-    if len(t) < 5 or t[-1] <= t[0] or np.ptp(s) == 0:
+    if not _in_time_order(t) or np.ptp(s) == 0:
         return None
     t = t - t[0]
     span = float(t[-1])
@@ -165,14 +186,7 @@ def fit_growth(t_s: np.ndarray, mean_size: np.ndarray) -> GrowthFit | None:
     k_err = float(np.sqrt(abs(cov[2, 2])))
     k_t = k * span
     late, late_err = _late_rise(t, s)
-    reason = None
-    if k_t < MIN_K_T:
-        reason = f"the run covers {k_t:.2g} of the {MIN_K_T:g} relaxation times 1/k_eff needed"
-    elif not (s_l > 0 and s_l_err <= MAX_REL_ERR * s_l):
-        reason = f"s_L = {s_l:.3g} ± {s_l_err:.2g} is not determined to {MAX_REL_ERR:.0%}"
-    elif late > MAX_LATE_RISE * rise + 2 * late_err:
-        reason = (f"⟨s⟩ still rises by {late / rise:.0%} of the fitted rise over the last third "
-                  "of the run")
+    reason = _verdict(k_t, s_l, s_l_err, late, late_err, rise, k_eff=k, k_eff_err=k_err)
     return GrowthFit(s_L=s_l, s_L_err=s_l_err, k_eff=k, k_eff_err=k_err, s_0=float(s_0),
                      k_T=float(k_t), late_rise=float(late / rise), saturated=reason is None,
                      reason=reason)
@@ -209,6 +223,19 @@ class SmoluchowskiFit:
         return smoluchowski(t, n, self.n_tot, self.tau_s, self.t0_s)
 
 
+def _smoluchowski_start(t: np.ndarray, c: np.ndarray) -> tuple[float, float, float]:
+    """Starting point (N_tot, τ_s, t0) of the fit, from the counts c (n, 4) at times t since
+    the first frame: N_tot ≈ s_1 + 2 s_2 + 2 s_3 + 2 s_4 at the first frame (one cluster per
+    monomer to first order); τ_s ≈ the time the singles take to halve (s_1 ∝ 1/(1 + t/τ)² halves
+    at 0.41 τ; the whole run if they never do); t0 ≈ τ_s s_2/s_1 at the first frame (s_2/s_1 =
+    x/(1 + x) ≈ t0/τ), at least 10⁻³ τ_s."""
+    n0 = c[0].sum() + c[0, 1:].sum()
+    x0 = max(c[0, 1] / max(c[0, 0], 1.0), 1e-3)
+    drop = np.nonzero(c[:, 0] <= c[0, 0] / 2)[0]
+    tau0 = t[drop[0]] if len(drop) and t[drop[0]] > 0 else t[-1]
+    return float(n0), float(tau0), float(x0 * tau0)
+
+
 def fit_smoluchowski(
     t_s: np.ndarray, counts_1to4: np.ndarray, *, t_max_s: float | None = None
 ) -> SmoluchowskiFit | None:
@@ -227,7 +254,7 @@ def fit_smoluchowski(
     if t_max_s is not None:
         keep = t <= t_max_s
         t, c = t[keep], c[keep]
-    if len(t) < 5 or c[0, 0] <= 0 or t[-1] <= t[0]:
+    if not _in_time_order(t) or c[0, 0] <= 0:
         return None
     t = t - t[0]
     sizes = np.repeat(np.arange(1, 5)[None, :], len(t), axis=0).ravel()
@@ -237,15 +264,12 @@ def fit_smoluchowski(
         x = (times + t0) / tau
         return n_tot * (x / (1 + x)) ** (sizes - 1) / (1 + x) ** 2
 
-    n0 = c[0].sum() + c[0, 1:].sum()
-    x0 = max(c[0, 1] / max(c[0, 0], 1.0), 1e-3)
-    drop = np.nonzero(c[:, 0] <= c[0, 0] / 2)[0]
-    tau0 = t[drop[0]] if len(drop) and t[drop[0]] > 0 else t[-1]
+    n0, tau0, t00 = _smoluchowski_start(t, c)
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", (OptimizeWarning, RuntimeWarning))
             popt, pcov = curve_fit(
-                model, times, c.ravel(), p0=(n0, tau0, x0 * tau0),
+                model, times, c.ravel(), p0=(n0, tau0, t00),
                 sigma=np.sqrt(np.maximum(c.ravel(), 1.0)),
                 bounds=([0, 1e-12, 0], [np.inf, np.inf, np.inf]), maxfev=20000,
             )

@@ -227,3 +227,162 @@ def test_five_points_are_enough():
     assert fit_smoluchowski(tt, counts) is not None
     assert fit_smoluchowski(tt[:4], counts[:4]) is None
     assert fit_smoluchowski(tt, counts, t_max_s=tt[3]) is None  # only four frames up to t_max
+
+
+def test_plateau_passes_only_a_saturated_fit():
+    from analysis.growth import plateau
+
+    saturated = fit_growth(T, saturating(T, 6.5, 0.08, 1.03) + NOISE)
+    still_rising = fit_growth(T, 1.03 + 7.5 * -np.expm1(-0.005 * T) + NOISE)
+    assert saturated.saturated and not still_rising.saturated
+    assert plateau(saturated) is saturated
+    assert plateau(still_rising) is None and plateau(None) is None
+
+
+def test_late_rise_windows_by_hand():
+    """The last third of the span, t ≥ t_0 + 2/3 (t_end − t_0), as numpy's polyfit and scipy's
+    linregress see it; three points are enough, fewer give (0, ∞)."""
+    from analysis.growth import _late_rise
+    from scipy.stats import linregress
+
+    t = 1.0 + np.array([0.0, 1, 2, 3, 4, 5.5, 5.9, 6.1, 7, 9])
+    s = t**2 - 0.3 * np.cos(3 * t)
+    late = t >= 7.0  # 1 + 9 · 2/3
+    ref = linregress(t[late], s[late])
+    span = np.ptp(t[late])
+    rise, err = _late_rise(t, s)
+    assert rise == pytest.approx(ref.slope * span, rel=1e-12)
+    assert err == pytest.approx(ref.stderr * span, rel=1e-9)
+    three = np.array([0.0, 1, 2, 2.5, 3])  # the last third is 2, 2.5, 3: a span of exactly 1
+    ref = linregress(three[2:], np.sin(three[2:]))
+    assert _late_rise(three, np.sin(three)) == pytest.approx((ref.slope, ref.stderr), rel=1e-9)
+    assert _late_rise(np.array([0.0, 1, 2, 3, 3.5]), np.arange(5.0)) == (0.0, np.inf)
+
+
+@pytest.mark.parametrize(("args", "reason"), [
+    ((2.999, 5.0, 0.1, 0.0, 0.1, 5.0), "covers"),
+    ((3.0, 5.0, 0.1, 0.0, 0.1, 5.0), None),
+    ((9.0, 0.0, 0.0, 0.0, 0.1, 5.0), "not determined"),
+    ((9.0, 0.5, 0.125, 0.0, 0.1, 1.5), None),            # s_L below one is a plateau too
+    ((9.0, 0.5, 0.1251, 0.0, 0.1, 1.5), "not determined"),
+    ((9.0, 4.0, 0.1, 0.5 + 2 * 0.2, 0.2, 5.0), None),    # 10 % of the rise + 2 errors, exactly
+    ((9.0, 4.0, 0.1, 0.5 + 2 * 0.2 + 1e-9, 0.2, 5.0), "still rises"),
+    ((9.0, 4.0, 0.1, 0.5 + 2.5 * 0.2, 0.2, 5.0), "still rises"),
+    ((9.0, 4.0, 0.1, 0.5 + 1.5 * 0.2, 0.2, 5.0), None),
+])
+def test_the_saturation_criterion_at_its_edges(args, reason):
+    """docs/analysis.md: k_eff·T ≥ 3, s_L > 0 with s_L_err ≤ s_L/4, k_eff known to 25 % too,
+    and a late rise at most a tenth of the fitted rise plus two of its standard errors."""
+    from analysis.growth import _verdict
+
+    got = _verdict(*args, k_eff=1.0, k_eff_err=0.25)
+    assert _verdict(*args, k_eff=1.0, k_eff_err=0.2501) is not None
+    assert (got is None) if reason is None else (reason in got)
+
+
+def test_a_step_has_a_plateau_but_no_rate():
+    """All of the rise between the first two frames: any k_eff faster than the frame interval
+    fits as well, so s_L is known, k_eff is not, and the fit is not the run's plateau. (Before
+    this criterion the step was 'saturated' with k_eff = 398 ± 10²⁰ /s.) A straight rise has its
+    best k_eff at the searched range's lower edge: no fit."""
+    t = np.linspace(0, 10, 50)
+    assert fit_growth(t, 1.0 + 0.3 * t) is None
+    step = fit_growth(t, np.where(t > 0, 4.0, 1.0))
+    assert step.s_L == pytest.approx(3.0) and not step.saturated
+    assert "k_eff" in step.reason and "not determined" in step.reason
+
+
+def test_times_must_run_forward():
+    s = saturating(T, 6.5, 0.08, 1.03) + NOISE
+    repeated = T.copy()
+    repeated[1] = repeated[0]  # a repeated first stamp is still a series in time order
+    assert fit_growth(repeated, s) is not None
+    assert fit_growth(np.full(T.size, 3.0), s) is None  # one instant
+    swapped = T.copy()
+    swapped[[-1, -2]] = swapped[[-2, -1]]
+    assert fit_growth(swapped, s) is None
+    counts = np.column_stack([smoluchowski(T, n, 600.0, 2.0, 0.3) for n in range(1, 5)])
+    assert fit_smoluchowski(repeated, counts) is not None
+    assert fit_smoluchowski(np.full(T.size, 3.0), counts) is None
+    assert fit_smoluchowski(swapped, counts) is None
+
+
+def test_the_fit_is_tight():
+    """The bounded search stops at 10⁻¹⁰ in log k_eff: k_eff agrees with a least-squares fit
+    run to its tolerance limit to 10⁻⁸."""
+    from scipy.optimize import least_squares
+
+    s = saturating(T, 6.5, 0.08, 1.03) + NOISE
+    ref = least_squares(lambda p: saturating(T, *p) - s, x0=(6.0, 0.07, 1.0), xtol=1e-15,
+                        ftol=1e-15, gtol=1e-15)
+    fit = fit_growth(T, s)
+    assert fit.k_eff == pytest.approx(ref.x[1], rel=1e-8)
+    assert fit.s_L == pytest.approx(ref.x[0], rel=1e-8)
+
+
+def test_smoluchowski_defaults_to_no_shift():
+    t = np.array([0.0, 1.0, 3.0])
+    x = t / 2.0
+    assert smoluchowski(t, 1, 50.0, 2.0) == pytest.approx(50.0 / (1 + x) ** 2, rel=1e-12)
+
+
+@pytest.mark.parametrize(("t", "singles", "first", "start"), [
+    # N_tot = 113 + 13, τ_s = the time singles halve (t = 3, at exactly 50), t0 = 0.1 · 3.
+    ([0, 1, 2, 3, 4], [100, 80, 60, 50, 40], [100, 10, 2, 1], (126, 3.0, 0.3)),
+    # They halve only at the last frame: τ_s = 4 (and one index in the halving).
+    ([0, 1, 2, 3, 4], [100, 80, 70, 60, 50], [100, 10, 2, 1], (126, 4.0, 0.4)),
+    # They never halve: the whole run; s_2/s_1 = 20 at the start, not clipped above.
+    ([0, 1, 2, 3, 4], [100, 90, 80, 70, 60], [1, 20, 0, 0], (41, 4.0, 80.0)),
+    # Halved at a repeated first stamp (t = 0): the whole run instead; t0 at least 10⁻³ τ_s.
+    ([0, 0, 1, 2, 3], [100, 40, 30, 20, 10], [100, 0, 0, 0], (100, 3.0, 0.003)),
+    # Halved at t = 0.5.
+    ([0, 0.5, 1, 1.5, 2], [100, 40, 30, 20, 10], [100, 10, 0, 0], (120, 0.5, 0.05)),
+])
+def test_the_smoluchowski_start_by_hand(t, singles, first, start):
+    from analysis.growth import _smoluchowski_start
+
+    c = np.array([[s, 15, 3, 1] for s in singles], dtype=float)
+    c[0] = first
+    assert _smoluchowski_start(np.array(t, float), c) == pytest.approx(start, rel=1e-12)
+
+
+def test_smoluchowski_fit_of_few_tracers_equals_an_independent_weighted_fit():
+    """Six tracers: counts below two carry the weight of one (σ = √max(c, 1)); the fit equals a
+    least-squares fit of the same weighted residual, and τ_s's error its covariance."""
+    from scipy.optimize import least_squares
+
+    rng = np.random.default_rng(3)
+    t = np.linspace(0, 6, 40)
+    exact = np.column_stack([smoluchowski(t, n, 6.0, 1.5, 0.2) for n in range(1, 5)])
+    counts = rng.poisson(exact).astype(float)
+    counts[0, 0] = max(counts[0, 0], 3.0)
+    fit = fit_smoluchowski(t, counts)
+    sigma = np.sqrt(np.maximum(counts, 1.0))
+
+    def resid(p):
+        model = np.column_stack([smoluchowski(t, n, p[0], p[1], p[2]) for n in range(1, 5)])
+        return ((model - counts) / sigma).ravel()
+
+    ref = least_squares(resid, x0=(fit.n_tot * 1.1, fit.tau_s * 0.9, fit.t0_s + 0.05),
+                        bounds=([0, 1e-12, 0], [np.inf] * 3), xtol=1e-15, ftol=1e-15,
+                        gtol=1e-15)
+    assert (fit.n_tot, fit.tau_s, fit.t0_s) == pytest.approx(tuple(ref.x), rel=1e-4)
+    jac = ref.jac
+    cov = np.linalg.inv(jac.T @ jac) * (2 * ref.cost / (counts.size - 3))
+    assert fit.tau_err_s == pytest.approx(np.sqrt(cov[1, 1]), rel=1e-3)
+    assert fit.k == pytest.approx(2 / (fit.tau_s * fit.n_tot), rel=1e-12)
+
+
+def test_smoluchowski_fit_of_exactly_one_single_and_t_max():
+    """A normalised solution (N_tot = 1, one single at the start) is fitted; t_max_s is the
+    last time used, measured from the first frame, and a frame at exactly t_max counts."""
+    t = 5.0 + np.linspace(0, 4, 9)
+    counts = np.column_stack([smoluchowski(t - 5.0, n, 1.0, 2.0) for n in range(1, 5)])
+    fit = fit_smoluchowski(t, counts)
+    assert fit is not None and fit.tau_s == pytest.approx(2.0, rel=1e-4)
+    assert fit.t_max_s == pytest.approx(4.0)
+    cut = fit_smoluchowski(t, counts, t_max_s=t[4])
+    assert cut is not None and cut.t_max_s == pytest.approx(2.0)
+    no_singles = counts.copy()
+    no_singles[0, 0] = 0.0
+    assert fit_smoluchowski(t, no_singles) is None
