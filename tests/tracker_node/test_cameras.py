@@ -4,8 +4,9 @@ Each condition changes one thing a camera or an arena varies, from a base scene 
 compact clusters of up to 8 (squares touching at faces and at corners, at random rotations)
 and a chain of 10 bots that pushes them. The configuration is the one a lab would write with
 the default keys: ``tracer_shape`` is left at ``disc`` whatever the tracers are, and sizes are
-the nominal ones. The truth is the renderer's, in metres. Per condition the measured figures are
-in ``MEASURED`` (the README's camera table quotes them) and the thresholds in ``CONDITIONS``:
+the nominal ones. The truth is the renderer's, in metres. The thresholds are in
+``CONDITIONS``; ``PYTHONPATH=tests .venv/bin/python tests/tracker_node/test_cameras.py``
+prints the measured figures as the README's camera table:
 
 - recall: tracers less than half hidden found within d/2, worst frame;
 - error: mean distance of those from their truth, over d;
@@ -255,3 +256,31 @@ def test_a_floor_image_without_the_board_is_one_line(tmp_path, cli):
                tmp_path / "arena.png", "--out", tmp_path / "camera.yaml")
     assert_one_line_error(proc, "the board was not found on the floor image")
     assert not (tmp_path / "camera.yaml").exists()
+
+
+def _table() -> None:
+    """Render and track every condition; print the README's table (Markdown)."""
+    import subprocess
+    import sys
+    import tempfile
+    from pathlib import Path
+
+    cli = Path(sys.executable).with_name("filament-lab")
+    print("| condition | recall | error / d | clusters clear of the filament exact | "
+          "all clusters exact | tracers per frame − truth |")
+    print("|---|---|---|---|---|---|")
+    for name, (scene, *_) in CONDITIONS.items():
+        work = Path(tempfile.mkdtemp())
+        truth = render(work / "v.avi", scene, n_frames=N_FRAMES)
+        (work / "c.yaml").write_text(yaml.safe_dump(truth.config))
+        subprocess.run([str(cli), "track", str(work / "v.avi"), "--config", str(work / "c.yaml"),
+                        "--out", str(work / "bag"), "--quiet"], check=True,
+                       capture_output=True)
+        got = measure(truth, list(BagFrames(work / "bag")))
+        print(f"| {name} | {got['recall']:.1%} | {got['error_d']:.3f} | {got['clear']:.0%} | "
+              f"{got['exact']:.0%} | {got['count_min']:+d} … {got['count_max']:+d} |",
+              flush=True)
+
+
+if __name__ == "__main__":  # PYTHONPATH=tests .venv/bin/python tests/tracker_node/test_cameras.py
+    _table()

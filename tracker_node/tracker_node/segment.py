@@ -178,17 +178,45 @@ def constrained_counts(estimates: np.ndarray, total: int, *, slack: float = 0.9)
     return n.astype(np.int64)
 
 
+def _recall(memo: dict, n: int, cx: int, cy: int, centroid: np.ndarray,
+            area: float) -> tuple | None:
+    """Last frame's split of a blob of ``n`` tracers whose centroid is within ½ px of this one
+    and whose area is within 3 %, or None."""
+    for dx in (-1, 0, 1):
+        for dy in (-1, 0, 1):
+            hit = memo.get((n, cx + dx, cy + dy))
+            if (hit is not None and abs(hit[0] - area) <= 0.03 * area
+                    and np.hypot(*(hit[1] - centroid)) <= 0.5):
+                return hit
+    return None
+
+
 def place_tracers(labels: np.ndarray, stats: np.ndarray, centroids: np.ndarray,
-                  counts: np.ndarray) -> np.ndarray:
+                  counts: np.ndarray, memo: dict | None = None) -> np.ndarray:
     """Tracer centres (column, row) in pixels, shape (Σ counts, 2): a blob's centroid for one
     tracer, k-means (OpenCV, seeded by the label) on its pixels for several, none for 0.
 
-    ``counts`` has one entry per label, the background's first."""
+    ``counts`` has one entry per label, the background's first. ``memo`` carries the split
+    blobs from one frame to the next: a blob with the same count, its centroid within ½ px and
+    its area within 3 % of last frame's is a cluster that has not moved, and keeps its centres
+    (shifted with the centroid) instead of a new k-means; the memo is refilled with this
+    frame's blobs."""
     out = []
+    previous = dict(memo) if memo is not None else {}
+    if memo is not None:
+        memo.clear()
     for k in np.nonzero(counts)[0]:
         n = int(counts[k])
         if n == 1:
             out.append(centroids[k])
+            continue
+        area = float(stats[k, cv2.CC_STAT_AREA])
+        cx, cy = int(round(centroids[k, 0])), int(round(centroids[k, 1]))
+        hit = _recall(previous, n, cx, cy, centroids[k], area)
+        if hit is not None:
+            out.extend(hit[2] + centroids[k])
+            if memo is not None:
+                memo[(n, cx, cy)] = (hit[0], centroids[k].copy(), hit[2])
             continue
         x0, y0 = stats[k, cv2.CC_STAT_LEFT], stats[k, cv2.CC_STAT_TOP]
         w, h = stats[k, cv2.CC_STAT_WIDTH], stats[k, cv2.CC_STAT_HEIGHT]
@@ -198,6 +226,9 @@ def place_tracers(labels: np.ndarray, stats: np.ndarray, centroids: np.ndarray,
         criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 50, 0.05)
         _, _, centres = cv2.kmeans(pixels, n, None, criteria, 4, cv2.KMEANS_PP_CENTERS)
         out.extend(centres)
+        if memo is not None:
+            memo[(n, cx, cy)] = (area, centroids[k].copy(),
+                                 centres.astype(np.float64) - centroids[k])
     return np.array(out, dtype=np.float64).reshape(-1, 2)
 
 
@@ -251,6 +282,7 @@ class TracerCounter:
         self.core_bgr: np.ndarray | None = None
         #: Largest blob skipped as too large to be tracers, in tracers' areas (0: none).
         self.largest_skipped = 0.0
+        self._memo: dict = {}
 
     def __repr__(self) -> str:
         return (f"TracerCounter(nominal_area_px={self.nominal_area_px!r}, "
@@ -315,4 +347,4 @@ class TracerCounter:
             counts[real] = constrained_counts(x[real], self.n_tracers)
         else:
             counts[real] = np.maximum(np.rint(x[real]), 1)
-        return place_tracers(labels, stats, centroids, counts)
+        return place_tracers(labels, stats, centroids, counts, self._memo)
