@@ -6,8 +6,12 @@ FrameTracker (segmentation, tracer splitting, midline) is timed from decoding to
 trackpy's ``locate`` (bench/requirements.txt) finds the tracers alone on the same decoded,
 grey frames for comparison. Both are timed warm (the first frame, which compiles trackpy's numba
 code, outside the timer), on the same first 40 frames, best of two passes; filament-lab is also
-timed over all 120 frames. OpenCV is held to one thread. Target: at least 60 frames/s at
-1000×1000.
+timed over all 120 frames. OpenCV is held to one thread. Target: at least 100 frames/s at
+1000×1000 (issue 12; decoding alone runs at 300 frames/s here).
+
+A second video comes from the second renderer (tests/render_camera.py): 160 and 600 square
+tracers in compact clusters of up to 8, pushed by a chain of 10 bots, 1000×1000, the same
+timing. Decoding alone is timed beside it.
 """
 
 from __future__ import annotations
@@ -24,6 +28,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from render_arena import render  # noqa: E402
+from render_camera import Scene, variant  # noqa: E402
+from render_camera import render as render_camera  # noqa: E402
 from tracker_node.arena import find_arena  # noqa: E402
 from tracker_node.config import TrackConfig  # noqa: E402
 from tracker_node.video import FrameTracker  # noqa: E402
@@ -86,7 +92,20 @@ def main() -> int:
                      f"frames/s, ratio {mine / theirs:4.1f}x" if theirs else
                      "trackpy not installed")
             print(f"{size[0]}x{size[1]}: filament-lab {rate:6.1f} frames/s (decoding "
-                  f"included); {other}" + ("  (target >= 60)" if size == (1000, 1000) else ""))
+                  f"included); {other}" + ("  (target >= 100)" if size == (1000, 1000) else ""))
+        for n, d in ((160, 0.020), (600, 0.015)):
+            video = Path(tmp) / f"camera{n}.avi"
+            scene = variant(Scene(oversample=2), size_px=1000, n_tracers=n, tracer_diameter_m=d)
+            truth = render_camera(video, scene, n_frames=COMPARED + 1)
+            config = TrackConfig.from_dict(truth.config)
+            rate = max(ours(video, config, COMPARED) for _ in range(2))
+            decode = max(_rate(video, lambda frame: None, COMPARED) for _ in range(2))
+            d_px = int(round(d / (scene.arena_diameter_m / (scene.fill * scene.size_px))))
+            theirs = max(trackpy_rate(video, d_px, COMPARED) or 0.0 for _ in range(2))
+            vs = (f", trackpy.locate (tracers only) {theirs:6.1f} frames/s, ratio "
+                  f"{rate / theirs:4.1f}x" if theirs else "")
+            print(f"second renderer, {n} tracers, 1000x1000: filament-lab {rate:6.1f} frames/s "
+                  f"(decoding included; decoding alone {decode:6.1f}){vs}")
     return 0
 
 

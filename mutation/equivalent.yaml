@@ -66,3 +66,38 @@ clusters:
     and neighbours of the same or adjacent cells are all compared.'
 - plus: cy = min(int((xy[i, 1] - ymin) * cell_y), ny - 1)
   why: as above.
+growth:
+- plus: 'reason: str & None = None'
+  why: an annotation; with `from __future__ import annotations` it is never evaluated.
+- plus: np.dot(x, sl + sl.mean())
+  why: x has zero mean, so adding instead of subtracting the mean of sl changes the dot product by
+    mean · Σx = 0 (to rounding).
+- plus: np.log(10001.0 / span)
+  why: the top of the k_eff range moved by 0.01 %; the residual is flat there (e^(−k t) is below
+    rounding for every frame but the first), so no optimum lies near it.
+- plus: grid = np.linspace(lo, hi, 42)
+  why: a finer grid; the bracket around the grid minimum still holds the one minimum of the residual.
+- plus: grid[best - 2], grid[best + 1]
+  why: a wider bracket for the bounded search around the same single minimum.
+- plus: grid[best - 1], grid[best + 2]
+  why: as above.
+- plus: '"xatol": 2e-10'
+  why: 2 × 10⁻¹⁰ in log k_eff is below every tolerance a result is compared to (10⁻⁸).
+- plus: if best in (0, len(grid) + 1)
+  why: the grid's top is never its minimum (the residual is flat long before it, and argmin takes
+    the first of equal values), so only the lower-edge test ever fires.
+- plus: if best in (0, len(grid) - 2)
+  why: as above; index 39 is never the first minimum either (the flat region begins below it).
+- plus: if not rise >= 0
+  why: differs only when the fitted rise is exactly zero.
+- plus: 1.0 + decay, rise * t * decay
+  why: the columns (1, 1 + e^(−kt)) span the same space as (1, 1 − e^(−kt)); the asymptote s_0 +
+    rise and k_eff, and so their covariances, are unchanged.
+- plus: dof = max(len(t) - 3, 2)
+  why: at least five points, so len(t) − 3 ≥ 2 already.
+- plus: reshape(-2, 4)
+  why: numpy reads any negative size as "infer".
+- plus: '[0, 2e-12, 0]'
+  why: a lower bound on τ_s that no fit comes near.
+- plus: maxfev=20001
+  why: one more evaluation allowed; no fit here needs that many.

@@ -275,8 +275,13 @@ def test_the_saturation_criterion_at_its_edges(args, reason):
     and a late rise at most a tenth of the fitted rise plus two of its standard errors."""
     from analysis.growth import _verdict
 
-    got = _verdict(*args, k_eff=1.0, k_eff_err=0.25)
-    assert _verdict(*args, k_eff=1.0, k_eff_err=0.2501) is not None
+    got = _verdict(*args, k_eff=2.0, k_eff_err=0.5)
+    vague_rate = _verdict(*args, k_eff=2.0, k_eff_err=0.5001)
+    if got is None:
+        assert vague_rate == ("k_eff = 2 ± 0.5 /s is not determined to 25% (a rise faster than "
+                              "the frames resolve?)")
+    elif "still rises" not in got:
+        assert vague_rate == got  # an earlier criterion speaks first
     assert (got is None) if reason is None else (reason in got)
 
 
@@ -386,3 +391,47 @@ def test_smoluchowski_fit_of_exactly_one_single_and_t_max():
     no_singles = counts.copy()
     no_singles[0, 0] = 0.0
     assert fit_smoluchowski(t, no_singles) is None
+
+
+def test_time_order_by_hand():
+    from analysis.growth import _in_time_order
+
+    assert _in_time_order(np.array([0.0, 0, 0, 0, 1]))
+    assert _in_time_order(np.array([0.0, 1, 1, 1, 1]))
+    assert not _in_time_order(np.array([0.0, 1, 2, 3]))
+    assert not _in_time_order(np.array([0.0, 1, 2, 4, 3]))
+    assert not _in_time_order(np.full(6, 2.0))
+
+
+def test_the_clock_unit_does_not_matter():
+    """The same run in milliseconds and in kiloseconds: the search range scales with the run,
+    so k_eff scales by 10³ and 10⁻³ and nothing else moves."""
+    s = saturating(T, 6.5, 0.08, 1.03) + NOISE
+    a = fit_growth(T, s)
+    for unit in (1e-5, 1e-3, 1e3):
+        b = fit_growth(T * unit, s)
+        assert b.k_eff == pytest.approx(a.k_eff / unit, rel=1e-7)
+        assert (b.s_L, b.s_0, b.k_T) == pytest.approx((a.s_L, a.s_0, a.k_T), rel=1e-7)
+
+
+def test_errors_of_a_short_series_equal_curve_fits():
+    """Eight points: the residual variance is divided by n − 3 as in curve_fit."""
+    from scipy.optimize import curve_fit
+
+    t = np.array([0.0, 1, 2, 4, 6, 9, 13, 20])
+    s = saturating(t, 3.0, 0.3, 1.02) + np.array([0.03, -0.02, 0.04, -0.05, 0.01, 0.02, -0.03,
+                                                   0.02])
+    fit = fit_growth(t, s)
+    popt, pcov = curve_fit(saturating, t, s, p0=(3.0, 0.3, 1.0))
+    assert (fit.s_L_err, fit.k_eff_err) == pytest.approx(tuple(np.sqrt(np.diag(pcov))[:2]),
+                                                         rel=1e-4)
+
+
+def test_smoluchowski_fit_below_one_cluster():
+    """A solution normalised to N_tot = 0.5 (fractions of the tracers): the fit's lower bound on
+    N_tot is 0, not 1."""
+    t = np.linspace(0, 4, 9)
+    counts = np.column_stack([smoluchowski(t, n, 0.5, 2.0) for n in range(1, 5)])
+    fit = fit_smoluchowski(t, counts)
+    assert fit.n_tot == pytest.approx(0.5, rel=1e-4) and fit.tau_s == pytest.approx(2.0,
+                                                                                     rel=1e-4)
