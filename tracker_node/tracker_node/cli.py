@@ -25,22 +25,52 @@ def register_track(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("video", type=Path, help="video file (anything OpenCV decodes)")
     parser.add_argument("--config", type=Path, required=True, help="tracking YAML")
-    parser.add_argument("--out", type=Path, required=True, help="bag directory to write")
+    parser.add_argument("--out", type=Path, help="bag directory to write (not needed with "
+                        "--preview or --suggest-hsv alone)")
+    parser.add_argument("--preview", type=Path, metavar="OUT.png",
+                        help="write one frame with the masks (filament magenta, tracers green), "
+                        "the arena circle, tracers numbered by cluster and the midline with its "
+                        "head, then stop (unless --out is given)")
+    parser.add_argument("--frame", type=int, default=0,
+                        help="the frame --preview shows (0 = the first)")
+    parser.add_argument("--suggest-hsv", action="store_true",
+                        help="propose chain_hsv and tracer_hsv from the first frame by colour "
+                        "clustering inside the arena, printed as YAML (the configuration needs "
+                        "only arena_diameter_m for this)")
+    parser.add_argument("--annotate", type=Path, metavar="OUT.mp4",
+                        help="also write every tracked frame with the overlay of --preview")
     parser.add_argument("--force", action="store_true", help="replace an existing --out")
     parser.add_argument("--quiet", action="store_true", help="no progress bar or summary")
     parser.set_defaults(func=_track)
 
 
 def _track(args: argparse.Namespace) -> int:
-    from bags.errors import BagError
+    from bags.errors import BagError, FilamentLabError
 
     from .config import load_config
-    from .video import track
+    from .video import preview, track
 
-    config = load_config(args.config)
     if not args.video.is_file():
         raise BagError(f"{args.video}: no such video file")
-    report = track(args.video, config, args.out, force=args.force, progress=not args.quiet)
+    if args.suggest_hsv:
+        _suggest(args)
+        if args.out is None and args.preview is None:
+            return 0
+    if args.out is None and args.preview is None:
+        raise FilamentLabError("track needs --out BAG (or --preview PNG, or --suggest-hsv)")
+    if args.frame < 0:
+        raise FilamentLabError("--frame counts from 0")
+    config = load_config(args.config)
+    if args.preview is not None:
+        shown = preview(args.video, config, args.preview, frame_index=args.frame,
+                        force=args.force)
+        if not args.quiet:
+            print(f"frame {args.frame}: {shown['tracers']} tracers, "
+                  f"{'a' if shown['midline'] else 'no'} midline -> {args.preview}")
+        if args.out is None:
+            return 0
+    report = track(args.video, config, args.out, force=args.force, progress=not args.quiet,
+                   annotate=args.annotate)
     for note in (report["footprint_note"], report["skipped_note"]):
         if note:
             print(f"warning: {note}", file=sys.stderr)
@@ -55,6 +85,35 @@ def _track(args: argparse.Namespace) -> int:
               f"({report['metres_per_px'] * 1e3:.3f} mm/px); tracers per frame {low}, "
               f"{median:g}, {high} (min, median, max){against} -> {args.out}")
     return 0
+
+
+def _suggest(args: argparse.Namespace) -> None:
+    """``--suggest-hsv``: bounds from the first frame, printed as YAML."""
+    import yaml
+    from bags.errors import BagError
+    from bags.yamlfile import load_yaml
+
+    from .arena import find_arena
+    from .config import TrackConfigError, _number
+    from .preview import suggest_hsv
+    from .video import frames_of
+
+    data = load_yaml(args.config, error=TrackConfigError, what="configuration file")
+    if not isinstance(data, dict) or "arena_diameter_m" not in data:
+        raise TrackConfigError(f"{args.config}: --suggest-hsv needs arena_diameter_m")
+    _number(data["arena_diameter_m"], "arena_diameter_m", str(args.config), low=0.0,
+            low_open=True)
+    capture, _, _ = frames_of(args.video)
+    ok, frame = capture.read()
+    capture.release()
+    if not ok:
+        raise BagError(f"{args.video}: no frame could be decoded")
+    try:
+        bounds = suggest_hsv(frame, find_arena(frame, float(data["arena_diameter_m"])))
+    except ValueError as err:
+        raise BagError(f"{args.video}: {err}") from None
+    print("# suggested from the first frame by colour clustering; check with --preview")
+    print(yaml.safe_dump(bounds, default_flow_style=None, sort_keys=False).strip())
 
 
 def register_calibrate(subparsers: argparse._SubParsersAction) -> None:

@@ -62,6 +62,7 @@ class FrameTracker:
         self.inside = np.ascontiguousarray(inside[self.y0 : self.y1, self.x0 : self.x1])
         self._offset = np.array([self.x0, self.y0], dtype=np.float64)
         d_px = config.tracer_diameter_m / calibration.metres_per_px
+        self.tracer_px = d_px
         self.nominal_area_px = d_px**2 if config.tracer_shape == "square" else np.pi * d_px**2 / 4
         self.counter = TracerCounter(self.nominal_area_px, n_tracers=config.n_tracers)
         #: One line when the measured footprint differs from the configured one by > 15 %.
@@ -81,6 +82,8 @@ class FrameTracker:
         hsv = to_hsv(roi, blur_px=cfg.blur_px)
         tracer_mask = hsv_mask(hsv, cfg.tracer_hsv, inside=self.inside)
         chain = hsv_mask(hsv, cfg.chain_hsv, inside=self.inside)
+        #: This frame's masks (filament, tracers) over the arena's bounding square.
+        self.masks = (chain, tracer_mask)
         if self._footprint_tries < FOOTPRINT_FRAMES:
             self._measure_footprint(roi, tracer_mask, chain)
         tracers = self.counter.centres(roi, tracer_mask, chain, self.inside) + self._offset
@@ -113,6 +116,15 @@ class FrameTracker:
             self._previous = line
         return tracers, line
 
+
+    def full_masks(self, shape: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+        """The last frame's masks (filament, tracers) placed in a frame of ``shape``."""
+        out = []
+        for mask in self.masks:
+            full = np.zeros(shape, np.uint8)
+            full[self.y0 : self.y1, self.x0 : self.x1] = mask
+            out.append(full)
+        return out[0], out[1]
 
     @property
     def tracer_area_px(self) -> float:
@@ -217,8 +229,9 @@ class HeadFirst:
 
 
 def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
-          progress: bool = True) -> dict:
-    """Track ``video`` into a contract bag at ``out``; returns a short report.
+          progress: bool = True, annotate: Path | None = None) -> dict:
+    """Track ``video`` into a contract bag at ``out``; returns a short report. With
+    ``annotate``, every frame is also written there with the overlay of :mod:`.preview`.
 
     Raises:
         BagError: The video cannot be read.
@@ -246,6 +259,12 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
         cv2.imwrite(str(image), first)
         raise ArenaNotFound(f"{err}; the frame is in {image}") from None
     tracker = FrameTracker(config, calibration, first.shape[:2])
+    annotator = None
+    if annotate is not None:
+        from .preview import Annotator
+
+        refuse_existing(annotate, force=force)
+        annotator = Annotator(annotate, fps, first.shape[:2])
     bar = tqdm(total=count or None, unit="frame", disable=not progress, file=sys.stderr,
                desc="track", delay=2.0)
     hold = HeadHold(config, calibration, source=str(video), fps=fps)
@@ -268,6 +287,12 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
             bar.update(1)
             tracers_px, line_px = tracker.detect(frame)
             counts.append(len(tracers_px))
+            if annotator is not None:
+                from .preview import overlay
+
+                shown = line_px[::-1] if line_px is not None and hold.head.flip else line_px
+                annotator.write(overlay(frame, calibration, tracers_px, shown,
+                                        tracer_px=tracker.tracer_px))
             if line_px is None:
                 stale += 1
                 continue
@@ -277,6 +302,8 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
     finally:
         bar.close()
         capture.release()
+        if annotator is not None:
+            annotator.close()
         if writer is not None:
             writer.__exit__(None, None, None)
     if writer is None:
@@ -388,3 +415,40 @@ def iter_tracked(video: Path,
     for frame in itertools.chain([first], frames):
         yield tracker.detect(frame)
     capture.release()
+
+
+def preview(video: Path, config: TrackConfig, out: Path, *, frame_index: int = 0,
+            force: bool = False) -> dict:
+    """Write the overlay of :mod:`.preview` (masks included) for one frame as a PNG; frames
+    before it are tracked too, so the footprint and the midline's orientation are as the
+    tracker has them there (the head is the end that led the motion so far; on the first
+    frames, before the filament has moved one width, it is not known yet). Returns the
+    frame's tracer count and whether a midline was seen."""
+    from .preview import overlay
+
+    refuse_existing(out, force=force)
+    capture, _, _ = frames_of(video)
+    frames = undistorted_frames(capture, config)
+    first = next(frames, None)
+    if first is None:
+        raise BagError(f"{video}: no frame could be decoded")
+    calibration = find_arena(first, config.arena_diameter_m)
+    tracker = FrameTracker(config, calibration, first.shape[:2])
+    head = HeadFirst(config.bead_diameter_m)
+    shown = None
+    for index, frame in enumerate(itertools.chain([first], frames)):
+        tracers_px, line_px = tracker.detect(frame)
+        if line_px is not None and head.update(calibration.to_metres(line_px)):
+            line_px = line_px[::-1]
+        if index == frame_index:
+            shown = overlay(frame, calibration, tracers_px, line_px,
+                            tracer_px=tracker.tracer_px,
+                            masks=tracker.full_masks(frame.shape[:2]))
+            break
+    capture.release()
+    if shown is None:
+        raise BagError(f"{video}: has no frame {frame_index}")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    cv2.imwrite(str(out), shown)
+    return {"tracers": len(tracers_px), "midline": line_px is not None,
+            "footprint_note": tracker.footprint_note}

@@ -1,0 +1,169 @@
+"""The first minutes at a new arena: a preview of one frame, HSV bounds suggested, and an
+annotated video to check a whole run by eye.
+
+``track --preview OUT.png`` draws, on one frame, the two colour masks, the arena circle the
+scale comes from, the tracers numbered by cluster and the midline with its head.
+``--suggest-hsv`` clusters the colours inside the arena (OpenCV k-means on HSV, hue on its
+circle) and prints bounds for the filament and the tracers as YAML (:func:`suggest_hsv`).
+``--annotate OUT.mp4`` writes every frame with the same overlay.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from .arena import Calibration
+
+#: BGR colours of the overlay.
+ARENA_BGR, MIDLINE_BGR, HEAD_BGR, TEXT_BGR = (0, 200, 255), (255, 0, 255), (0, 0, 255), (0, 0, 0)
+PALETTE = [(31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189),
+           (140, 86, 75), (227, 119, 194), (127, 127, 127), (188, 189, 34), (23, 190, 207)]
+
+
+def overlay(frame_bgr: np.ndarray, calibration: Calibration, tracers_px: np.ndarray,
+            midline_px: np.ndarray | None, *, tracer_px: float, numbers: bool = True,
+            masks: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+    """The frame with the arena circle, tracers coloured (and numbered) by cluster, and the
+    midline with its head (the first point) as a filled dot; ``masks`` (chain, tracers), full
+    frame size, are tinted in magenta and green."""
+    from analysis.clusters import Clusters
+
+    image = frame_bgr.copy()
+    if masks is not None:
+        chain, tracers = masks
+        tint = image.astype(np.float32)
+        tint[chain > 0] = 0.5 * tint[chain > 0] + 0.5 * np.array((255, 0, 255), np.float32)
+        tint[tracers > 0] = 0.5 * tint[tracers > 0] + 0.5 * np.array((0, 255, 0), np.float32)
+        image = tint.astype(np.uint8)
+    cx, cy = calibration.centre_px
+    cv2.circle(image, (int(round(cx)), int(round(cy))), int(round(calibration.radius_px)),
+               ARENA_BGR, 2, cv2.LINE_AA)
+    cv2.drawMarker(image, (int(round(cx)), int(round(cy))), ARENA_BGR, cv2.MARKER_CROSS, 20, 2)
+    if len(tracers_px):
+        labels = Clusters(tracer_px).compute(tracers_px).labels
+        radius = max(int(round(tracer_px / 2)), 2)
+        for (x, y), label in zip(tracers_px, labels):
+            colour = PALETTE[int(label) % len(PALETTE)]
+            cv2.circle(image, (int(round(x)), int(round(y))), radius, colour, 2, cv2.LINE_AA)
+        if numbers:
+            for label in np.unique(labels):
+                x, y = tracers_px[labels == label].mean(axis=0)
+                cv2.putText(image, str(int(label)), (int(x) + radius, int(y) - radius),
+                            cv2.FONT_HERSHEY_SIMPLEX, 0.4, TEXT_BGR, 1, cv2.LINE_AA)
+    if midline_px is not None:
+        points = np.round(midline_px).astype(np.int32).reshape(-1, 1, 2)
+        cv2.polylines(image, [points], False, MIDLINE_BGR, 2, cv2.LINE_AA)
+        hx, hy = points[0, 0]
+        cv2.circle(image, (int(hx), int(hy)), 6, HEAD_BGR, -1, cv2.LINE_AA)
+        cv2.putText(image, "head", (int(hx) + 8, int(hy) - 8), cv2.FONT_HERSHEY_SIMPLEX, 0.5,
+                    HEAD_BGR, 1, cv2.LINE_AA)
+    return image
+
+
+def _hsv_points(hsv: np.ndarray) -> np.ndarray:
+    """HSV pixels as points where hue is on its circle: (s cos h, s sin h, v), float32."""
+    h = hsv[:, 0].astype(np.float32) * (np.pi / 90.0)
+    s = hsv[:, 1].astype(np.float32)
+    return np.column_stack([s * np.cos(h), s * np.sin(h), hsv[:, 2].astype(np.float32)])
+
+
+def _bounds(hsv: np.ndarray) -> list[list[int]]:
+    """Bounds around a colour cluster: the 2nd–98th percentiles widened by 10 % of their range
+    (and 8 levels), hue taken around the cluster's circular mean (no wrap across 0/179); all
+    hues for a grey or dark colour, whose hue is noise."""
+    h = hsv[:, 0].astype(np.float64)
+    mean = np.angle(np.mean(np.exp(1j * h * np.pi / 90.0))) * 90.0 / np.pi % 180
+    dh = (h - mean + 90) % 180 - 90
+    lo_h, hi_h = np.percentile(dh, [2, 98])
+    if np.median(hsv[:, 1]) < 50 or hi_h - lo_h > 60:  # greys and darks: hue is noise
+        mean, lo_h, hi_h = 90.0, -200.0, 200.0
+    out_lo, out_hi = [], []
+    for lo, hi, top in ((mean + lo_h, mean + hi_h, 179),
+                        (*np.percentile(hsv[:, 1], [2, 98]), 255),
+                        (*np.percentile(hsv[:, 2], [2, 98]), 255)):
+        pad = 0.1 * (hi - lo) + 8
+        out_lo.append(int(max(np.floor(lo - pad), 0)))
+        out_hi.append(int(min(np.ceil(hi + pad), top)))
+    return [out_lo, out_hi]
+
+
+#: Colour clusters closer than this in (s cos h, s sin h, v) are one colour.
+MERGE = 45.0
+
+
+def suggest_hsv(frame_bgr: np.ndarray, calibration: Calibration, *, k: int = 6,
+                seed: int = 0) -> dict[str, list[list[int]]]:
+    """HSV bounds for ``chain_hsv`` and ``tracer_hsv`` from one frame, by colour clustering
+    inside the arena.
+
+    The clusters that hold more than a tenth of the arena are floor (uneven light splits it).
+    Clusters closer than ``MERGE`` are merged first. Mixtures of two colours (the rims of
+    objects) are thin and vanish under a 3 × 3 opening. Of the rest, the filament is the
+    colour of the largest blobs (bots, or one worm), and the tracers the colour of the most
+    blobs (at least five).
+
+    Raises:
+        ValueError: The colours do not separate into a filament and tracers.
+    """
+    inside = calibration.inside_mask(frame_bgr.shape[:2], 0.02) > 0
+    hsv = cv2.cvtColor(frame_bgr, cv2.COLOR_BGR2HSV)
+    pixels = hsv[inside]
+    step = max(len(pixels) // 60000, 1)
+    sample = _hsv_points(pixels[::step])
+    criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 50, 0.5)
+    cv2.setRNGSeed(seed)
+    _, _, centres = cv2.kmeans(sample, k, None, criteria, 3, cv2.KMEANS_PP_CENTERS)
+    points = _hsv_points(pixels)
+    label_of = np.argmin(((points[:, None, :] - centres[None]) ** 2).sum(axis=2), axis=1)
+    # Clusters closer than MERGE are one colour (a dark colour's hue is noise, and light
+    # varies): each takes the label of the first one it is close to.
+    for c in range(k):
+        for e in range(c):
+            if np.linalg.norm(centres[c] - centres[e]) < MERGE:
+                label_of[label_of == c] = e
+                break
+    image_labels = np.full(frame_bgr.shape[:2], -1, np.int64)
+    image_labels[inside] = label_of
+    counts = np.bincount(label_of, minlength=k)
+    found = []  # (median blob area, blob count, cluster)
+    for c in range(k):
+        if counts[c] > 0.1 * len(pixels) or counts[c] < 30:
+            continue
+        mask = (image_labels == c).astype(np.uint8)
+        mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
+        _, _, blob, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+        areas = blob[1:, cv2.CC_STAT_AREA]
+        areas = areas[areas >= 9]
+        if len(areas):
+            found.append((float(np.median(areas)), len(areas), c))
+    if not found:
+        raise ValueError("every colour of the frame is floor")
+    chain = max(found, key=lambda f: f[0])
+    rest = [f for f in found if f[2] != chain[2] and f[1] >= 5]
+    if not rest:
+        raise ValueError("the frame's colours do not separate into a filament and tracers")
+    chain, tracers = chain[2], max(rest, key=lambda f: f[1])[2]
+    return {"chain_hsv": _bounds(pixels[label_of == chain]),
+            "tracer_hsv": _bounds(pixels[label_of == tracers])}
+
+
+class Annotator:
+    """Writes the annotated frames of a run to a video (OpenCV, mp4v)."""
+
+    def __init__(self, path: Path, fps: float, shape: tuple[int, int]) -> None:
+        self.path = path
+        self.writer = cv2.VideoWriter(str(path), cv2.VideoWriter.fourcc(*"mp4v"), fps,
+                                      (shape[1], shape[0]))
+        if not self.writer.isOpened():
+            from bags.errors import FilamentLabError
+
+            raise FilamentLabError(f"{path}: cannot write a video here")
+
+    def write(self, image: np.ndarray) -> None:
+        self.writer.write(image)
+
+    def close(self) -> None:
+        self.writer.release()
