@@ -101,3 +101,33 @@ growth:
   why: a lower bound on τ_s that no fit comes near.
 - plus: maxfev=20001
   why: one more evaluation allowed; no fit here needs that many.
+conformation:
+- plus: np.log(1001.0 * guess)
+  why: the top of the ℓ_p search range moved by 0.1 %; a decay length that close to the edge is
+    reported as None either way (the edge test).
+- plus: '"xatol": 2e-10'
+  why: 2 × 10⁻¹⁰ in log ℓ is below every tolerance a result is compared to (10⁻⁷).
+- plus: found.x - lo <= 1e-6
+  why: differs only when the optimum is exactly 10⁻⁶ from the edge.
+- plus: hi - found.x <= 1e-6
+  why: as above.
+- plus: found.x - lo < 2e-06
+  why: the edge margin doubled within the bounded search's own resolution; an optimum between 1
+    and 2 ppm of the edge is an edge result either way.
+- plus: hi - found.x < 2e-06
+  why: as above.
+- plus: lags = max(self.n_beads + 1, 1)
+  why: two more lag slots that no frame fills (a chain of N beads has N − 1 bonds, lags 0…N − 2);
+    lags without data are dropped.
+- plus: lags = max(self.n_beads - 1, 2)
+  why: one more slot only for N = 2, which no frame fills.
+- plus: reshape(-2, beads.shape[-2], 2)
+  why: numpy reads any negative size as "infer".
+- plus: c[-1] > 1.0 - 1e-9
+  why: differs only when c is exactly 1 − 10⁻⁹.
+- plus: guess = -s[+1] / np.log(c[-1])
+  why: the guess only centres the search range of 10⁻³…10³ × guess, and from the first lag it is
+    N − 2 times smaller, inside the range for every chain of fewer than 1000 beads.
+- plus: guess = -s[-1] / np.log(c[+1])
+  why: as above, from the first lag's correlation, which makes it about N − 2 times larger, inside
+    the range.

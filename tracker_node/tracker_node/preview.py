@@ -141,11 +141,11 @@ def suggest_hsv(frame_bgr: np.ndarray, calibration: Calibration, *, k: int = 6,
             found.append((float(np.median(areas)), len(areas), c))
     if not found:
         raise ValueError("every colour of the frame is floor")
-    chain = max(found, key=lambda f: f[0])
-    rest = [f for f in found if f[2] != chain[2] and f[1] >= 5]
+    chain = max(found, key=lambda f: f[0])[2]
+    rest = [f for f in found if f[2] != chain and f[1] >= 5]
     if not rest:
         raise ValueError("the frame's colours do not separate into a filament and tracers")
-    chain, tracers = chain[2], max(rest, key=lambda f: f[1])[2]
+    tracers = max(rest, key=lambda f: f[1])[2]
     return {"chain_hsv": _bounds(pixels[label_of == chain]),
             "tracer_hsv": _bounds(pixels[label_of == tracers])}
 
