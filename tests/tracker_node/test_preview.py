@@ -107,3 +107,9 @@ def test_bad_use_is_one_line(cli, tmp_path):
     (tmp_path / "a.yaml").write_text("arena_diameter_m: 1.0\n")
     assert_one_line_error(cli("track", tmp_path / "blank.avi", "--config", tmp_path / "a.yaml",
                               "--suggest-hsv"), "blank.avi")
+    # Tracers too close to the floor's colour to form a cluster of their own: said, not guessed.
+    render(tmp_path / "pale.avi", CONDITIONS["tracers close to the floor's colour"][0],
+           n_frames=1)
+    (tmp_path / "b.yaml").write_text("arena_diameter_m: 1.2\n")
+    assert_one_line_error(cli("track", tmp_path / "pale.avi", "--config", tmp_path / "b.yaml",
+                              "--suggest-hsv"), "do not separate into a filament and tracers")
