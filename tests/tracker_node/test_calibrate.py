@@ -1,11 +1,15 @@
-"""`filament-lab calibrate` recovers a known camera from rendered, distorted checkerboards."""
+"""`filament-lab calibrate` recovers a known camera from rendered, distorted checkerboards, and
+`--floor` the tilt of a camera that is not quite vertical (tests/render_camera.py)."""
 
 import cv2
 import numpy as np
 import pytest
 import yaml
 from bags.reader import BagFrames
+from camera_conditions import BASE, measure
 from render_arena import render
+from render_camera import board_views, floor_board, variant
+from render_camera import render as render_camera
 
 K = np.array([[700.0, 0, 322.0], [0, 700.0, 238.0], [0, 0, 1]])
 DIST = np.array([-0.25, 0.08, 0.0, 0.0, 0.0])
@@ -121,3 +125,49 @@ def test_track_undistorts_with_a_calibration(cli, tmp_path):
     proc = cli("track", tmp_path / "v.avi", "--config", tmp_path / "missing.yaml", "--out",
                tmp_path / "m", "--quiet")
     assert proc.returncode == 2 and "does not exist" in proc.stderr
+
+
+@pytest.mark.parametrize(("tilt_deg", "dist"), [(3.0, (0, 0, 0, 0, 0)),
+                                               (0.0, (-0.2, 0.05, 0, 0, 0)),
+                                               (4.0, (-0.15, 0.03, 0, 0, 0))],
+                         ids=["tilted 3°", "barrel lens", "tilted 4° and a barrel lens"])
+def test_a_tilted_camera_and_a_distorting_lens_are_calibrated_away(tmp_path, tilt_deg, dist):
+    """The camera off vertical (the arena an ellipse, its scale changing across the floor) or
+    a lens that bends straight lines: ten views of a board held in front of the same camera
+    and one of it lying on the floor go to `filament-lab calibrate --floor`; tracked with that
+    calibration, tracers land within 0.025 d of the truth (measured 0.021, 0.019 and 0.025 d),
+    and without it 0.19–0.39 d off (asserted > 0.15 d), with a third of them beyond d/2 in the
+    tilted cases. The floor homography matters for the lens too: undistortion alone leaves the
+    barrel lens at 0.044 d (a calibration that ignores the homography fails all three)."""
+    from support import run_cli
+
+    scene = variant(BASE, tilt_deg=tilt_deg, dist=dist)
+    truth = render_camera(tmp_path / "v.avi", scene, n_frames=6)
+    views = board_views(scene, tmp_path, n=10)
+    floor_board(scene, tmp_path / "floor.png")
+    proc = run_cli("calibrate", *views, "--pattern", "9x6", "--square-m", 0.05, "--floor",
+                   tmp_path / "floor.png", "--out", tmp_path / "camera.yaml")
+    assert proc.returncode == 0, proc.stderr
+    assert "floor homography" in proc.stdout
+    got = {}
+    for name, extra in (("plain", {}), ("calibrated", {"calibration": "camera.yaml"})):
+        (tmp_path / f"{name}.yaml").write_text(yaml.safe_dump({**truth.config, **extra}))
+        proc = run_cli("track", tmp_path / "v.avi", "--config", tmp_path / f"{name}.yaml",
+                       "--out", tmp_path / name, "--quiet")
+        assert proc.returncode == 0, proc.stderr
+        got[name] = measure(truth, list(BagFrames(tmp_path / name)))
+    assert got["calibrated"]["error_d"] <= 0.03, got
+    assert got["calibrated"]["recall"] >= 0.98 and got["calibrated"]["exact"] >= 0.95, got
+    assert got["plain"]["error_d"] > 0.15, got
+
+
+def test_a_floor_image_without_the_board_is_one_line(tmp_path, cli):
+    from support import assert_one_line_error
+
+    views = board_views(BASE, tmp_path, n=6)
+    render_camera(tmp_path / "v.avi", BASE, n_frames=1)
+    cv2.imwrite(str(tmp_path / "arena.png"), cv2.VideoCapture(str(tmp_path / "v.avi")).read()[1])
+    proc = cli("calibrate", *views, "--pattern", "9x6", "--square-m", 0.05, "--floor",
+               tmp_path / "arena.png", "--out", tmp_path / "camera.yaml")
+    assert_one_line_error(proc, "the board was not found on the floor image")
+    assert not (tmp_path / "camera.yaml").exists()

@@ -24,7 +24,7 @@ import pytest
 import yaml
 from bags.reader import BagFrames
 from camera_conditions import BASE, CONDITIONS, N_FRAMES, measure
-from render_camera import board_views, floor_board, render, variant
+from render_camera import render, variant
 
 
 @pytest.fixture(scope="module")
@@ -127,54 +127,6 @@ def test_a_tracer_colour_that_catches_the_floor_is_skipped_and_named(tmp_path):
                    tmp_path / "bag")
     assert proc.returncode == 0, proc.stderr
     assert proc.stderr.count("skipped as not tracers") == 1, proc.stderr
-
-
-@pytest.mark.parametrize(("tilt_deg", "dist"), [(3.0, (0, 0, 0, 0, 0)),
-                                               (0.0, (-0.2, 0.05, 0, 0, 0)),
-                                               (4.0, (-0.15, 0.03, 0, 0, 0))],
-                         ids=["tilted 3°", "barrel lens", "tilted 4° and a barrel lens"])
-def test_a_tilted_camera_and_a_distorting_lens_are_calibrated_away(tmp_path, tilt_deg, dist):
-    """The camera off vertical (the arena an ellipse, its scale changing across the floor) or
-    a lens that bends straight lines: ten views of a board held in front of the same camera
-    and one of it lying on the floor go to `filament-lab calibrate --floor`; tracked with that
-    calibration, tracers land within 0.025 d of the truth (measured 0.021, 0.019 and 0.025 d),
-    and without it 0.19–0.39 d off (asserted > 0.15 d), with a third of them beyond d/2 in the
-    tilted cases. The floor homography matters for the lens too: undistortion alone leaves the
-    barrel lens at 0.044 d (a calibration that ignores the homography fails all three)."""
-    from support import run_cli
-
-    scene = variant(BASE, tilt_deg=tilt_deg, dist=dist)
-    truth = render(tmp_path / "v.avi", scene, n_frames=6)
-    views = board_views(scene, tmp_path, n=10)
-    floor_board(scene, tmp_path / "floor.png")
-    proc = run_cli("calibrate", *views, "--pattern", "9x6", "--square-m", 0.05, "--floor",
-                   tmp_path / "floor.png", "--out", tmp_path / "camera.yaml")
-    assert proc.returncode == 0, proc.stderr
-    assert "floor homography" in proc.stdout
-    got = {}
-    for name, extra in (("plain", {}), ("calibrated", {"calibration": "camera.yaml"})):
-        (tmp_path / f"{name}.yaml").write_text(yaml.safe_dump({**truth.config, **extra}))
-        proc = run_cli("track", tmp_path / "v.avi", "--config", tmp_path / f"{name}.yaml",
-                       "--out", tmp_path / name, "--quiet")
-        assert proc.returncode == 0, proc.stderr
-        got[name] = measure(truth, list(BagFrames(tmp_path / name)))
-    assert got["calibrated"]["error_d"] <= 0.03, got
-    assert got["calibrated"]["recall"] >= 0.98 and got["calibrated"]["exact"] >= 0.95, got
-    assert got["plain"]["error_d"] > 0.15, got
-
-
-def test_a_floor_image_without_the_board_is_one_line(tmp_path, cli):
-    from support import assert_one_line_error
-
-    views = board_views(BASE, tmp_path, n=6)
-    render(tmp_path / "v.avi", BASE, n_frames=1)
-    import cv2
-
-    cv2.imwrite(str(tmp_path / "arena.png"), cv2.VideoCapture(str(tmp_path / "v.avi")).read()[1])
-    proc = cli("calibrate", *views, "--pattern", "9x6", "--square-m", 0.05, "--floor",
-               tmp_path / "arena.png", "--out", tmp_path / "camera.yaml")
-    assert_one_line_error(proc, "the board was not found on the floor image")
-    assert not (tmp_path / "camera.yaml").exists()
 
 
 def _table() -> None:

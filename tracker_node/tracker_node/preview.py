@@ -23,14 +23,25 @@ PALETTE = [(31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 1
            (140, 86, 75), (227, 119, 194), (127, 127, 127), (188, 189, 34), (23, 190, 207)]
 
 
+def _cluster_labels(points: np.ndarray, link: float) -> np.ndarray:
+    """Connected components of points closer than ``link`` (the design's rule, for drawing
+    only: the analysis package owns the clusters of record)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    n = len(points)
+    pairs = cKDTree(points).query_pairs(link, output_type="ndarray")
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    return connected_components(graph, directed=False)[1]
+
+
 def overlay(frame_bgr: np.ndarray, calibration: Calibration, tracers_px: np.ndarray,
             midline_px: np.ndarray | None, *, tracer_px: float, numbers: bool = True,
             masks: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """The frame with the arena circle, tracers coloured (and numbered) by cluster, and the
     midline with its head (the first point) as a filled dot; ``masks`` (chain, tracers), full
     frame size, are tinted in magenta and green."""
-    from analysis.clusters import Clusters
-
     image = frame_bgr.copy()
     if masks is not None:
         chain, tracers = masks
@@ -43,7 +54,7 @@ def overlay(frame_bgr: np.ndarray, calibration: Calibration, tracers_px: np.ndar
                ARENA_BGR, 2, cv2.LINE_AA)
     cv2.drawMarker(image, (int(round(cx)), int(round(cy))), ARENA_BGR, cv2.MARKER_CROSS, 20, 2)
     if len(tracers_px):
-        labels = Clusters(tracer_px).compute(tracers_px).labels
+        labels = _cluster_labels(tracers_px, 1.2 * tracer_px)
         radius = max(int(round(tracer_px / 2)), 2)
         for (x, y), label in zip(tracers_px, labels):
             colour = PALETTE[int(label) % len(PALETTE)]

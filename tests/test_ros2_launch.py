@@ -1,0 +1,153 @@
+"""Each launch file through the real `ros2 launch`, with `ros2 topic` and `ros2 param` watching
+(helpers in tests/ros2_cli_steps.py; colcon and `ros2 run` are in test_ros2_cli.py)."""
+
+from __future__ import annotations
+
+import json
+import re
+
+import yaml
+from ros2_cli_steps import (
+    ANALYSIS_TOPICS,
+    LATCHED,
+    assert_clean_launch,
+    assert_closed_bag,
+    echo_once,
+    interrupt,
+    ros2_param,
+    ros2_params,
+    topic_hz,
+    wait_for_topics,
+)
+from ros_graph import Graph
+from support import REFERENCE
+
+
+def test_sim_launch(ros2, tmp_path):
+    """sim.launch.py: the contract and /analysis topics, param get/set on its three nodes,
+    and Ctrl-C leaves a closed bag."""
+    bag = tmp_path / "sim-bag"
+    with Graph(tmp_path, env=ros2) as graph:
+        graph.start_command("launch", ["ros2", "launch", "filament_lab_bringup", "sim.launch.py",
+                                       "preset:=paper", "real_time_factor:=4.0",
+                                       f"output:={bag}"])
+        wanted = {"/chain", "/tracers", "/arena", "/clock"} | ANALYSIS_TOPICS
+        seen = wait_for_topics(graph, wanted)
+        assert wanted <= seen, (wanted - seen, graph.log("launch")[-2000:])
+        rate = topic_hz(graph, "/chain")  # a frame per τ̃ at 4 τ̃ per second
+        assert rate is not None and 3 < rate < 5, rate
+        arena = json.loads(echo_once(graph, "/arena", *LATCHED)["data"])
+        assert arena["system"] == "sim" and arena["n_tracers"] == 600
+        assert echo_once(graph, "/analysis/mean_cluster_size")["data"] >= 1.0
+        got = ros2_params(graph, ("get", "/sim_node", "kappa"),
+                      ("get", "/analysis_node", "use_sim_time"), ("get", "/recorder", "output"),
+                      ("set", "/sim_node", "kappa", "3.0"),
+                      ("set", "/analysis_node", "marker_period_s", "0.5"),
+                      ("set", "/recorder", "flush_every_s", "2.0"),
+                      ("set", "/sim_node", "use_sim_time", "true"),
+                      ("set", "/sim_node", "real_time_factor", "8.0"))
+        assert "Double value is: 1.0" in got[0], got
+        assert "Boolean value is: True" in got[1], got
+        assert f"String value is: {bag}" in got[2], got
+        assert "read at start-up" in got[3], got
+        assert "this node publishes /clock; it does not follow one" in got[6], got
+        assert all("Set parameter successful" in g for g in (*got[4:6], got[7])), got
+        faster = topic_hz(graph, "/chain")
+        assert faster is not None and 6.5 < faster < 9.5, faster
+        code, log = interrupt(graph, "launch")
+    assert_clean_launch(code, log, ["recorder", "analysis_node", "sim_node"])
+    assert_closed_bag(bag)
+
+
+def test_sim_launch_with_a_duration_ends_by_itself_with_every_frame_recorded(ros2, tmp_path):
+    """The source's end shuts the launch down; the recorder, which the simulation waits for,
+    holds every frame and the analysis of every frame (a recorder used to miss the first
+    seconds: it looked for topics on /clock's time, which had not started)."""
+    from rosbags.highlevel import AnyReader
+
+    bag = tmp_path / "sim-bag"
+    with Graph(tmp_path, env=ros2) as graph:
+        graph.start_command("launch", ["ros2", "launch", "filament_lab_bringup", "sim.launch.py",
+                                       "duration:=20.0", "real_time_factor:=10.0",
+                                       f"output:={bag}"])
+        code = graph.wait("launch", timeout=180)
+        log = graph.log("launch")
+    assert_clean_launch(code, log, ["recorder", "analysis_node", "sim_node"])
+    assert "fewer than" not in log and "sim_node: published 21 frames" in log, log[-3000:]
+    with AnyReader([bag]) as reader:
+        topics = [c.topic for c, _, _ in reader.messages()]
+    for topic in ("/chain", "/tracers", "/clock", "/analysis/mean_cluster_size"):
+        assert topics.count(topic) == 21, (topic, topics.count(topic))
+
+
+def test_a_node_that_fails_at_start_stops_the_launch(ros2, tmp_path):
+    with Graph(tmp_path, env=ros2) as graph:
+        graph.start_command("launch", ["ros2", "launch", "filament_lab_bringup", "sim.launch.py",
+                                       "preset:=nonsense", f"output:={tmp_path / 'bag'}"])
+        graph.wait("launch", timeout=120)
+        log = graph.log("launch")
+    assert "sim_node: error: unknown preset 'nonsense'" in log, log[-3000:]
+    assert "Traceback" not in log
+    for node in ("recorder", "analysis_node"):
+        assert re.search(rf"\[{node}-\d+\]: process has finished cleanly", log), log[-3000:]
+
+
+def test_arena_launch_on_a_video(ros2, tmp_path):
+    """arena.launch.py with a video file as ``source``: the tracker's topics and the analysis,
+    param get/set on its three nodes, Ctrl-C leaves a closed bag."""
+    from render_arena import render
+
+    truth = render(tmp_path / "arena.avi", n_frames=60)
+    config = tmp_path / "robot.yaml"
+    config.write_text(yaml.safe_dump(truth.config))
+    bag = tmp_path / "arena-bag"
+    with Graph(tmp_path, env=ros2) as graph:
+        graph.start_command("launch", [
+            "ros2", "launch", "filament_lab_bringup", "arena.launch.py", "system:=robot",
+            f"track_config:={config}", f"source:={tmp_path / 'arena.avi'}", f"output:={bag}"])
+        wanted = {"/chain", "/tracers", "/arena", "/tracker/image"} | ANALYSIS_TOPICS
+        seen = wait_for_topics(graph, wanted)
+        assert wanted <= seen, (wanted - seen, graph.log("launch")[-2000:])
+        rate = topic_hz(graph, "/tracers")
+        assert rate is not None and rate > 5, rate
+        arena = json.loads(echo_once(graph, "/arena", *LATCHED)["data"])
+        assert arena["system"] == "robot" and arena["n_tracers"] == len(truth.tracers_px)
+        got = ros2_params(graph, ("get", "/tracker_node", "source"),
+                      ("set", "/tracker_node", "annotate", "false"),
+                      ("get", "/analysis_node", "window_frames"),
+                      ("set", "/recorder", "depth", "5"))
+        assert got[0].endswith("arena.avi"), got
+        assert "Set parameter successful" in got[1], got
+        assert "Integer value is: 200" in got[2], got
+        assert "read at start-up" in got[3], got
+        code, log = interrupt(graph, "launch")
+    assert_clean_launch(code, log, ["recorder", "analysis_node", "tracker_node"])
+    assert_closed_bag(bag)
+
+
+def test_replay_launch_on_a_reference_bag(ros2, tmp_path):
+    """replay.launch.py on a reference bag, looping and recorded: the replayed and /analysis
+    topics, param get/set on replay, analysis and recorder, Ctrl-C leaves a closed bag."""
+    bag = tmp_path / "replay-bag"
+    with Graph(tmp_path, env=ros2) as graph:
+        graph.start_command("launch", [
+            "ros2", "launch", "filament_lab_bringup", "replay.launch.py",
+            f"bag:={REFERENCE / 'glide'}", "loop:=true", "record:=true", f"output:={bag}"])
+        wanted = {"/chain", "/tracers", "/arena", "/clock"} | ANALYSIS_TOPICS
+        seen = wait_for_topics(graph, wanted)
+        assert wanted <= seen, (wanted - seen, graph.log("launch")[-2000:])
+        before = topic_hz(graph, "/chain")
+        assert before is not None and before > 2, before
+        got = ros2_params(graph, ("get", "/replay", "rate"),
+                      ("get", "/analysis_node", "reliable"), ("get", "/recorder", "output"),
+                      ("set", "/replay", "rate", "-1.0"))
+        assert "Double value is: 1.0" in got[0], got
+        assert "Boolean value is: True" in got[1], got
+        assert f"String value is: {bag}" in got[2], got
+        assert "must be positive" in got[3], got
+        assert "Set parameter successful" in ros2_param(graph, "set", "/replay", "rate", "3.0")
+        after = topic_hz(graph, "/chain")
+        assert after is not None and 2.2 < after / before < 3.8, (before, after)
+        code, log = interrupt(graph, "launch")
+    assert_clean_launch(code, log, ["recorder", "analysis_node", "replay"])
+    assert_closed_bag(bag)
