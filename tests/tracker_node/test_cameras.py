@@ -100,17 +100,21 @@ def test_n_tracers_rounds_each_frame_to_the_known_total(tmp_path):
     assert frames.arena is not None and frames.arena.n_tracers == 160
 
 
-def test_no_tracer_found_is_said(tmp_path):
-    """Tracer bounds that match nothing: the frames are still tracked (a filament alone is an
-    experiment), and one warning says no tracer was found."""
+def _track_with_tracer_bounds(tmp_path, bounds):
     from support import run_cli
 
     truth = render(tmp_path / "v.avi", BASE, n_frames=3)
-    config = {**truth.config, "tracer_hsv": [[90, 250, 250], [91, 255, 255]]}
-    (tmp_path / "c.yaml").write_text(yaml.safe_dump(config))
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump({**truth.config, "tracer_hsv": bounds}))
     proc = run_cli("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml", "--out",
                    tmp_path / "bag")
     assert proc.returncode == 0, proc.stderr
+    return proc
+
+
+def test_no_tracer_found_is_said(tmp_path):
+    """Tracer bounds that match nothing: the frames are still tracked (a filament alone is an
+    experiment), and one warning says no tracer was found."""
+    proc = _track_with_tracer_bounds(tmp_path, [[90, 250, 250], [91, 255, 255]])
     assert proc.stderr.count("no tracer was found in any frame") == 1
     assert "tracers per frame 0, 0, 0" in proc.stdout
 
@@ -118,14 +122,7 @@ def test_no_tracer_found_is_said(tmp_path):
 def test_a_tracer_colour_that_catches_the_floor_is_skipped_and_named(tmp_path):
     """Bounds wide enough to take the floor make one blob of thousands of tracers' area: it is
     skipped (not split by k-means for minutes) and named in one warning."""
-    from support import run_cli
-
-    truth = render(tmp_path / "v.avi", BASE, n_frames=3)
-    config = {**truth.config, "tracer_hsv": [[0, 0, 0], [179, 255, 255]]}
-    (tmp_path / "c.yaml").write_text(yaml.safe_dump(config))
-    proc = run_cli("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml", "--out",
-                   tmp_path / "bag")
-    assert proc.returncode == 0, proc.stderr
+    proc = _track_with_tracer_bounds(tmp_path, [[0, 0, 0], [179, 255, 255]])
     assert proc.stderr.count("skipped as not tracers") == 1, proc.stderr
 
 
