@@ -42,7 +42,9 @@ def footage(tmp_path_factory):
             proc = run_cli("track", work / "v.avi", "--config", work / "c.yaml", "--out",
                            work / "bag", "--quiet")
             assert proc.returncode == 0, proc.stderr
-            done[name] = truth, list(BagFrames(work / "bag")), proc.stderr
+            bag = BagFrames(work / "bag")
+            frames = list(bag)
+            done[name] = truth, frames, proc.stderr, bag.arena
         return done[name]
 
     return get
@@ -51,7 +53,7 @@ def footage(tmp_path_factory):
 @pytest.mark.parametrize("name", list(CONDITIONS))
 def test_condition(footage, name):
     _, least_recall, most_error, least_clear, least_exact = CONDITIONS[name]
-    truth, frames, _ = footage(name)
+    truth, frames, _, _ = footage(name)
     assert len(frames) >= N_FRAMES - 1
     got = measure(truth, frames)
     assert got["recall"] >= least_recall, got
@@ -152,3 +154,20 @@ def _table() -> None:
 
 if __name__ == "__main__":  # PYTHONPATH=tests .venv/bin/python tests/tracker_node/test_cameras.py
     _table()
+
+
+@pytest.mark.parametrize("name", ["worm dish (35 mm, 0.7 mm grains)", "discs"])
+def test_the_arena_centre_and_scale_at_real_scale(footage, name):
+    """The worm dish at 35 mm (and the robot arena): /arena's centre within 0.1 px of where
+    the camera sees the arena's centre, and its scale within 0.1 % of the camera's pixels per
+    metre on the floor (f / height). Measured: 0.015 px and 0.012 % (worm dish), 0.022 px and
+    0.007 % (robot arena)."""
+    from render_camera import project
+
+    truth, _, _, arena = footage(name)
+    scene = truth.scene
+    camera = arena.extra["camera"]
+    centre = project(scene, np.zeros((1, 2)))[0]
+    assert np.hypot(*(np.array(camera["centre_px"]) - centre)) < 0.1, (camera, centre)
+    metres_per_px = scene.arena_diameter_m / (scene.fill * scene.size_px)
+    assert camera["metres_per_px"] == pytest.approx(metres_per_px, rel=1e-3)
