@@ -25,19 +25,22 @@ from support import REFERENCE
 
 def test_sim_launch(ros2, tmp_path):
     """sim.launch.py: the contract and /analysis topics, param get/set on its three nodes,
-    and Ctrl-C leaves a closed bag."""
+    and Ctrl-C leaves a closed bag. The worm preset (120 tracers) keeps the pacing test light:
+    the paper preset at 8 τ̃/s fell to 1.2 frames/s on two cores shared with the camera tests.
+    real_time_factor counts simulated seconds (τ̃ × 3.4 s here) per wall second, and a frame
+    comes every 0.5 τ̃: 6.8 gives 4 frames/s, 13.6 gives 8."""
     bag = tmp_path / "sim-bag"
     with Graph(tmp_path, env=ros2) as graph:
         graph.start_command("launch", ["ros2", "launch", "filament_lab_bringup", "sim.launch.py",
-                                       "preset:=paper", "real_time_factor:=4.0",
+                                       "preset:=worm", "real_time_factor:=6.8",
                                        f"output:={bag}"])
         wanted = {"/chain", "/tracers", "/arena", "/clock"} | ANALYSIS_TOPICS
         seen = wait_for_topics(graph, wanted)
         assert wanted <= seen, (wanted - seen, graph.log("launch")[-2000:])
-        rate = topic_hz(graph, "/chain")  # a frame per τ̃ at 4 τ̃ per second
+        rate = topic_hz(graph, "/chain")
         assert rate is not None and 3 < rate < 5, rate
         arena = json.loads(echo_once(graph, "/arena", *LATCHED)["data"])
-        assert arena["system"] == "sim" and arena["n_tracers"] == 600
+        assert arena["system"] == "sim" and arena["n_tracers"] == 120
         assert echo_once(graph, "/analysis/mean_cluster_size")["data"] >= 1.0
         got = ros2_params(graph, ("get", "/sim_node", "kappa"),
                       ("get", "/analysis_node", "use_sim_time"), ("get", "/recorder", "output"),
@@ -45,7 +48,7 @@ def test_sim_launch(ros2, tmp_path):
                       ("set", "/analysis_node", "marker_period_s", "0.5"),
                       ("set", "/recorder", "flush_every_s", "2.0"),
                       ("set", "/sim_node", "use_sim_time", "true"),
-                      ("set", "/sim_node", "real_time_factor", "8.0"))
+                      ("set", "/sim_node", "real_time_factor", "13.6"))
         assert "Double value is: 1.0" in got[0], got
         assert "Boolean value is: True" in got[1], got
         assert f"String value is: {bag}" in got[2], got
