@@ -40,11 +40,6 @@ def label_blobs(mask: np.ndarray) -> tuple[int, np.ndarray, np.ndarray, np.ndarr
     return cv2.connectedComponentsWithStatsWithAlgorithm(mask, 8, cv2.CV_32S, cv2.CCL_BBDT)
 
 
-def blob_areas(mask: np.ndarray) -> np.ndarray:
-    """Pixel areas of the mask's 8-connected blobs, shape (n,)."""
-    return label_blobs(mask)[2][1:, cv2.CC_STAT_AREA].astype(np.float64)
-
-
 def single_tracers(areas: np.ndarray, nominal_px: float, *, min_blobs: int = 5,
                    min_fraction: float = 0.35) -> np.ndarray | None:
     """Indices of the blobs that are isolated single tracers, robustly: they are the smallest
@@ -58,13 +53,6 @@ def single_tracers(areas: np.ndarray, nominal_px: float, *, min_blobs: int = 5,
     low = float(np.percentile(areas[real], 20))
     singles = real[(areas[real] >= 0.75 * low) & (areas[real] <= 1.5 * low)]
     return singles if len(singles) >= 3 else None
-
-
-def measured_tracer_area(areas: np.ndarray, nominal_px: float, **kwargs: float) -> float | None:
-    """Median thresholded area (px²) of the isolated single tracers; None when there are too
-    few (:func:`single_tracers`)."""
-    singles = single_tracers(areas, nominal_px, **kwargs)  # type: ignore[arg-type]
-    return None if singles is None else float(np.median(np.asarray(areas)[singles]))
 
 
 def frame_colours(frame_bgr: np.ndarray, tracer_mask: np.ndarray, clear: np.ndarray
@@ -230,25 +218,6 @@ def place_tracers(labels: np.ndarray, stats: np.ndarray, centroids: np.ndarray,
             memo[(n, cx, cy)] = (area, centroids[k].copy(),
                                  centres.astype(np.float64) - centroids[k])
     return np.array(out, dtype=np.float64).reshape(-1, 2)
-
-
-def tracer_centres(mask: np.ndarray, tracer_area_px: float, *,
-                   min_fraction: float = 0.35) -> np.ndarray:
-    """Tracer centres (column, row) in pixels, shape (n, 2), counting each blob by its
-    thresholded area over ``tracer_area_px`` (no colour reading; :class:`TracerCounter` is
-    what the tracker uses).
-
-    Args:
-        mask: Tracer mask.
-        tracer_area_px: Area of one tracer's blob (px²).
-        min_fraction: Blobs smaller than this fraction of one tracer are noise.
-    """
-    _, labels, stats, centroids = label_blobs(mask)
-    area = stats[:, cv2.CC_STAT_AREA].astype(np.float64)
-    counts = np.where(area < min_fraction * tracer_area_px, 0,
-                      np.maximum(np.rint(area / tracer_area_px), 1)).astype(np.int64)
-    counts[0] = 0
-    return place_tracers(labels, stats, centroids, counts)
 
 
 #: A blob larger than this many tracers is not a cluster but the tracer bounds catching floor or
