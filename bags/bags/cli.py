@@ -60,6 +60,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except FilamentLabError as err:
         print(f"filament-lab {args.command}: error: {err}", file=sys.stderr)
         return 2
+    except OSError as err:  # an output the system refuses: /proc, a read-only disk, a full one
+        where = f"{err.filename}: " if err.filename else ""
+        print(f"filament-lab {args.command}: error: {where}{err.strerror or err}",
+              file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print(f"filament-lab {args.command}: interrupted", file=sys.stderr)
         return 130

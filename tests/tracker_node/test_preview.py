@@ -6,7 +6,7 @@ import pytest
 import yaml
 from bags.reader import BagFrames
 from camera_conditions import CONDITIONS, measure
-from render_camera import project, render
+from render_camera import board_views, project, render
 from support import assert_one_line_error
 from tracker_node.config import TrackConfig
 
@@ -107,6 +107,24 @@ def test_bad_use_is_one_line(cli, tmp_path):
     (tmp_path / "a.yaml").write_text("arena_diameter_m: 1.0\n")
     assert_one_line_error(cli("track", tmp_path / "blank.avi", "--config", tmp_path / "a.yaml",
                               "--suggest-hsv"), "blank.avi")
+    # Outputs a user can get wrong (an outside check found each as a traceback or worse).
+    size = (tmp_path / "v.avi").stat().st_size
+    for args, words in (
+            (("--preview", tmp_path / "p.txt"), "write a .png"),
+            (("--preview", tmp_path), "write a .png"),
+            (("--out", tmp_path / "bag", "--annotate", tmp_path / "v.avi", "--force"),
+             "is the video being tracked"),
+            (("--out", tmp_path / "bag2", "--annotate", tmp_path / "a.txt"), "write a .mp4"),
+            (("--out", tmp_path / "bag3", "--frame", "3"), "--frame goes with --preview"),
+            (("--out", "/proc/filament-lab-bag"), "/proc/filament-lab-bag")):
+        proc = cli("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml", *args)
+        assert_one_line_error(proc, words)
+        assert "WARN" not in proc.stderr
+    assert (tmp_path / "v.avi").stat().st_size == size
+    views = board_views(scene, tmp_path, n=5)
+    assert_one_line_error(cli("calibrate", *views, "--pattern", "9x6", "--square-m", 0.05,
+                              "--out", "/proc/filament-lab-camera.yaml"),
+                          "/proc/filament-lab-camera.yaml")
     # Tracers too close to the floor's colour to form a cluster of their own: said, not guessed.
     render(tmp_path / "pale.avi", CONDITIONS["tracers close to the floor's colour"][0],
            n_frames=1)

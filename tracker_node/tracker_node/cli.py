@@ -32,14 +32,15 @@ def register_track(subparsers: argparse._SubParsersAction) -> None:
                         "the arena circle, tracers numbered by cluster and the midline with its "
                         "head, then stop (unless --out is given)")
     parser.add_argument("--frame", type=int, default=0,
-                        help="the frame --preview shows (0 = the first)")
+                        help="with --preview: the frame it shows (0 = the first)")
     parser.add_argument("--suggest-hsv", action="store_true",
                         help="propose chain_hsv and tracer_hsv from the first frame by colour "
                         "clustering inside the arena, printed as YAML (the configuration needs "
                         "only arena_diameter_m for this)")
     parser.add_argument("--annotate", type=Path, metavar="OUT.mp4",
                         help="also write every tracked frame with the overlay of --preview")
-    parser.add_argument("--force", action="store_true", help="replace an existing --out")
+    parser.add_argument("--force", action="store_true",
+                        help="replace an existing --out, --preview or --annotate")
     parser.add_argument("--quiet", action="store_true", help="no progress bar or summary")
     parser.set_defaults(func=_track)
 
@@ -60,6 +61,8 @@ def _track(args: argparse.Namespace) -> int:
         raise FilamentLabError("track needs --out BAG (or --preview PNG, or --suggest-hsv)")
     if args.frame < 0:
         raise FilamentLabError("--frame counts from 0")
+    if args.frame and args.preview is None:
+        raise FilamentLabError("--frame goes with --preview")
     config = load_config(args.config)
     if args.preview is not None:
         shown = preview(args.video, config, args.preview, frame_index=args.frame,
@@ -138,7 +141,8 @@ def register_calibrate(subparsers: argparse._SubParsersAction) -> None:
                         "floor_homography, so that a tilted camera's frames are rectified into "
                         "a top view before tracking")
     parser.add_argument("--out", type=Path, required=True, help="calibration YAML to write")
-    parser.add_argument("--force", action="store_true", help="replace an existing --out")
+    parser.add_argument("--force", action="store_true",
+                        help="replace an existing --out, --preview or --annotate")
     parser.set_defaults(func=_calibrate)
 
 

@@ -161,6 +161,25 @@ def suggest_hsv(frame_bgr: np.ndarray, calibration: Calibration, *, k: int = 6,
             "tracer_hsv": _bounds(pixels[label_of == tracers])}
 
 
+def check_output(path: Path, video: Path, suffixes: tuple[str, ...], *, force: bool) -> None:
+    """Refuse an output that is the input video, a folder, of a type OpenCV cannot write, or
+    that exists without ``force``.
+
+    Raises:
+        FilamentLabError: One line saying which.
+    """
+    from bags.errors import FilamentLabError
+    from bags.writer import refuse_existing
+
+    if path.suffix.lower() not in suffixes:
+        raise FilamentLabError(f"{path}: write a {' or '.join(suffixes)} file")
+    if path.exists() and path.resolve() == video.resolve():
+        raise FilamentLabError(f"{path}: is the video being tracked")
+    if path.is_dir():
+        raise FilamentLabError(f"{path}: is a folder")
+    refuse_existing(path, force=force)
+
+
 class Annotator:
     """Writes the annotated frames of a run to a video (OpenCV, mp4v)."""
 

@@ -261,9 +261,9 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
     tracker = FrameTracker(config, calibration, first.shape[:2])
     annotator = None
     if annotate is not None:
-        from .preview import Annotator
+        from .preview import Annotator, check_output
 
-        refuse_existing(annotate, force=force)
+        check_output(annotate, video, (".mp4", ".avi", ".mkv", ".mov"), force=force)
         annotator = Annotator(annotate, fps, first.shape[:2])
     bar = tqdm(total=count or None, unit="frame", disable=not progress, file=sys.stderr,
                desc="track", delay=2.0)
@@ -424,9 +424,9 @@ def preview(video: Path, config: TrackConfig, out: Path, *, frame_index: int = 0
     tracker has them there (the head is the end that led the motion so far; on the first
     frames, before the filament has moved one width, it is not known yet). Returns the
     frame's tracer count and whether a midline was seen."""
-    from .preview import overlay
+    from .preview import check_output
 
-    refuse_existing(out, force=force)
+    check_output(out, video, (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff"), force=force)
     capture, _, _ = frames_of(video)
     frames = undistorted_frames(capture, config)
     first = next(frames, None)
@@ -441,6 +441,8 @@ def preview(video: Path, config: TrackConfig, out: Path, *, frame_index: int = 0
         if line_px is not None and head.update(calibration.to_metres(line_px)):
             line_px = line_px[::-1]
         if index == frame_index:
+            from .preview import overlay
+
             shown = overlay(frame, calibration, tracers_px, line_px,
                             tracer_px=tracker.tracer_px,
                             masks=tracker.full_masks(frame.shape[:2]))
@@ -449,6 +451,7 @@ def preview(video: Path, config: TrackConfig, out: Path, *, frame_index: int = 0
     if shown is None:
         raise BagError(f"{video}: has no frame {frame_index}")
     out.parent.mkdir(parents=True, exist_ok=True)
-    cv2.imwrite(str(out), shown)
+    if not cv2.imwrite(str(out), shown):
+        raise BagError(f"{out}: cannot write the preview here")
     return {"tracers": len(tracers_px), "midline": line_px is not None,
             "footprint_note": tracker.footprint_note}
