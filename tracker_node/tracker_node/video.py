@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import itertools
 import sys
-from collections.abc import Iterator
+from collections.abc import Generator, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -261,7 +261,7 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
     tracker = FrameTracker(config, calibration, first.shape[:2])
     annotator = None
     if annotate is not None:
-        from .preview import Annotator, check_output
+        from .preview import Annotator, check_output, overlay
 
         check_output(annotate, video, (".mp4", ".avi", ".mkv", ".mov"), force=force)
         annotator = Annotator(annotate, fps, first.shape[:2])
@@ -288,8 +288,6 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
             tracers_px, line_px = tracker.detect(frame)
             counts.append(len(tracers_px))
             if annotator is not None:
-                from .preview import overlay
-
                 shown = line_px[::-1] if line_px is not None and hold.head.flip else line_px
                 annotator.write(overlay(frame, calibration, tracers_px, shown,
                                         tracer_px=tracker.tracer_px))
@@ -403,18 +401,29 @@ def undistorted_frames(capture: cv2.VideoCapture, config: TrackConfig) -> Iterat
         ok, frame = capture.read()
 
 
+def _tracked_frames(video: Path, config: TrackConfig
+                    ) -> Generator[tuple[FrameTracker, np.ndarray], None, None]:
+    """Each (undistorted) frame of ``video`` with the tracker calibrated on the first, for
+    tests and tools; the caller calls ``detect``."""
+    capture, _, _ = frames_of(video)
+    try:
+        frames = undistorted_frames(capture, config)
+        first = next(frames, None)
+        if first is None:
+            raise BagError(f"{video}: no frame could be decoded")
+        tracker = FrameTracker(config, find_arena(first, config.arena_diameter_m),
+                               first.shape[:2])
+        for frame in itertools.chain([first], frames):
+            yield tracker, frame
+    finally:
+        capture.release()
+
+
 def iter_tracked(video: Path,
                  config: TrackConfig) -> Iterator[tuple[np.ndarray, np.ndarray | None]]:
     """Raw detections (tracers px, midline px or None) of every frame, for tests and tools."""
-    capture, _, _ = frames_of(video)
-    frames = undistorted_frames(capture, config)
-    first = next(frames, None)
-    if first is None:
-        raise BagError(f"{video}: no frame could be decoded")
-    tracker = FrameTracker(config, find_arena(first, config.arena_diameter_m), first.shape[:2])
-    for frame in itertools.chain([first], frames):
+    for tracker, frame in _tracked_frames(video, config):
         yield tracker.detect(frame)
-    capture.release()
 
 
 def preview(video: Path, config: TrackConfig, out: Path, *, frame_index: int = 0,
@@ -424,30 +433,23 @@ def preview(video: Path, config: TrackConfig, out: Path, *, frame_index: int = 0
     tracker has them there (the head is the end that led the motion so far; on the first
     frames, before the filament has moved one width, it is not known yet). Returns the
     frame's tracer count and whether a midline was seen."""
-    from .preview import check_output
+    from .preview import check_output, overlay
 
     check_output(out, video, (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff"), force=force)
-    capture, _, _ = frames_of(video)
-    frames = undistorted_frames(capture, config)
-    first = next(frames, None)
-    if first is None:
-        raise BagError(f"{video}: no frame could be decoded")
-    calibration = find_arena(first, config.arena_diameter_m)
-    tracker = FrameTracker(config, calibration, first.shape[:2])
     head = HeadFirst(config.bead_diameter_m)
     shown = None
-    for index, frame in enumerate(itertools.chain([first], frames)):
+    frames = _tracked_frames(video, config)
+    for index, (tracker, frame) in enumerate(frames):
         tracers_px, line_px = tracker.detect(frame)
+        calibration = tracker.calibration
         if line_px is not None and head.update(calibration.to_metres(line_px)):
             line_px = line_px[::-1]
         if index == frame_index:
-            from .preview import overlay
-
             shown = overlay(frame, calibration, tracers_px, line_px,
                             tracer_px=tracker.tracer_px,
                             masks=tracker.full_masks(frame.shape[:2]))
             break
-    capture.release()
+    frames.close()
     if shown is None:
         raise BagError(f"{video}: has no frame {frame_index}")
     out.parent.mkdir(parents=True, exist_ok=True)
