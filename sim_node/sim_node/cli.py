@@ -117,27 +117,56 @@ class _Progress:
 
 
 def register_sweep(subparsers: argparse._SubParsersAction) -> None:
-    """Add ``sweep CONFIG``: simulator parameter grids on Dask."""
+    """Add ``sweep CONFIG``: parameter grids of the simulator or the sweeping model on Dask."""
     from . import sweep
 
     parser = subparsers.add_parser(
-        "sweep", help="parameter sweep of the simulator on Dask (one task per run)",
+        "sweep", help="parameter sweep on Dask (one task per run; the same command continues it)",
         description=sweep.__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("config", type=Path, help="sweep YAML file (format above)")
-    parser.add_argument("--scheduler", help="Dask scheduler address (default: a LocalCluster "
-                        "with one worker per core)")
-    parser.add_argument("--force", action="store_true", help="replace an existing out directory")
+    parser.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://host:8786 "
+                        "(default: a LocalCluster with one worker per core)")
+    parser.add_argument("--dry-run", action="store_true",
+                        help="print the runs, where each stands, and the core-hours left "
+                             "(the engine is timed here at each size); runs nothing")
+    parser.add_argument("--force", action="store_true",
+                        help="start the sweep over: delete every run in its out folder")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.set_defaults(func=_sweep)
 
 
 def _sweep(args: argparse.Namespace) -> int:
-    from .sweep import expand, load_config, run_sweep
+    import os
+    import sys
+
+    from .sweep import load_config, plan, run_sweep, write_tables
 
     config = load_config(args.config)
-    path = run_sweep(config, scheduler=args.scheduler, force=args.force, progress=not args.quiet)
+    if args.dry_run:
+        from .sweep_estimate import dry_run
+
+        workers = 1 if args.scheduler else (os.cpu_count() or 1)
+        print("\n".join(dry_run(config, workers=workers)))
+        return 0
+
+    def say(text: str) -> None:
+        print(f"filament-lab sweep: {text}", file=sys.stderr)
+
+    try:
+        path, finished, failed = run_sweep(config, scheduler=args.scheduler, force=args.force,
+                                           progress=not args.quiet, report_line=say)
+    except KeyboardInterrupt:  # runs that ended while the workers stopped are in the table
+        runs, done = plan(config)
+        if Path(config["out"]).is_dir():
+            write_tables(config, runs, done)
+        say(f"interrupted: {len(done)} of {len(runs)} runs finished, in "
+            f"{Path(config['out']) / 'sweep.csv'}; the same command continues the sweep")
+        return 130
+    if failed:
+        raise FilamentLabError(f"{failed} of {finished + failed} runs failed (each named "
+                               "above); the same command retries them")
     if not args.quiet:
-        print(f"{len(expand(config))} runs -> {path}")
+        print(f"{finished} runs -> {path}")
     return 0
 
 

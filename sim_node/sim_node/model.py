@@ -150,17 +150,18 @@ def coerce_updates(updates: dict[str, Any], base: SimParams, *,
                                  + (f"; did you mean {near[0]!r}?" if near else ""))
         kind = names[key]
         ok = False
+        typed = value
         if kind in (int, float) and isinstance(value, (int, float)) \
                 and not isinstance(value, bool) and math.isfinite(value):
             ok = kind is float or float(value).is_integer()
-            value = kind(value)
+            typed = kind(value)
         elif kind is str or kind is dict:
             ok = isinstance(value, kind)
         if not ok:
             what = {int: "a whole number", float: "a finite number", str: "text",
                     dict: "a mapping"}.get(kind, kind.__name__)
             raise ParameterError(f"{where}{key} must be {what}, got {value!r}")
-        out[key] = value
+        out[key] = typed
     return out
 
 

@@ -267,8 +267,9 @@ class Simulation:
 
 def record(sim: Simulation, bag: BagWriter, *, duration: float,
            checkpoint: Path | None = None, checkpoint_every: int = 0,
-           progress: Any = None) -> dict[str, float]:
-    """Run for ``duration`` τ̃, writing a frame every ``record_every`` τ̃ (and at the start).
+           progress: Any = None, write_first: bool = True) -> dict[str, float]:
+    """Run for ``duration`` τ̃, writing a frame every ``record_every`` τ̃ (and at the start,
+    unless ``write_first`` is false: a continuation whose first frame is already written).
 
     Returns:
         Timing figures: ``steps``, ``wall_s``, ``steps_per_s``.
@@ -283,7 +284,7 @@ def record(sim: Simulation, bag: BagWriter, *, duration: float,
         stamp, beads, tracers = sim.frame_si()
         bag.write_frame(stamp, tracers_m=tracers, beads_m=beads)
 
-    if sim.step % every == 0:
+    if write_first and sim.step % every == 0:
         write()
     try:
         while sim.step < end:

@@ -1,10 +1,14 @@
-"""Parameter sweeps of the simulator on Dask: one task per run, each recorded and reprocessed.
+"""Parameter sweeps on Dask that survive: one task per run, each recorded and reprocessed.
 
 A sweep is a YAML file::
 
-    preset: paper          # base parameters
-    duration: 500          # τ̃ per run
-    out: runs/my_sweep     # a directory per run, sweep.csv and sweep.json beside them
+    preset: paper          # base parameters (Brownian dynamics)
+    duration: 500          # τ̃ per run (at least this long with until_plateau)
+    until_plateau:         # optional: go on until ⟨s⟩(t) has saturated, s_L to 10 %
+      max_duration: 20000  #   τ̃, the longest a run may go
+      s_L_rel_err: 0.1     #   relative error of s_L asked for (default 0.1)
+    checkpoint_every: 500  # τ̃ between checkpoints (default: duration / 10, at most 1000)
+    out: runs/my_sweep     # a folder per run, sweep.csv and sweep.json beside them
     replicas: 3            # seeds 0, 1, 2 (unless the grid names seed)
     report: false          # figures per run (default false: summary.json and timeseries.csv)
     set:                   # fixed overrides, as sim --set
@@ -13,91 +17,163 @@ A sweep is a YAML file::
       n_beads: [18, 37]
       kappa: [0.1, 1.0, 10.0]
 
-Runs go to a Dask LocalCluster of one single-threaded worker process per core unless a
+The sweeping model sweeps too: ``model: sweeping``, ``duration`` in sweeps, and ``set`` /
+``grid`` over ``L`` (cells), ``n_tracers`` (N_t), ``w`` (half-width, W = 2w + 1 cells) and
+``seed``.
+
+Running the same command again continues the sweep: finished runs are kept and skipped, a run
+cut off midway continues from its last checkpoint, points added to the grid (or replicas) are
+run. A changed base (model, preset, duration, until_plateau, set) is refused unless ``--force``,
+which starts the sweep over. ``sweep.csv`` and ``sweep.json`` are rewritten after every finished
+run. Runs go to a Dask LocalCluster of one single-threaded worker process per core unless a
 scheduler address is given.
 """
 
 from __future__ import annotations
 
 import csv
+import io
 import itertools
 import json
 import math
 import os
+import shutil
 from pathlib import Path
 from typing import Any
 
-from bags.errors import FilamentLabError
+from bags.errors import FilamentLabError, OutputExistsError
 from bags.yamlfile import load_yaml
 
-SUMMARY_KEYS = ("s_L", "s_L_err", "s_norm_L", "k_eff", "t_star", "tau_over_t_star", "lp_m",
-                "lp_over_lc", "W_m", "W_over_D", "n_frames")
-ALLOWED = {"preset", "duration", "out", "replicas", "report", "set", "grid"}
+from .sweep_run import SUMMARY_KEYS, finished_row, run_point, write_json_atomic
+
+__all__ = ["SUMMARY_KEYS", "SweepConfigError", "base_of", "expand", "load_config", "run_sweep"]
+
+ALLOWED = {"model", "preset", "duration", "until_plateau", "checkpoint_every", "out",
+           "replicas", "report", "set", "grid"}
+#: The keys that make two sweeps the same sweep (grid and replicas may grow).
+BASE_KEYS = ("model", "preset", "duration", "until_plateau", "set")
+SWEEPING_KEYS = {"L": 100, "n_tracers": 800, "w": 5, "seed": 0}
 
 
 class SweepConfigError(FilamentLabError):
     """The sweep file is missing, malformed or names unknown parameters."""
 
 
-def load_config(path: Path) -> dict[str, Any]:
-    """Read and check a sweep file; returns it with defaults filled in."""
-    from .model import coerce_updates
-    from .presets import preset
-    from .run import build_topology
+def _positive(value: Any) -> bool:
+    return (isinstance(value, (int, float)) and not isinstance(value, bool)
+            and math.isfinite(value) and value > 0)
 
+
+def load_config(path: Path) -> dict[str, Any]:
+    """Read and check a sweep file, every run of it included; returns it with defaults."""
     config = load_yaml(path, error=SweepConfigError, what="sweep file") or {}
     if not isinstance(config, dict):
         raise SweepConfigError(f"{path}: a sweep file is a mapping")
-    unknown = sorted(set(config) - ALLOWED)
+    unknown = sorted(str(k) for k in set(config) - ALLOWED)
     if unknown:
         raise SweepConfigError(f"{path}: unknown keys {', '.join(unknown)}; "
                                f"allowed: {', '.join(sorted(ALLOWED))}")
     for key in ("duration", "out"):
         if key not in config:
             raise SweepConfigError(f"{path}: missing key {key!r}")
+    config.setdefault("model", "bd")
     config.setdefault("preset", "paper")
     config.setdefault("replicas", 1)
     config.setdefault("report", False)
     config.setdefault("set", {})
     config.setdefault("grid", {})
+    config.setdefault("until_plateau", None)
+    if config["model"] not in ("bd", "sweeping"):
+        raise SweepConfigError(f"{path}: model must be bd (Brownian dynamics) or sweeping")
     if not isinstance(config["preset"], str):
         raise SweepConfigError(f"{path}: preset must be a preset's name")
     if not isinstance(config["out"], str) or not config["out"]:
         raise SweepConfigError(f"{path}: out must be a folder name")
-    try:
-        base = preset(config["preset"])
-    except FilamentLabError as err:
-        raise SweepConfigError(f"{path}: {err}") from None
     for section in ("set", "grid"):
         if not isinstance(config[section], dict):
             raise SweepConfigError(f"{path}: {section!r} must be a mapping")
     for key, values in config["grid"].items():
         if not isinstance(values, list) or not values:
             raise SweepConfigError(f"{path}: grid {key!r} must be a non-empty list")
-    duration = config["duration"]
-    if not (isinstance(duration, (int, float)) and not isinstance(duration, bool)
-            and math.isfinite(duration) and duration > 0):
-        raise SweepConfigError(f"{path}: duration must be a positive number of τ̃")
+    if not _positive(config["duration"]):
+        raise SweepConfigError(f"{path}: duration must be a positive number of "
+                               + ("sweeps" if config["model"] == "sweeping" else "τ̃"))
     replicas = config["replicas"]
     if not (isinstance(replicas, int) and not isinstance(replicas, bool) and replicas >= 1):
         raise SweepConfigError(f"{path}: replicas must be a positive integer")
     if not isinstance(config["report"], bool):
         raise SweepConfigError(f"{path}: report must be true or false")
     try:
-        config["set"] = coerce_updates(config["set"], base, where="set: ")
-        config["grid"] = {key: [coerce_updates({key: v}, base, where="grid: ")[key]
-                                for v in values] for key, values in config["grid"].items()}
-        # Every run is checked here, before anything is created or submitted.
-        for run in expand(config):
-            params = base.with_updates(run["overrides"]).validate()
-            build_topology(params)
+        if config["model"] == "sweeping":
+            _check_sweeping(config)
+        else:
+            _check_bd(config)
     except FilamentLabError as err:
         raise SweepConfigError(f"{path}: {err}") from None
     return config
 
 
+def _check_bd(config: dict[str, Any]) -> None:
+    from .model import coerce_updates
+    from .presets import preset
+    from .run import build_topology
+
+    base = preset(config["preset"])
+    duration = float(config["duration"])
+    until = config["until_plateau"]
+    if until is not None:
+        if not isinstance(until, dict) or set(until) - {"max_duration", "s_L_rel_err"} \
+                or "max_duration" not in until:
+            raise FilamentLabError("until_plateau takes max_duration (τ̃) and s_L_rel_err")
+        until.setdefault("s_L_rel_err", 0.1)
+        if not (_positive(until["max_duration"]) and until["max_duration"] >= duration):
+            raise FilamentLabError("until_plateau: max_duration must be a number of τ̃ at "
+                                   "least duration")
+        rel = until["s_L_rel_err"]
+        if not (_positive(rel) and rel < 1):
+            raise FilamentLabError("until_plateau: s_L_rel_err must be between 0 and 1")
+        until["max_duration"] = float(until["max_duration"])
+        until["s_L_rel_err"] = float(rel)
+    config.setdefault("checkpoint_every", min(duration / 10, 1000.0))
+    if not _positive(config["checkpoint_every"]):
+        raise FilamentLabError("checkpoint_every must be a positive number of τ̃")
+    config["set"] = coerce_updates(config["set"], base, where="set: ")
+    config["grid"] = {key: [coerce_updates({key: v}, base, where="grid: ")[key]
+                            for v in values] for key, values in config["grid"].items()}
+    for run in expand(config):  # every run is checked before anything is created or submitted
+        params = base.with_updates(run["overrides"]).validate()
+        build_topology(params)
+
+
+def _check_sweeping(config: dict[str, Any]) -> None:
+    from .sweeping import run_sweeping
+
+    if config["until_plateau"] is not None:
+        raise FilamentLabError("until_plateau is for Brownian-dynamics sweeps")
+    if not float(config["duration"]).is_integer():
+        raise FilamentLabError("duration must be a whole number of sweeps")
+    config["duration"] = int(config["duration"])
+    config.setdefault("checkpoint_every", None)
+    for section in ("set", "grid"):
+        values = config[section].items() if section == "set" else \
+            ((k, v) for k, vs in config[section].items() for v in vs)
+        for key, value in values:
+            if key not in SWEEPING_KEYS:
+                raise FilamentLabError(f"{section}: unknown parameter {key!r} of the sweeping "
+                                       f"model; known: {', '.join(SWEEPING_KEYS)}")
+            if not (isinstance(value, int) and not isinstance(value, bool)):
+                raise FilamentLabError(f"{section}: {key} must be a whole number, got {value!r}")
+    for run in expand(config):
+        p = {**SWEEPING_KEYS, **run["overrides"]}
+        try:
+            run_sweeping(L=p["L"], n_tracers=p["n_tracers"], w=p["w"], n_sweeps=0,
+                         seed=p["seed"])
+        except ValueError as err:
+            raise FilamentLabError(f"run {run['name']}: {err}") from None
+
+
 def expand(config: dict[str, Any]) -> list[dict[str, Any]]:
-    """Every run of a sweep as a dictionary of parameter overrides (with its name)."""
+    """Every run of a sweep as its worker's spec (``name``, ``overrides`` and the base)."""
     keys = list(config["grid"])
     runs = []
     for values in itertools.product(*(config["grid"][k] for k in keys)):
@@ -106,81 +182,151 @@ def expand(config: dict[str, Any]) -> list[dict[str, Any]]:
         for seed in seeds:
             overrides = {**config["set"], **point, "seed": seed}
             name = "_".join(f"{k}={v}" for k, v in {**point, "seed": seed}.items())
-            runs.append({"name": name, "overrides": overrides})
+            runs.append({"name": name, "model": config["model"], "preset": config["preset"],
+                         "overrides": overrides, "duration": config["duration"],
+                         "until_plateau": config.get("until_plateau"),
+                         "checkpoint_every": config.get("checkpoint_every"),
+                         "report": config["report"]})
     return runs
 
 
-def run_one(preset_name: str, overrides: dict[str, Any], duration: float, run_dir: str,
-            report: bool) -> dict[str, Any]:
-    """One run on a worker: simulate into ``run_dir/bag``, reprocess into ``run_dir/report``."""
-    from analysis.reprocess import reprocess
-    from bags.writer import BagWriter
+def base_of(config: dict[str, Any]) -> dict[str, Any]:
+    """The part of a sweep that must not change between its continuations."""
+    return {k: config.get(k) for k in BASE_KEYS}
 
-    from .presets import preset
-    from .run import Simulation, record
 
-    base = preset(preset_name)
-    sim = Simulation(base.with_updates(overrides))
-    directory = Path(run_dir)
-    with BagWriter(directory / "bag", arena=sim.arena()) as bag:
-        timing = record(sim, bag, duration=duration)
-    summary = reprocess(directory / "bag", directory / "report", progress=False, report=report)
-    return {**{k: summary.get(k) for k in SUMMARY_KEYS}, "steps_per_s": timing["steps_per_s"]}
+def _changed_base(out: Path, config: dict[str, Any]) -> list[str]:
+    """How the base differs from the sweep recorded in ``out`` ("duration 4 → 5", …); raises
+    when ``out`` exists but is not a sweep's folder."""
+    try:
+        old = json.loads((out / "sweep.json").read_text())["base"]
+    except FileNotFoundError:
+        if out.is_dir() and not any(out.iterdir()):
+            return []
+        raise OutputExistsError(f"{out} exists and is not a sweep's folder (no sweep.json); "
+                                "pass --force to replace it") from None
+    except (OSError, ValueError, KeyError, TypeError):
+        raise OutputExistsError(f"{out}/sweep.json is unreadable; pass --force to start the "
+                                "sweep over") from None
+    new = json.loads(json.dumps(base_of(config)))
+    return [f"{k} {json.dumps(old.get(k))} → {json.dumps(new.get(k))}" for k in BASE_KEYS
+            if old.get(k) != new.get(k)]
+
+
+def plan(config: dict[str, Any]) -> tuple[list[dict[str, Any]], dict[str, dict[str, Any]]]:
+    """Every run and the rows of those already finished in ``out`` (by name)."""
+    out = Path(config["out"])
+    runs = expand(config)
+    done = {}
+    for run in runs:
+        row = finished_row(out / run["name"], run)
+        if row is not None:
+            done[run["name"]] = row
+    return runs, done
+
+
+def write_tables(config: dict[str, Any], runs: list[dict[str, Any]],
+                 done: dict[str, dict[str, Any]]) -> Path:
+    """Rewrite ``sweep.csv`` (one row per finished run, grid order) and ``sweep.json``."""
+    out = Path(config["out"])
+    rows = [{"name": run["name"], **run["overrides"], **done[run["name"]]}
+            for run in runs if run["name"] in done]
+    columns = list(dict.fromkeys(["name", *(k for row in rows for k in row)]))
+    text = io.StringIO()
+    writer = csv.DictWriter(text, fieldnames=columns, lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: ("" if row.get(k) is None else row.get(k)) for k in columns})
+    path = out / "sweep.csv"
+    tmp = out / ".sweep.csv.tmp"
+    tmp.write_text(text.getvalue())
+    os.replace(tmp, path)
+    write_json_atomic(out / "sweep.json", {"base": base_of(config), "config": config,
+                                           "n_runs": len(runs), "runs": rows})
+    return path
+
+
+def _ignore_sigint() -> None:
+    """On the workers: Ctrl-C at the terminal is the driver's to handle, not theirs."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def run_sweep(config: dict[str, Any], *, scheduler: str | None = None, force: bool = False,
-              progress: bool = True) -> Path:
-    """Run every point of ``config`` on Dask; returns the path of ``sweep.csv``."""
-    from bags.writer import prepare_output, refuse_existing
+              progress: bool = True, report_line: Any = None) -> tuple[Path, int, int]:
+    """Run, or continue, every run of ``config`` on Dask.
+
+    Returns:
+        The path of ``sweep.csv``, the number of runs finished and the number that failed
+        (each failure is reported through ``report_line`` in one line with its run's name).
+
+    Raises:
+        OutputExistsError: ``out`` holds another sweep (a changed base) and ``force`` is false.
+        FilamentLabError: The scheduler cannot be reached (nothing is created then).
+    """
+    import logging
+
     from distributed import Client, LocalCluster, as_completed
     from tqdm import tqdm
 
+    say = report_line or (lambda text: tqdm.write(text))
     out = Path(config["out"])
-    runs = expand(config)
+    if out.exists() and not force:
+        changed = _changed_base(out, config)
+        if changed:
+            raise OutputExistsError(f"{out} holds a sweep with another base "
+                                    f"({'; '.join(changed)}); pass --force to start it over")
+    runs, done = plan(config) if not force else (expand(config), {})
+    todo = [run for run in runs if run["name"] not in done]
+    if not todo:
+        return write_tables(config, runs, done), len(done), 0
     cluster = None
-    refuse_existing(out, force=force)  # before any worker starts
+    logging.getLogger("distributed").setLevel(logging.ERROR)
     try:  # connected before anything is created: an unreachable scheduler leaves nothing
         if scheduler is None:
-            cluster = LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1,
-                                   processes=True, dashboard_address=None)
+            cluster = LocalCluster(n_workers=min(os.cpu_count() or 1, max(len(todo), 1)),
+                                   threads_per_worker=1, processes=True,
+                                   dashboard_address=None, silence_logs=logging.CRITICAL)
             client = Client(cluster)
         else:
             client = Client(scheduler, timeout="10s")
     except OSError as err:
         raise FilamentLabError(f"cannot reach the Dask scheduler {scheduler}: "
                                f"{str(err).splitlines()[0]}") from None
+    failed = 0
     try:
-        prepare_output(out, force=force)
-        out.mkdir(parents=True)
-    except BaseException:
-        client.close()
-        if cluster is not None:
-            cluster.close()
-        raise
-    rows = []
-    try:
-        futures = {client.submit(run_one, config["preset"], run["overrides"],
-                                 float(config["duration"]), str(out / run["name"]),
-                                 bool(config["report"]), pure=False): run for run in runs}
-        for future in tqdm(as_completed(futures), total=len(futures), disable=not progress,
-                           desc="sweep", unit="run"):
-            run = futures[future]
-            try:
-                result = future.result()
-            except FilamentLabError as err:
-                result = {"error": str(err)}
-            rows.append({"name": run["name"], **run["overrides"], **result})
+        if scheduler is None:
+            client.run(_ignore_sigint)
+        if force and out.exists():
+            shutil.rmtree(out) if out.is_dir() and not out.is_symlink() else out.unlink()
+        out.mkdir(parents=True, exist_ok=True)
+        path = write_tables(config, runs, done)
+        futures = {client.submit(run_point, run, str(out / run["name"]), pure=False,
+                                 key=f"run-{run['name']}-{os.urandom(4).hex()}"): run
+                   for run in todo}
+        bar = tqdm(total=len(runs), initial=len(done), disable=not progress, desc="sweep",
+                   unit="run", smoothing=0)
+        try:
+            for future in as_completed(futures):
+                run = futures.pop(future)
+                try:
+                    done[run["name"]] = future.result()
+                except Exception as err:  # noqa: BLE001 - any run's failure is one line
+                    failed += 1
+                    text = str(err).strip().splitlines()
+                    say(f"run {run['name']} failed: "
+                        f"{text[0] if text else err.__class__.__name__}")
+                else:
+                    path = write_tables(config, runs, done)
+                bar.update()
+        finally:
+            bar.close()
+            for future in futures:
+                future.cancel()
     finally:
+        logging.getLogger("distributed").setLevel(logging.CRITICAL)
         client.close()
         if cluster is not None:
             cluster.close()
-    rows.sort(key=lambda r: r["name"])
-    columns = list(dict.fromkeys(k for row in rows for k in row))
-    path = out / "sweep.csv"
-    with path.open("w", newline="") as stream:
-        writer = csv.DictWriter(stream, fieldnames=columns)
-        writer.writeheader()
-        for row in rows:
-            writer.writerow({k: ("" if row.get(k) is None else row.get(k)) for k in columns})
-    (out / "sweep.json").write_text(json.dumps({"config": config, "runs": rows}, indent=2))
-    return path
+    return path, len(done), failed

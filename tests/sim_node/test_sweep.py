@@ -43,8 +43,18 @@ def test_sweep_runs_every_point(cli, tmp_path):
     lp = {r["name"]: float(r["lp_m"]) for r in rows}
     assert min(lp["kappa=5.0_seed=0"], lp["kappa=5.0_seed=1"]) > \
         max(lp["kappa=0.5_seed=0"], lp["kappa=0.5_seed=1"])  # stiffer, straighter
+    # The same command again continues: nothing to run, the table unchanged.
+    before = (tmp_path / "out" / "sweep.csv").read_text()
     again = cli("sweep", tmp_path / "sweep.yaml", "--quiet")
-    assert again.returncode == 2 and "--force" in again.stderr
+    assert again.returncode == 0, again.stderr
+    assert (tmp_path / "out" / "sweep.csv").read_text() == before
+    # A changed base is refused and names what changed; --force starts over.
+    (tmp_path / "sweep.yaml").write_text(CONFIG.format(out=tmp_path / "out")
+                                         .replace("duration: 1", "duration: 2"))
+    changed = cli("sweep", tmp_path / "sweep.yaml", "--quiet")
+    assert changed.returncode == 2 and "duration 1 → 2" in changed.stderr
+    assert "--force" in changed.stderr and len(changed.stderr.strip().splitlines()) == 1
+    assert (tmp_path / "out" / "sweep.csv").read_text() == before
 
 
 def test_expand_and_bad_configs(tmp_path):
@@ -55,7 +65,22 @@ def test_expand_and_bad_configs(tmp_path):
              ("duration: 1\nout: x\ncolour: 3\n", "unknown keys colour"),
              ("duration: 1\nout: x\ngrid: {zeta: [1]}\n", "unknown parameter .zeta."),
              ("duration: -1\nout: x\n", "duration must be a positive"),
-             ("duration: [1\n", "not valid YAML")]
+             ("duration: [1\n", "not valid YAML"),
+             ("duration: 1\nout: x\ngrid: {kappa: [abc, 2]}\n",
+              "kappa must be a finite number, got 'abc'"),
+             ("duration: 1\nout: x\ngrid: {kappa: [-1]}\n", "kappa must be non-negative"),
+             ("duration: 1\nout: x\ngrid: {n_tracers: [100000]}\n", "do not fit"),
+             ("duration: 1\nout: x\ngrid: {n_beads: [2.5]}\n",
+              "n_beads must be a whole number, got 2.5"),
+             ("duration: 1\nout: x\nuntil_plateau: {max_duration: 0.5}\n", "at least duration"),
+             ("duration: 1\nout: x\nuntil_plateau: {max: 5}\n", "takes max_duration"),
+             ("duration: 1\nout: x\ncheckpoint_every: 0\n", "checkpoint_every must be"),
+             ("model: sweeping\nduration: 1.5\nout: x\n", "whole number of sweeps"),
+             ("model: sweeping\nduration: 10\nout: x\ngrid: {kappa: [1]}\n",
+              "unknown parameter 'kappa' of the sweeping"),
+             ("model: sweeping\nduration: 10\nout: x\ngrid: {w: [60]}\n",
+              "run w=60_seed=0: need L >= 3"),
+             ("model: ants\nduration: 1\nout: x\n", "model must be bd")]
     for text, words in cases:
         path.write_text(text)
         with pytest.raises(SweepConfigError, match=words):
@@ -99,3 +124,76 @@ def test_sweep_on_a_separately_started_scheduler(cli, tmp_path):
     assert proc.returncode != 0 and "cannot reach the Dask scheduler" in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1, proc.stderr
     assert not (tmp_path / "other").exists()
+
+
+def test_bad_values_leave_nothing_behind(cli, tmp_path):
+    """Every value is checked before a worker starts or a folder is made: one line, exit 2."""
+    for grid in ("kappa: [abc, 2]", "kappa: [-1]", "n_tracers: [100000]", "n_beads: [2.5]"):
+        (tmp_path / "s.yaml").write_text(f"duration: 1\nout: {tmp_path / 'out'}\n"
+                                         f"grid:\n  {grid}\n")
+        proc = cli("sweep", tmp_path / "s.yaml", "--quiet")
+        assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+        assert "Traceback" not in proc.stderr and not (tmp_path / "out").exists()
+
+
+def test_a_run_that_fails_on_a_worker_is_one_line_and_a_non_zero_exit(cli, tmp_path):
+    """A run the engine's guards stop (f_p = 10⁶ blows the bonds apart) is named in one line;
+    the other runs finish and are in the table; the sweep exits non-zero."""
+    (tmp_path / "s.yaml").write_text(
+        f"duration: 0.5\nout: {tmp_path / 'out'}\nset: {{n_tracers: 20, record_every: 0.1}}\n"
+        "grid:\n  f_p: [1.0, 1000000.0]\n")
+    proc = cli("sweep", tmp_path / "s.yaml", "--quiet")
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 2 and "Traceback" not in proc.stderr, proc.stderr
+    assert lines[0].startswith("filament-lab sweep: run f_p=1000000.0_seed=0 failed: step ")
+    assert "1 of 2 runs failed" in lines[1]
+    rows = list(csv.DictReader((tmp_path / "out" / "sweep.csv").open()))
+    assert [r["name"] for r in rows] == ["f_p=1.0_seed=0"]
+
+
+def test_dry_run_lists_the_runs_and_creates_nothing(cli, tmp_path):
+    from sim_node.sweep_run import run_point
+
+    out = tmp_path / "out"
+    (tmp_path / "s.yaml").write_text(CONFIG.format(out=out))
+    proc = cli("sweep", tmp_path / "s.yaml", "--dry-run")
+    assert proc.returncode == 0, proc.stderr
+    assert not out.exists()
+    lines = proc.stdout.splitlines()
+    assert lines[0].startswith("4 runs in ") and "0 finished" in lines[0]
+    assert sum("to run, 1 τ̃" in line for line in lines) == 4
+    assert "n_tracers=40:" in proc.stdout and "steps/s" in proc.stdout
+    assert "core-hours" in lines[-1]
+    # One finished run and one cut off after its first checkpoint are seen as such.
+    specs = {s["name"]: s for s in expand(load_config(tmp_path / "s.yaml"))}
+    run_point(specs["kappa=0.5_seed=0"], str(out / "kappa=0.5_seed=0"))
+    cut = dict(specs["kappa=5.0_seed=1"], checkpoint_every=0.5)
+    run_point(cut, str(out / "kappa=5.0_seed=1"))
+    (out / "kappa=5.0_seed=1" / "result.json").unlink()
+    (out / "kappa=5.0_seed=1" / "checkpoint-0002.npz").rename(
+        out / "kappa=5.0_seed=1" / "checkpoint-0001.npz")  # as if killed after segment 1
+    proc = cli("sweep", tmp_path / "s.yaml", "--dry-run")
+    assert "1 finished" in proc.stdout.splitlines()[0], proc.stdout
+    assert "kappa=0.5_seed=0  finished" in proc.stdout
+    assert "kappa=5.0_seed=1  cut off at 1 τ̃" in proc.stdout
+
+
+def test_the_sweeping_model_sweeps_with_the_same_table(cli, tmp_path):
+    from sim_node.sweeping import run_sweeping
+
+    (tmp_path / "s.yaml").write_text(
+        f"model: sweeping\nduration: 2000\nout: {tmp_path / 'out'}\nreplicas: 2\n"
+        "set: {L: 60, n_tracers: 300}\ngrid:\n  w: [1, 3]\n")
+    proc = cli("sweep", tmp_path / "s.yaml", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    rows = {r["name"]: r for r in csv.DictReader((tmp_path / "out" / "sweep.csv").open())}
+    assert sorted(rows) == ["w=1_seed=0", "w=1_seed=1", "w=3_seed=0", "w=3_seed=1"]
+    for name, row in rows.items():
+        w, seed = (int(v) for v in name.removeprefix("w=").split("_seed="))
+        assert float(row["W_over_D"]) == (2 * w + 1) / 60
+        direct = run_sweeping(L=60, n_tracers=300, w=w, n_sweeps=2000, seed=seed)
+        assert float(row["mean_size_last"]) == pytest.approx(direct.mean_cluster_size[-1])
+        assert row["saturated"] == "True" and float(row["s_L_err"]) <= 0.25 * float(row["s_L"])
+    assert min(float(rows[f"w=3_seed={k}"]["s_L"]) for k in (0, 1)) > \
+        max(float(rows[f"w=1_seed={k}"]["s_L"]) for k in (0, 1))  # wider sweeps collect more

@@ -1,0 +1,108 @@
+"""``sweep --dry-run``: the runs of a sweep, where each stands, and the core-hours left.
+
+The cost is not guessed from a table: the engine is timed here, now, at each system size of the
+sweep (a short run after a warm-up, on this machine's core), and the simulated time each run
+still needs is divided by that speed. With ``until_plateau`` a run's length is not known in
+advance, so the estimate is a range: every run stopping at ``duration``, or going on to
+``max_duration``.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .sweep import SWEEPING_KEYS, plan
+from .sweep_run import _checkpoints
+
+#: Keys that do not change the engine's cost per step (a size is the rest).
+_NO_COST = ("seed", "kappa", "record_every", "preset", "f_p", "length_unit_m", "time_unit_s")
+
+
+def _size(overrides: dict[str, Any]) -> tuple:
+    return tuple(sorted((k, str(v)) for k, v in overrides.items() if k not in _NO_COST))
+
+
+def bd_steps_per_s(params: Any, *, steps: int = 20_000) -> float:
+    """The engine's speed for ``params`` on this core (steps/s), after a warm-up."""
+    from .run import Simulation
+
+    sim = Simulation(params)
+    sim.run(2_000)  # compiles (or loads the cache) and settles the neighbour lists
+    t0 = time.perf_counter()
+    sim.run(steps)
+    return steps / (time.perf_counter() - t0)
+
+
+def sweeping_sweeps_per_s(p: dict[str, int], *, sweeps: int = 200) -> float:
+    """The sweeping model's speed for ``p`` (sweeps/s), after a warm-up."""
+    from .sweeping import run_sweeping
+
+    run_sweeping(L=p["L"], n_tracers=p["n_tracers"], w=p["w"], n_sweeps=5, seed=p["seed"])
+    t0 = time.perf_counter()
+    run_sweeping(L=p["L"], n_tracers=p["n_tracers"], w=p["w"], n_sweeps=sweeps, seed=p["seed"])
+    return sweeps / (time.perf_counter() - t0)
+
+
+def _cut_off_at(directory: Path, dt: float) -> float:
+    """Simulated time (τ̃) of a cut-off run's newest checkpoint; 0 when there is none."""
+    for _, path in _checkpoints(directory):
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                return float(data["step"]) * dt
+        except (OSError, ValueError, KeyError):
+            continue
+    return 0.0
+
+
+def dry_run(config: dict[str, Any], *, workers: int) -> list[str]:
+    """The lines ``sweep --dry-run`` prints: one per run, the speeds measured, the total."""
+    from .presets import preset
+
+    out = Path(config["out"])
+    runs, done = plan(config)
+    speeds: dict[tuple, float] = {}
+    lo = hi = 0.0
+    lines = []
+    bd = config["model"] == "bd"
+    until = config.get("until_plateau")
+    width = max(len(run["name"]) for run in runs)
+    for run in runs:
+        if run["name"] in done:
+            lines.append(f"  {run['name']:<{width}}  finished")
+            continue
+        size = _size(run["overrides"])
+        if bd:
+            params = preset(config["preset"]).with_updates(run["overrides"]).validate()
+            if size not in speeds:
+                speeds[size] = bd_steps_per_s(params)
+            start = _cut_off_at(out / run["name"], params.dt)
+            need_lo = max(float(config["duration"]) - start, 0.0)
+            need_hi = max((until["max_duration"] if until else config["duration"]) - start, 0.0)
+            lo += need_lo / params.dt / speeds[size]
+            hi += need_hi / params.dt / speeds[size]
+            state = f"cut off at {start:g} τ̃" if start else "to run"
+            span = f"{need_lo:g} τ̃" + (f" to {need_hi:g} τ̃" if need_hi > need_lo else "")
+        else:
+            p = {**SWEEPING_KEYS, **run["overrides"]}
+            if size not in speeds:
+                speeds[size] = sweeping_sweeps_per_s(p)
+            lo += config["duration"] / speeds[size]
+            hi = lo
+            state, span = "to run", f"{config['duration']} sweeps"
+        lines.append(f"  {run['name']:<{width}}  {state}, {span}")
+    unit = "steps/s" if bd else "sweeps/s"
+    head = (f"{len(runs)} runs in {out}: {len(done)} finished, {len(runs) - len(done)} to run "
+            f"or continue")
+    measured = [f"speed measured here, one core: {', '.join(f'{k}={v}' for k, v in size) or 'base'}"
+                f": {speed:,.0f} {unit}" for size, speed in speeds.items()]
+    total = f"{lo / 3600:.3g} core-hours" if hi <= lo * 1.0001 else \
+        f"{lo / 3600:.3g} to {hi / 3600:.3g} core-hours (until_plateau)"
+    wall = f"{lo / 3600 / workers:.3g}" + (f"–{hi / 3600 / workers:.3g}" if hi > lo * 1.0001
+                                          else "")
+    tail = (f"estimate: {total} of simulation left; about {wall} h on {workers} worker"
+            f"{'s' if workers != 1 else ''} (recording and reprocessing add a few per cent)")
+    return [head, *lines, *measured, tail]
