@@ -3,7 +3,7 @@ SHELL := /bin/bash
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
-PACKAGES := bags analysis sim_node tracker_node ros_ws/src/filament_lab_bringup
+PACKAGES := bags analysis sim_node tracker_node filament_lab ros_ws/src/filament_lab_bringup
 PACKAGE_FILES := $(shell find $(PACKAGES) -path '*/reference' -prune -o -path '*/build' -prune -o \( -name '*.py' -o -name 'setup.cfg' -o -name 'package.xml' -o -name '*.yaml' -o -name '*.json' \) -print)
 RUNS := runs
 

@@ -3,7 +3,7 @@
 <package format="3">
   <name>bags</name>
   <version>0.1.0</version>
-  <description>The filament-lab topic contract, MCAP bag writing and streaming reading, the filament-lab command line.</description>
+  <description>The filament-lab topic contract, MCAP bag writing and streaming reading, the recorder and replay nodes.</description>
   <maintainer email="maintainers@filament-lab.org">filament-lab maintainers</maintainer>
   <license>Apache-2.0</license>
 

@@ -18,12 +18,11 @@ setup(
     maintainer="filament-lab maintainers",
     maintainer_email="maintainers@filament-lab.org",
     description=('The filament-lab topic contract, MCAP bag writing and streaming reading, '
-                 'the filament-lab command line.'),
+                 'the bag recorder and replay nodes.'),
     license="Apache-2.0",
     python_requires=">=3.10",
     entry_points={
         'console_scripts': [
-            'filament-lab = bags.cli:main',
             'recorder = bags.nodestart:recorder',
             'replay = bags.nodestart:replay',
         ],

@@ -12,8 +12,7 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    install_requires=['bags', 'analysis', 'numpy', 'numba', 'matplotlib', 'tqdm', 'pyyaml',
-                      'dask[distributed]'],
+    install_requires=['bags', 'numpy', 'numba', 'tqdm'],
     extras_require={'test': ['pytest']},
     zip_safe=True,
     maintainer="filament-lab maintainers",
@@ -29,8 +28,6 @@ setup(
         'filament_lab.commands': [
             'sim = sim_node.cli:register_sim',
             'toy = sim_node.cli:register_toy',
-            'sweep = sim_node.cli:register_sweep',
-            'compare = sim_node.cli:register_compare',
         ],
     },
 )

@@ -86,8 +86,8 @@ SWEEP_KEYS = ["preset", "duration", "out", "replicas", "report", "set", "grid", 
 def test_sweep_files_are_checked_before_anything_runs(tmp_path_factory, config, grid):
     """load_config + expand either accept a file whose every run is valid, or refuse it with a
     SweepConfigError: nothing is left to fail on the workers."""
+    from filament_lab.sweep import expand, load_config
     from sim_node.model import SimParams
-    from sim_node.sweep import expand, load_config
 
     folder = tmp_path_factory.mktemp("sweep")
     data = {"duration": 1, "out": str(folder / "out"), **config}
@@ -192,7 +192,7 @@ def test_corrupted_bags_are_one_error(tmp_path_factory, glide_bytes, cut, flips,
 
 def test_the_cli_turns_these_errors_into_one_line(tmp_path, capsys):
     """The same errors through the CLI: exit 2 and one stderr line (the dispatcher's)."""
-    from bags.cli import main
+    from filament_lab.cli import main
 
     (tmp_path / "c.yaml").write_text("n_beads: [1, 2]\n")
     assert main(["track", str(REFERENCE / "make_reference.py"), "--config",

@@ -18,6 +18,7 @@ from bags import packaging
 from support import ROOT
 
 PACKAGES = [ROOT / "bags", ROOT / "analysis", ROOT / "sim_node", ROOT / "tracker_node",
+            ROOT / "filament_lab",
             ROOT / "ros_ws" / "src" / "filament_lab_bringup"]
 DATA = ROOT / "tests" / "data" / "rosdistro"
 ROSDEP = Path(sys.executable).with_name("rosdep")

@@ -62,7 +62,7 @@ def test_ros2_run_of_every_executable(ros2, tmp_path):
         tracker = in_graph(graph, "ros2", "run", "tracker_node", "tracker_node", timeout=120)
         assert tracker.returncode == 2 and tracker.stderr.strip().splitlines() == [
             "tracker_node: error: parameter 'config' (tracking YAML) is required"], tracker.stderr
-        cli = in_graph(graph, "ros2", "run", "bags", "filament-lab", "reprocess",
+        cli = in_graph(graph, "ros2", "run", "filament_lab", "filament-lab", "reprocess",
                    str(REFERENCE / "glide"), "--out", str(tmp_path / "report"), timeout=300)
         assert cli.returncode == 0, cli.stderr
         assert json.loads((tmp_path / "report" / "summary.json").read_text())["lc_m"] > 0

@@ -9,12 +9,14 @@ from pathlib import Path
 import pytest
 from support import ROOT
 
-PACKAGES = ("bags", "analysis", "sim_node", "tracker_node", "filament_lab_bringup")
-SOURCES = {name: ROOT / name for name in PACKAGES[:4]}
+PACKAGES = ("bags", "analysis", "sim_node", "tracker_node", "filament_lab",
+            "filament_lab_bringup")
+SOURCES = {name: ROOT / name for name in PACKAGES[:5]}
 SOURCES["filament_lab_bringup"] = ROOT / "ros_ws" / "src" / "filament_lab_bringup"
 #: The design's executables: `ros2 run PACKAGE EXECUTABLE`.
-EXECUTABLES = {"bags": ("filament-lab", "recorder", "replay"), "analysis": ("analysis_node",),
-               "sim_node": ("sim_node",), "tracker_node": ("tracker_node",)}
+EXECUTABLES = {"bags": ("recorder", "replay"), "analysis": ("analysis_node",),
+               "sim_node": ("sim_node",), "tracker_node": ("tracker_node",),
+               "filament_lab": ("filament-lab",)}
 BIN = Path(sys.executable).parent
 
 

@@ -6,7 +6,7 @@ import json
 
 import pytest
 import yaml
-from sim_node.sweep import SUMMARY_KEYS, SweepConfigError, expand, load_config
+from filament_lab.sweep import SUMMARY_KEYS, SweepConfigError, expand, load_config
 
 CONFIG = """
 preset: paper
@@ -153,7 +153,7 @@ def test_a_run_that_fails_on_a_worker_is_one_line_and_a_non_zero_exit(cli, tmp_p
 
 
 def test_dry_run_lists_the_runs_and_creates_nothing(cli, tmp_path):
-    from sim_node.sweep_run import run_point
+    from filament_lab.sweep_run import run_point
 
     out = tmp_path / "out"
     (tmp_path / "s.yaml").write_text(CONFIG.format(out=out))

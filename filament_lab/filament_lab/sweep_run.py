@@ -114,7 +114,7 @@ def _checkpoints(directory: Path) -> list[tuple[int, Path]]:
 def _resume(directory: Path, params: Any) -> tuple[Any, int] | None:
     """The newest checkpoint that loads, whose parameters are this run's and whose segments
     are all there, as (simulation, segments kept); None to start from scratch."""
-    from .run import Simulation
+    from sim_node.run import Simulation
 
     segments = directory / "segments"
     for count, path in _checkpoints(directory):
@@ -161,9 +161,8 @@ def _run_bd(spec: dict[str, Any], directory: Path) -> dict[str, Any]:
     from analysis.pipeline import Pipeline
     from analysis.reprocess import reprocess
     from bags.writer import BagWriter
-
-    from .presets import preset
-    from .run import Simulation, record
+    from sim_node.presets import preset
+    from sim_node.run import Simulation, record
 
     params = preset(spec["preset"]).with_updates(spec["overrides"]).validate()
     segments = directory / "segments"
@@ -234,8 +233,7 @@ def _run_sweeping(spec: dict[str, Any], directory: Path) -> dict[str, Any]:
     the simulator's ⟨s⟩(t) is, on the model's own periodic cluster count. One sweep crosses
     the box once, so it is the model's t* and τ/t* = 1/k_eff in sweeps."""
     from analysis.growth import fit_growth, plateau
-
-    from .sweeping import run_sweeping
+    from sim_node.sweeping import run_sweeping
 
     p = {"L": 100, "n_tracers": 800, "w": 5, "seed": 0, **spec["overrides"]}
     n_sweeps = int(spec["duration"])

@@ -114,9 +114,9 @@ def load_config(path: Path) -> dict[str, Any]:
 
 
 def _check_bd(config: dict[str, Any]) -> None:
-    from .model import coerce_updates
-    from .presets import preset
-    from .run import build_topology
+    from sim_node.model import coerce_updates
+    from sim_node.presets import preset
+    from sim_node.run import build_topology
 
     base = preset(config["preset"])
     duration = float(config["duration"])
@@ -146,7 +146,7 @@ def _check_bd(config: dict[str, Any]) -> None:
 
 
 def _check_sweeping(config: dict[str, Any]) -> None:
-    from .sweeping import run_sweeping
+    from sim_node.sweeping import run_sweeping
 
     if config["until_plateau"] is not None:
         raise FilamentLabError("until_plateau is for Brownian-dynamics sweeps")
@@ -266,6 +266,7 @@ def run_sweep(config: dict[str, Any], *, scheduler: str | None = None, force: bo
         FilamentLabError: The scheduler cannot be reached (nothing is created then).
     """
     import logging
+    import warnings
 
     from distributed import Client, LocalCluster, as_completed
     from tqdm import tqdm
@@ -283,6 +284,8 @@ def run_sweep(config: dict[str, Any], *, scheduler: str | None = None, force: bo
         return write_tables(config, runs, done), len(done), 0
     cluster = None
     logging.getLogger("distributed").setLevel(logging.ERROR)
+    # The scheduler's HTTP server moves to a free port when 8787 is taken (another sweep).
+    warnings.filterwarnings("ignore", message="Port .* is already in use")
     try:  # connected before anything is created: an unreachable scheduler leaves nothing
         if scheduler is None:
             cluster = LocalCluster(n_workers=min(os.cpu_count() or 1, max(len(todo), 1)),

@@ -20,9 +20,8 @@ from typing import Any
 
 import numpy as np
 from bags.writer import BagWriter, prepare_output, refuse_existing
-
-from .model import SimParams
-from .run import Simulation, record
+from sim_node.model import SimParams
+from sim_node.run import Simulation, record
 
 CALIBRATION_TAU = 60.0
 CALIBRATION_ROUNDS = 3

@@ -16,8 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from bags.reader import BagFrames
-from sim_node.sweep import expand, load_config
-from sim_node.sweep_run import run_point
+from filament_lab.sweep import expand, load_config
+from filament_lab.sweep_run import run_point
 
 CONFIG = """
 duration: {duration}
@@ -35,7 +35,7 @@ DASK = str(Path(sys.executable).with_name("dask"))
 
 
 def _cli_argv(*args):
-    return [sys.executable, "-c", "import sys; from bags.cli import main; "
+    return [sys.executable, "-c", "import sys; from filament_lab.cli import main; "
             "sys.exit(main(sys.argv[1:]))", *map(str, args)]
 
 
@@ -138,7 +138,8 @@ def test_until_plateau_goes_on_past_duration_until_s_L_is_known(tmp_path, monkey
     """The run is extended segment by segment and stops at the first check that finds the
     plateau, or at max_duration; the check itself asks for saturation and s_L to rel_err."""
     from analysis.growth import GrowthFit
-    from sim_node import sweep_run
+
+    from filament_lab import sweep_run
 
     spec = {"name": "x", "model": "bd", "preset": "paper", "duration": 2.0,
             "overrides": {"n_tracers": 20, "record_every": 0.5, "seed": 0},

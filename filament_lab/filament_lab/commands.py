@@ -1,0 +1,94 @@
+"""The workflows' subcommands: ``sweep`` and ``compare`` (registered through the
+``filament_lab.commands`` entry-point group, as every package's are)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from bags.errors import FilamentLabError
+
+
+def register_sweep(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``sweep CONFIG``: parameter grids of the simulator or the sweeping model on Dask."""
+    from . import sweep
+
+    parser = subparsers.add_parser(
+        "sweep", help="parameter sweep on Dask (one task per run; the same command continues it)",
+        description=sweep.__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("config", type=Path, help="sweep YAML file (format above)")
+    parser.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://host:8786 "
+                        "(default: a LocalCluster with one worker per core)")
+    parser.add_argument("--dry-run", action="store_true",
+                        help="print the runs, where each stands, and the core-hours left "
+                             "(the engine is timed here at each size); runs nothing")
+    parser.add_argument("--force", action="store_true",
+                        help="start the sweep over: delete every run in its out folder")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.set_defaults(func=_sweep)
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    import os
+    import sys
+
+    from .sweep import load_config, plan, run_sweep, write_tables
+
+    config = load_config(args.config)
+    if args.dry_run:
+        from .sweep_estimate import dry_run
+
+        workers = 1 if args.scheduler else (os.cpu_count() or 1)
+        print("\n".join(dry_run(config, workers=workers)))
+        return 0
+
+    def say(text: str) -> None:
+        print(f"filament-lab sweep: {text}", file=sys.stderr)
+
+    try:
+        path, finished, failed = run_sweep(config, scheduler=args.scheduler, force=args.force,
+                                           progress=not args.quiet, report_line=say)
+    except KeyboardInterrupt:  # runs that ended while the workers stopped are in the table
+        runs, done = plan(config)
+        if Path(config["out"]).is_dir():
+            write_tables(config, runs, done)
+        say(f"interrupted: {len(done)} of {len(runs)} runs finished, in "
+            f"{Path(config['out']) / 'sweep.csv'}; the same command continues the sweep")
+        return 130
+    if failed:
+        raise FilamentLabError(f"{failed} of {finished + failed} runs failed (each named "
+                               "above); the same command retries them")
+    if not args.quiet:
+        print(f"{finished} runs -> {path}")
+    return 0
+
+
+def register_compare(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``compare BAG --out DIR``: a recording against the matched simulation."""
+    from . import compare
+
+    parser = subparsers.add_parser(
+        "compare", help="reprocess a bag, simulate at matched ℓ_p/ℓ_c, ℓ_c/D and N_t, overlay",
+        description=compare.__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("bag", type=Path, help="bag directory or .mcap file")
+    parser.add_argument("--out", type=Path, required=True,
+                        help="output directory: measured/, simulated/, simulated_bag/, "
+                             "compare.json, compare.png")
+    parser.add_argument("--max-duration", type=float, default=500.0,
+                        help="longest matched simulation in τ̃ (default 500)")
+    parser.add_argument("--seed", type=int, default=0, help="simulation seed (default 0)")
+    parser.add_argument("--force", action="store_true", help="replace an existing --out")
+    parser.set_defaults(func=_compare)
+
+
+def _compare(args: argparse.Namespace) -> int:
+    from .compare import compare
+
+    if not args.max_duration > 0:
+        raise FilamentLabError("--max-duration must be positive")
+    result = compare(args.bag, args.out, force=args.force, max_duration=args.max_duration,
+                     seed=args.seed)
+    m, s = result["measured"], result["simulated"]
+    print(f"ℓ_p/ℓ_c {m['lp_over_lc']} (bag) vs {s['lp_over_lc']} (sim, κ = "
+          f"{result['matched']['kappa']:.3g}); s_L {m['s_L']} vs {s['s_L']} -> {args.out}")
+    return 0
