@@ -261,6 +261,7 @@ class Pipeline:
             psd[name] = None if window is None else {
                 "t_from_s": window["t_from_s"], "t_to_s": window["t_to_s"],
                 "fit": None if fit is None else fit.to_dict(),
+                "counts": [int(c) for c in window["counts"]],  # clusters of size s at index s
             }
         saturated = plateau(growth)
         smol = None

@@ -75,7 +75,8 @@ def register_compare(subparsers: argparse._SubParsersAction) -> None:
                         help="output directory: measured/, simulated/, simulated_bag/, "
                              "compare.json, compare.png")
     parser.add_argument("--max-duration", type=float, default=500.0,
-                        help="longest matched simulation in τ̃ (default 500)")
+                        help="longest matched simulation in τ̃ (default 500); a warning says "
+                             "when that is fewer crossings t* than the recording has")
     parser.add_argument("--seed", type=int, default=0, help="simulation seed (default 0)")
     parser.add_argument("--force", action="store_true", help="replace an existing --out")
     parser.set_defaults(func=_compare)
@@ -88,6 +89,10 @@ def _compare(args: argparse.Namespace) -> int:
         raise FilamentLabError("--max-duration must be positive")
     result = compare(args.bag, args.out, force=args.force, max_duration=args.max_duration,
                      seed=args.seed)
+    import sys
+
+    for warning in result["warnings"]:
+        print(f"filament-lab compare: warning: {warning}", file=sys.stderr)
     m, s = result["measured"], result["simulated"]
     print(f"ℓ_p/ℓ_c {m['lp_over_lc']} (bag) vs {s['lp_over_lc']} (sim, κ = "
           f"{result['matched']['kappa']:.3g}); s_L {m['s_L']} vs {s['s_L']} -> {args.out}")

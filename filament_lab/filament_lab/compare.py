@@ -1,13 +1,16 @@
 """``filament-lab compare``: a recording against the simulator at matched dimensionless numbers.
 
 The bag is reprocessed first. The simulator then takes σ as the bag's filament width, so D/σ,
-ℓ_c/σ, the tracer size and N_t carry over directly. κ is tuned until the simulated ℓ_p/ℓ_c
-matches the bag's. The first guess is the 2D worm-like-chain value κ = ℓ_p/(2b), refined by a
-few short calibration runs (with the tracers) with a secant step in log κ. ℓ_p/ℓ_c is what is
-matched: κ itself is poorly determined, since activity and confinement set most of ℓ_p. The
-matched run lasts as many crossing
-times T/t* as the recording. Both are overlaid in dimensionless form: ⟨s⟩ against t/t*, P(s)
-at late times, ⟨r⟩/R against t/t*, and the tangent correlation against s/ℓ_c.
+ℓ_c/σ, the tracer size and N_t carry over directly. κ is what gives the bag's ℓ_p/ℓ_c: it is
+read off the calibration table (κ → ℓ_p/ℓ_c per N, from a committed sweep of the paper's
+system; :mod:`filament_lab.calibration`). When the bag's system is the table's (D, tracer size
+and N_t within 5 %, 5 % and 20 %), that κ is used as it is. Otherwise it is the start of a few
+calibration runs of the matched system, with the tracers, each corrected along the table's own
+slope. ℓ_p/ℓ_c is what is matched: κ itself is poorly determined, since activity and
+confinement set most of ℓ_p. The matched run lasts as many crossing times T/t* as the
+recording, unless ``--max-duration`` cuts it short (then a warning says how short). Both are
+overlaid in dimensionless form in ``compare.png``: ⟨s⟩ against t/t*, ⟨r⟩/R against t/t*, the
+tangent correlation against s/ℓ_c, and P(s) over the last fifth of each run (late times).
 """
 
 from __future__ import annotations
@@ -23,7 +26,9 @@ from bags.writer import BagWriter, prepare_output, refuse_existing
 from sim_node.model import SimParams
 from sim_node.run import Simulation, record
 
-CALIBRATION_TAU = 60.0
+from .calibration import Calibration
+
+CALIBRATION_TAU = 200.0
 CALIBRATION_ROUNDS = 3
 
 
@@ -32,10 +37,8 @@ def matched_params(summary: dict[str, Any], *, seed: int = 0) -> SimParams:
     arena = summary["arena"]
     sigma = arena["bead_diameter_m"]
     n_beads = max(int(round(arena["contour_length_m"] / sigma)) + 1, 2)
-    lp_over_lc = summary.get("lp_over_lc")
-    kappa = 0.5 * lp_over_lc * (n_beads - 1) if lp_over_lc else 10.0
     return SimParams(
-        n_beads=n_beads, n_tracers=arena["n_tracers"], kappa=float(np.clip(kappa, 0.01, 1e3)),
+        n_beads=n_beads, n_tracers=arena["n_tracers"], kappa=1.0,
         arena_diameter=arena["arena_diameter_m"] / sigma,
         tracer_diameter=arena["tracer_diameter_m"] / sigma,
         n_reinjectors=int(arena.get("n_reinjectors", 12 if arena["system"] == "sim" else 9)),
@@ -52,35 +55,58 @@ def _measure(params: SimParams, duration: float, work: Path) -> dict[str, Any]:
     return reprocess(work / "bag", work / "report", force=True, progress=False, report=False)
 
 
-def calibrate_kappa(params: SimParams, target_lp_over_lc: float | None, work: Path,
-                    *, rounds: int = CALIBRATION_ROUNDS) -> tuple[SimParams, list[dict]]:
-    """Tune κ so that short runs of the matched system give the target ℓ_p/ℓ_c.
+def is_table_system(params: SimParams, table: Calibration) -> bool:
+    """Whether ``params`` is the tabulated system (D and d within 5 %, N_t within 20 %, N
+    inside the table's lengths, twelve re-injectors)."""
+    system = table.system
+    return (abs(params.arena_diameter / system["arena_diameter"] - 1) <= 0.05
+            and abs(params.tracer_diameter / system["tracer_diameter"] - 1) <= 0.05
+            and abs(params.n_tracers / system["n_tracers"] - 1) <= 0.2
+            and min(table.curves) <= params.n_beads <= max(table.curves)
+            and params.n_reinjectors == 12)
 
-    The tracers stay in: pushing them bends the filament, and runs without them measure a
-    larger ℓ_p at the same κ (a κ = 3 robot bag was matched by κ ≈ 1.5 that way).
+
+def calibrate_kappa(params: SimParams, target_lp_over_lc: float | None, work: Path,
+                    *, rounds: int = CALIBRATION_ROUNDS,
+                    table: Calibration | None = None) -> tuple[SimParams, list[dict]]:
+    """The κ that gives ``params``' system the target ℓ_p/ℓ_c.
+
+    The table gives κ; for another system that κ is corrected by up to ``rounds`` runs of
+    :data:`CALIBRATION_TAU` τ̃ (the tracers stay in: pushing them bends the filament), each
+    step taken along the table's slope d ln(ℓ_p/ℓ_c)/d ln κ, never a secant of two noisy runs.
+
+    Returns:
+        The parameters with that κ, and the history: the table's entry, then one entry per
+        run (``kappa``, ``lp_over_lc``, ``source``, and ``note`` where the target lay outside
+        the table).
     """
     history: list[dict] = []
     if target_lp_over_lc is None:
         return params, history
-    probe = params.with_updates({"record_every": 0.5})
+    table = table or Calibration.load()
+    choice = table.kappa_for(n_beads=params.n_beads, lp_over_lc=target_lp_over_lc)
+    history.append({"kappa": choice.kappa, "source": "table", "note": choice.note,
+                    "lp_over_lc": table.lp_over_lc(n_beads=params.n_beads,
+                                                   kappa=choice.kappa)})
+    chosen = params.with_updates({"kappa": choice.kappa})
+    if is_table_system(params, table):
+        return chosen, history
+    probe = chosen.with_updates({"record_every": 0.5})
     for _ in range(rounds):
         lp_over_lc = _measure(probe, CALIBRATION_TAU, work)["lp_over_lc"]
-        history.append({"kappa": probe.kappa, "lp_over_lc": lp_over_lc})
+        history.append({"kappa": probe.kappa, "lp_over_lc": lp_over_lc, "source": "run"})
         if lp_over_lc is None or abs(np.log(lp_over_lc / target_lp_over_lc)) < 0.05:
             break
-        if len(history) >= 2 and history[-2]["lp_over_lc"] not in (None, lp_over_lc):
-            a, b = history[-2], history[-1]
-            slope = (np.log(b["lp_over_lc"]) - np.log(a["lp_over_lc"])) / (
-                np.log(b["kappa"]) - np.log(a["kappa"]))
-            slope = slope if slope > 0.1 else 1.0
-        else:
-            slope = 1.0
+        step = 0.1  # the table's local slope, by a difference of ±10 % in κ
+        up, down = (table.lp_over_lc(n_beads=params.n_beads, kappa=probe.kappa * f)
+                    for f in (1 + step, 1 - step))
+        slope = max(float(np.log(up / down) / np.log((1 + step) / (1 - step))), 0.2)
         kappa = probe.kappa * (target_lp_over_lc / lp_over_lc) ** (1 / slope)
         probe = probe.with_updates({"kappa": float(np.clip(kappa, 0.01, 1e3))})
-    best = min((h for h in history if h["lp_over_lc"]), default=None,
+    runs = [h for h in history if h["source"] == "run" and h["lp_over_lc"]]
+    best = min(runs, default=None,
                key=lambda h: abs(np.log(h["lp_over_lc"] / target_lp_over_lc)))
-    kappa = best["kappa"] if best else params.kappa
-    return params.with_updates({"kappa": kappa}), history
+    return (params.with_updates({"kappa": best["kappa"]}) if best else chosen), history
 
 
 def compare(bag: Path, out: Path, *, force: bool = False, max_duration: float = 500.0,
@@ -97,11 +123,20 @@ def compare(bag: Path, out: Path, *, force: bool = False, max_duration: float = 
         t_star_bag = measured["t_star"]
         crossings = measured["duration_s"] / t_star_bag if t_star_bag else None
         duration = max_duration
+        warnings = []
         if crossings:
             probe = _measure(params.with_updates({"n_tracers": 0}), CALIBRATION_TAU,
                              work / "speed")
             if probe["t_star"]:
-                duration = float(np.clip(crossings * probe["t_star"], 10.0, max_duration))
+                wanted = crossings * probe["t_star"]
+                duration = float(np.clip(wanted, 10.0, max_duration))
+                if wanted > max_duration:
+                    warnings.append(
+                        f"--max-duration {max_duration:g} τ̃ covers "
+                        f"{max_duration / probe['t_star']:.2g} t* of the recording's "
+                        f"{crossings:.2g} t*; --max-duration {np.ceil(wanted):.0f} matches all")
+        notes = [h["note"] for h in history if h.get("note")]
+        warnings += [f"κ calibration: {note}" for note in notes]
         params = params.with_updates({"record_every": max(duration / 300, params.dt * 100)})
         simulated_summary = _measure(params, duration, work / "simulated")
         prepare_output(out, force=force)
@@ -113,7 +148,7 @@ def compare(bag: Path, out: Path, *, force: bool = False, max_duration: float = 
         shutil.rmtree(work, ignore_errors=True)
     result = {
         "bag": str(bag), "matched": params.to_dict(), "kappa_calibration": history,
-        "duration_tau": duration,
+        "duration_tau": duration, "warnings": warnings,
         "measured": {k: measured.get(k) for k in _KEYS},
         "simulated": {k: simulated_summary.get(k) for k in _KEYS},
     }
@@ -139,7 +174,7 @@ def _overlay(out: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8), layout="constrained")
+    fig, axes = plt.subplots(1, 4, figsize=(17, 3.8), layout="constrained")
     for name, colour in (("measured", "C0"), ("simulated", "C3")):
         summary = json.loads((out / name / "summary.json").read_text())
         ts = _series(out / name)
@@ -151,11 +186,21 @@ def _overlay(out: Path) -> None:
         if lp:
             s = np.linspace(0, 1, 50)
             axes[2].plot(s, np.exp(-s * lc / lp), color=colour, label=f"ℓ_p/ℓ_c = {lp / lc:.2f}")
+        late = (summary.get("psd") or {}).get("late")
+        if late and late.get("counts"):
+            counts = np.asarray(late["counts"], dtype=float)
+            size = np.nonzero(counts)[0]
+            size = size[size > 0]
+            if len(size):
+                window = f"{late['t_from_s'] / t_star:.3g}–{late['t_to_s'] / t_star:.3g} t*"
+                axes[3].loglog(size, counts[size] / counts[1:].sum(), "o", ms=3, color=colour,
+                               label=f"{name}, {window}")
     axes[0].set(xlabel="t / t*", ylabel="⟨s⟩")
     axes[1].set(xlabel="t / t*", ylabel="⟨r⟩ / R")
     axes[1].axhline(2 / 3, color="0.6", lw=0.8)
     axes[2].set(xlabel="s / ℓ_c", ylabel="tangent correlation (fit)")
-    axes[0].legend(fontsize=8)
-    axes[2].legend(fontsize=8)
+    axes[3].set(xlabel="cluster size s", ylabel="P(s), last fifth of the run")
+    for ax in (axes[0], axes[2], axes[3]):
+        ax.legend(fontsize=8)
     fig.savefig(out / "compare.png", dpi=110)
     plt.close(fig)

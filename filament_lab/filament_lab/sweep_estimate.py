@@ -18,6 +18,9 @@ import numpy as np
 from .sweep import SWEEPING_KEYS, plan
 from .sweep_run import _checkpoints
 
+#: A long run's mean time per step over a fresh state's: tracers gathered into clusters have
+#: fuller neighbour lists (measured over 25 M steps at N = 37: bench_engine.py --paper-length).
+LONG_RUN_FACTOR = 1.2
 #: Keys that do not change the engine's cost per step (a size is the rest).
 _NO_COST = ("seed", "kappa", "record_every", "preset", "f_p", "length_unit_m", "time_unit_s")
 
@@ -82,8 +85,8 @@ def dry_run(config: dict[str, Any], *, workers: int) -> list[str]:
             start = _cut_off_at(out / run["name"], params.dt)
             need_lo = max(float(config["duration"]) - start, 0.0)
             need_hi = max((until["max_duration"] if until else config["duration"]) - start, 0.0)
-            lo += need_lo / params.dt / speeds[size]
-            hi += need_hi / params.dt / speeds[size]
+            lo += need_lo / params.dt / speeds[size] * LONG_RUN_FACTOR
+            hi += need_hi / params.dt / speeds[size] * LONG_RUN_FACTOR
             state = f"cut off at {start:g} τ̃" if start else "to run"
             span = f"{need_lo:g} τ̃" + (f" to {need_hi:g} τ̃" if need_hi > need_lo else "")
         else:
@@ -99,10 +102,18 @@ def dry_run(config: dict[str, Any], *, workers: int) -> list[str]:
             f"or continue")
     measured = [f"speed measured here, one core: {', '.join(f'{k}={v}' for k, v in size) or 'base'}"
                 f": {speed:,.0f} {unit}" for size, speed in speeds.items()]
-    total = f"{lo / 3600:.3g} core-hours" if hi <= lo * 1.0001 else \
-        f"{lo / 3600:.3g} to {hi / 3600:.3g} core-hours (until_plateau)"
-    wall = f"{lo / 3600 / workers:.3g}" + (f"–{hi / 3600 / workers:.3g}" if hi > lo * 1.0001
-                                          else "")
-    tail = (f"estimate: {total} of simulation left; about {wall} h on {workers} worker"
-            f"{'s' if workers != 1 else ''} (recording and reprocessing add a few per cent)")
+    ranged = hi > lo * 1.0001
+    total = _hours(lo) + (f" to {_hours(hi)}" if ranged else "")
+    wall = _hours(lo / workers) + (f" to {_hours(hi / workers)}" if ranged else "")
+    tail = (f"estimate: {total} core-hours of simulation left"
+            + (" (every run stopping at duration, or going on to max_duration)" if ranged else "")
+            + f"; {wall} h on {workers} worker{'s' if workers != 1 else ''}"
+            + (f" (a long run is {LONG_RUN_FACTOR:g}× slower per step than a fresh one; "
+               "recording and reprocessing add a few per cent)" if bd else ""))
     return [head, *lines, *measured, tail]
+
+
+def _hours(seconds: float) -> str:
+    """Hours with sensible digits: 0.0012, 0.54, 2.7, 41."""
+    hours = seconds / 3600
+    return f"{hours:.2g}" if hours < 10 else f"{hours:.0f}"

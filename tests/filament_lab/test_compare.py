@@ -37,3 +37,23 @@ def test_unmatchable_bag_is_one_line(cli, tmp_path, reference):
     proc = cli("compare", tmp_path / "toy", "--out", tmp_path / "cmp")
     assert_one_line_error(proc, "does not fit")
     assert not (tmp_path / "cmp").exists()
+
+
+def test_a_bag_of_the_tables_system_gets_its_kappa_from_the_table(cli, tmp_path):
+    """A bag of the paper's system (N = 18, κ = 10): compare reads κ off the calibration table
+    (no calibration runs), within 30 %; ℓ_p/ℓ_c ∝ κ^0.85 there, so 300 τ̃ of bag pins κ that
+    well. (Where ℓ_p/ℓ_c hardly depends on κ, κ ≤ 3 at N = 37, no method can.) The matched
+    run, cut by --max-duration, says so in a warning, and the overlay has P(s)."""
+    proc = cli("sim", "--preset", "paper", "--set", "kappa=10", "--set", "n_beads=18",
+               "--set", "record_every=1",
+               "--duration", "300", "--out", tmp_path / "bag", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    proc = cli("compare", tmp_path / "bag", "--out", tmp_path / "cmp", "--max-duration", "30")
+    assert proc.returncode == 0, proc.stderr
+    result = json.loads((tmp_path / "cmp" / "compare.json").read_text())
+    assert [h["source"] for h in result["kappa_calibration"]] == ["table"]
+    assert 7.0 <= result["matched"]["kappa"] <= 13.0, result["kappa_calibration"]
+    warning = [w for w in result["warnings"] if w.startswith("--max-duration 30 τ̃ covers")]
+    assert len(warning) == 1 and f"filament-lab compare: warning: {warning[0]}" in proc.stderr
+    late = json.loads((tmp_path / "cmp" / "simulated" / "summary.json").read_text())["psd"]["late"]
+    assert sum(late["counts"]) > 0

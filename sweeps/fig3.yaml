@@ -1,0 +1,18 @@
+# The paper's Fig. 3 from the simulator: ⟨s̃⟩_L = s_L / N_t against ℓ_p/ℓ_c for the four
+# filament lengths of the paper, at its N_t = 600 and D = 50 σ. κ is chosen from
+# sweeps/calibration (ℓ_p/ℓ_c from 0.05 at N = 37, κ = 0.1 to 2 at N = 9, κ = 10).
+# Each run goes on until ⟨s⟩(t) has saturated with s_L to 10 %, or to 30 000 τ̃.
+# Run from the repository root (about 2–3 core-hours; the same command continues it):
+#   filament-lab sweep sweeps/fig3.yaml
+preset: paper
+duration: 6000
+until_plateau:
+  max_duration: 30000
+  s_L_rel_err: 0.1
+checkpoint_every: 1000
+out: sweeps/fig3
+set:
+  record_every: 5
+grid:
+  n_beads: [9, 18, 28, 37]
+  kappa: [0.1, 3.0, 10.0]
