@@ -48,14 +48,16 @@ from std_msgs.msg import ColorRGBA, Float64, Float64MultiArray, String
 from visualization_msgs.msg import Marker, MarkerArray
 
 from .clusters import DEFAULT_LINK_FACTOR
-from .growth import plateau
 from .live_view import FoxgloveView, tracer_colours
-from .pipeline import TIMESERIES_COLUMNS, Pipeline, dimensionless, growth_record
+from .pipeline import TIMESERIES_COLUMNS, Pipeline, growth_record
 
 PREFIX = "/analysis/"
 PER_FRAME = ("mean_cluster_size", "n_clusters", "mean_radius_m")
 _ROW_INDEX = {name: TIMESERIES_COLUMNS.index(name) for name in PER_FRAME}
-REFRESHED = ("persistence_length_m", "sweep_width_m", "t_star_s", "s_L", "k_eff_per_s")
+#: The refreshed topics (the design's names) and the RunSummary field each carries.
+TOPIC_OF_FIELD = {"persistence_length_m": "lp_m", "sweep_width_m": "W_m", "t_star_s": "t_star",
+                  "s_L": "s_L", "k_eff_per_s": "k_eff"}
+REFRESHED = tuple(TOPIC_OF_FIELD)
 HISTOGRAM = PREFIX + "cluster_size_histogram"
 SUMMARY = PREFIX + "summary"
 MARKERS = PREFIX + "markers"
@@ -279,22 +281,16 @@ class AnalysisNode(Node):
             return
         self.refreshed_at = pipeline.n_frames
         fit = pipeline.growth()
-        saturated = plateau(fit)
-        values = {"persistence_length_m": pipeline.lp_m, "sweep_width_m": pipeline.W_m,
-                  "t_star_s": pipeline.t_star_s,
-                  "s_L": saturated.s_L if saturated else None,
-                  "k_eff_per_s": saturated.k_eff if saturated else None}
+        record = pipeline.record(growth=fit)
         stamp = self.latest.stamp_ns if self.latest is not None else 0
-        for name, value in values.items():
+        for name, key in TOPIC_OF_FIELD.items():
+            value = getattr(record, key)
             if value is not None and math.isfinite(value):
                 self.pub[name].publish(Float64(data=float(value)))
                 if self.view is not None:
                     self.view.scalar(PREFIX + name, value, stamp)
-        summary = {
-            **values, "n_frames": pipeline.n_frames, "window_frames": self.window_frames,
-            **dimensionless(pipeline.arena, lp_m=values["persistence_length_m"],
-                            W_m=values["sweep_width_m"], growth=fit,
-                            t_star_s=values["t_star_s"]),
+        summary = {  # the same names as summary.json (analysis.summary.RunSummary)
+            **record.to_dict(), "window_frames": self.window_frames,
             "growth": growth_record(fit, has_tracers=bool(pipeline.arena.n_tracers)),
             "warnings": sorted(self.warned),
             "processing_ms": _percentiles(self.processing_ms),

@@ -28,6 +28,7 @@ from .distribution import fit_power_law_cutoff
 from .footprint import SweepWidth
 from .growth import GrowthFit, fit_growth, fit_smoluchowski, plateau
 from .spatial import CentreOfMassSpeed, centralised_radius_m, mean_radius, uniform_radius_m
+from .summary import RunSummary
 
 TIMESERIES_COLUMNS = (
     "t",
@@ -249,12 +250,8 @@ class Pipeline:
         """Fits and scalars of the whole stream (JSON-ready; unknowns are None)."""
         arena = self.arena
         ts = self.timeseries()
-        t_star = self.t_star_s
         growth = self.growth()
-        lp = self.lp_m
-        w = self.W_m
-        scaled = dimensionless(arena, lp_m=lp, W_m=w, growth=growth, t_star_s=t_star)
-        windows = self.psd_windows(t_star)
+        windows = self.psd_windows(self.t_star_s)
         psd = {}
         for name, window in windows.items():
             fit = fit_power_law_cutoff(window["counts"]) if window else None
@@ -263,7 +260,6 @@ class Pipeline:
                 "fit": None if fit is None else fit.to_dict(),
                 "counts": [int(c) for c in window["counts"]],  # clusters of size s at index s
             }
-        saturated = plateau(growth)
         smol = None
         if growth is not None and len(ts["t"]):
             half = np.nonzero(ts["mean_cluster_size"] - 1 >= 0.5 * growth.s_L)[0]
@@ -274,36 +270,15 @@ class Pipeline:
                 smol = {"n_tot": kernel.n_tot, "tau_s": kernel.tau_s,
                         "tau_err_s": kernel.tau_err_s, "t0_s": kernel.t0_s, "k_per_s": kernel.k,
                         "t_max_s": kernel.t_max_s}
-        radius = ts["mean_radius_m"]
         summary = {
-            "system": arena.system,
-            "n_frames": self.n_frames,
-            "duration_s": float(ts["t"][-1]) if self.n_frames else 0.0,
-            "n_tracers": arena.n_tracers,
-            "n_beads": arena.n_beads,
-            "arena_diameter_m": arena.arena_diameter_m,
+            **self._record(growth, ts).to_dict(),
             "link_factor": self.link_factor,
-            "s_L": saturated.s_L if saturated else None,
-            "s_L_err": saturated.s_L_err if saturated else None,
-            "s_norm_L": scaled["s_norm_L"],
-            "k_eff": saturated.k_eff if saturated else None,
-            "k_eff_err": saturated.k_eff_err if saturated else None,
-            "tau_s": saturated.tau_s if saturated else None,
             "growth": growth_record(growth, has_tracers=bool(arena.n_tracers)),
-            "t_star": t_star,
-            "tau_over_t_star": scaled["tau_over_t_star"],
             "com_speed_m_s": self._speed.speed_m_s,
-            "lp_m": lp,
             "lp_kappa_m": self._tangents.lp_kappa_m,
-            "lc_m": arena.contour_length_m,
-            "lp_over_lc": scaled["lp_over_lc"],
             "bond_length_m": _none_if_nan(self._tangents.bond_length_m),
-            "W_m": w,
-            "W_over_D": scaled["W_over_D"],
             "n_W_windows": len(self._sweep.widths_m),
             "W_distribution_m": list(self._sweep.widths_m),
-            "mean_radius_start_m": _none_if_nan(float(radius[0])) if len(radius) else None,
-            "mean_radius_end_m": _none_if_nan(float(radius[-1])) if len(radius) else None,
             "r_uniform_m": uniform_radius_m(arena.arena_radius_m),
             "r_centralised_m": centralised_radius_m(arena.tracer_diameter_m, arena.n_tracers),
             "psd": psd,
@@ -311,6 +286,48 @@ class Pipeline:
             "dropped_nonfinite_positions": self.dropped_nonfinite,
         }
         return _json_ready(summary)
+
+    def record(self, *, growth: GrowthFit | None | bool = True) -> RunSummary:
+        """The run's scalars so far as the typed record every output shares.
+
+        Args:
+            growth: The ⟨s⟩(t) fit when the caller has it already (None: nothing fits); by
+                default it is fitted here.
+        """
+        fit = self.growth() if growth is True else growth
+        return self._record(fit if isinstance(fit, GrowthFit) else None, self.timeseries())
+
+    def _record(self, growth: GrowthFit | None, ts: dict[str, np.ndarray]) -> RunSummary:
+        arena = self.arena
+        t_star = self.t_star_s
+        lp, w = self.lp_m, self.W_m
+        scaled = dimensionless(arena, lp_m=lp, W_m=w, growth=growth, t_star_s=t_star)
+        saturated = plateau(growth)
+        radius = ts["mean_radius_m"]
+        return RunSummary(**_json_ready({
+            "system": arena.system,
+            "n_frames": self.n_frames,
+            "duration_s": float(ts["t"][-1]) if self.n_frames else 0.0,
+            "n_tracers": arena.n_tracers,
+            "n_beads": arena.n_beads,
+            "arena_diameter_m": arena.arena_diameter_m,
+            "lc_m": arena.contour_length_m,
+            "s_L": saturated.s_L if saturated else None,
+            "s_L_err": saturated.s_L_err if saturated else None,
+            "s_norm_L": scaled["s_norm_L"],
+            "k_eff": saturated.k_eff if saturated else None,
+            "k_eff_err": saturated.k_eff_err if saturated else None,
+            "tau_s": saturated.tau_s if saturated else None,
+            "saturated": saturated is not None,
+            "t_star": t_star,
+            "tau_over_t_star": scaled["tau_over_t_star"],
+            "lp_m": lp,
+            "lp_over_lc": scaled["lp_over_lc"],
+            "W_m": w,
+            "W_over_D": scaled["W_over_D"],
+            "mean_radius_start_m": _none_if_nan(float(radius[0])) if len(radius) else None,
+            "mean_radius_end_m": _none_if_nan(float(radius[-1])) if len(radius) else None,
+        }))
 
     def details(self) -> dict[str, Any]:
         """Curves behind the summary, for the report: P(s) windows, C(s), W distribution."""

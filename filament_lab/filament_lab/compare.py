@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from analysis.summary import RunSummary
 from bags.writer import BagWriter, prepare_output, refuse_existing
 from sim_node.model import SimParams
 from sim_node.run import Simulation, record
@@ -149,16 +150,14 @@ def compare(bag: Path, out: Path, *, force: bool = False, max_duration: float = 
     result = {
         "bag": str(bag), "matched": params.to_dict(), "kappa_calibration": history,
         "duration_tau": duration, "warnings": warnings,
-        "measured": {k: measured.get(k) for k in _KEYS},
-        "simulated": {k: simulated_summary.get(k) for k in _KEYS},
+        "measured": RunSummary.from_dict(measured).to_dict(),
+        "simulated": RunSummary.from_dict(simulated_summary).to_dict(),
     }
     (out / "compare.json").write_text(json.dumps(result, indent=2) + "\n")
     _overlay(out)
     return result
 
 
-_KEYS = ("s_L", "s_norm_L", "k_eff", "t_star", "tau_over_t_star", "lp_over_lc", "W_over_D",
-         "n_frames", "duration_s")
 
 
 def _series(folder: Path) -> dict[str, np.ndarray]:

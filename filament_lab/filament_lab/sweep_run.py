@@ -23,15 +23,15 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from analysis.summary import RunSummary
 from bags.errors import FilamentLabError
 from bags.frames import Frame
 
 RESULT = "result.json"
 SPEC = "run.json"
 
-#: The row of ``sweep.csv`` takes these keys of the run's summary.
-SUMMARY_KEYS = ("s_L", "s_L_err", "s_norm_L", "k_eff", "t_star", "tau_over_t_star", "lp_m",
-                "lp_over_lc", "W_m", "W_over_D", "n_frames")
+#: The row of ``sweep.csv`` takes these fields of the run's summary (after name and the grid).
+SUMMARY_KEYS = RunSummary.TABLE
 
 
 def spec_key(spec: dict[str, Any]) -> dict[str, Any]:
@@ -221,17 +221,16 @@ def _run_bd(spec: dict[str, Any], directory: Path) -> dict[str, Any]:
     summary = reprocess(bag_dir, directory / "report", force=True, progress=False,
                         report=bool(spec.get("report")))
     shutil.rmtree(segments)
-    growth = summary.get("growth") or {}
-    return {**{k: summary.get(k) for k in SUMMARY_KEYS},
-            "saturated": bool(growth.get("saturated")),
+    return {**RunSummary.from_dict(summary).row(),
             "duration_tau": round(sim.time, 6), "resumed_from_tau": round(resumed_from, 6),
             "steps_per_s": round(steps / wall, 1) if wall > 0 else None}
 
 
 def _run_sweeping(spec: dict[str, Any], directory: Path) -> dict[str, Any]:
     """The sweeping model (seconds, not hours: no checkpoints); ⟨s⟩ per sweep is fitted as
-    the simulator's ⟨s⟩(t) is, on the model's own periodic cluster count. One sweep crosses
-    the box once, so it is the model's t* and τ/t* = 1/k_eff in sweeps."""
+    the simulator's ⟨s⟩(t) is, on the model's own periodic cluster count. Its record is in
+    cells and sweeps (D = L, W = 2w + 1, ℓ_c = L − 1); one sweep crosses the box once, so it
+    is the model's t* and τ/t* = 1/k_eff in sweeps."""
     from analysis.growth import fit_growth, plateau
     from sim_node.sweeping import run_sweeping
 
@@ -252,11 +251,16 @@ def _run_sweeping(spec: dict[str, Any], directory: Path) -> dict[str, Any]:
     fit = fit_growth(sweeps, result.mean_cluster_size)
     sat = plateau(fit)
     width = 2 * p["w"] + 1
-    return {"s_L": sat.s_L if sat else None, "s_L_err": sat.s_L_err if sat else None,
-            "s_norm_L": sat.s_L / p["n_tracers"] if sat else None,
-            "k_eff": sat.k_eff if sat else None,
-            "tau_over_t_star": 1.0 / sat.k_eff if sat else None, "W_m": None,
-            "W_cells": width, "W_over_D": width / p["L"],
+    record = RunSummary(
+        system="toy", n_frames=len(sweeps), duration_s=float(n_sweeps),
+        n_tracers=p["n_tracers"], n_beads=p["L"], arena_diameter_m=float(p["L"]),
+        lc_m=float(p["L"] - 1), saturated=sat is not None,
+        s_L=sat.s_L if sat else None, s_L_err=sat.s_L_err if sat else None,
+        s_norm_L=sat.s_L / p["n_tracers"] if sat else None,
+        k_eff=sat.k_eff if sat else None, k_eff_err=sat.k_eff_err if sat else None,
+        tau_s=1.0 / sat.k_eff if sat else None, t_star=1.0,
+        tau_over_t_star=1.0 / sat.k_eff if sat else None,
+        W_m=float(width), W_over_D=width / p["L"])
+    return {**record.row(), "W_cells": width,
             "mean_size_last": float(result.mean_cluster_size[-1]),
-            "n_frames": len(sweeps), "saturated": sat is not None,
             "sweeps_per_s": round(n_sweeps / wall, 1) if wall > 0 else None}

@@ -59,6 +59,15 @@ def test_live_growth_fit_equals_reprocess(live):
     for key in ("s_L", "s_L_err", "k_eff", "k_eff_err", "s_0", "k_T", "late_rise"):
         assert fit[key] == pytest.approx(offline[key], rel=1e-9, abs=1e-12), key
     assert live_summary["s_norm_L"] == pytest.approx(summary["s_norm_L"], rel=1e-9)
+    # One record, one set of names: every field of the live summary is summary.json's.
+    from analysis.summary import RunSummary
+
+    live_record, offline_record = (RunSummary.from_dict(d) for d in (live_summary, summary))
+    assert set(RunSummary.names()) <= set(live_summary) & set(summary)
+    windowed = {"lp_m", "lp_over_lc"}  # live ℓ_p is over the node's rolling window_frames
+    for key in set(RunSummary.names()) - windowed:
+        a, b = getattr(live_record, key), getattr(offline_record, key)
+        assert a == (pytest.approx(b, rel=1e-9) if isinstance(b, float) else b), key
     # Before saturation nothing is published: the first s_L comes after the ⟨s⟩ rise.
     first_fit_frames = json.loads(next(
         m.data for m in messages["/analysis/summary"] if json.loads(m.data)["s_L"] is not None

@@ -108,7 +108,7 @@ def test_summary_and_markers(tmp_path):
                                 and got["markers"], 10)
         graph.stop("analysis")
     summary = got["summary"][-1]
-    assert summary["t_star_s"] == pytest.approx(1.2 / 0.1)  # D / v̄ with v̄ = 0.1 m/s
+    assert summary["t_star"] == pytest.approx(1.2 / 0.1)  # D / v̄ with v̄ = 0.1 m/s
     assert summary["s_L"] is None  # a constant ⟨s⟩ has no growth to fit
     assert got["histogram"][-1] == pytest.approx([2 / 3, 1 / 3])  # P(1), P(2) of 3 clusters
     by_ns = {m.ns: m for m in got["markers"][-1].markers}

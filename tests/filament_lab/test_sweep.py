@@ -6,6 +6,7 @@ import json
 
 import pytest
 import yaml
+from analysis.summary import RunSummary
 from filament_lab.sweep import SUMMARY_KEYS, SweepConfigError, expand, load_config
 
 CONFIG = """
@@ -33,8 +34,10 @@ def test_sweep_runs_every_point(cli, tmp_path):
         # Each row is its own run's summary (not a neighbour's), at its own grid point.
         summary = json.loads((tmp_path / "out" / row["name"] / "report" /
                               "summary.json").read_text())
+        record = RunSummary.from_dict(summary)
         for key in SUMMARY_KEYS:
-            assert row[key] == ("" if summary[key] is None else str(summary[key])), key
+            value = getattr(record, key)
+            assert row[key] == ("" if value is None else str(value)), key
         kappa, seed = row["name"].removeprefix("kappa=").split("_seed=")
         assert float(row["kappa"]) == float(kappa) and int(row["seed"]) == int(seed)
         bag = yaml.safe_load((tmp_path / "out" / row["name"] / "bag" /

@@ -1,0 +1,114 @@
+"""One run's results as one typed record, with one set of names wherever they appear.
+
+``summary.json`` (reprocess), ``/analysis/summary`` (analysis_node, live), each row of a
+sweep's ``sweep.csv``, ``compare.json`` and ``filament-lab figures`` all carry a
+:class:`RunSummary` under the same keys. The topics keep the design's names
+(``/analysis/persistence_length_m`` carries ``lp_m``, ``/analysis/sweep_width_m`` ``W_m``,
+``/analysis/t_star_s`` ``t_star``, ``/analysis/k_eff_per_s`` ``k_eff``). A quantity that cannot
+be computed is None, never a made-up number.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    """The scalars of one run, SI units.
+
+    Attributes:
+        system: ``sim``, ``robot``, ``worm``, ``toy`` (the sweeping model), … (from /arena).
+        n_frames: Frames analysed.
+        duration_s: Time from the first frame to the last (s).
+        n_tracers: N_t.
+        n_beads: N.
+        arena_diameter_m: D (m); for the sweeping model the box side L.
+        lc_m: Contour length ℓ_c (m).
+        s_L: ⟨s⟩_L − 1, the fitted long-time size minus one; None unless saturated.
+        s_L_err: Its standard error.
+        s_norm_L: s_L / N_t.
+        k_eff: Growth rate k_eff (1/s); for the sweeping model, per sweep.
+        k_eff_err: Its standard error (1/s).
+        tau_s: τ = 1/k_eff (s).
+        saturated: Whether ⟨s⟩(t) reached its plateau (docs/analysis.md); s_L, k_eff and the
+            scaled forms are None otherwise.
+        t_star: t* = D / mean centre-of-mass speed (s); one sweep for the sweeping model.
+        tau_over_t_star: τ / t*.
+        lp_m: Persistence length ℓ_p (m).
+        lp_over_lc: ℓ_p / ℓ_c.
+        W_m: Sweep width W (m).
+        W_over_D: W / D.
+        mean_radius_start_m: ⟨r⟩ at the first frame (m).
+        mean_radius_end_m: ⟨r⟩ at the last frame (m).
+    """
+
+    system: str = "sim"
+    n_frames: int = 0
+    duration_s: float | None = None
+    n_tracers: int = 0
+    n_beads: int = 0
+    arena_diameter_m: float | None = None
+    lc_m: float | None = None
+    s_L: float | None = None
+    s_L_err: float | None = None
+    s_norm_L: float | None = None
+    k_eff: float | None = None
+    k_eff_err: float | None = None
+    tau_s: float | None = None
+    saturated: bool = False
+    t_star: float | None = None
+    tau_over_t_star: float | None = None
+    lp_m: float | None = None
+    lp_over_lc: float | None = None
+    W_m: float | None = None
+    W_over_D: float | None = None
+    mean_radius_start_m: float | None = None
+    mean_radius_end_m: float | None = None
+
+    #: The columns a sweep's table takes, in this order.
+    TABLE = ("system", "s_L", "s_L_err", "s_norm_L", "k_eff", "saturated", "t_star",
+             "tau_over_t_star", "lp_m", "lp_over_lc", "W_m", "W_over_D", "lc_over_D",
+             "n_frames")
+
+    @property
+    def lc_over_D(self) -> float | None:
+        """ℓ_c / D."""
+        if self.lc_m is None or not self.arena_diameter_m:
+            return None
+        return self.lc_m / self.arena_diameter_m
+
+    @classmethod
+    def names(cls) -> tuple[str, ...]:
+        """Every field's name."""
+        return tuple(f.name for f in dataclasses.fields(cls))
+
+    @classmethod
+    def from_dict(cls, values: dict[str, Any]) -> RunSummary:
+        """The record in a summary.json, a live summary or a table row (other keys ignored;
+        ``saturated`` read from ``growth`` where the dict has only that)."""
+        known = {}
+        for name in cls.names():
+            if name in values and values[name] not in ("", None):
+                known[name] = values[name]
+        if "saturated" not in known and isinstance(values.get("growth"), dict):
+            known["saturated"] = bool(values["growth"].get("saturated"))
+        if isinstance(known.get("saturated"), str):
+            known["saturated"] = known["saturated"] == "True"
+        kinds = {f.name: f.type for f in dataclasses.fields(cls)}
+        for name, value in known.items():
+            if kinds[name] in ("int",):
+                known[name] = int(float(value))
+            elif kinds[name] in ("float | None",):
+                known[name] = float(value)
+        return cls(**known)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Every field, JSON-ready."""
+        return dataclasses.asdict(self)
+
+    def row(self) -> dict[str, Any]:
+        """The columns of :attr:`TABLE`."""
+        return {name: getattr(self, name) for name in self.TABLE}
