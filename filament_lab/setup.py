@@ -30,6 +30,7 @@ setup(
         'filament_lab.commands': [
             'sweep = filament_lab.commands:register_sweep',
             'compare = filament_lab.commands:register_compare',
+            'figures = filament_lab.commands:register_figures',
         ],
     },
 )

@@ -97,3 +97,35 @@ def _compare(args: argparse.Namespace) -> int:
     print(f"ℓ_p/ℓ_c {m['lp_over_lc']} (bag) vs {s['lp_over_lc']} (sim, κ = "
           f"{result['matched']['kappa']:.3g}); s_L {m['s_L']} vs {s['s_L']} -> {args.out}")
     return 0
+
+
+def register_figures(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``figures DIR… --out FIG``: the paper's figures from sweeps, reports and bags."""
+    from . import figures
+
+    parser = subparsers.add_parser(
+        "figures", help="the paper's figures (Fig. 3, Fig. 4, τ/t*, Table S2, …) from sweeps, "
+                        "reports and bags",
+        description=figures.__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("inputs", type=Path, nargs="+", metavar="DIR",
+                        help="sweep folders, reprocess output folders or bags")
+    parser.add_argument("--out", type=Path, required=True,
+                        help="output folder: the PNGs, table_s2.csv/.md, figures.json")
+    parser.add_argument("--run", help="the run whose P(s) windows are drawn (its name; "
+                        "default the run with the most frames)")
+    parser.add_argument("--force", action="store_true", help="replace an existing --out")
+    parser.set_defaults(func=_figures)
+
+
+def _figures(args: argparse.Namespace) -> int:
+    from .figures import figures
+
+    result = figures(args.inputs, args.out, force=args.force, run=args.run)
+    master = result.get("master_curve")
+    line = f"{len(result['runs'])} runs -> {args.out}"
+    if master:
+        lo, hi = master["W_exponent_ci95"]
+        line += (f"; master curve ⟨s⟩_L ∝ (W/D)^{master['W_exponent']:.2f} "
+                 f"(95 %: {lo:.2f}…{hi:.2f}, {master['n_runs']} runs)")
+    print(line)
+    return 0

@@ -1,0 +1,103 @@
+"""`filament-lab figures`: fits checked on an exact hand case, the sweeping model against the
+paper's W² argument, the committed figures reproduced from the committed sweeps, bad input."""
+
+import json
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+from filament_lab.figures import figures
+from support import assert_one_line_error
+
+ROOT = Path(__file__).parents[2]
+PNGS = ("fig3_s_norm_vs_lp.png", "tau_over_t_star.png", "fig4_master_curve.png",
+        "collapse_n_tracers.png", "mean_radius.png", "psd_windows.png")
+
+
+def _report(folder, *, W_over_D, s_L, lp_over_lc, n_beads, counts, saturated=True):
+    folder.mkdir(parents=True)
+    D = 0.05
+    summary = {"system": "sim", "n_frames": 100, "duration_s": 1000.0, "n_tracers": 600,
+               "n_beads": n_beads, "arena_diameter_m": D, "lc_m": (n_beads - 1) * 1e-3,
+               "s_L": s_L if saturated else None, "s_L_err": 0.01 * s_L,
+               "s_norm_L": s_L / 600 if saturated else None, "saturated": saturated,
+               "growth": {"saturated": saturated, "s_L": s_L},
+               "t_star": 100.0, "tau_over_t_star": 30.0 if saturated else None,
+               "lp_over_lc": lp_over_lc, "W_m": W_over_D * D, "W_over_D": W_over_D,
+               "psd": {w: {"t_from_s": a, "t_to_s": b, "counts": counts, "fit": None}
+                       for w, a, b in (("start", 0, 50), ("15 t*", 1450, 1550),
+                                       ("late", 800, 1000))}}
+    (folder / "summary.json").write_text(json.dumps(summary))
+
+
+def test_exact_master_curve_and_table_s2(tmp_path):
+    # ⟨s⟩_L = 3 (W/D)^1.5 exactly, and P(s) ∝ s^-2 e^(-s/10) exactly (counts × 10⁹, rounded).
+    sizes = np.arange(60)
+    pdf = np.where(sizes > 0, np.maximum(sizes, 1.0) ** -2.0 * np.exp(-sizes / 10), 0)
+    counts = [int(c) for c in np.round(1e9 * pdf)]
+    for k, x in enumerate((0.05, 0.08, 0.12, 0.2, 0.3)):
+        _report(tmp_path / "in" / f"r{k}", W_over_D=x, s_L=3 * x**1.5 - 1,
+                lp_over_lc=0.1 * (k + 1), n_beads=(9, 37)[k % 2], counts=counts)
+    _report(tmp_path / "in" / "open", W_over_D=0.1, s_L=50.0, lp_over_lc=0.3, n_beads=18,
+            counts=counts, saturated=False)  # not saturated: drawn open, never fitted
+    result = figures(sorted((tmp_path / "in").iterdir()), tmp_path / "out")
+    master = result["master_curve"]
+    assert master["W_exponent"] == pytest.approx(1.5, abs=1e-9) and master["n_runs"] == 5
+    assert master["prefactor"] == pytest.approx(3.0, rel=1e-9)
+    assert master["W_exponent_ci95"] == pytest.approx([1.5, 1.5], abs=1e-6)
+    for window in ("start", "15 t*", "late"):
+        cell = result["table_s2"]["sim"][window]
+        assert cell["exponent"] == pytest.approx(-2.0, abs=1e-6) and cell["n_runs"] == 6
+        assert cell["inv_s_star"] == pytest.approx(0.1, abs=1e-7)
+    assert result["tau_over_t_star"]["sim"] == {"mean": 30.0, "sd": 0.0, "n": 5}
+    md = (tmp_path / "out" / "table_s2.md").read_text()
+    assert "| ≈ 15 t* | -2.00 ± 0.00 |" in md
+    csv_text = (tmp_path / "out" / "table_s2.csv").read_text().splitlines()
+    assert csv_text[0] == "window,sim_exponent,sim_exponent_err" and csv_text[1].startswith("0 t*,-2,")
+    for name in PNGS:
+        image = cv2.imread(str(tmp_path / "out" / name))
+        assert image is not None and image.std() > 5, name  # decodes, and is not blank
+
+
+def test_the_sweeping_model_against_the_w_squared_argument(tmp_path):
+    """The committed sweeping-model sweep (L = 100, N_t = 800, W = 3…17): ⟨s⟩_L grows as a
+    power of W near the paper's W²; measured 1.69 ± 0.05 (finite W/L pulls it below 2)."""
+    result = figures([ROOT / "sweeps" / "sweeping"], tmp_path / "out")
+    model = result["sweeping_model"]
+    assert model["n_runs"] >= 10 and 1.4 < model["W_exponent"] < 2.2
+    assert result["master_curve"] is None  # no filament data among the inputs
+
+
+def test_the_committed_figures_are_reproduced(tmp_path, monkeypatch):
+    """sweeps/figures was made by `filament-lab figures` from the committed sweeps (its
+    figures.json names them); made again now, every number is the same."""
+    committed = ROOT / "sweeps" / "figures"
+    inputs = json.loads((committed / "figures.json").read_text())["inputs"]
+    assert "sweeps/sweeping" in inputs
+    monkeypatch.chdir(ROOT)
+    result = figures([Path(p) for p in inputs], tmp_path / "out")
+    assert result == json.loads((committed / "figures.json").read_text())
+    for name in (*PNGS, "table_s2.csv", "table_s2.md"):
+        assert (committed / name).is_file(), name
+    assert (tmp_path / "out" / "table_s2.md").read_text() == \
+        (committed / "table_s2.md").read_text()
+
+
+def test_a_bag_is_reprocessed_on_the_way(tmp_path, reference):
+    result = figures([reference / "glide"], tmp_path / "out")
+    assert [r["name"] for r in result["runs"]] == ["glide"]
+
+
+def test_bad_inputs_are_one_line(cli, tmp_path):
+    (tmp_path / "empty").mkdir()
+    proc = cli("figures", tmp_path / "empty", "--out", tmp_path / "out")
+    assert_one_line_error(proc, "not a sweep folder (sweep.csv), a report folder")
+    proc = cli("figures", tmp_path / "nothing", "--out", tmp_path / "out")
+    assert_one_line_error(proc, "no such file or directory")
+    (tmp_path / "out").mkdir()
+    proc = cli("figures", ROOT / "sweeps" / "sweeping", "--out", tmp_path / "out")
+    assert_one_line_error(proc, "exists; pass --force")
+    proc = cli("figures", ROOT / "sweeps" / "sweeping", "--out", tmp_path / "o2", "--run", "zz")
+    assert_one_line_error(proc, "--run zz: no such run")
+    assert not (tmp_path / "o2").exists()
