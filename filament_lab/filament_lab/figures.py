@@ -217,8 +217,9 @@ def draw(runs: list[Run], out: Path, *, chosen: str | None = None,
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    result: dict[str, Any] = {"inputs": inputs or [], "runs": [{"name": r.name, "source": r.source, **r.record.row()}
-                                       for r in runs]}
+    result: dict[str, Any] = {
+        "inputs": inputs or [],
+        "runs": [{"name": r.name, "source": r.source, **r.record.row()} for r in runs]}
     by_n = _colour_by([r.record.n_beads for r in runs])
 
     def scatter(ax: Any, run: Run, x: float | None, y: float | None, colour: str,

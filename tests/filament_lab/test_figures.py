@@ -54,7 +54,8 @@ def test_exact_master_curve_and_table_s2(tmp_path):
     md = (tmp_path / "out" / "table_s2.md").read_text()
     assert "| ≈ 15 t* | -2.00 ± 0.00 |" in md
     csv_text = (tmp_path / "out" / "table_s2.csv").read_text().splitlines()
-    assert csv_text[0] == "window,sim_exponent,sim_exponent_err" and csv_text[1].startswith("0 t*,-2,")
+    assert csv_text[0] == "window,sim_exponent,sim_exponent_err"
+    assert csv_text[1].startswith("0 t*,-2,")
     for name in PNGS:
         image = cv2.imread(str(tmp_path / "out" / name))
         assert image is not None and image.std() > 5, name  # decodes, and is not blank
