@@ -12,7 +12,7 @@ until_plateau:
 checkpoint_every: 1000
 out: sweeps/fig3
 set:
-  record_every: 5
+  record_every: 1   # τ̃: fine enough for t* from the centre of mass's ballistic speed
 grid:
   n_beads: [9, 18, 28, 37]
   kappa: [0.1, 3.0, 10.0]

@@ -11,7 +11,7 @@ checkpoint_every: 1000
 out: sweeps/paper_grid
 replicas: 5
 set:
-  record_every: 5
+  record_every: 1
 grid:
   n_beads: [9, 18, 28, 37]
   kappa: [0.01, 0.0215, 0.0464, 0.1, 0.2154, 0.4642, 1.0, 2.1544, 4.6416, 10.0]

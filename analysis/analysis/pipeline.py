@@ -275,6 +275,8 @@ class Pipeline:
             "link_factor": self.link_factor,
             "growth": growth_record(growth, has_tracers=bool(arena.n_tracers)),
             "com_speed_m_s": self._speed.speed_m_s,
+            "com_path_speed_m_s": self._speed.path_speed_m_s,
+            "t_star_resolved": self._speed.resolved,
             "lp_kappa_m": self._tangents.lp_kappa_m,
             "bond_length_m": _none_if_nan(self._tangents.bond_length_m),
             "n_W_windows": len(self._sweep.widths_m),
@@ -385,4 +387,6 @@ def _json_ready(value: Any) -> Any:
         return _none_if_nan(float(value))
     if isinstance(value, np.integer):
         return int(value)
+    if isinstance(value, np.bool_):
+        return bool(value)
     return value

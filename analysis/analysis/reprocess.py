@@ -77,6 +77,11 @@ def reprocess(
     warnings = [w for w in (frames.warning,) if w]
     if frames.foreign_frame_ids:
         warnings.append(f"messages in frame(s) {sorted(frames.foreign_frame_ids)}, not 'arena'")
+    if summary["t_star"] is not None and not summary["t_star_resolved"] \
+            and summary["system"] != "toy":  # the sweeping model's band jumps: no ballistics
+        step = summary["duration_s"] / max(summary["n_frames"] - 1, 1)
+        warnings.append(f"frames every {step:.3g} s do not resolve the filament's ballistic "
+                        "motion: t* is biased high (record at least three times as often)")
     summary.update(bag=str(bag), arena=pipeline.arena.to_dict(), warnings=warnings)
     for text in warnings:
         print(f"filament-lab reprocess: warning: {text}", file=sys.stderr)

@@ -2,7 +2,17 @@
 
 ⟨r⟩ is the mean tracer distance from the arena centre, compared with the uniform value 2R/3
 and the fully centralised value d_p √N_t / 3 (main text). t* = D / v̄ with v̄ the mean
-centre-of-mass speed of the filament (total path over total time of consecutive frames).
+centre-of-mass speed of the filament.
+
+v̄ is the ballistic speed of the centre of mass, from its mean squared displacement,
+MSD(Δ) = 4 D_cm Δ + v̄² Δ² fitted over the lags up to where the MSD is most ballistic (its
+log-log slope highest). The path length over consecutive frames, the obvious estimate, is
+not a speed: thermal jitter adds to it at fine sampling and curvature is cut at coarse
+sampling. On one simulated run (N = 37, κ = 1) it gave t* from 54 τ̃ (frames every 0.1 τ̃) to
+227 τ̃ (every 10 τ̃); the MSD speed gives 203–204 τ̃ for every interval up to 2 τ̃
+(docs/analysis.md). When the frames are too sparse to show the ballistic regime (the slope
+peaks at the first lag below the ballistic 2), t* is reported with ``resolved`` false: it is
+then biased high.
 """
 
 from __future__ import annotations
@@ -37,30 +47,87 @@ def centralised_radius_m(tracer_diameter_m: float, n_tracers: int) -> float:
 
 
 class CentreOfMassSpeed:
-    """Mean centre-of-mass speed v̄ of the filament over a stream of frames, and t*."""
+    """Ballistic centre-of-mass speed v̄ of the filament over a stream of frames, and t*.
 
-    def __init__(self) -> None:
+    Args:
+        max_samples: Centre-of-mass samples kept; past this, every other one is dropped (the
+            shortest lag doubles, so keep it below the ballistic time).
+    """
+
+    def __init__(self, *, max_samples: int = 200_000) -> None:
+        self.max_samples = max_samples
+        self._t: list[float] = []
+        self._xy: list[np.ndarray] = []
         self._path_m = 0.0
         self._time_s = 0.0
-        self._last: tuple[float, np.ndarray] | None = None
+        self._fit: tuple[int, tuple[float | None, bool]] | None = None
 
     def __repr__(self) -> str:
-        return "CentreOfMassSpeed()"
+        return f"CentreOfMassSpeed(max_samples={self.max_samples!r})"
 
     def push(self, t_s: float, beads_m: np.ndarray, com_m: np.ndarray | None = None) -> None:
         """Add the chain, shape (N, 2), m, at time ``t_s`` (s); ``com_m`` if already known."""
         if len(beads_m) == 0:
             return
-        com = beads_m.mean(axis=0) if com_m is None else com_m
-        if self._last is not None and t_s > self._last[0]:
-            self._path_m += float(np.hypot(*(com - self._last[1])))
-            self._time_s += t_s - self._last[0]
-        self._last = (t_s, com)
+        com = np.asarray(beads_m.mean(axis=0) if com_m is None else com_m, dtype=np.float64)
+        if self._t and not t_s > self._t[-1]:
+            return
+        if self._t:
+            self._path_m += float(np.hypot(*(com - self._xy[-1])))
+            self._time_s += t_s - self._t[-1]
+        self._t.append(float(t_s))
+        self._xy.append(com)
+        self._fit = None
+        if len(self._t) > self.max_samples:
+            self._t, self._xy = self._t[::2], self._xy[::2]
+
+    @property
+    def path_speed_m_s(self) -> float | None:
+        """Path length over consecutive frames per unit time (m/s): depends on the frame
+        interval (module docstring); for comparison only."""
+        return self._path_m / self._time_s if self._time_s > 0 else None
+
+    def _ballistic(self) -> tuple[float | None, bool]:
+        n = len(self._t)
+        if self._fit is not None and self._fit[0] == n:
+            return self._fit[1]
+        result: tuple[float | None, bool] = (None, False)
+        if n >= 2 and self._path_m > 0:
+            t = np.asarray(self._t)
+            xy = np.asarray(self._xy)
+            lags = np.unique(np.round(np.geomspace(1, max(n // 10, 2), 30)).astype(int))
+            lags = lags[lags < n]
+            tau = np.array([np.mean(t[k:] - t[:-k]) for k in lags])
+            msd = np.array([np.mean(np.sum((xy[k:] - xy[:-k]) ** 2, axis=1)) for k in lags])
+            if len(lags) == 1 or not np.all(msd > 0):
+                speed = float(np.sqrt(msd[0]) / tau[0]) if msd[0] > 0 else None
+                result = (speed, False)
+            else:
+                slope = np.gradient(np.log(msd), np.log(tau))
+                top = int(np.argmax(slope[: max(len(slope) // 2, 2)]))
+                use = slice(0, max(top + 2, 2))
+                design = np.column_stack([tau[use], tau[use] ** 2]) / msd[use, None]
+                coef = np.linalg.lstsq(design, np.ones(len(tau[use])), rcond=None)[0]
+                if coef[1] > 0:
+                    # Resolved: the slope rises to a peak inside the lags, or is already
+                    # ballistic (≈ 2) at the shortest one (a motion without jitter).
+                    result = (float(np.sqrt(coef[1])), bool(top >= 1 or slope[0] >= 1.9))
+                else:  # no ballistic part resolved: the largest fitted lag's mean speed
+                    last = use.stop - 1
+                    result = (float(np.sqrt(msd[last]) / tau[last]), False)
+        self._fit = (n, result)
+        return result
 
     @property
     def speed_m_s(self) -> float | None:
-        """v̄ (m/s); None before two frames."""
-        return self._path_m / self._time_s if self._time_s > 0 else None
+        """v̄ (m/s), the ballistic speed of the MSD fit; None before two frames or for a
+        filament that never moved."""
+        return self._ballistic()[0]
+
+    @property
+    def resolved(self) -> bool:
+        """Whether the frames resolve the ballistic regime (else v̄ is biased low, t* high)."""
+        return self._ballistic()[1]
 
     def t_star_s(self, arena_diameter_m: float) -> float | None:
         """t* = D / v̄ (s); None if the filament never moved."""

@@ -35,9 +35,10 @@ GROWTH = dict(n_tracers=60, s_L=5.0, k_per_s=0.2, n_beads=20, bead_m=0.01, lp_m=
 ALONE = dict(n_beads=8, bead_m=0.02, arena_m=0.8, orbit_m=0.2, omega_rad_s=1.0, frames=120)
 
 
-def _chord_speed(orbit_m: float, omega: float) -> float:
-    """Centre-of-mass speed measured from frames FPS apart on a circle (chord / Δt)."""
-    return 2 * orbit_m * np.sin(omega / FPS / 2) * FPS
+def _orbit_speed(orbit_m: float, omega: float) -> float:
+    """Centre-of-mass speed on a circle, ωr (the ballistic fit of analysis.spatial reads it
+    to (7/24)(ω/FPS)² relative: 0.07 % for growth.mcap, 0.3 % for alone)."""
+    return orbit_m * omega
 
 
 KNOWN = {
@@ -52,11 +53,11 @@ KNOWN = {
         "s_L": GROWTH["s_L"],
         "k_eff": GROWTH["k_per_s"],
         "lp_m": GROWTH["lp_m"],
-        "t_star": GROWTH["arena_m"] / _chord_speed(GROWTH["orbit_m"], GROWTH["omega_rad_s"]),
+        "t_star": GROWTH["arena_m"] / _orbit_speed(GROWTH["orbit_m"], GROWTH["omega_rad_s"]),
         "s_norm_L": GROWTH["s_L"] / GROWTH["n_tracers"],
     },
     "alone": {
-        "t_star": ALONE["arena_m"] / _chord_speed(ALONE["orbit_m"], ALONE["omega_rad_s"]),
+        "t_star": ALONE["arena_m"] / _orbit_speed(ALONE["orbit_m"], ALONE["omega_rad_s"]),
         "n_tracers": 0,
         # A straight rod tangent to its circular orbit sweeps an annulus from R − d/2 out to its
         # end caps at √(R² + (ℓ_c/2)²) + d/2.

@@ -45,6 +45,13 @@ def _sweep(args: argparse.Namespace) -> int:
     def say(text: str) -> None:
         print(f"filament-lab sweep: {text}", file=sys.stderr)
 
+    import signal
+
+    def stop(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt  # SIGTERM (SLURM's walltime, kill) stops as Ctrl-C does
+
+    signal.signal(signal.SIGTERM, stop)
+
     try:
         path, finished, failed = run_sweep(config, scheduler=args.scheduler, force=args.force,
                                            progress=not args.quiet, report_line=say)

@@ -85,13 +85,14 @@ def test_growth(reprocessed):
     assert summary["s_norm_L"] == pytest.approx(known["s_norm_L"], rel=0.05)
     assert summary["lp_m"] == pytest.approx(known["lp_m"], rel=0.12)
     assert summary["lp_kappa_m"] == pytest.approx(summary["lp_m"] / 2)
-    assert summary["t_star"] == pytest.approx(known["t_star"], rel=1e-9)
+    assert summary["t_star"] == pytest.approx(known["t_star"], rel=2e-3)  # D / ωr
+    assert summary["t_star_resolved"]
     assert summary["tau_over_t_star"] == pytest.approx(1 / summary["k_eff"] / summary["t_star"])
     # The P(s) windows of docs/analysis.md: start = [0, t*/2]; late = the last fifth; 15 t*
     # null, the run (23.9 s) being shorter than 14.5 t*.
     psd, duration = summary["psd"], 23.9
     assert (psd["start"]["t_from_s"], psd["start"]["t_to_s"]) == pytest.approx(
-        (0.0, known["t_star"] / 2), rel=1e-9)
+        (0.0, summary["t_star"] / 2), rel=1e-9)
     assert (psd["late"]["t_from_s"], psd["late"]["t_to_s"]) == pytest.approx(
         (0.8 * duration, duration), rel=1e-9)
     assert psd["15 t*"] is None
@@ -104,6 +105,6 @@ def test_filament_alone(reprocessed):
     summary, rows, _ = reprocessed["alone"]
     known = KNOWN["alone"]
     assert summary["n_tracers"] == 0 and rows[0]["mean_cluster_size"] == ""
-    assert summary["t_star"] == pytest.approx(known["t_star"], rel=1e-9)
+    assert summary["t_star"] == pytest.approx(known["t_star"], rel=5e-3)  # D / ωr
     assert summary["W_m"] == pytest.approx(known["W_m"], abs=2 * 0.02 / 16)
     assert summary["s_L"] is None and summary["k_eff"] is None

@@ -173,3 +173,16 @@ def test_until_plateau_goes_on_past_duration_until_s_L_is_known(tmp_path, monkey
     assert not sweep_run.at_plateau(Fitted(GrowthFit(s_L=10.0, s_L_err=0.1, k_eff=1.0,
                                                      k_eff_err=0.1, saturated=False)), 0.1)
     assert not sweep_run.at_plateau(Fitted(None), 0.1)
+
+
+def test_sigterm_stops_as_ctrl_c_does(tmp_path):
+    """SLURM's walltime and `kill` send SIGTERM to the driver alone."""
+    out = tmp_path / "out"
+    (tmp_path / "s.yaml").write_text(CONFIG.format(duration=40, every=8, out=out, replicas=3))
+    sweep = subprocess.Popen(_cli_argv("sweep", tmp_path / "s.yaml", "--quiet"),
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    _wait_for(lambda: (out / "sweep.csv").exists(), 180, "the sweep to start")
+    sweep.terminate()
+    _, err = sweep.communicate(timeout=120)
+    assert sweep.returncode == 130, err
+    assert "Traceback" not in err and "the same command continues" in err, err

@@ -3,20 +3,20 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data: null
   duration:
-    nanoseconds: 2809220970
+    nanoseconds: 3202300785
   files:
   - duration:
-      nanoseconds: 2809220970
-    message_count: 301
+      nanoseconds: 3202300785
+    message_count: 306
     path: live.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797253975585428991
-  message_count: 301
+      nanoseconds_since_epoch: 1797416200119329232
+  message_count: 306
   relative_file_paths:
   - live.mcap
   ros_distro: rosbags
   starting_time:
-    nanoseconds_since_epoch: 1797253975585428991
+    nanoseconds_since_epoch: 1797416200119329232
   storage_identifier: mcap
   topics_with_message_count:
   - message_count: 41
@@ -65,7 +65,7 @@ rosbag2_bagfile_information:
       type: std_msgs/msg/Float64
       type_description_hash: 
         RIHS01_705ba9c3d1a09df43737eb67095534de36fd426c0587779bda2bc51fe790182a
-  - message_count: 9
+  - message_count: 11
     topic_metadata:
       name: /analysis/markers
       offered_qos_profiles:
@@ -157,7 +157,7 @@ rosbag2_bagfile_information:
       type: std_msgs/msg/Float64
       type_description_hash: 
         RIHS01_705ba9c3d1a09df43737eb67095534de36fd426c0587779bda2bc51fe790182a
-  - message_count: 1
+  - message_count: 2
     topic_metadata:
       name: /analysis/persistence_length_m
       offered_qos_profiles:
@@ -203,7 +203,7 @@ rosbag2_bagfile_information:
       type: std_msgs/msg/Float64
       type_description_hash: 
         RIHS01_705ba9c3d1a09df43737eb67095534de36fd426c0587779bda2bc51fe790182a
-  - message_count: 2
+  - message_count: 3
     topic_metadata:
       name: /analysis/summary
       offered_qos_profiles:
@@ -249,7 +249,7 @@ rosbag2_bagfile_information:
       type: std_msgs/msg/Float64
       type_description_hash: 
         RIHS01_705ba9c3d1a09df43737eb67095534de36fd426c0587779bda2bc51fe790182a
-  - message_count: 1
+  - message_count: 2
     topic_metadata:
       name: /analysis/t_star_s
       offered_qos_profiles:
