@@ -179,6 +179,16 @@ def _recall(memo: dict, n: int, cx: int, cy: int, centroid: np.ndarray,
     return None
 
 
+def _moved(memo: dict, n: int, centroid: np.ndarray, area: float) -> np.ndarray | None:
+    """Offsets of last frame's centres from its centroid, for the blob of ``n`` tracers whose
+    centroid is within one tracer's width of this one and whose area is within 10 %; else
+    None. (Exactly one such blob: two candidates are ambiguous.)"""
+    reach = np.sqrt(area / n)
+    found = [hit for key, hit in memo.items() if key[0] == n
+             and abs(hit[0] - area) <= 0.1 * area and np.hypot(*(hit[1] - centroid)) <= reach]
+    return found[0][2] if len(found) == 1 else None
+
+
 def place_tracers(labels: np.ndarray, stats: np.ndarray, centroids: np.ndarray,
                   counts: np.ndarray, memo: dict | None = None) -> np.ndarray:
     """Tracer centres (column, row) in pixels, shape (Σ counts, 2): a blob's centroid for one
@@ -210,9 +220,17 @@ def place_tracers(labels: np.ndarray, stats: np.ndarray, centroids: np.ndarray,
         w, h = stats[k, cv2.CC_STAT_WIDTH], stats[k, cv2.CC_STAT_HEIGHT]
         rows, cols = np.nonzero(labels[y0 : y0 + h, x0 : x0 + w] == k)
         pixels = np.column_stack([cols + x0, rows + y0]).astype(np.float32)
-        cv2.setRNGSeed(int(k))
         criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 50, 0.05)
-        _, _, centres = cv2.kmeans(pixels, n, None, criteria, 4, cv2.KMEANS_PP_CENTERS)
+        moved = _moved(previous, n, centroids[k], area)
+        if moved is not None:
+            # A cluster pushed since the last frame: one k-means from its last centres.
+            start = (moved + centroids[k]).astype(np.float32)
+            near = ((pixels[:, None, :] - start[None, :, :]) ** 2).sum(axis=2).argmin(axis=1)
+            _, _, centres = cv2.kmeans(pixels, n, near.astype(np.int32).reshape(-1, 1),
+                                       criteria, 1, cv2.KMEANS_USE_INITIAL_LABELS)
+        else:
+            cv2.setRNGSeed(int(k))
+            _, _, centres = cv2.kmeans(pixels, n, None, criteria, 4, cv2.KMEANS_PP_CENTERS)
         out.extend(centres)
         if memo is not None:
             memo[(n, cx, cy)] = (area, centroids[k].copy(),

@@ -81,7 +81,7 @@ class FrameTracker:
         roi = frame_bgr[self.y0 : self.y1, self.x0 : self.x1]
         hsv = to_hsv(roi, blur_px=cfg.blur_px)
         tracer_mask = hsv_mask(hsv, cfg.tracer_hsv, inside=self.inside)
-        chain = hsv_mask(hsv, cfg.chain_hsv, inside=self.inside)
+        chain = self._chain_mask(hsv)
         #: This frame's masks (filament, tracers) over the arena's bounding square.
         self.masks = (chain, tracer_mask)
         if self._footprint_tries < FOOTPRINT_FRAMES:
@@ -116,6 +116,29 @@ class FrameTracker:
             self._previous = line
         return tracers, line
 
+
+    def _chain_mask(self, hsv: np.ndarray) -> np.ndarray:
+        """The filament's mask over the arena's square, thresholded only near where the
+        filament was (its last midline's box grown by half its length): a fraction of the
+        pixels. When the filament reaches that window's edge, or there was none, the whole
+        square is thresholded."""
+        bounds, inside = self.config.chain_hsv, self.inside
+        if self._previous is not None:
+            body_px = float(np.hypot(*np.diff(self._previous, axis=0).T).sum())
+            reach = 0.5 * body_px + 2 * self.width_px
+            low = np.floor(self._previous.min(axis=0) - self._offset - reach).astype(int)
+            high = np.ceil(self._previous.max(axis=0) - self._offset + reach).astype(int)
+            x0, y0 = np.maximum(low, 0)
+            x1, y1 = np.minimum(high, (hsv.shape[1], hsv.shape[0]))
+            part = hsv_mask(hsv[y0:y1, x0:x1], bounds, inside=inside[y0:y1, x0:x1])
+            at_edge = ((x0 > 0 and part[:, 0].any()) or (y0 > 0 and part[0].any())
+                       or (x1 < hsv.shape[1] and part[:, -1].any())
+                       or (y1 < hsv.shape[0] and part[-1].any()))
+            if part.any() and not at_edge:
+                mask = np.zeros(hsv.shape[:2], np.uint8)
+                mask[y0:y1, x0:x1] = part
+                return mask
+        return hsv_mask(hsv, bounds, inside=inside)
 
     def full_masks(self, shape: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
         """The last frame's masks (filament, tracers) placed in a frame of ``shape``."""
