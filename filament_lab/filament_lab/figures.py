@@ -84,7 +84,9 @@ def _report_run(folder: Path, *, name: str, source: str, params: dict[str, str])
         summary = json.loads((folder / "summary.json").read_text())
     except (OSError, ValueError) as err:
         raise FiguresError(f"{folder}/summary.json: unreadable ({err})") from None
-    series = folder / "timeseries.csv"
+    series = folder / "timeseries_thin.csv"  # a committed sweep's (sweep_run.thin_timeseries)
+    if not series.is_file():
+        series = folder / "timeseries.csv"
     return Run(name=name, source=source, record=RunSummary.from_dict(summary),
                summary=summary, timeseries=series if series.is_file() else None, params=params)
 

@@ -220,10 +220,29 @@ def _run_bd(spec: dict[str, Any], directory: Path) -> dict[str, Any]:
     staging.rename(bag_dir)
     summary = reprocess(bag_dir, directory / "report", force=True, progress=False,
                         report=bool(spec.get("report")))
+    thin_timeseries(directory / "report")
     shutil.rmtree(segments)
     return {**RunSummary.from_dict(summary).row(),
             "duration_tau": round(sim.time, 6), "resumed_from_tau": round(resumed_from, 6),
             "steps_per_s": round(steps / wall, 1) if wall > 0 else None}
+
+
+#: Rows of ``timeseries_thin.csv``: what a committed sweep keeps of a run's time series.
+THIN_ROWS = 1000
+
+
+def thin_timeseries(report: Path, *, rows: int = THIN_ROWS) -> Path:
+    """Write ``report/timeseries_thin.csv``: every k-th row of ``timeseries.csv`` (the last
+    one always), at most ``rows`` rows; small enough to commit, fine enough for ⟨r⟩(t)."""
+    lines = (report / "timeseries.csv").read_text().splitlines()
+    header, body = lines[0], lines[1:]
+    step = max(-(-len(body) // rows), 1)
+    kept = body[::step]
+    if body and kept[-1] != body[-1]:
+        kept.append(body[-1])
+    out = report / "timeseries_thin.csv"
+    out.write_text("\n".join([header, *kept]) + "\n")
+    return out
 
 
 def _run_sweeping(spec: dict[str, Any], directory: Path) -> dict[str, Any]:

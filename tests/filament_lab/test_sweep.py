@@ -200,3 +200,13 @@ def test_the_sweeping_model_sweeps_with_the_same_table(cli, tmp_path):
         assert row["saturated"] == "True" and float(row["s_L_err"]) <= 0.25 * float(row["s_L"])
     assert min(float(rows[f"w=3_seed={k}"]["s_L"]) for k in (0, 1)) > \
         max(float(rows[f"w=1_seed={k}"]["s_L"]) for k in (0, 1))  # wider sweeps collect more
+
+
+def test_thin_timeseries_keeps_every_kth_row_and_the_last(tmp_path):
+    from filament_lab.sweep_run import thin_timeseries
+
+    (tmp_path / "timeseries.csv").write_text("t,x\n" + "".join(f"{k},{k * k}\n"
+                                                             for k in range(2501)))
+    rows = (thin_timeseries(tmp_path, rows=1000)).read_text().splitlines()
+    assert rows[0] == "t,x" and rows[1] == "0,0" and rows[2] == "3,9"  # ⌈2501/1000⌉ = 3
+    assert rows[-1] == "2500,6250000" and len(rows) == 1 + 834 + 1
