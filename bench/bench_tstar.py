@@ -1,49 +1,62 @@
-"""t* = D / v̄ at the paper preset for κ = 1, 10 and 100, read at two frame intervals.
+"""t* = D / v̄ read at frame intervals from 0.1 to 10 τ̃ from one trajectory: the ballistic
+speed of the centre of mass (what `reprocess` uses) against the path per frame (the old one).
 
-The figures of docs/engine.md's two t* tables: one trajectory per κ (N = 37, N_t = 600,
-D = 50 σ, seed 0), the centre of mass sampled every 1 τ̃ and every 10 τ̃ of the same run, and
-v̄ and t* from analysis.spatial.CentreOfMassSpeed (what `reprocess` uses) over the first 200 and
-400 τ̃. Also ℓ_p/ℓ_c from the 1 τ̃ frames. About a minute on one core.
+The table of docs/analysis.md: for each filament (N = 37 at κ = 1 and 10, N = 9 at κ = 0.1;
+N_t = 600, D = 50 σ, seed 0), 1 500 τ̃ with the centre of mass taken every 0.1 τ̃, then thinned to
+each interval. About five minutes on one core.
 """
 
 from __future__ import annotations
 
+import argparse
 import sys
 
-from analysis.conformation import TangentCorrelation
+import numpy as np
 from analysis.spatial import CentreOfMassSpeed
 from sim_node.presets import preset
 from sim_node.run import Simulation
 
-SPANS = (200, 400)  # τ̃
-EVERY = (1, 10)  # τ̃
+FINE = 0.1  # τ̃
+INTERVALS = (0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0)  # τ̃
+FILAMENTS = ((37, 1.0), (37, 10.0), (9, 0.1))
+
+
+def centre_track(n_beads: int, kappa: float, duration: float) -> tuple[np.ndarray, np.ndarray]:
+    """Times (τ̃) and centre-of-mass positions (σ) every FINE τ̃ of one run."""
+    params = preset("paper").with_updates({"n_beads": n_beads, "kappa": kappa, "seed": 0})
+    sim = Simulation(params)
+    steps = int(round(FINE / params.dt))
+    count = int(round(duration / FINE)) + 1
+    t, xy = np.arange(count) * FINE, np.empty((count, 2))
+    for k in range(count):
+        xy[k] = sim.beads.mean(axis=0)
+        sim.run(steps)
+    return t, xy
 
 
 def main() -> int:
-    print("κ | span | v̄ (1 τ̃ frames) | t* | v̄ (10 τ̃ frames) | t* | ℓ_p/ℓ_c")
-    for kappa in (1.0, 10.0, 100.0):
-        params = preset("paper").with_updates({"kappa": kappa, "seed": 0})
-        sim = Simulation(params)
-        steps = int(round(1.0 / params.dt))
-        speeds = {(span, every): CentreOfMassSpeed() for span in SPANS for every in EVERY}
-        tangents = TangentCorrelation(params.n_beads)
-        for k in range(max(SPANS) + 1):
-            beads = sim.beads
-            for (span, every), speed in speeds.items():
-                if k <= span and k % every == 0:
-                    speed.push(float(k), beads)
-            if k <= SPANS[0]:
-                tangents.push(beads)
-            sim.run(steps)
-        lc = sim.filament.contour_length
-        lp = tangents.lp_m
-        for span in SPANS:
-            row = [f"{kappa:g}", f"{span}"]
-            for every in EVERY:
-                v = speeds[span, every].speed_m_s
-                row += [f"{v:.3f} σ/τ̃", f"{params.arena_diameter / v:.0f} τ̃"]
-            row.append("—" if lp is None else f"{lp / lc:.2f}")
-            print(" | ".join(row))
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=1500.0, help="τ̃ per run (1 500)")
+    args = parser.parse_args()
+    diameter = preset("paper").arena_diameter
+    head = " | ".join(f"{dt:g}" for dt in INTERVALS)
+    print(f"| filament | t* from | {head} |")
+    print("|---|---|" + "---|" * len(INTERVALS))
+    for n_beads, kappa in FILAMENTS:
+        t, xy = centre_track(n_beads, kappa, args.duration)
+        ballistic, path = [], []
+        for dt in INTERVALS:
+            every = int(round(dt / FINE))
+            speed = CentreOfMassSpeed()
+            for k in range(0, len(t), every):
+                speed.push(float(t[k]), xy[k][None, :])
+            flag = "" if speed.resolved else " ⚠"
+            ballistic.append(f"{diameter / speed.speed_m_s:.0f}{flag}")
+            path.append(f"{diameter / speed.path_speed_m_s:.0f}")
+        name = f"N = {n_beads}, κ = {kappa:g}"
+        print(f"| {name} | path per frame (τ̃) | " + " | ".join(path) + " |")
+        print(f"| {name} | ballistic speed (τ̃) | " + " | ".join(ballistic) + " |")
+    print("⚠: the frames do not resolve the ballistic regime (t_star_resolved false)")
     return 0
 
 
