@@ -399,7 +399,7 @@ def draw(runs: list[Run], out: Path, *, chosen: str | None = None,
     _legend(ax)
     fig.savefig(out / "psd_windows.png", dpi=120)
     plt.close(fig)
-    result["psd_windows"] = {"shown": shown.name if shown else None, "windows": windows}
+    result["psd_windows"] = {"run": shown.name if shown else None, "windows": windows}
 
     table = table_s2(runs)
     _write_table_s2(table, out)

@@ -51,6 +51,7 @@ def test_exact_master_curve_and_table_s2(tmp_path):
         assert cell["exponent"] == pytest.approx(-2.0, abs=1e-6) and cell["n_runs"] == 6
         assert cell["inv_s_star"] == pytest.approx(0.1, abs=1e-7)
     assert result["tau_over_t_star"]["sim"] == {"mean": 30.0, "sd": 0.0, "n": 5}
+    assert result["psd_windows"]["run"] in {f"r{k}" for k in range(5)} | {"open"}
     md = (tmp_path / "out" / "table_s2.md").read_text()
     assert "| ≈ 15 t* | -2.00 ± 0.00 |" in md
     csv_text = (tmp_path / "out" / "table_s2.csv").read_text().splitlines()
