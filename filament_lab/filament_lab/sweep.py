@@ -12,7 +12,7 @@ A sweep is a YAML file::
     replicas: 3            # seeds 0, 1, 2 (unless the grid names seed)
     report: false          # figures per run (default false: summary.json and timeseries.csv)
     set:                   # fixed overrides, as sim --set
-      record_every: 5
+      record_every: 1      #   τ̃ per frame: ≤ 2 τ̃ resolves t* (docs/analysis.md)
     grid:                  # every combination of these runs
       n_beads: [18, 37]
       kappa: [0.1, 1.0, 10.0]

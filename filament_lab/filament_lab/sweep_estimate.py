@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from .sweep import SWEEPING_KEYS, plan
-from .sweep_run import _checkpoints
+from .sweep_run import checkpoints
 
 #: A long run's mean time per step over a fresh state's: tracers gathered into clusters have
 #: fuller neighbour lists (measured over 25 M steps at N = 37: bench_engine.py --paper-length).
@@ -52,7 +52,7 @@ def sweeping_sweeps_per_s(p: dict[str, int], *, sweeps: int = 200) -> float:
 
 def _cut_off_at(directory: Path, dt: float) -> float:
     """Simulated time (τ̃) of a cut-off run's newest checkpoint; 0 when there is none."""
-    for _, path in _checkpoints(directory):
+    for _, path in checkpoints(directory):
         try:
             with np.load(path, allow_pickle=False) as data:
                 return float(data["step"]) * dt

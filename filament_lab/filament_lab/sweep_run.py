@@ -102,7 +102,8 @@ def _clear(directory: Path) -> None:
             child.unlink()
 
 
-def _checkpoints(directory: Path) -> list[tuple[int, Path]]:
+def checkpoints(directory: Path) -> list[tuple[int, Path]]:
+    """A run's checkpoints as (segments before it, path), newest first."""
     found = []
     for path in directory.glob("checkpoint-*.npz"):
         number = path.stem.removeprefix("checkpoint-")
@@ -117,7 +118,7 @@ def _resume(directory: Path, params: Any) -> tuple[Any, int] | None:
     from sim_node.run import Simulation
 
     segments = directory / "segments"
-    for count, path in _checkpoints(directory):
+    for count, path in checkpoints(directory):
         try:
             sim = Simulation.resume(path)
         except (FilamentLabError, OSError, ValueError, KeyError):
@@ -168,7 +169,7 @@ def _run_bd(spec: dict[str, Any], directory: Path) -> dict[str, Any]:
     segments = directory / "segments"
     resumed = _resume(directory, params)
     if resumed is None:
-        for _, path in _checkpoints(directory):
+        for _, path in checkpoints(directory):
             path.unlink()
         shutil.rmtree(segments, ignore_errors=True)
         sim, count = Simulation(params), 0
@@ -206,7 +207,7 @@ def _run_bd(spec: dict[str, Any], directory: Path) -> dict[str, Any]:
         tmp = directory / f".checkpoint-{count:04d}.tmp.npz"
         sim.checkpoint(tmp)
         os.replace(tmp, directory / f"checkpoint-{count:04d}.npz")
-        for number, old in _checkpoints(directory):
+        for number, old in checkpoints(directory):
             if number < count:
                 old.unlink()
 
