@@ -37,6 +37,7 @@ def reprocess(
     link_factor: float = DEFAULT_LINK_FACTOR,
     progress: bool = True,
     report: bool = True,
+    warn: bool = True,
 ) -> dict[str, Any]:
     """Compute every metric of a bag and write them to ``out``.
 
@@ -47,6 +48,8 @@ def reprocess(
         link_factor: Cluster link rule in tracer diameters.
         progress: Show a progress bar on stderr when reading takes more than two seconds.
         report: Also draw the figures and report.html.
+        warn: Print the warnings on stderr (they are in summary.json's ``warnings`` either
+            way).
 
     Returns:
         The summary written to ``summary.json``.
@@ -83,7 +86,7 @@ def reprocess(
         warnings.append(f"frames every {step:.3g} s do not resolve the filament's ballistic "
                         "motion: t* is biased high (record at least three times as often)")
     summary.update(bag=str(bag), arena=pipeline.arena.to_dict(), warnings=warnings)
-    for text in warnings:
+    for text in warnings if warn else ():
         print(f"filament-lab reprocess: warning: {text}", file=sys.stderr)
 
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -73,23 +73,39 @@ def offered_qos(profile: Any) -> Qos:
     )
 
 
-def refuse_existing(path: Path, *, force: bool) -> None:
-    """Raise before any work when ``path`` exists and ``force`` is false (nothing is touched).
+def refuse_existing(path: Path, *, force: bool, keep: tuple[Path, ...] = ()) -> None:
+    """Raise before any work when ``path`` exists and ``force`` is false (nothing is touched),
+    or when ``--force`` would delete more than an output: the current folder or one above it,
+    the file system's root or the home folder, or anything in ``keep`` (a command's inputs).
 
     Raises:
-        OutputExistsError: ``path`` exists and ``force`` is false.
+        OutputExistsError: ``path`` exists and ``force`` is false, or may not be replaced.
     """
-    if not force and (path.exists() or path.is_symlink()):
+    if not (path.exists() or path.is_symlink()):
+        return
+    if not force:
         raise OutputExistsError(f"{path} exists; pass --force to overwrite it")
+    target = path.resolve()
+    here = Path.cwd().resolve()
+    if target == here or target in here.parents or target == Path.home().resolve() \
+            or target == Path(target.anchor):
+        raise OutputExistsError(f"{path} is the current folder, one above it, the root or "
+                                "the home folder: not replaced even with --force")
+    for kept in keep:
+        kept = Path(kept).resolve()
+        if kept == target or target in kept.parents:
+            raise OutputExistsError(f"{path} holds the input {kept}: not replaced even with "
+                                    "--force; choose another output")
 
 
-def prepare_output(path: Path, *, force: bool) -> None:
-    """Refuse an existing output unless ``force``; with ``force`` remove it. Creates parents.
+def prepare_output(path: Path, *, force: bool, keep: tuple[Path, ...] = ()) -> None:
+    """Refuse an existing output unless ``force``; with ``force`` remove it (never the current
+    folder or above, nor an input in ``keep``: :func:`refuse_existing`). Creates parents.
 
     Raises:
-        OutputExistsError: ``path`` exists and ``force`` is false.
+        OutputExistsError: ``path`` exists and ``force`` is false, or may not be replaced.
     """
-    refuse_existing(path, force=force)
+    refuse_existing(path, force=force, keep=keep)
     path.parent.mkdir(parents=True, exist_ok=True)
     if path.exists() or path.is_symlink():
         if path.is_dir() and not path.is_symlink():

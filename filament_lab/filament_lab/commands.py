@@ -32,9 +32,10 @@ def _sweep(args: argparse.Namespace) -> int:
     import os
     import sys
 
-    from .sweep import load_config, plan, run_sweep, write_tables
+    from .sweep import check_out, load_config, plan, run_sweep, write_tables
 
     config = load_config(args.config)
+    check_out(config, force=args.force, keep=(args.config,))
     if args.dry_run:
         from .sweep_estimate import dry_run
 
@@ -54,7 +55,8 @@ def _sweep(args: argparse.Namespace) -> int:
 
     try:
         path, finished, failed = run_sweep(config, scheduler=args.scheduler, force=args.force,
-                                           progress=not args.quiet, report_line=say)
+                                           progress=not args.quiet, report_line=say,
+                                           keep=(args.config,))
     except KeyboardInterrupt:  # runs that ended while the workers stopped are in the table
         runs, done = plan(config)
         if Path(config["out"]).is_dir():

@@ -84,11 +84,20 @@ def _report_run(folder: Path, *, name: str, source: str, params: dict[str, str])
         summary = json.loads((folder / "summary.json").read_text())
     except (OSError, ValueError) as err:
         raise FiguresError(f"{folder}/summary.json: unreadable ({err})") from None
+    if not isinstance(summary, dict):
+        raise FiguresError(f"{folder}/summary.json: not a reprocess summary (a JSON mapping)")
     series = folder / "timeseries_thin.csv"  # a committed sweep's (sweep_run.thin_timeseries)
     if not series.is_file():
         series = folder / "timeseries.csv"
-    return Run(name=name, source=source, record=RunSummary.from_dict(summary),
+    return Run(name=name, source=source, record=_record(summary, f"{folder}/summary.json"),
                summary=summary, timeseries=series if series.is_file() else None, params=params)
+
+
+def _record(values: dict[str, Any], where: str) -> RunSummary:
+    try:
+        return RunSummary.from_dict(values)
+    except (ValueError, TypeError) as err:
+        raise FiguresError(f"{where}: a value is not a number ({err})") from None
 
 
 def load_runs(paths: list[Path], *, work: Path) -> list[Run]:
@@ -102,8 +111,13 @@ def load_runs(paths: list[Path], *, work: Path) -> list[Run]:
     runs: list[Run] = []
     for k, path in enumerate(paths):
         if (path / "sweep.csv").is_file():
-            with (path / "sweep.csv").open() as stream:
-                rows = list(csv.DictReader(stream))
+            try:
+                with (path / "sweep.csv").open(encoding="utf-8") as stream:
+                    rows = list(csv.DictReader(stream))
+            except (UnicodeDecodeError, csv.Error) as err:
+                raise FiguresError(f"{path}/sweep.csv: not a sweep table ({err})") from None
+            if rows and "name" not in rows[0]:
+                raise FiguresError(f"{path}/sweep.csv: not a sweep table (no name column)")
             for row in rows:
                 report = path / row["name"] / "report"
                 params = {key: value for key, value in row.items() if key not in
@@ -114,7 +128,8 @@ def load_runs(paths: list[Path], *, work: Path) -> list[Run]:
                 else:
                     series = path / row["name"] / "timeseries.csv"
                     runs.append(Run(name=row["name"], source=str(path),
-                                    record=RunSummary.from_dict(row), summary=None,
+                                    record=_record(row, f"{path}/sweep.csv, {row['name']}"),
+                                    summary=None,
                                     timeseries=series if series.is_file() else None,
                                     params=params))
         elif (path / "summary.json").is_file():
@@ -444,14 +459,18 @@ def figures(paths: list[Path], out: Path, *, force: bool = False,
     ``force``); returns figures.json."""
     from bags.writer import prepare_output, refuse_existing
 
-    refuse_existing(out, force=force)
+    keep = tuple(paths)
+    refuse_existing(out, force=force, keep=keep)
+    resolved = [p.resolve() for p in paths]
+    if len(set(resolved)) < len(resolved):
+        raise FiguresError("an input is named twice: its runs would count twice in the fits")
     work = Path(tempfile.mkdtemp(prefix="figures-"))
     try:
         runs = load_runs(paths, work=work)
         staging = work / "out"
         staging.mkdir()
         result = draw(runs, staging, chosen=run, inputs=[str(p) for p in paths])
-        prepare_output(out, force=force)
+        prepare_output(out, force=force, keep=keep)
         shutil.copytree(staging, out)
     finally:
         shutil.rmtree(work, ignore_errors=True)

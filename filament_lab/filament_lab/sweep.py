@@ -53,10 +53,21 @@ ALLOWED = {"model", "preset", "duration", "until_plateau", "checkpoint_every", "
 #: The keys that make two sweeps the same sweep (grid and replicas may grow).
 BASE_KEYS = ("model", "preset", "duration", "until_plateau", "set")
 SWEEPING_KEYS = {"L": 100, "n_tracers": 800, "w": 5, "seed": 0}
+#: Largest sweeping-model grid side (cells): 4096² int64 cells are 128 MiB.
+MAX_L = 4096
 
 
 class SweepConfigError(FilamentLabError):
     """The sweep file is missing, malformed or names unknown parameters."""
+
+
+def _yaml_hint(value: Any) -> str:
+    """A hint when YAML has read a number in e-notation as text (PyYAML wants 1.0e-3)."""
+    try:
+        float(value) if isinstance(value, str) else None
+    except ValueError:
+        return ""
+    return " (YAML reads 1e-3 as text: write 1.0e-3)" if isinstance(value, str) else ""
 
 
 def _positive(value: Any) -> bool:
@@ -76,6 +87,10 @@ def load_config(path: Path) -> dict[str, Any]:
     for key in ("duration", "out"):
         if key not in config:
             raise SweepConfigError(f"{path}: missing key {key!r}")
+    if config.get("model") == "sweeping":
+        for key in sorted({"preset", "until_plateau", "checkpoint_every"} & set(config)):
+            raise SweepConfigError(f"{path}: {key} is for Brownian-dynamics sweeps, not the "
+                                   "sweeping model")
     config.setdefault("model", "bd")
     config.setdefault("preset", "paper")
     config.setdefault("replicas", 1)
@@ -95,14 +110,20 @@ def load_config(path: Path) -> dict[str, Any]:
     for key, values in config["grid"].items():
         if not isinstance(values, list) or not values:
             raise SweepConfigError(f"{path}: grid {key!r} must be a non-empty list")
+        if key in config["set"]:
+            raise SweepConfigError(f"{path}: {key!r} is in both set and grid")
     if not _positive(config["duration"]):
         raise SweepConfigError(f"{path}: duration must be a positive number of "
-                               + ("sweeps" if config["model"] == "sweeping" else "τ̃"))
+                               + ("sweeps" if config["model"] == "sweeping" else "τ̃")
+                               + _yaml_hint(config["duration"]))
     replicas = config["replicas"]
     if not (isinstance(replicas, int) and not isinstance(replicas, bool) and replicas >= 1):
         raise SweepConfigError(f"{path}: replicas must be a positive integer")
     if not isinstance(config["report"], bool):
         raise SweepConfigError(f"{path}: report must be true or false")
+    if "seed" in config["set"] and "seed" not in config["grid"]:
+        raise SweepConfigError(f"{path}: seed goes in grid (or use replicas: seeds 0, 1, …), "
+                               "not in set")
     try:
         if config["model"] == "sweeping":
             _check_sweeping(config)
@@ -110,6 +131,9 @@ def load_config(path: Path) -> dict[str, Any]:
             _check_bd(config)
     except FilamentLabError as err:
         raise SweepConfigError(f"{path}: {err}") from None
+    for key, values in config["grid"].items():
+        if len({json.dumps(v, sort_keys=True) for v in values}) < len(values):
+            raise SweepConfigError(f"{path}: grid {key!r} names a value twice")
     return config
 
 
@@ -120,6 +144,8 @@ def _check_bd(config: dict[str, Any]) -> None:
 
     base = preset(config["preset"])
     duration = float(config["duration"])
+    if duration < base.dt:
+        raise FilamentLabError(f"duration must be at least one time step ({base.dt:g} τ̃)")
     until = config["until_plateau"]
     if until is not None:
         if not isinstance(until, dict) or set(until) - {"max_duration", "s_L_rel_err"} \
@@ -165,6 +191,11 @@ def _check_sweeping(config: dict[str, Any]) -> None:
                 raise FilamentLabError(f"{section}: {key} must be a whole number, got {value!r}")
     for run in expand(config):
         p = {**SWEEPING_KEYS, **run["overrides"]}
+        if not 0 <= p["seed"] < 2**63:
+            raise FilamentLabError(f"run {run['name']}: seed must be in 0 … 2^63 − 1")
+        if p["L"] > MAX_L:
+            raise FilamentLabError(f"run {run['name']}: L = {p['L']} cells is more than the "
+                                   f"{MAX_L} × {MAX_L} grid this machine's memory allows")
         try:
             run_sweeping(L=p["L"], n_tracers=p["n_tracers"], w=p["w"], n_sweeps=0,
                          seed=p["seed"])
@@ -253,8 +284,31 @@ def _ignore_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+def check_out(config: dict[str, Any], *, force: bool, keep: tuple[Path, ...] = ()) -> None:
+    """Refuse, before anything runs, an ``out`` that holds another sweep (unless ``force``),
+    or whose deletion by ``force`` would take more than a sweep (the current folder, the
+    sweep file in ``keep``).
+
+    Raises:
+        OutputExistsError: As above.
+    """
+    from bags.writer import refuse_existing
+
+    out = Path(config["out"])
+    if not out.exists():
+        return
+    if force:
+        refuse_existing(out, force=True, keep=keep)
+        return
+    changed = _changed_base(out, config)
+    if changed:
+        raise OutputExistsError(f"{out} holds a sweep with another base "
+                                f"({'; '.join(changed)}); pass --force to start it over")
+
+
 def run_sweep(config: dict[str, Any], *, scheduler: str | None = None, force: bool = False,
-              progress: bool = True, report_line: Any = None) -> tuple[Path, int, int]:
+              progress: bool = True, report_line: Any = None,
+              keep: tuple[Path, ...] = ()) -> tuple[Path, int, int]:
     """Run, or continue, every run of ``config`` on Dask.
 
     Returns:
@@ -273,11 +327,7 @@ def run_sweep(config: dict[str, Any], *, scheduler: str | None = None, force: bo
 
     say = report_line or (lambda text: tqdm.write(text))
     out = Path(config["out"])
-    if out.exists() and not force:
-        changed = _changed_base(out, config)
-        if changed:
-            raise OutputExistsError(f"{out} holds a sweep with another base "
-                                    f"({'; '.join(changed)}); pass --force to start it over")
+    check_out(config, force=force, keep=keep)
     runs, done = plan(config) if not force else (expand(config), {})
     todo = [run for run in runs if run["name"] not in done]
     if not todo:
@@ -286,17 +336,32 @@ def run_sweep(config: dict[str, Any], *, scheduler: str | None = None, force: bo
     logging.getLogger("distributed").setLevel(logging.ERROR)
     # The scheduler's HTTP server moves to a free port when 8787 is taken (another sweep).
     warnings.filterwarnings("ignore", message="Port .* is already in use")
+    import signal
+
     try:  # connected before anything is created: an unreachable scheduler leaves nothing
         if scheduler is None:
-            cluster = LocalCluster(n_workers=min(os.cpu_count() or 1, max(len(todo), 1)),
-                                   threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=logging.CRITICAL)
+            # The worker processes inherit SIGINT ignored: Ctrl-C is the driver's alone, from
+            # their first instant (they would print tracebacks while starting otherwise).
+            previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+            # Workers stopped on Ctrl-C leave Dask's semaphores to multiprocessing's resource
+            # tracker, which would warn about them on our stderr at exit: benign, silenced.
+            quiet = "ignore:resource_tracker:UserWarning"
+            if quiet not in os.environ.get("PYTHONWARNINGS", ""):
+                os.environ["PYTHONWARNINGS"] = ",".join(
+                    w for w in (os.environ.get("PYTHONWARNINGS"), quiet) if w)
+            try:
+                cluster = LocalCluster(n_workers=min(os.cpu_count() or 1, max(len(todo), 1)),
+                                       threads_per_worker=1, processes=True,
+                                       dashboard_address=None, silence_logs=logging.CRITICAL)
+            finally:
+                signal.signal(signal.SIGINT, previous)
             client = Client(cluster)
         else:
             client = Client(scheduler, timeout="10s")
-    except OSError as err:
+    except Exception as err:  # noqa: BLE001 - a bad address, a refusal, a server not Dask's
+        text = str(err).strip().splitlines() or [err.__class__.__name__]
         raise FilamentLabError(f"cannot reach the Dask scheduler {scheduler}: "
-                               f"{str(err).splitlines()[0]}") from None
+                               f"{text[0]}") from None
     failed = 0
     try:
         if scheduler is None:

@@ -220,7 +220,7 @@ def _run_bd(spec: dict[str, Any], directory: Path) -> dict[str, Any]:
     shutil.rmtree(bag_dir, ignore_errors=True)
     staging.rename(bag_dir)
     summary = reprocess(bag_dir, directory / "report", force=True, progress=False,
-                        report=bool(spec.get("report")))
+                        report=bool(spec.get("report")), warn=False)
     thin_timeseries(directory / "report")
     shutil.rmtree(segments)
     return {**RunSummary.from_dict(summary).row(),

@@ -91,6 +91,8 @@ class SimParams:
         for name in ("kappa", "f_p", "kT"):
             if not getattr(self, name) >= 0:
                 raise ParameterError(f"{name} must be non-negative, got {getattr(self, name)!r}")
+        if not 0 <= self.seed < 2**63:
+            raise ParameterError(f"seed must be in 0 … 2^63 − 1, got {self.seed}")
         if self.n_beads < 1:
             raise ParameterError(f"n_beads must be at least 1, got {self.n_beads}")
         if self.n_tracers < 0 or self.n_reinjectors < 0:
@@ -160,7 +162,14 @@ def coerce_updates(updates: dict[str, Any], base: SimParams, *,
         if not ok:
             what = {int: "a whole number", float: "a finite number", str: "text",
                     dict: "a mapping"}.get(kind, kind.__name__)
-            raise ParameterError(f"{where}{key} must be {what}, got {value!r}")
+            hint = ""
+            if isinstance(value, str):
+                try:
+                    float(value)
+                    hint = " (YAML reads 1e-3 as text: write 1.0e-3)"
+                except ValueError:
+                    pass
+            raise ParameterError(f"{where}{key} must be {what}, got {value!r}{hint}")
         out[key] = typed
     return out
 

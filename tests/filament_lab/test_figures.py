@@ -103,3 +103,35 @@ def test_bad_inputs_are_one_line(cli, tmp_path):
     proc = cli("figures", ROOT / "sweeps" / "sweeping", "--out", tmp_path / "o2", "--run", "zz")
     assert_one_line_error(proc, "--run zz: no such run")
     assert not (tmp_path / "o2").exists()
+
+
+def test_figures_never_replace_their_inputs_and_refuse_damaged_ones(cli, tmp_path):
+    import shutil
+
+    sweep = tmp_path / "sw"
+    shutil.copytree(ROOT / "sweeps" / "sweeping", sweep)
+    proc = cli("figures", sweep, "--out", sweep, "--force")
+    assert_one_line_error(proc, "holds the input")
+    assert (sweep / "sweep.csv").exists()
+    proc = cli("figures", sweep, "--out", tmp_path, "--force")
+    assert_one_line_error(proc, "holds the input")
+    proc = cli("figures", sweep, sweep, "--out", tmp_path / "f")
+    assert_one_line_error(proc, "named twice")
+    (tmp_path / "junk").mkdir()
+    (tmp_path / "junk" / "sweep.csv").write_text("a,b\n1,2\n")
+    assert_one_line_error(cli("figures", tmp_path / "junk", "--out", tmp_path / "f"),
+                          "no name column")
+    (tmp_path / "junk" / "sweep.csv").write_bytes(bytes(range(256)) * 4)
+    assert_one_line_error(cli("figures", tmp_path / "junk", "--out", tmp_path / "f"),
+                          "not a sweep table")
+    (tmp_path / "rep").mkdir()
+    (tmp_path / "rep" / "summary.json").write_text("[]")
+    assert_one_line_error(cli("figures", tmp_path / "rep", "--out", tmp_path / "f"),
+                          "not a reprocess summary")
+    rows = (sweep / "sweep.csv").read_text().splitlines()
+    header = rows[0].split(",")
+    cells = rows[1].split(",")
+    cells[header.index("s_L")] = "abc"
+    (sweep / "sweep.csv").write_text("\n".join([rows[0], ",".join(cells), *rows[2:]]) + "\n")
+    assert_one_line_error(cli("figures", sweep, "--out", tmp_path / "f"), "not a number")
+    assert not (tmp_path / "f").exists()

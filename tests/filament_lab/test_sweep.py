@@ -83,7 +83,18 @@ def test_expand_and_bad_configs(tmp_path):
               "unknown parameter 'kappa' of the sweeping"),
              ("model: sweeping\nduration: 10\nout: x\ngrid: {w: [60]}\n",
               "run w=60_seed=0: need L >= 3"),
-             ("model: ants\nduration: 1\nout: x\n", "model must be bd")]
+             ("model: ants\nduration: 1\nout: x\n", "model must be bd"),
+             ("duration: 1\nout: x\ngrid: {kappa: [1, 1.0]}\n", "grid 'kappa' names a value twice"),
+             ("duration: 1\nout: x\nset: {kappa: 1}\ngrid: {kappa: [2]}\n", "in both set and grid"),
+             ("duration: 1\nout: x\nset: {seed: 5}\n", "seed goes in grid"),
+             ("duration: 1\nout: x\ngrid: {seed: [-5]}\n", "seed must be in 0"),
+             ("duration: 0.00001\nout: x\n", "at least one time step"),
+             ("duration: 1e3\nout: x\n", "write 1.0e-3"),
+             ("duration: 1\nout: x\ngrid: {kappa: [1e-3]}\n", "write 1.0e-3"),
+             ("model: sweeping\nduration: 10\nout: x\nset: {L: 100000000}\n", "4096"),
+             ("model: sweeping\nduration: 10\nout: x\ngrid: {seed: [99999999999999999999999]}\n",
+              "seed must be in 0"),
+             ("model: sweeping\npreset: paper\nduration: 10\nout: x\n", "preset is for")]
     for text, words in cases:
         path.write_text(text)
         with pytest.raises(SweepConfigError, match=words):
@@ -156,6 +167,7 @@ def test_a_run_that_fails_on_a_worker_is_one_line_and_a_non_zero_exit(cli, tmp_p
 
 
 def test_dry_run_lists_the_runs_and_creates_nothing(cli, tmp_path):
+    from filament_lab.sweep import write_tables
     from filament_lab.sweep_run import run_point
 
     out = tmp_path / "out"
@@ -169,7 +181,10 @@ def test_dry_run_lists_the_runs_and_creates_nothing(cli, tmp_path):
     assert "n_tracers=40:" in proc.stdout and "steps/s" in proc.stdout
     assert "core-hours" in lines[-1]
     # One finished run and one cut off after its first checkpoint are seen as such.
-    specs = {s["name"]: s for s in expand(load_config(tmp_path / "s.yaml"))}
+    config = load_config(tmp_path / "s.yaml")
+    specs = {s["name"]: s for s in expand(config)}
+    out.mkdir()
+    write_tables(config, list(specs.values()), {})  # a sweep's folder, as the driver makes it
     run_point(specs["kappa=0.5_seed=0"], str(out / "kappa=0.5_seed=0"))
     cut = dict(specs["kappa=5.0_seed=1"], checkpoint_every=0.5)
     run_point(cut, str(out / "kappa=5.0_seed=1"))
@@ -210,3 +225,38 @@ def test_thin_timeseries_keeps_every_kth_row_and_the_last(tmp_path):
     rows = (thin_timeseries(tmp_path, rows=1000)).read_text().splitlines()
     assert rows[0] == "t,x" and rows[1] == "0,0" and rows[2] == "3,9"  # ⌈2501/1000⌉ = 3
     assert rows[-1] == "2500,6250000" and len(rows) == 1 + 834 + 1
+
+
+def test_force_never_deletes_more_than_a_sweep(cli, tmp_path):
+    """--force replaces a sweep, never the folder it runs in, one above it, or the sweep
+    file's own folder; a bad scheduler address is one line."""
+    work = tmp_path / "work"
+    work.mkdir()
+    (work / "notes.txt").write_text("keep me")
+    small = "model: sweeping\nduration: 5\nset: {L: 30, n_tracers: 20}\nout: "
+    (work / "s.yaml").write_text(small + ".\n")
+    proc = cli("sweep", "s.yaml", "--force", "--quiet", cwd=work)
+    assert proc.returncode == 2 and "not replaced even with --force" in proc.stderr, proc.stderr
+    assert (work / "notes.txt").exists() and (work / "s.yaml").exists()
+    (work / "s.yaml").write_text(small + "..\n")
+    proc = cli("sweep", "s.yaml", "--force", "--dry-run", cwd=work)
+    assert proc.returncode == 2 and "not replaced even with --force" in proc.stderr
+    (work / "inner").mkdir()
+    (work / "inner" / "s.yaml").write_text("model: sweeping\nduration: 5\nout: inner\n")
+    proc = cli("sweep", "inner/s.yaml", "--force", "--quiet", cwd=work)
+    assert proc.returncode == 2 and "holds the input" in proc.stderr, proc.stderr
+    assert (work / "inner" / "s.yaml").exists()
+    (work / "ok.yaml").write_text(small + "o\n")
+    proc = cli("sweep", "ok.yaml", "--scheduler", "garbage", "--quiet", cwd=work)
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+    assert "cannot reach the Dask scheduler garbage" in proc.stderr
+    assert not (work / "o").exists()
+
+
+def test_dry_run_refuses_what_the_run_would_refuse(cli, tmp_path):
+    config = "model: sweeping\nduration: {d}\nout: {out}\nset: {{L: 30, n_tracers: 20}}\n"
+    (tmp_path / "s.yaml").write_text(config.format(d=5, out=tmp_path / "o"))
+    assert cli("sweep", tmp_path / "s.yaml", "--quiet").returncode == 0
+    (tmp_path / "s.yaml").write_text(config.format(d=6, out=tmp_path / "o"))
+    proc = cli("sweep", tmp_path / "s.yaml", "--dry-run")
+    assert proc.returncode == 2 and "duration 5 → 6" in proc.stderr
