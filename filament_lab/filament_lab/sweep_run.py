@@ -83,13 +83,21 @@ def run_point(spec: dict[str, Any], run_dir: str) -> dict[str, Any]:
         _clear(directory)  # another run's leftovers (or none): start afresh
         earlier = {"spec": spec, "starts": 0}
     earlier["starts"] = int(earlier.get("starts", 0)) + 1
+    before = float(earlier.get("wall_s_total", 0.0))
     write_json_atomic(directory / SPEC, earlier)
     t0 = time.perf_counter()
+
+    def spent() -> None:  # at each checkpoint: what a killed attempt cost is not lost
+        write_json_atomic(directory / SPEC, {
+            **earlier, "wall_s_total": round(before + time.perf_counter() - t0, 3)})
+
     if spec["model"] == "sweeping":
         row = _run_sweeping(spec, directory)
     else:
-        row = _run_bd(spec, directory)
-    row = {**row, "starts": earlier["starts"], "wall_s": round(time.perf_counter() - t0, 3)}
+        row = _run_bd(spec, directory, on_checkpoint=spent)
+    wall = time.perf_counter() - t0
+    row = {**row, "starts": earlier["starts"], "wall_s": round(wall, 3),
+           "wall_s_total": round(before + wall, 3)}
     write_json_atomic(directory / RESULT, {"spec": spec, "row": row})
     return row
 
@@ -158,7 +166,8 @@ def at_plateau(pipeline: Any, rel_err: float) -> bool:
     return fit is not None and fit.s_L > 0 and fit.s_L_err <= rel_err * fit.s_L
 
 
-def _run_bd(spec: dict[str, Any], directory: Path) -> dict[str, Any]:
+def _run_bd(spec: dict[str, Any], directory: Path, *,
+            on_checkpoint: Any = None) -> dict[str, Any]:
     from analysis.pipeline import Pipeline
     from analysis.reprocess import reprocess
     from bags.writer import BagWriter
@@ -210,6 +219,8 @@ def _run_bd(spec: dict[str, Any], directory: Path) -> dict[str, Any]:
         for number, old in checkpoints(directory):
             if number < count:
                 old.unlink()
+        if on_checkpoint is not None:
+            on_checkpoint()
 
     bag_dir = directory / "bag"
     staging = directory / "bag.part"

@@ -97,6 +97,10 @@ def test_a_killed_worker_costs_a_redo_from_the_checkpoint_not_the_run(tmp_path):
     redone = [r for r in rows if r["starts"] == "2"]
     assert len(redone) == 1, rows  # the killed worker's run, and only it, started twice
     assert float(redone[0]["resumed_from_tau"]) >= 4  # from a checkpoint, not from scratch
+    # The killed attempt's time up to its last checkpoint is counted in the run's cost.
+    assert float(redone[0]["wall_s_total"]) > float(redone[0]["wall_s"])
+    once = next(r for r in rows if r["starts"] == "1")
+    assert float(once["wall_s_total"]) == float(once["wall_s"])
     # Nothing lost or duplicated: the same run in one go gives the same frames and series.
     spec = next(s for s in expand(load_config(tmp_path / "s.yaml"))
                 if s["name"] == redone[0]["name"])
