@@ -305,7 +305,8 @@ def draw(runs: list[Run], out: Path, *, chosen: str | None = None,
             seen_systems.add(system)
     data = [r for r in runs if r.record.system != "toy"]
     toy = [r for r in runs if r.record.system == "toy"]
-    master = power_law(*_arrays(data, "W_over_D", "s_L", offset=1.0))
+    w_over_d, size_l = _arrays(data, "W_over_D", "s_L", offset=1.0)
+    master = power_law(w_over_d, size_l)
     model = power_law(*_arrays(toy, "W_over_D", "s_L", offset=1.0))
     xs = np.array([r.record.W_over_D for r in runs if r.record.W_over_D])
     if master is not None and len(xs):
@@ -313,8 +314,8 @@ def draw(runs: list[Run], out: Path, *, chosen: str | None = None,
         lo, hi = master["exponent_ci95"]
         ax.plot(grid, master["prefactor"] * grid ** master["exponent"], "C3-", lw=1,
                 label=f"fit: ⟨s⟩_L ∝ (W/D)^{master['exponent']:.2f} (95 %: {lo:.2f}…{hi:.2f})")
-        ref = np.exp(np.mean(np.log(_arrays(data, "W_over_D", "s_L", offset=1.0)[1])))
-        mid = np.exp(np.mean(np.log(_arrays(data, "W_over_D", "s_L", offset=1.0)[0])))
+        # The W² line through the data's geometric centre.
+        mid, ref = np.exp(np.mean(np.log(w_over_d))), np.exp(np.mean(np.log(size_l)))
         ax.plot(grid, ref * (grid / mid) ** 2, "k--", lw=1, label="W² (scaling argument)")
     ax.set(xscale="log", yscale="log", xlabel="W / D", ylabel="⟨s⟩_L",
            title="Fig. 4: the master curve")
