@@ -37,7 +37,6 @@ import itertools
 import json
 import math
 import os
-import shutil
 from pathlib import Path
 from typing import Any
 
@@ -322,6 +321,7 @@ def run_sweep(config: dict[str, Any], *, scheduler: str | None = None, force: bo
     import logging
     import warnings
 
+    from bags.writer import prepare_output
     from distributed import Client, LocalCluster, as_completed
     from tqdm import tqdm
 
@@ -366,8 +366,8 @@ def run_sweep(config: dict[str, Any], *, scheduler: str | None = None, force: bo
     try:
         if scheduler is None:
             client.run(_ignore_sigint)
-        if force and out.exists():
-            shutil.rmtree(out) if out.is_dir() and not out.is_symlink() else out.unlink()
+        if force:
+            prepare_output(out, force=True, keep=keep)  # checked by check_out above
         out.mkdir(parents=True, exist_ok=True)
         path = write_tables(config, runs, done)
         futures = {client.submit(run_point, run, str(out / run["name"]), pure=False,

@@ -19,6 +19,7 @@ import json
 import os
 import shutil
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -138,13 +139,12 @@ def _resume(directory: Path, params: Any) -> tuple[Any, int] | None:
     return None
 
 
-def _segment_frames(segments: Path, count: int) -> Any:
+def _segment_frames(segments: Path, count: int) -> Iterator[Frame]:
+    """The frames of the first ``count`` complete segments, in order."""
     from bags.reader import BagFrames
 
     for k in range(count):
-        reader = BagFrames(segments / f"{k:04d}")
-        for frame in reader:
-            yield reader.arena, frame
+        yield from BagFrames(segments / f"{k:04d}")
 
 
 class _Tee:
@@ -190,22 +190,22 @@ def _run_bd(spec: dict[str, Any], directory: Path, *,
             shutil.rmtree(stale) if stale.is_dir() else stale.unlink()
     resumed_from = sim.time
     pipeline = Pipeline(sim.arena())
-    for _, frame in _segment_frames(segments, count):
+    for frame in _segment_frames(segments, count):
         pipeline.push(frame)
 
     duration = float(spec["duration"])
     until = spec.get("until_plateau")
     end = float(until["max_duration"]) if until else duration
     # Segments hold whole numbers of frames, so every segment has a frame and its /arena.
-    frame = params.record_every
-    every = max(round(float(spec["checkpoint_every"]) / frame), 1) * frame
+    frame_tau = params.record_every
+    every = max(round(float(spec["checkpoint_every"]) / frame_tau), 1) * frame_tau
     eps = 0.5 * params.dt
     steps, wall = 0, 0.0
     while sim.time < end - eps:
         if until and sim.time >= duration - eps and at_plateau(pipeline, until["s_L_rel_err"]):
             break
         left = (duration if sim.time < duration - eps else end) - sim.time
-        chunk = left if left < every + frame - eps else every
+        chunk = left if left < every + frame_tau - eps else every
         part = segments / f"{count:04d}.part"
         with BagWriter(part, arena=sim.arena()) as bag:
             timing = record(sim, _Tee(bag, pipeline), duration=chunk,  # type: ignore[arg-type]
@@ -226,7 +226,7 @@ def _run_bd(spec: dict[str, Any], directory: Path, *,
     staging = directory / "bag.part"
     shutil.rmtree(staging, ignore_errors=True)
     with BagWriter(staging, arena=sim.arena()) as bag:
-        for _, frame in _segment_frames(segments, count):
+        for frame in _segment_frames(segments, count):
             bag.write_frame(frame.stamp_ns, tracers_m=frame.tracers, beads_m=frame.beads)
     shutil.rmtree(bag_dir, ignore_errors=True)
     staging.rename(bag_dir)
