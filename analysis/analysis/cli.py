@@ -30,6 +30,11 @@ def register_reprocess(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--link-factor", type=float, default=DEFAULT_LINK_FACTOR,
                         help="tracers closer than this many tracer diameters are linked "
                              "(default %(default)s)")
+    parser.add_argument("--master-curve", type=Path, metavar="JSON",
+                        help="master curve ⟨s⟩_L(W/D) for the forecast of s_L (the "
+                             "master_curve.json of `filament-lab figures`; default: the one "
+                             "packaged from the committed sweep, the simulator at D = 50 σ, "
+                             "N_t = 600)")
     parser.add_argument("--no-report", action="store_true", help="skip the figures")
     parser.add_argument("--quiet", action="store_true", help="no progress bar or summary line")
     parser.set_defaults(func=_reprocess)
@@ -38,12 +43,19 @@ def register_reprocess(subparsers: argparse._SubParsersAction) -> None:
 def _reprocess(args: argparse.Namespace) -> int:
     from bags.errors import FilamentLabError
 
+    from .forecast import MasterCurve
     from .reprocess import reprocess
 
     if not args.link_factor > 0:
         raise FilamentLabError(f"--link-factor must be positive, got {args.link_factor}")
+    curve: MasterCurve | bool = True
+    if args.master_curve is not None:
+        try:
+            curve = MasterCurve.load(args.master_curve)
+        except ValueError as exc:
+            raise FilamentLabError(f"--master-curve {exc}") from None
     summary = reprocess(args.bag, args.out, force=args.force, link_factor=args.link_factor,
-                        progress=not args.quiet, report=not args.no_report)
+                        progress=not args.quiet, report=not args.no_report, master_curve=curve)
     if not args.quiet:
         print(f"{summary['n_frames']} frames, ⟨s⟩_L − 1 = s_L = {_f(summary['s_L'])}, "
               f"t* = {_f(summary['t_star'])} s, ℓ_p/ℓ_c = {_f(summary['lp_over_lc'])}, "
@@ -53,6 +65,11 @@ def _reprocess(args: argparse.Namespace) -> int:
             print(f"warning: s_L is null: {growth['reason']} (fitted s_L = "
                   f"{growth['s_L']:.3g} ± {growth['s_L_err']:.2g} is at best a lower bound)",
                   file=sys.stderr)
+        forecast = summary["forecast"]
+        if not summary["saturated"] and forecast["s_L"] is not None:
+            print(f"forecast of the end state: s_L = {forecast['s_L']:.3g} (95 %: "
+                  f"{forecast['low']:.3g}…{forecast['high']:.3g}, from the "
+                  f"{forecast['source']})")
     return 0
 
 

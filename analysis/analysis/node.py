@@ -14,7 +14,10 @@ Foxglove or PlotJuggler): ``/analysis/mean_cluster_size`` (⟨s⟩), ``/analysis
 ``refresh_period_s`` of the node's clock (so ``use_sim_time`` paces it with /clock):
 ``/analysis/persistence_length_m`` (ℓ_p), ``/analysis/sweep_width_m`` (W),
 ``/analysis/t_star_s`` (t*), ``/analysis/s_L`` and ``/analysis/k_eff_per_s`` (the ⟨s⟩(t)
-fit, only once the series has saturated: docs/analysis.md), each only once it can be computed,
+fit, only once the series has saturated: docs/analysis.md), ``/analysis/s_L_forecast`` (the
+forecast of the end state s_L from the master curve at the W measured so far, refined by the
+⟨s⟩(t) series so far: :mod:`analysis.forecast`; its 95 % interval is ``s_L_forecast_low`` and
+``_high`` in the summary), each only once it can be computed,
 and ``/analysis/summary`` (String, JSON, nulls for
 what cannot be computed yet, plus ``processing_ms``: median and p99 of the time from receiving
 the message that completes a frame to having published its results, over the latest 2 000
@@ -36,6 +39,7 @@ import math
 import sys
 import time
 from collections import deque
+from pathlib import Path
 
 import numpy as np
 from bags import cdr, rosnode
@@ -48,6 +52,7 @@ from std_msgs.msg import ColorRGBA, Float64, Float64MultiArray, String
 from visualization_msgs.msg import Marker, MarkerArray
 
 from .clusters import DEFAULT_LINK_FACTOR
+from .forecast import MasterCurve
 from .live_view import FoxgloveView, tracer_colours
 from .pipeline import TIMESERIES_COLUMNS, Pipeline, growth_record
 
@@ -56,7 +61,7 @@ PER_FRAME = ("mean_cluster_size", "n_clusters", "mean_radius_m")
 _ROW_INDEX = {name: TIMESERIES_COLUMNS.index(name) for name in PER_FRAME}
 #: The refreshed topics (the design's names) and the RunSummary field each carries.
 TOPIC_OF_FIELD = {"persistence_length_m": "lp_m", "sweep_width_m": "W_m", "t_star_s": "t_star",
-                  "s_L": "s_L", "k_eff_per_s": "k_eff"}
+                  "s_L": "s_L", "k_eff_per_s": "k_eff", "s_L_forecast": "s_L_forecast"}
 REFRESHED = tuple(TOPIC_OF_FIELD)
 HISTOGRAM = PREFIX + "cluster_size_histogram"
 SUMMARY = PREFIX + "summary"
@@ -77,6 +82,7 @@ class AnalysisNode(Node):
         markers = rosnode.number(self, "marker_period_s", 0.2)
         foxglove = bool(self.declare_parameter("foxglove", False).value)
         foxglove_host = str(self.declare_parameter("foxglove_host", "127.0.0.1").value)
+        curve_path = str(self.declare_parameter("master_curve", "").value)
         wait = self.declare_parameter("wait_for_subscribers", 0).value
         rosnode.refuse_undeclared(self)
         # Frames are held (up to max_held_frames) until a recorder subscribes to the results.
@@ -91,6 +97,12 @@ class AnalysisNode(Node):
         if foxglove_port > 65535:
             raise ValueError(f"parameter foxglove_port must be a TCP port (0–65535), got "
                              f"{foxglove_port}")
+        # The master curve for the forecast: "" the packaged one, "none" the series alone.
+        try:
+            self.master_curve = None if curve_path == "none" else MasterCurve.load(
+                Path(curve_path) if curve_path else None)
+        except ValueError as exc:
+            raise ValueError(f"parameter master_curve: {exc}") from None
         if not self.link_factor > 0:
             raise ValueError(f"parameter link_factor must be positive, got {self.link_factor}")
         if not refresh > 0:
@@ -201,7 +213,8 @@ class AnalysisNode(Node):
     def _restart(self, arena: Arena) -> None:
         self.pipeline = Pipeline(arena, link_factor=self.link_factor,
                                  window_frames=self.window_frames,
-                                 max_W_windows=self.max_W_windows, max_rows=self.max_rows)
+                                 max_W_windows=self.max_W_windows, max_rows=self.max_rows,
+                                 master_curve=self.master_curve)
         self.last_count = None
         self.last_stamp_ns = None
         self.refreshed_at = -1
@@ -281,7 +294,8 @@ class AnalysisNode(Node):
             return
         self.refreshed_at = pipeline.n_frames
         fit = pipeline.growth()
-        record = pipeline.record(growth=fit)
+        forecast = pipeline.forecast(growth=fit)
+        record = pipeline.record(growth=fit, forecast=forecast)
         stamp = self.latest.stamp_ns if self.latest is not None else 0
         for name, key in TOPIC_OF_FIELD.items():
             value = getattr(record, key)
@@ -292,6 +306,7 @@ class AnalysisNode(Node):
         summary = {  # the same names as summary.json (analysis.summary.RunSummary)
             **record.to_dict(), "window_frames": self.window_frames,
             "growth": growth_record(fit, has_tracers=bool(pipeline.arena.n_tracers)),
+            "forecast": forecast.to_dict(),
             "warnings": sorted(self.warned),
             "processing_ms": _percentiles(self.processing_ms),
         }

@@ -26,6 +26,7 @@ from .clusters import DEFAULT_LINK_FACTOR, Clusters
 from .conformation import TangentCorrelation
 from .distribution import fit_power_law_cutoff
 from .footprint import SweepWidth
+from .forecast import MasterCurve, SizeForecast
 from .growth import GrowthFit, fit_growth, fit_smoluchowski, plateau
 from .spatial import CentreOfMassSpeed, centralised_radius_m, mean_radius, uniform_radius_m
 from .summary import RunSummary
@@ -70,11 +71,13 @@ class Pipeline:
             None: the whole stream, and the paper's three P(s) windows are kept (offline).
         max_W_windows: Keep only the latest this many widths W; None keeps all.
         max_rows: Thin the stored time series to at most this many rows; None keeps all.
+        master_curve: The master curve for the forecast of s_L (:mod:`analysis.forecast`);
+            None: the forecast comes from the ⟨s⟩(t) series alone.
     """
 
     def __init__(self, arena: Arena, *, link_factor: float = DEFAULT_LINK_FACTOR,
                  window_frames: int | None = None, max_W_windows: int | None = None,
-                 max_rows: int | None = None) -> None:
+                 max_rows: int | None = None, master_curve: MasterCurve | None = None) -> None:
         self.arena = arena
         self.link_factor = link_factor
         self.window_frames = window_frames
@@ -85,6 +88,8 @@ class Pipeline:
         self._sweep = SweepWidth(arena.bead_diameter_m, arena.contour_length_m,
                                  arena.arena_radius_m + arena.contour_length_m,
                                  max_windows=max_W_windows)
+        self._W_end_s: deque[float] = deque(maxlen=max_W_windows)
+        self.master_curve = master_curve
         self._speed = CentreOfMassSpeed()
         self._rows: list[tuple[float, ...]] = []
         self._stride = 1
@@ -100,7 +105,7 @@ class Pipeline:
     def __repr__(self) -> str:
         return (f"Pipeline(arena={self.arena!r}, link_factor={self.link_factor!r}, "
                 f"window_frames={self.window_frames!r}, max_W_windows={self.max_W_windows!r}, "
-                f"max_rows={self.max_rows!r})")
+                f"max_rows={self.max_rows!r}, master_curve={self.master_curve!r})")
 
     @property
     def clusters(self) -> Clusters:
@@ -138,6 +143,21 @@ class Pipeline:
         ts = self.timeseries()
         return fit_growth(ts["t"], ts["mean_cluster_size"])
 
+    def forecast(self, *, growth: GrowthFit | None | bool = True) -> SizeForecast:
+        """The forecast of s_L from the master curve at the W measured so far and the ⟨s⟩(t)
+        series so far (:mod:`analysis.forecast`).
+
+        Args:
+            growth: The series' fit when the caller has it (None: nothing fits); by default it
+                is fitted here.
+        """
+        ts = self.timeseries()
+        w = self.W_m
+        return SizeForecast(self.master_curve).compute(
+            W_over_D=w / self.arena.arena_diameter_m if w is not None else None,
+            n_tracers=self.arena.n_tracers, t_s=ts["t"], mean_size=ts["mean_cluster_size"],
+            growth=growth)
+
     def push(self, frame: Frame) -> tuple[float, ...]:
         """Analyse one frame; returns its time-series row (see ``TIMESERIES_COLUMNS``)."""
         if self._t0_ns is None:
@@ -152,7 +172,10 @@ class Pipeline:
         if len(beads):
             com = beads.mean(axis=0)
             self._tangents.push(beads)
+            closed = self._sweep.n_windows
             self._sweep.push(beads, com)
+            if self._sweep.n_windows > closed:
+                self._W_end_s.append(t)
             self._speed.push(t, beads, com)
         else:
             com = (math.nan, math.nan)
@@ -270,9 +293,11 @@ class Pipeline:
                 smol = {"n_tot": kernel.n_tot, "tau_s": kernel.tau_s,
                         "tau_err_s": kernel.tau_err_s, "t0_s": kernel.t0_s, "k_per_s": kernel.k,
                         "t_max_s": kernel.t_max_s}
+        forecast = self.forecast(growth=growth)
         summary = {
-            **self._record(growth, ts).to_dict(),
+            **self._record(growth, ts, forecast).to_dict(),
             "link_factor": self.link_factor,
+            "forecast": forecast.to_dict(),
             "growth": growth_record(growth, has_tracers=bool(arena.n_tracers)),
             "com_speed_m_s": self._speed.speed_m_s,
             "com_path_speed_m_s": self._speed.path_speed_m_s,
@@ -281,6 +306,7 @@ class Pipeline:
             "bond_length_m": _none_if_nan(self._tangents.bond_length_m),
             "n_W_windows": len(self._sweep.widths_m),
             "W_distribution_m": list(self._sweep.widths_m),
+            "W_window_end_s": list(self._W_end_s),
             "r_uniform_m": uniform_radius_m(arena.arena_radius_m),
             "r_centralised_m": centralised_radius_m(arena.tracer_diameter_m, arena.n_tracers),
             "psd": psd,
@@ -289,23 +315,28 @@ class Pipeline:
         }
         return _json_ready(summary)
 
-    def record(self, *, growth: GrowthFit | None | bool = True) -> RunSummary:
+    def record(self, *, growth: GrowthFit | None | bool = True,
+               forecast: SizeForecast | None = None) -> RunSummary:
         """The run's scalars so far as the typed record every output shares.
 
         Args:
             growth: The ⟨s⟩(t) fit when the caller has it already (None: nothing fits); by
                 default it is fitted here.
+            forecast: The forecast of s_L when the caller has it; by default computed here.
         """
         fit = self.growth() if growth is True else growth
-        return self._record(fit if isinstance(fit, GrowthFit) else None, self.timeseries())
+        fit = fit if isinstance(fit, GrowthFit) else None
+        return self._record(fit, self.timeseries(), forecast or self.forecast(growth=fit))
 
-    def _record(self, growth: GrowthFit | None, ts: dict[str, np.ndarray]) -> RunSummary:
+    def _record(self, growth: GrowthFit | None, ts: dict[str, np.ndarray],
+                forecast: SizeForecast) -> RunSummary:
         arena = self.arena
         t_star = self.t_star_s
         lp, w = self.lp_m, self.W_m
         scaled = dimensionless(arena, lp_m=lp, W_m=w, growth=growth, t_star_s=t_star)
         saturated = plateau(growth)
         radius = ts["mean_radius_m"]
+        interval = forecast.interval
         return RunSummary(**_json_ready({
             "system": arena.system,
             "n_frames": self.n_frames,
@@ -329,6 +360,9 @@ class Pipeline:
             "W_over_D": scaled["W_over_D"],
             "mean_radius_start_m": _none_if_nan(float(radius[0])) if len(radius) else None,
             "mean_radius_end_m": _none_if_nan(float(radius[-1])) if len(radius) else None,
+            "s_L_forecast": forecast.s_L,
+            "s_L_forecast_low": interval[0] if interval else None,
+            "s_L_forecast_high": interval[1] if interval else None,
         }))
 
     def details(self) -> dict[str, Any]:

@@ -24,6 +24,7 @@ from bags.writer import prepare_output, refuse_existing
 from tqdm import tqdm
 
 from .clusters import DEFAULT_LINK_FACTOR
+from .forecast import MasterCurve
 from .pipeline import TIMESERIES_COLUMNS, Pipeline
 
 _NAN = re.compile(r"(?<![\w.])-?nan(?![\w.])")
@@ -38,6 +39,7 @@ def reprocess(
     progress: bool = True,
     report: bool = True,
     warn: bool = True,
+    master_curve: MasterCurve | None | bool = True,
 ) -> dict[str, Any]:
     """Compute every metric of a bag and write them to ``out``.
 
@@ -50,6 +52,8 @@ def reprocess(
         report: Also draw the figures and report.html.
         warn: Print the warnings on stderr (they are in summary.json's ``warnings`` either
             way).
+        master_curve: The master curve for the forecast of s_L; True: the packaged one (the
+            committed sweep); None: the forecast from the ⟨s⟩(t) series alone.
 
     Returns:
         The summary written to ``summary.json``.
@@ -65,12 +69,14 @@ def reprocess(
     bar = tqdm(total=frames.total_bytes, unit="B", unit_scale=True, delay=2.0, leave=False,
                disable=not progress, desc="reprocess", file=sys.stderr)
     frames.on_bytes = bar.update
+    curve = MasterCurve.load() if master_curve is True else master_curve or None
     pipeline: Pipeline | None = None
     try:
         for frame in frames:
             if pipeline is None:
                 assert frames.arena is not None  # frames come only once /arena has
-                pipeline = Pipeline(frames.arena, link_factor=link_factor)
+                pipeline = Pipeline(frames.arena, link_factor=link_factor,
+                                    master_curve=curve)
             pipeline.push(frame)
     finally:
         bar.close()

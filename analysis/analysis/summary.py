@@ -43,6 +43,10 @@ class RunSummary:
         W_over_D: W / D.
         mean_radius_start_m: ⟨r⟩ at the first frame (m).
         mean_radius_end_m: ⟨r⟩ at the last frame (m).
+        s_L_forecast: The forecast of s_L from the master curve at this W and the ⟨s⟩(t)
+            series so far (:mod:`analysis.forecast`); None before either is known.
+        s_L_forecast_low: The low end of its 95 % interval.
+        s_L_forecast_high: The high end.
     """
 
     system: str = "sim"
@@ -67,6 +71,9 @@ class RunSummary:
     W_over_D: float | None = None
     mean_radius_start_m: float | None = None
     mean_radius_end_m: float | None = None
+    s_L_forecast: float | None = None
+    s_L_forecast_low: float | None = None
+    s_L_forecast_high: float | None = None
 
     #: The columns a sweep's table takes, in this order.
     TABLE = ("system", "s_L", "s_L_err", "s_norm_L", "k_eff", "saturated", "t_star",

@@ -16,7 +16,12 @@ Outputs in ``--out``:
 - ``psd_windows.png``: P(s) in the paper's three windows for one run (``--run``);
 - ``table_s2.csv`` and ``table_s2.md``: the P(s) exponents per window and system (the counts of
   each system's runs pooled);
-- ``figures.json``: every fitted number with its uncertainty, and the runs used.
+- ``figures.json``: every fitted number with its uncertainty, and the runs used;
+- ``master_curve.json``: the master curve as :class:`analysis.forecast.MasterCurve` reads it,
+  for the live forecast of s_L (``sweeps/make_master_curve.py`` packages the committed one);
+- ``forecast_error.png``, ``.csv`` and ``.md`` (and ``forecast_runs.csv``): the forecast's error
+  against each run's final s_L as a function of the elapsed t/t*, leave-one-out over the
+  saturated runs whose summaries keep the sweep-width windows' end times.
 
 Only saturated runs (s_L known) enter the fits; runs whose ⟨s⟩(t) has not saturated are drawn
 as open markers at their fitted lower bound.
@@ -34,8 +39,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from analysis.forecast import MasterCurve
 from analysis.summary import RunSummary
 from bags.errors import FilamentLabError
+
+from .forecast_error import held_out_run, score, summarise
+from .forecast_error import write as write_forecast_error
 
 MARKERS = {"sim": "o", "robot": "s", "worm": "^", "toy": "D"}
 SYSTEM_NAMES = {"sim": "simulation", "robot": "robots", "worm": "worms", "toy": "sweeping model"}
@@ -322,6 +331,14 @@ def draw(runs: list[Run], out: Path, *, chosen: str | None = None,
     _legend(ax)
     fig.savefig(out / "fig4_master_curve.png", dpi=120)
     plt.close(fig)
+    fitted = [r for r in data if r.record.saturated and r.record.W_over_D is not None
+              and r.record.s_L is not None]
+    curve = MasterCurve.fit(w_over_d, size_l,
+                            n_tracers=np.array([r.record.n_tracers for r in fitted], float))
+    if curve is not None:
+        (out / "master_curve.json").write_text(
+            json.dumps(_finite(curve.to_dict()), indent=1, ensure_ascii=False) + "\n",
+            encoding="utf-8")
     result["master_curve"] = None if master is None else {
         "W_exponent": master["exponent"], "W_exponent_err": master["exponent_err"],
         "W_exponent_ci95": master["exponent_ci95"], "prefactor": master["prefactor"],
@@ -330,6 +347,14 @@ def draw(runs: list[Run], out: Path, *, chosen: str | None = None,
     result["sweeping_model"] = None if model is None else {
         "W_exponent": model["exponent"], "W_exponent_err": model["exponent_err"],
         "W_exponent_ci95": model["exponent_ci95"], "n_runs": model["n"]}
+
+    # The live forecast's error against the elapsed t/t*, leave-one-out (forecast_error.py)
+    held = [h for r in data if r.summary and r.timeseries
+            for h in [held_out_run(r.name, r.summary, r.timeseries)] if h is not None]
+    scored = score(held)
+    result["forecast_error"] = summarise(scored) if scored else None
+    if scored:
+        write_forecast_error(scored, result["forecast_error"], out)
 
     # SI Fig. S5: the N_t collapse
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), layout="constrained")

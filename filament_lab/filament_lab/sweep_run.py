@@ -244,14 +244,19 @@ THIN_ROWS = 1000
 
 
 def thin_timeseries(report: Path, *, rows: int = THIN_ROWS) -> Path:
-    """Write ``report/timeseries_thin.csv``: every k-th row of ``timeseries.csv`` (the last
-    one always), at most ``rows`` rows; small enough to commit, fine enough for ⟨r⟩(t)."""
+    """Write ``report/timeseries_thin.csv``: at most ``rows`` rows of ``timeseries.csv``, small
+    enough to commit. Three fifths are every k-th row (the last one always), fine enough for
+    ⟨r⟩(t) and the growth fit; two fifths are spaced geometrically in the frame index, so the
+    run's start keeps every frame: what an early forecast of s_L sees live."""
     lines = (report / "timeseries.csv").read_text().splitlines()
     header, body = lines[0], lines[1:]
-    step = max(-(-len(body) // rows), 1)
-    kept = body[::step]
-    if body and kept[-1] != body[-1]:
-        kept.append(body[-1])
+    early = (2 * rows) // 5
+    step = max(-(-len(body) // max(rows - early, 1)), 1)
+    index = set(range(0, len(body), step))
+    if body:
+        index.add(len(body) - 1)
+        index.update(int(i) - 1 for i in np.geomspace(1, len(body), max(early, 1)))
+    kept = [body[i] for i in sorted(index)]
     out = report / "timeseries_thin.csv"
     out.write_text("\n".join([header, *kept]) + "\n")
     return out

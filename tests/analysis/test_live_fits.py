@@ -21,7 +21,8 @@ from support import read_with_rosbags, reprocessed, scipy_cluster_labels
 pytest.importorskip("rclpy")
 
 WINDOW = 50
-WANTED = ["/analysis/s_L", "/analysis/k_eff_per_s", "/analysis/cluster_size_histogram",
+WANTED = ["/analysis/s_L", "/analysis/k_eff_per_s", "/analysis/s_L_forecast",
+          "/analysis/cluster_size_histogram",
           "/analysis/summary", "/analysis/mean_cluster_size"]
 
 
@@ -59,6 +60,12 @@ def test_live_growth_fit_equals_reprocess(live):
     for key in ("s_L", "s_L_err", "k_eff", "k_eff_err", "s_0", "k_T", "late_rise"):
         assert fit[key] == pytest.approx(offline[key], rel=1e-9, abs=1e-12), key
     assert live_summary["s_norm_L"] == pytest.approx(summary["s_norm_L"], rel=1e-9)
+    # The forecast of the end state: the packaged master curve and, once saturated, the fit.
+    assert messages["/analysis/s_L_forecast"][-1].data == pytest.approx(
+        summary["s_L_forecast"], rel=1e-9)
+    assert live_summary["forecast"]["source"] == summary["forecast"]["source"] \
+        == "master curve and ⟨s⟩(t)"
+    assert summary["s_L_forecast_low"] < summary["s_L_forecast"] < summary["s_L_forecast_high"]
     # One record, one set of names: every field of the live summary is summary.json's.
     from analysis.summary import RunSummary
 

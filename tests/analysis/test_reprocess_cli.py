@@ -70,3 +70,12 @@ def test_truncated_bag_warns_once_and_succeeds(cli, tmp_path):
 def test_bad_link_factor(cli, tmp_path):
     assert_one_line_error(cli("reprocess", REFERENCE / "glide", "--out", tmp_path / "o",
                         "--link-factor", "-1"), "link-factor")
+
+
+def test_bad_master_curve(cli, tmp_path):
+    binary = tmp_path / "curve.json"
+    binary.write_bytes(b"\x89PNG\r\n\x1a\n\x00")
+    for path, words in ((tmp_path / "none.json", "cannot be read"), (binary, "not JSON")):
+        assert_one_line_error(cli("reprocess", REFERENCE / "glide", "--out", tmp_path / "o",
+                                  "--master-curve", path), f"--master-curve {path}: {words}")
+        assert not (tmp_path / "o").exists()

@@ -42,6 +42,8 @@ def test_an_undeclared_parameter_is_refused(tmp_path, exe, needed, typo, nearest
     ("analysis_node", ["queue_depth:=0"], "parameter queue_depth must be at least 1, got 0"),
     ("analysis_node", ["foxglove_port:=70000"], "foxglove_port must be a TCP port (0–65535)"),
     ("analysis_node", ["marker_period_s:=-1.0"], "marker_period_s must be 0 (off) or positive"),
+    ("analysis_node", ["master_curve:=BAG/curve.json"],
+     "parameter master_curve: BAG/curve.json: cannot be read"),
     ("recorder", ["output:=BAG", "flush_every_s:=0.0"], "flush_every_s must be a positive number"),
     ("recorder", ["output:=BAG", "depth:=-1"], "parameter depth must be at least 1, got -1"),
     ("replay", [f"bag:={REFERENCE / 'glide'}", "wait_for_subscribers:=-1"],
@@ -53,7 +55,7 @@ def test_a_bad_value_is_refused_at_start(tmp_path, exe, args, words):
         argv += ["-p", arg.replace("BAG", str(tmp_path / "bag"))]
     with Graph(tmp_path) as graph:
         proc = subprocess.run(argv, env=graph.env, capture_output=True, text=True, timeout=120)
-    assert_one_line_error(proc, words)
+    assert_one_line_error(proc, words.replace("BAG", str(tmp_path / "bag")))
     assert not (tmp_path / "bag").exists()
 
 

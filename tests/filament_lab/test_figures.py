@@ -79,11 +79,24 @@ def test_the_committed_figures_are_reproduced(tmp_path, monkeypatch):
     assert "sweeps/sweeping" in inputs
     monkeypatch.chdir(ROOT)
     result = figures([Path(p) for p in inputs], tmp_path / "out")
-    assert result == json.loads((committed / "figures.json").read_text())
-    for name in (*PNGS, "table_s2.csv", "table_s2.md"):
+    expected = json.loads((committed / "figures.json").read_text())
+    # The forecast's scores come from least-squares fits (LAPACK): equal to rounding.
+    scores, expected_scores = result.pop("forecast_error"), expected.pop("forecast_error")
+    assert len(scores) == len(expected_scores) >= 8
+    for row, expected_row in zip(scores, expected_scores):
+        assert row.keys() == expected_row.keys()
+        for key, value in expected_row.items():
+            assert row[key] == (pytest.approx(value, rel=1e-9, abs=1e-12)
+                                if isinstance(value, float) else value), key
+    assert result == expected
+    for name in (*PNGS, "table_s2.csv", "table_s2.md", "forecast_error.csv"):
         assert (committed / name).is_file(), name
-    assert (tmp_path / "out" / "table_s2.md").read_text() == \
-        (committed / "table_s2.md").read_text()
+    for name in ("table_s2.md", "forecast_error.md"):
+        assert (tmp_path / "out" / name).read_text() == (committed / name).read_text(), name
+    curve, expected_curve = (json.loads((folder / "master_curve.json").read_text())
+                             for folder in (tmp_path / "out", committed))
+    assert curve.pop("exponent_ci95") == pytest.approx(expected_curve.pop("exponent_ci95"))
+    assert curve == pytest.approx(expected_curve)
 
 
 def test_a_bag_is_reprocessed_on_the_way(tmp_path, reference):

@@ -217,14 +217,18 @@ def test_the_sweeping_model_sweeps_with_the_same_table(cli, tmp_path):
         max(float(rows[f"w=1_seed={k}"]["s_L"]) for k in (0, 1))  # wider sweeps collect more
 
 
-def test_thin_timeseries_keeps_every_kth_row_and_the_last(tmp_path):
+def test_thin_timeseries_keeps_every_kth_row_the_start_and_the_last(tmp_path):
     from filament_lab.sweep_run import thin_timeseries
 
     (tmp_path / "timeseries.csv").write_text("t,x\n" + "".join(f"{k},{k * k}\n"
                                                              for k in range(2501)))
     rows = (thin_timeseries(tmp_path, rows=1000)).read_text().splitlines()
-    assert rows[0] == "t,x" and rows[1] == "0,0" and rows[2] == "3,9"  # ⌈2501/1000⌉ = 3
-    assert rows[-1] == "2500,6250000" and len(rows) == 1 + 834 + 1
+    t = [int(r.split(",")[0]) for r in rows[1:]]
+    assert rows[0] == "t,x" and rows[1] == "0,0" and rows[-1] == "2500,6250000"
+    assert t == sorted(set(t)) and len(t) <= 1000
+    assert set(range(0, 2501, 5)) <= set(t)  # ⌈2501/600⌉ = 5: every fifth row …
+    assert set(range(40)) <= set(t)  # … and the start, frame by frame (geometric spacing)
+    assert sum(k > 1250 for k in t) < 300  # the late half is not kept whole
 
 
 def test_force_never_deletes_more_than_a_sweep(cli, tmp_path):

@@ -1,0 +1,179 @@
+"""The forecast of s_L (analysis.forecast): the master curve against scipy and exact cases, its
+prediction interval against the process that generated the data, and the combination rules."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from analysis.forecast import MasterCurve, SizeForecast
+from analysis.growth import fit_growth
+from scipy import stats
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _curve(exponent=1.5, prefactor=200.0, n_tracers=600):
+    x = np.array([0.05, 0.08, 0.1, 0.15, 0.2])
+    return MasterCurve.fit(x, prefactor * x**exponent, n_tracers=n_tracers)
+
+
+def test_exact_power_law_comes_back_exactly():
+    curve = _curve()
+    assert curve.exponent == pytest.approx(1.5, abs=1e-12)
+    assert curve.prefactor == pytest.approx(200.0, rel=1e-12)
+    assert curve.residual_sd == pytest.approx(0, abs=1e-12)
+    forecast = SizeForecast(curve).compute(W_over_D=0.12, n_tracers=600)
+    expected = 200.0 * 0.12**1.5 - 1  # s_L = ⟨s⟩_L − 1
+    assert forecast.s_L == pytest.approx(expected, rel=1e-9)
+    low, high = forecast.interval
+    assert low == pytest.approx(expected, rel=1e-6) and high == pytest.approx(expected, rel=1e-6)
+    assert forecast.source == "master curve" and forecast.series_weight == 0.0
+    assert forecast.warnings == []
+    assert eval(repr(curve), {"MasterCurve": MasterCurve}) == curve
+
+
+def test_fit_agrees_with_scipy_linregress():
+    rng = np.random.default_rng(3)
+    x = np.geomspace(0.03, 0.3, 9)
+    y = 40 * x**0.6 * np.exp(rng.normal(0, 0.1, len(x)))
+    curve = MasterCurve.fit(x, y, n_tracers=600)
+    ref = stats.linregress(np.log(x), np.log(y))
+    assert curve.exponent == pytest.approx(ref.slope, rel=1e-12)
+    assert curve.exponent_err == pytest.approx(ref.stderr, rel=1e-9)
+    assert math.log(curve.prefactor) == pytest.approx(ref.intercept, rel=1e-12)
+    half = stats.t.ppf(0.975, len(x) - 2) * ref.stderr
+    assert curve.exponent_ci95 == pytest.approx((ref.slope - half, ref.slope + half))
+    # Fewer than three runs, or one W/D, fit nothing.
+    assert MasterCurve.fit(x[:2], y[:2], n_tracers=600) is None
+    assert MasterCurve.fit(np.full(4, 0.1), y[:4], n_tracers=600) is None
+
+
+def test_prediction_interval_covers_95_percent_of_new_runs():
+    """Truth from the generating process: lines with Gaussian scatter in ln⟨s⟩_L, six runs each
+    (the committed sweep's size); a new run at a W/D away from the centre is inside the 95 %
+    interval 95 % of the time (2 000 trials: ± 1.5 % at 3σ)."""
+    rng = np.random.default_rng(11)
+    x = np.geomspace(0.05, 0.16, 6)
+    inside = 0
+    trials = 2000
+    for _ in range(trials):
+        y = 44 * x**0.6 * np.exp(rng.normal(0, 0.05, len(x)))
+        curve = MasterCurve.fit(x, y, n_tracers=600)
+        new = 44 * 0.2**0.6 * math.exp(rng.normal(0, 0.05)) - 1
+        low, high = SizeForecast(curve).compute(W_over_D=0.2, n_tracers=600).interval
+        inside += low <= new <= high
+    assert inside / trials == pytest.approx(0.95, abs=0.015)
+
+
+def _series(s_l=10.0, k=1 / 500, t_end=3000.0, noise=0.02, seed=0):
+    rng = np.random.default_rng(seed)
+    t = np.arange(0.0, t_end, 1.0)
+    return t, 1 + s_l * -np.expm1(-k * t) + rng.normal(0, noise, len(t))
+
+
+def test_a_saturated_series_refines_the_curve_by_inverse_variance():
+    curve = MasterCurve.fit(np.array([0.05, 0.1, 0.15, 0.2]), np.array([7.0, 9.5, 13.0, 14.0]),
+                            n_tracers=600)
+    t, s = _series()
+    fit = fit_growth(t, s)
+    assert fit.saturated
+    both = SizeForecast(curve).compute(W_over_D=0.1, n_tracers=600, t_s=t, mean_size=s)
+    alone = SizeForecast(None).compute(W_over_D=0.1, n_tracers=600, t_s=t, mean_size=s)
+    assert alone.s_L == pytest.approx(fit.s_L, rel=1e-12) and alone.series_weight == 1.0
+    # By hand: ln(1 + s_L) of each, weights 1/σ², the series' σ inflated by the AR(1) factor.
+    mu_c, sd_c = curve.log_size(0.1)
+    rho = both.residual_rho
+    sd_s = fit.s_L_err * math.sqrt((1 + rho) / (1 - rho)) / (1 + fit.s_L)
+    w_c, w_s = sd_c**-2, sd_s**-2
+    mean = (w_c * mu_c + w_s * math.log1p(fit.s_L)) / (w_c + w_s)
+    assert both.s_L == pytest.approx(math.expm1(mean), rel=1e-12)
+    assert both.series_weight == pytest.approx(w_s / (w_c + w_s), rel=1e-12)
+    assert both.source == "master curve and ⟨s⟩(t)" and both.series_weight > 0.9
+    low, high = both.interval
+    assert high - low == pytest.approx(
+        math.expm1(mean + 1.96 / math.sqrt(w_c + w_s))
+        - math.expm1(mean - 1.96 / math.sqrt(w_c + w_s)), rel=1e-3)
+
+
+def test_an_unsaturated_series_is_no_evidence_but_a_floor():
+    curve = _curve(exponent=0.6, prefactor=44.0)
+    prior = SizeForecast(curve).compute(W_over_D=0.1, n_tracers=600).s_L
+    t, s = _series(s_l=10.0, t_end=300.0)  # 0.6 relaxation times: the fit is not the plateau
+    assert not fit_growth(t, s).saturated
+    early = SizeForecast(curve).compute(W_over_D=0.1, n_tracers=600, t_s=t, mean_size=s)
+    assert early.s_L == pytest.approx(prior, rel=1e-12) and not early.floored
+    assert early.floor_s_L == pytest.approx(np.mean(s[t >= 0.9 * t[-1]]) - 1, rel=1e-12)
+    # Already above the curve's value: raised to the level reached, with its interval.
+    t, s = _series(s_l=40.0, t_end=600.0, k=1 / 800)
+    high = SizeForecast(curve).compute(W_over_D=0.1, n_tracers=600, t_s=t, mean_size=s)
+    level = np.mean(s[t >= 0.9 * t[-1]]) - 1
+    assert level > prior and high.floored
+    assert high.s_L == pytest.approx(level, rel=1e-12) and high.interval[0] == pytest.approx(
+        level, rel=1e-12)
+
+
+def test_other_n_tracers_scale_by_the_collapse_and_say_so():
+    curve = _curve(exponent=0.6, prefactor=44.0)
+    full = SizeForecast(curve).compute(W_over_D=0.1, n_tracers=600).s_L
+    half = SizeForecast(curve).compute(W_over_D=0.1, n_tracers=300)
+    assert half.s_L == pytest.approx(full / 2, rel=1e-12)
+    outside = SizeForecast(curve).compute(W_over_D=0.5, n_tracers=300)
+    assert any("N_t = 300" in w for w in half.warnings)
+    assert any("outside the master curve" in w for w in outside.warnings)
+    nothing = SizeForecast(curve).compute(W_over_D=None, n_tracers=600)
+    assert nothing.s_L is None and nothing.interval is None and nothing.source is None
+    assert nothing.to_dict()["s_L"] is None
+
+
+def test_packaged_curve_is_the_committed_sweeps():
+    packaged = MasterCurve.load()
+    committed = json.loads((ROOT / "sweeps" / "figures" / "master_curve.json").read_text())
+    assert packaged == MasterCurve.from_dict(committed)
+    figures = json.loads((ROOT / "sweeps" / "figures" / "figures.json").read_text())
+    # scipy's linregress (figures' Fig. 4) and this fit agree on the committed runs.
+    assert packaged.exponent == pytest.approx(figures["master_curve"]["W_exponent"], rel=1e-9)
+    assert packaged.n_runs == figures["master_curve"]["n_runs"]
+
+
+@pytest.mark.parametrize("content, message", [
+    (None, "cannot be read"),
+    (b"\x89PNG\r\n\x1a\n\x00\x00", "not JSON"),
+    (b"[1, 2]", "a JSON object"),
+    (b'{"exponent": 1}', "not a number"),
+    (json.dumps({**_curve().to_dict(), "residual_sd": float("nan")}).encode(), "not a number"),
+    (json.dumps({**_curve().to_dict(), "n_runs": 2}).encode(), "n_runs ≥ 3"),
+])
+def test_bad_curve_files_are_one_line(tmp_path, content, message):
+    path = tmp_path / "curve.json"
+    if content is not None:
+        path.write_bytes(content)
+    with pytest.raises(ValueError, match=message) as err:
+        MasterCurve.load(path)
+    assert "\n" not in str(err.value) and "curve.json" in str(err.value)
+
+
+def test_correlated_noise_widens_the_series_interval_to_its_coverage():
+    """A plateau with AR(1) noise (ρ = 0.9, as in a cluster-size series): the fit's own error
+    assumes independent points and would cover the true s_L far less than 95 % of the time;
+    inflated by √((1 + ρ)/(1 − ρ)) it covers it near 95 % (200 series)."""
+    rng = np.random.default_rng(5)
+    t = np.arange(0.0, 3000.0, 1.0)
+    inside, rhos = 0, []
+    for _ in range(200):
+        noise = np.empty(len(t))
+        noise[0] = rng.normal(0, 0.1)
+        for i in range(1, len(t)):
+            noise[i] = 0.9 * noise[i - 1] + rng.normal(0, 0.1 * math.sqrt(1 - 0.81))
+        s = 1 + 10.0 * -np.expm1(-t / 500) + noise
+        forecast = SizeForecast(None).compute(W_over_D=None, n_tracers=600, t_s=t, mean_size=s)
+        if forecast.s_L is None:
+            continue
+        rhos.append(forecast.residual_rho)
+        low, high = forecast.interval
+        inside += low <= 10.0 <= high
+    assert len(rhos) >= 190 and np.median(rhos) == pytest.approx(0.9, abs=0.03)
+    assert 0.88 <= inside / len(rhos) <= 0.99
