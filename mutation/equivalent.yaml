@@ -131,3 +131,10 @@ conformation:
 - plus: guess = -s[-1] / np.log(c[+1])
   why: as above, from the first lag's correlation, which makes it about N − 2 times larger, inside
     the range.
+engine_forces:
+- plus: if r2 > cut * cut
+  why: at r = 2^(1/6) σ the WCA force is 24 (2·½ − 1)·… = 0, so including that one radius adds nothing.
+- plus: if r2 <= (WCA_CUT * s) ** 2
+  why: at the cut the WCA energy is 4(¼ − ½) + 1 = 0, so including it adds nothing.
+- plus: excluded = None
+  why: None is falsy exactly where False was (with the JIT on, numba refuses to compile the mixed type, which fails every test).

@@ -37,6 +37,8 @@ MODULES: dict[str, tuple[str, list[str], tuple[str, ...] | None, bool]] = {
     "growth": ("analysis/analysis/growth.py", ["tests/analysis/test_growth.py"], None, False),
     "conformation": ("analysis/analysis/conformation.py",
                      ["tests/analysis/test_conformation.py"], None, False),
+    "forecast": ("analysis/analysis/forecast.py", ["tests/analysis/test_forecast.py"], None,
+                 False),
     "footprint": ("analysis/analysis/footprint.py", ["tests/analysis/test_footprint.py"], None,
                   True),
     "sweeping": ("sim_node/sim_node/sweeping.py", ["tests/sim_node/test_sweeping.py"], None,

@@ -31,10 +31,10 @@ def register_reprocess(subparsers: argparse._SubParsersAction) -> None:
                         help="tracers closer than this many tracer diameters are linked "
                              "(default %(default)s)")
     parser.add_argument("--master-curve", type=Path, metavar="JSON",
-                        help="master curve ⟨s⟩_L(W/D) for the forecast of s_L (the "
-                             "master_curve.json of `filament-lab figures`; default: the one "
-                             "packaged from the committed sweep, the simulator at D = 50 σ, "
-                             "N_t = 600)")
+                        help="master curve ⟨s⟩_L(W/D) for the forecast of s_L = ⟨s⟩_L − 1 (the "
+                             "master_curve.json of `filament-lab figures`; `none`: the ⟨s⟩(t) "
+                             "fit alone; default: the one packaged from the committed sweep, "
+                             "the simulator at D = 50 σ, N_t = 600)")
     parser.add_argument("--no-report", action="store_true", help="skip the figures")
     parser.add_argument("--quiet", action="store_true", help="no progress bar or summary line")
     parser.set_defaults(func=_reprocess)
@@ -48,8 +48,10 @@ def _reprocess(args: argparse.Namespace) -> int:
 
     if not args.link_factor > 0:
         raise FilamentLabError(f"--link-factor must be positive, got {args.link_factor}")
-    curve: MasterCurve | bool = True
-    if args.master_curve is not None:
+    curve: MasterCurve | bool | None = True
+    if str(args.master_curve) == "none":
+        curve = None
+    elif args.master_curve is not None:
         try:
             curve = MasterCurve.load(args.master_curve)
         except ValueError as exc:
@@ -65,11 +67,15 @@ def _reprocess(args: argparse.Namespace) -> int:
             print(f"warning: s_L is null: {growth['reason']} (fitted s_L = "
                   f"{growth['s_L']:.3g} ± {growth['s_L_err']:.2g} is at best a lower bound)",
                   file=sys.stderr)
+        elif not growth["saturated"] and summary["n_tracers"]:
+            print(f"warning: s_L is null: {growth['reason']}", file=sys.stderr)
         forecast = summary["forecast"]
         if not summary["saturated"] and forecast["s_L"] is not None:
-            print(f"forecast of the end state: s_L = {forecast['s_L']:.3g} (95 %: "
-                  f"{forecast['low']:.3g}…{forecast['high']:.3g}, from the "
-                  f"{forecast['source']})")
+            high = "open" if forecast["high"] is None else f"{forecast['high']:.3g}"
+            print(f"forecast of the end state: s_L = ⟨s⟩_L − 1 = {forecast['s_L']:.3g} (95 %: "
+                  f"{forecast['low']:.3g}…{high}, from the {forecast['source']})")
+            for text in forecast["warnings"]:
+                print(f"filament-lab reprocess: warning: forecast: {text}", file=sys.stderr)
     return 0
 
 

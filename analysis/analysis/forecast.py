@@ -49,6 +49,13 @@ LEVEL = 0.95
 _Z = 1.959963984540054
 #: The largest lag-one autocorrelation used for the inflation (a factor of 14 on the error).
 MAX_RHO = 0.99
+#: Each field's accepted range: wide enough for any real sweep, narrow enough that no
+#: forecast overflows a float (ln⟨s⟩_L stays within ±10³ for W/D in 10⁻⁶…10⁶).
+_RANGES = {"exponent": (-20.0, 20.0), "exponent_err": (0.0, 10.0),
+           "log_centre": (-15.0, 15.0), "log_size_at_centre": (-50.0, 50.0),
+           "log_size_at_centre_err": (0.0, 10.0), "residual_sd": (0.0, 10.0),
+           "n_runs": (3, 10**6), "n_tracers": (1, 10**9),
+           "W_over_D_min": (1e-6, 1e6), "W_over_D_max": (1e-6, 1e6)}
 
 
 @dataclass(frozen=True)
@@ -151,20 +158,37 @@ class MasterCurve:
 
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> MasterCurve:
-        """The curve from :meth:`to_dict`'s output (extra keys ignored)."""
+        """The curve from :meth:`to_dict`'s output (extra keys ignored; a ``prefactor``, if
+        given, must agree with the centred form it is derived from).
+
+        Raises:
+            ValueError: A value is missing, not a number, or out of its range (one line that
+                names the field).
+        """
         parsed: dict[str, Any] = {}
-        for name in cls.__dataclass_fields__:
-            kind = int if name in ("n_runs", "n_tracers") else float
+        for name, (low, high) in _RANGES.items():
             value = values.get(name)
+            if value is None:
+                raise ValueError(f"not a master curve: {name} is missing")
             if isinstance(value, bool) or not isinstance(value, (int, float)) \
                     or not math.isfinite(value):
                 raise ValueError(f"not a master curve: {name} is {value!r}, not a number")
-            parsed[name] = kind(value)
-        if parsed["n_runs"] < 3 or parsed["n_tracers"] < 1 or parsed["residual_sd"] < 0 \
-                or not 0 < parsed["W_over_D_min"] <= parsed["W_over_D_max"]:
-            raise ValueError("not a master curve: needs n_runs ≥ 3, n_tracers ≥ 1, "
-                             "residual_sd ≥ 0 and 0 < W_over_D_min ≤ W_over_D_max")
-        return cls(**parsed)
+            if name in ("n_runs", "n_tracers") and value != int(value):
+                raise ValueError(f"not a master curve: {name} is {value!r}, not a whole number")
+            if not low <= value <= high:
+                raise ValueError(f"not a master curve: {name} = {value!r} lies outside "
+                                 f"{low:g}…{high:g}")
+            parsed[name] = int(value) if name in ("n_runs", "n_tracers") else float(value)
+        if not parsed["W_over_D_min"] <= parsed["W_over_D_max"]:
+            raise ValueError("not a master curve: W_over_D_min is above W_over_D_max")
+        curve = cls(**parsed)
+        given = values.get("prefactor")
+        if isinstance(given, (int, float)) and not isinstance(given, bool) and \
+                not math.isclose(given, curve.prefactor, rel_tol=1e-6):
+            raise ValueError(f"not a master curve: prefactor {given!r} disagrees with "
+                             f"exp(log_size_at_centre − exponent·log_centre) = "
+                             f"{curve.prefactor:.6g}; the forecast reads the latter (edit those)")
+        return curve
 
     @classmethod
     def load(cls, path: Path | None = None) -> MasterCurve:
@@ -176,9 +200,13 @@ class MasterCurve:
         """
         try:
             if path is None:
-                text = resources.files("analysis").joinpath("data", PACKAGED).read_text("utf-8")
+                text = resources.files("analysis").joinpath("data", PACKAGED).read_text(
+                    "utf-8-sig")
+            elif not Path(path).is_file():  # a folder, a pipe, a device: never read
+                raise ValueError(f"{path}: not a file" if Path(path).exists()
+                                 else f"{path}: cannot be read (No such file or directory)")
             else:
-                text = Path(path).read_text(encoding="utf-8")
+                text = Path(path).read_text(encoding="utf-8-sig")
         except OSError as exc:
             raise ValueError(f"{path or PACKAGED}: cannot be read ({exc.strerror or exc})") \
                 from None
@@ -241,10 +269,18 @@ class SizeForecast:
         """
         self._reset()
         if self.curve is not None and W_over_D is not None and W_over_D > 0 and n_tracers > 0:
-            mean, sd = self.curve.log_size(W_over_D)
-            # The collapse: s_L scales with N_t at fixed W/D.
-            s_l = math.expm1(mean) * n_tracers / self.curve.n_tracers
-            self._prior = (math.log1p(max(s_l, 0.0)), sd)
+            try:
+                mean, sd = self.curve.log_size(W_over_D)
+                # The collapse: s_L scales with N_t at fixed W/D.
+                s_l = math.expm1(mean) * n_tracers / self.curve.n_tracers
+            except OverflowError:
+                s_l, sd = math.inf, math.inf
+            if math.isfinite(s_l) and math.isfinite(sd) and math.log1p(max(s_l, 0.0)) + 10 * sd \
+                    < 700:
+                self._prior = (math.log1p(max(s_l, 0.0)), sd)
+            else:
+                self._warnings.append(f"the master curve gives no finite s_L at W/D = "
+                                      f"{W_over_D:.3g}")
             if not self.curve.W_over_D_min <= W_over_D <= self.curve.W_over_D_max:
                 self._warnings.append(
                     f"W/D = {W_over_D:.3g} lies outside the master curve's "
@@ -275,6 +311,10 @@ class SizeForecast:
             weights = [1 / e[1] ** 2 for e in estimates]
             self._mean = sum(w * e[0] for w, e in zip(weights, estimates)) / sum(weights)
             self._sd = 1 / math.sqrt(sum(weights))
+        if math.isfinite(self._mean) and self._lifted > self._mean + _Z * self._sd:
+            self._warnings.append(
+                f"⟨s⟩ − 1 = {self._floor:.3g} already lies above the forecast's 95 % interval: "
+                "the master curve does not describe this run")
         return self
 
     @property
@@ -290,16 +330,22 @@ class SizeForecast:
         return math.expm1(max(self._mean, self._lifted))
 
     @property
-    def interval(self) -> tuple[float, float] | None:
-        """The 95 % interval of s_L, (low, high); None when nothing is known."""
+    def interval(self) -> tuple[float, float | None] | None:
+        """The 95 % interval of s_L, (low, high); None when nothing is known. The low end is
+        at least the level reached; when that level is above the whole interval the run has
+        outgrown the curve, and the high end is None (unknown)."""
         if not math.isfinite(self._mean):
             return None
         low, high = self._mean - _Z * self._sd, self._mean + _Z * self._sd
-        return math.expm1(max(low, self._lifted)), math.expm1(max(high, self._lifted))
+        return (math.expm1(max(low, self._lifted)),
+                math.expm1(high) if high > self._lifted else None)
 
     @property
     def source(self) -> str | None:
-        """``master curve``, ``⟨s⟩(t)``, ``master curve and ⟨s⟩(t)``, or None."""
+        """``master curve``, ``⟨s⟩(t)``, ``master curve and ⟨s⟩(t)``, ``level reached`` (the
+        floor: the forecast below what is already collected), or None."""
+        if self.floored:
+            return "level reached"
         names = [n for n, e in (("master curve", self._prior), ("⟨s⟩(t)", self._series)) if e]
         return " and ".join(names) or None
 

@@ -52,7 +52,7 @@ from std_msgs.msg import ColorRGBA, Float64, Float64MultiArray, String
 from visualization_msgs.msg import Marker, MarkerArray
 
 from .clusters import DEFAULT_LINK_FACTOR
-from .forecast import MasterCurve
+from .forecast import MasterCurve, SizeForecast
 from .live_view import FoxgloveView, tracer_colours
 from .pipeline import TIMESERIES_COLUMNS, Pipeline, growth_record
 
@@ -103,6 +103,12 @@ class AnalysisNode(Node):
                 Path(curve_path) if curve_path else None)
         except ValueError as exc:
             raise ValueError(f"parameter master_curve: {exc}") from None
+        if self.master_curve is not None:
+            curve = self.master_curve
+            self.get_logger().info(
+                f"forecast of s_L from the master curve {curve_path or '(packaged)'}: "
+                f"⟨s⟩_L = {curve.prefactor:.3g} (W/D)^{curve.exponent:.2f}, {curve.n_runs} runs, "
+                f"N_t = {curve.n_tracers}, W/D {curve.W_over_D_min:.3g}…{curve.W_over_D_max:.3g}")
         if not self.link_factor > 0:
             raise ValueError(f"parameter link_factor must be positive, got {self.link_factor}")
         if not refresh > 0:
@@ -294,7 +300,11 @@ class AnalysisNode(Node):
             return
         self.refreshed_at = pipeline.n_frames
         fit = pipeline.growth()
-        forecast = pipeline.forecast(growth=fit)
+        try:
+            forecast = pipeline.forecast(growth=fit)
+        except (ArithmeticError, ValueError) as exc:  # never stop the node for the forecast
+            self._warn_once("forecast", f"no forecast of s_L: {exc}")
+            forecast = SizeForecast(None)
         record = pipeline.record(growth=fit, forecast=forecast)
         stamp = self.latest.stamp_ns if self.latest is not None else 0
         for name, key in TOPIC_OF_FIELD.items():

@@ -46,7 +46,8 @@ class RunSummary:
         s_L_forecast: The forecast of s_L from the master curve at this W and the ⟨s⟩(t)
             series so far (:mod:`analysis.forecast`); None before either is known.
         s_L_forecast_low: The low end of its 95 % interval.
-        s_L_forecast_high: The high end.
+        s_L_forecast_high: The high end; None when the level already reached lies above the
+            forecast's whole interval (the curve does not describe the run).
     """
 
     system: str = "sim"

@@ -106,7 +106,8 @@ def _at(run: HeldOut, curve: MasterCurve | None, t_s: float) -> dict[str, Any]:
         row[method] = value
         row[f"{method}_rel_err"] = None if value is None else value / run.s_L - 1
     row.update(low=interval[0] if interval else None, high=interval[1] if interval else None,
-               covered=None if interval is None else interval[0] <= run.s_L <= interval[1],
+               covered=None if interval is None else
+               interval[0] <= run.s_L <= (math.inf if interval[1] is None else interval[1]),
                series_weight=both.series_weight)
     return row
 
@@ -143,12 +144,15 @@ def write(rows: list[dict[str, Any]], table: list[dict[str, Any]], out: Path) ->
             writer = csv.DictWriter(stream, fieldnames=list(data[0]), lineterminator="\n")
             writer.writeheader()
             writer.writerows([{k: _cell(v) for k, v in r.items()} for r in data])
-    lines = ["| t/t* | runs | forecast: median (max) | master curve alone | ⟨s⟩(t) fit alone "
+    lines = ["Median (largest) |forecast / final s_L − 1| over the runs that reach t, and · how "
+             "many runs each method gave a number for (none before W is measured; the fit "
+             "alone only where ⟨s⟩(t) fits at all).", "",
+             "| t/t* | runs | forecast | master curve alone | ⟨s⟩(t) fit alone "
              "| ⟨s⟩ − 1 now | final s_L in the 95 % interval |",
              "|---:|---:|---|---|---|---|---:|"]
     for r in table:
-        cells = [f"{r[m + '_median']:.0%} ({r[m + '_max']:.0%})" if r[m + "_n"] else "–"
-                 for m in METHODS]
+        cells = [f"{r[m + '_median']:.0%} ({r[m + '_max']:.0%}) · {r[m + '_n']}"
+                 if r[m + "_n"] else "–" for m in METHODS]
         cover = "–" if r["coverage"] is None else f"{r['coverage']:.0%}"
         lines.append(f"| {r['t_over_t_star']:g} | {r['n_runs']} | " + " | ".join(cells)
                      + f" | {cover} |")

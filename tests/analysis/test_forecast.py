@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -143,9 +144,21 @@ def test_packaged_curve_is_the_committed_sweeps():
     (None, "cannot be read"),
     (b"\x89PNG\r\n\x1a\n\x00\x00", "not JSON"),
     (b"[1, 2]", "a JSON object"),
-    (b'{"exponent": 1}', "not a number"),
+    (b'{"exponent": 1}', "exponent_err is missing"),
+    (b'{"exponent": "1"}', "not a number"),
     (json.dumps({**_curve().to_dict(), "residual_sd": float("nan")}).encode(), "not a number"),
-    (json.dumps({**_curve().to_dict(), "n_runs": 2}).encode(), "n_runs ≥ 3"),
+    (json.dumps({**_curve().to_dict(), "n_runs": 2}).encode(), "n_runs = 2 lies outside"),
+    (json.dumps({**_curve().to_dict(), "n_runs": 8.5}).encode(), "not a whole number"),
+    (json.dumps({**_curve().to_dict(), "n_runs": 10**30}).encode(), "n_runs = "),
+    (json.dumps({**_curve().to_dict(), "exponent_err": -0.1}).encode(), "exponent_err = -0.1"),
+    (json.dumps({**_curve().to_dict(), "residual_sd": 1e200}).encode(), "residual_sd = 1e\\+200"),
+    (json.dumps({**_curve().to_dict(), "log_size_at_centre": 710}).encode(),
+     "log_size_at_centre = 710"),
+    (json.dumps({**_curve().to_dict(), "exponent": -2000}).encode(), "exponent = -2000"),
+    (json.dumps({k: v for k, v in _curve().to_dict().items() if k != "n_tracers"}).encode(),
+     "n_tracers is missing"),
+    (json.dumps({**_curve().to_dict(), "prefactor": 10 * _curve().prefactor}).encode(),
+     "prefactor .* disagrees"),
 ])
 def test_bad_curve_files_are_one_line(tmp_path, content, message):
     path = tmp_path / "curve.json"
@@ -177,3 +190,30 @@ def test_correlated_noise_widens_the_series_interval_to_its_coverage():
         inside += low <= 10.0 <= high
     assert len(rhos) >= 190 and np.median(rhos) == pytest.approx(0.9, abs=0.03)
     assert 0.88 <= inside / len(rhos) <= 0.99
+
+
+def test_a_curve_file_may_start_with_a_byte_order_mark_and_a_pipe_is_refused(tmp_path):
+    path = tmp_path / "curve.json"
+    path.write_bytes(b"\xef\xbb\xbf" + json.dumps(_curve().to_dict()).encode())
+    assert MasterCurve.load(path) == _curve()
+    pipe = tmp_path / "pipe.json"
+    os.mkfifo(pipe)
+    with pytest.raises(ValueError, match="not a file"):
+        MasterCurve.load(pipe)  # never opened: reading a pipe would wait for a writer
+
+
+def test_a_run_above_the_curves_whole_interval_has_no_high_end():
+    curve = _curve(exponent=0.6, prefactor=44.0)
+    t, s = _series(s_l=60.0, t_end=600.0, k=1 / 800)
+    forecast = SizeForecast(curve).compute(W_over_D=0.1, n_tracers=600, t_s=t, mean_size=s)
+    level = np.mean(s[t >= 0.9 * t[-1]]) - 1
+    assert forecast.interval == (pytest.approx(level, rel=1e-12), None)
+    assert forecast.source == "level reached" and forecast.to_dict()["high"] is None
+    assert any("does not describe this run" in w for w in forecast.warnings)
+
+
+def test_an_extreme_w_over_d_gives_no_forecast_and_says_so():
+    curve = _curve(exponent=20.0, prefactor=1.0)
+    forecast = SizeForecast(curve).compute(W_over_D=1e200, n_tracers=600)
+    assert forecast.s_L is None and forecast.interval is None
+    assert any("no finite s_L" in w for w in forecast.warnings)

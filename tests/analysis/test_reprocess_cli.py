@@ -79,3 +79,13 @@ def test_bad_master_curve(cli, tmp_path):
         assert_one_line_error(cli("reprocess", REFERENCE / "glide", "--out", tmp_path / "o",
                                   "--master-curve", path), f"--master-curve {path}: {words}")
         assert not (tmp_path / "o").exists()
+
+
+def test_master_curve_none_forecasts_from_the_series_alone(cli, tmp_path):
+    proc = cli("reprocess", REFERENCE / "growth.mcap", "--out", tmp_path / "o", "--quiet",
+               "--no-report", "--master-curve", "none")
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert summary["saturated"] and summary["forecast"]["source"] == "⟨s⟩(t)"
+    assert summary["forecast"]["curve_s_L"] is None
+    assert summary["s_L_forecast"] == summary["forecast"]["s_L"] > 0

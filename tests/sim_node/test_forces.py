@@ -60,14 +60,20 @@ def _reference_active(pos, filament, n):
 
 def _crowded(filament_kw=None):
     """A pre-curved, stiff 6-bead scoop with an active force, three tracers (σ = 0.5) pressed
-    against it and against each other, a bead and a tracer inside the wall's reach."""
+    against it and against each other, a bead and a tracer inside the (turned) wall's reach."""
     filament = topology.scoop(6, kappa=2.3, f_p=0.8, curvature_rad=0.4)
     sim = _sim(filament, n_tracers=3, arena_diameter=12, n_reinjectors=3, f_p=0.8)
+    # The wall and re-injectors turned by 0.2 rad: a static set with no mirror line along x
+    # (the engine's own are symmetric under y → −y, which would hide a sign error in y).
+    cos, sin = np.cos(0.2), np.sin(0.2)
+    sim.static[:] = sim.static @ np.array([[cos, sin], [-sin, cos]])
+    engine.sort_static(sim.static, sim.half_box, sim.scell_head, sim.scell_next)
     rng = np.random.default_rng(7)
     beads = np.column_stack([np.arange(6) * 0.95, 0.3 * np.sin(np.arange(6))]) - [2.4, 0]
     beads += rng.normal(0, 0.02, beads.shape)
-    beads[5] = [5.3, 0.2]
-    tracers = np.array([[0.0 - 2.4, 0.78], [0.45 - 2.4, 0.95], [0.0, -5.55]])
+    beads[5] = 5.0 * np.array([np.cos(0.6), np.sin(0.6)])  # the wall pushes with ≈ 23
+    # Two tracers on bead 0 (a row with two partners in reach) and on each other.
+    tracers = np.array([[0.0 - 2.4, 0.78], [0.4 - 2.4, 0.62], [0.0, -5.3]])
     place(sim, np.vstack([beads, tracers]))
     return sim, filament
 
@@ -91,6 +97,10 @@ def test_forces_are_minus_the_gradient_plus_the_active_force(term):
     pos = sim.pos.copy()
     saved = sim.params.k_bond, sim.kappa.copy(), sim.fp_share.copy()
 
+    # Mixed stiffness along the chain: a κ = 0 triplet before stiff ones, and one at κ = 1.
+    saved[1][:2] = (0.0, 1.0)
+    filament.kappa[:2] = (0.0, 1.0)
+
     def switch(on: str) -> None:  # WCA is always on in the engine
         sim.params.k_bond = saved[0] if on == "bond" else 0.0
         sim.kappa[:] = saved[1] if on == "bend" else 0.0
@@ -111,7 +121,13 @@ def test_forces_are_minus_the_gradient_plus_the_active_force(term):
     assert scale > 0.5, "the configuration must exercise this term"
     if term == "wca":
         assert (np.abs(expected[6:]).max(axis=1) > 1.0).all(), "every tracer must be pushed"
-    assert np.allclose(force, expected, rtol=1e-6, atol=1e-6 * scale), np.abs(
+        # No force may dwarf the others (a 10⁷ wall force once hid every pair force inside
+        # the tolerance): the largest is within 100× of the smallest non-zero one.
+        rows = np.abs(expected).max(axis=1)
+        assert scale < 100 * rows[rows > 1e-9].min()
+    # Each particle against its own scale, so that a small force is not hidden by a large one.
+    own = np.abs(expected).max(axis=1, keepdims=True)
+    assert (np.abs(force - expected) <= 1e-6 * own + 1e-7 * scale).all(), np.abs(
         force - expected).max()
 
 
@@ -150,3 +166,51 @@ def test_active_force_of_a_split_tail_by_hand():
     x, y = np.array([1.0, 0]), np.array([0.0, 1])
     expected = 0.6 * np.array([x, (2 * x + y) / 3, x, x, y, y])
     assert np.allclose(force, expected, atol=1e-12)
+
+
+def test_a_folded_chain_excludes_only_bonded_pairs():
+    """Three beads folded to 60°: beads 0 and 2 are 1 σ apart, inside the WCA cut, and not
+    bonded, so they repel (the exclusion list must hold bead 1's neighbours only)."""
+    filament = topology.linear(3, kappa=0.0, f_p=0.0)
+    sim = _sim(filament, n_tracers=1, arena_diameter=20, kappa=0.0, f_p=0.0)
+    beads = np.array([[0.0, 0.0], [1.0, 0.0], [0.5, np.sqrt(3) / 2]])
+    place(sim, np.vstack([beads, [[6.0, 6.0]]]))
+    numba_u = engine.total_energy(sim.pos, sim.sig, sim.static, sim.static_sig, sim.excl_start,
+                                  sim.excl, sim.bonds, sim.params.k_bond, sim.triplets,
+                                  sim.kappa, sim.psi0)
+    assert numba_u[0] == pytest.approx(1.0, rel=1e-12)  # 4(1 − 1) + 1 at r = σ: one pair
+    assert numba_u == pytest.approx(_reference_energy(sim.pos, sim, filament), rel=1e-12)
+
+
+def test_a_partial_sweep_equals_a_full_one():
+    """After a step in which one far tracer moved, only the tracers near it (and near the
+    beads) are live; their forces and the beads' must equal a full sweep at the new positions,
+    bit for bit (the others are not due: they do not move). Three far tracers in a row,
+    0.45 σ apart, are the first tracers: the end one (8) moves, so its neighbour (7) is live
+    and the other end (6) is not, though its row holds the pair that pushes 7."""
+    sim, _ = _crowded()
+    far = np.array([[3.0, -3.0], [3.45, -3.0], [3.9, -3.0], [-3.0, -3.0]])
+
+    def simulation():
+        return _sim(topology.scoop(6, kappa=2.3, f_p=0.8, curvature_rad=0.4), n_tracers=7,
+                    arena_diameter=12, n_reinjectors=3, f_p=0.8)
+
+    big = simulation()
+    place(big, np.vstack([sim.pos[:6], far, sim.pos[6:]]))
+    engine_forces(big)  # a full sweep: every force is now due
+    n_beads, _, tracer_lists, live = big.lists
+    moved = 8
+    big.pos[moved] += [0.04, 0.02]
+    live.moved[moved] = 1
+    live.moved_list[0] = moved
+    live.counts[engine.MOVED] = 1
+    engine.next_live(n_beads, tracer_lists, live)
+    live_now = set(live.members[: live.counts[engine.LIVE]].tolist())
+    assert {7, 8} <= live_now and not {6, 9} & live_now
+    partial = engine_forces(big)
+    full = simulation()
+    place(full, big.pos.copy())
+    due = [*range(n_beads), *sorted(live_now)]  # a tracer that is not live keeps a stale entry
+    expected = engine_forces(full)
+    assert np.abs(expected[6:9]).max(axis=1).min() > 1.0  # the row pushes
+    np.testing.assert_array_equal(partial[due], expected[due])
