@@ -11,6 +11,7 @@ because a random initial state already holds some pairs.
 
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import dataclass
 
@@ -96,7 +97,8 @@ def _verdict(k_t: float, s_l: float, s_l_err: float, late: float, late_err: floa
              rise: float, *, k_eff: float, k_eff_err: float) -> str | None:
     """Why a fit is not the run's plateau (docs/analysis.md), one line; None when it is."""
     if k_t < MIN_K_T:
-        return f"the run covers {k_t:.2g} of the {MIN_K_T:g} relaxation times 1/k_eff needed"
+        shown = math.floor(k_t * 100) / 100 if k_t >= 1 else float(f"{k_t:.2g}")  # never "3 of 3"
+        return f"the run covers {shown:g} of the {MIN_K_T:g} relaxation times 1/k_eff needed"
     if not (s_l > 0 and s_l_err <= MAX_REL_ERR * s_l):
         return f"s_L = {s_l:.3g} ± {s_l_err:.2g} is not determined to {MAX_REL_ERR:.0%}"
     if not k_eff_err <= MAX_REL_ERR * k_eff:
