@@ -103,12 +103,6 @@ class AnalysisNode(Node):
                 Path(curve_path) if curve_path else None)
         except ValueError as exc:
             raise ValueError(f"parameter master_curve: {exc}") from None
-        if self.master_curve is not None:
-            curve = self.master_curve
-            self.get_logger().info(
-                f"forecast of s_L from the master curve {curve_path or '(packaged)'}: "
-                f"⟨s⟩_L = {curve.prefactor:.3g} (W/D)^{curve.exponent:.2f}, {curve.n_runs} runs, "
-                f"N_t = {curve.n_tracers}, W/D {curve.W_over_D_min:.3g}…{curve.W_over_D_max:.3g}")
         if not self.link_factor > 0:
             raise ValueError(f"parameter link_factor must be positive, got {self.link_factor}")
         if not refresh > 0:
@@ -165,6 +159,12 @@ class AnalysisNode(Node):
                                      scalars=[PREFIX + n for n in (*PER_FRAME, *REFRESHED)],
                                      histogram=HISTOGRAM, summary=SUMMARY)
             self.get_logger().info(f"Foxglove live view on {self.view.url}")
+        if self.master_curve is not None:  # logged once every parameter has been accepted
+            curve = self.master_curve
+            self.get_logger().info(
+                f"forecast of s_L from the master curve {curve_path or '(packaged)'}: "
+                f"⟨s⟩_L = {curve.prefactor:.3g} (W/D)^{curve.exponent:.2f}, {curve.n_runs} runs, "
+                f"N_t = {curve.n_tracers}, W/D {curve.W_over_D_min:.3g}…{curve.W_over_D_max:.3g}")
 
     def _set_refresh_period(self, value: object) -> None:
         seconds = rosnode.as_number("refresh_period_s", value)
