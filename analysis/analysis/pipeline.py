@@ -151,7 +151,10 @@ class Pipeline:
             growth: The series' fit when the caller has it (None: nothing fits); by default it
                 is fitted here.
         """
-        ts = self.timeseries()
+        return self._forecast(growth, self.timeseries())
+
+    def _forecast(self, growth: GrowthFit | None | bool,
+                  ts: dict[str, np.ndarray]) -> SizeForecast:
         w = self.W_m
         return SizeForecast(self.master_curve).compute(
             W_over_D=w / self.arena.arena_diameter_m if w is not None else None,
@@ -293,7 +296,7 @@ class Pipeline:
                 smol = {"n_tot": kernel.n_tot, "tau_s": kernel.tau_s,
                         "tau_err_s": kernel.tau_err_s, "t0_s": kernel.t0_s, "k_per_s": kernel.k,
                         "t_max_s": kernel.t_max_s}
-        forecast = self.forecast(growth=growth)
+        forecast = self._forecast(growth, ts)
         summary = {
             **self._record(growth, ts, forecast).to_dict(),
             "link_factor": self.link_factor,
@@ -326,7 +329,8 @@ class Pipeline:
         """
         fit = self.growth() if growth is True else growth
         fit = fit if isinstance(fit, GrowthFit) else None
-        return self._record(fit, self.timeseries(), forecast or self.forecast(growth=fit))
+        ts = self.timeseries()
+        return self._record(fit, ts, forecast or self._forecast(fit, ts))
 
     def _record(self, growth: GrowthFit | None, ts: dict[str, np.ndarray],
                 forecast: SizeForecast) -> RunSummary:

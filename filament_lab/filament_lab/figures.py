@@ -331,8 +331,7 @@ def draw(runs: list[Run], out: Path, *, chosen: str | None = None,
     _legend(ax)
     fig.savefig(out / "fig4_master_curve.png", dpi=120)
     plt.close(fig)
-    fitted = [r for r in data if r.record.saturated and r.record.W_over_D is not None
-              and r.record.s_L is not None]
+    fitted = _saturated_with(data, "W_over_D", "s_L")  # the runs behind w_over_d, size_l
     curve = MasterCurve.fit(w_over_d, size_l,
                             n_tracers=np.array([r.record.n_tracers for r in fitted], float))
     if curve is not None:
@@ -461,12 +460,17 @@ def _ratio(value: float | None, run: Run) -> float | None:
     return value / (run.record.arena_diameter_m / 2)
 
 
+def _saturated_with(runs: list[Run], *names: str) -> list[Run]:
+    """The saturated runs whose record has every one of these fields."""
+    return [r for r in runs if r.record.saturated
+            and all(getattr(r.record, name) is not None for name in names)]
+
+
 def _arrays(runs: list[Run], x: str, y: str, *, offset: float = 0.0) -> tuple[np.ndarray, ...]:
     """x and y of the saturated runs that have both (y + ``offset``)."""
-    pairs = [(getattr(r.record, x), getattr(r.record, y)) for r in runs if r.record.saturated]
-    pairs = [(a, b + offset) for a, b in pairs if a is not None and b is not None]
-    return (np.array([a for a, _ in pairs], dtype=np.float64),
-            np.array([b for _, b in pairs], dtype=np.float64))
+    picked = _saturated_with(runs, x, y)
+    return (np.array([getattr(r.record, x) for r in picked], dtype=np.float64),
+            np.array([getattr(r.record, y) + offset for r in picked], dtype=np.float64))
 
 
 def _finite(value: Any) -> Any:
