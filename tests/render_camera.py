@@ -261,17 +261,16 @@ class _Canvas:
         centres = (np.arange(self.n) + 0.5) * self.res_m - self.extent
         self.x = centres
         self.y = -centres  # row 0 at the top (largest y)
-        xx, yy = np.meshgrid(self.x, self.y)
-        r = np.hypot(xx, yy)
-        wall = (r >= scene.radius_m).astype(np.float32)
+        xx = (self.x / scene.radius_m).astype(np.float32)[None, :]  # in arena radii
+        yy = (self.y / scene.radius_m).astype(np.float32)[:, None]
+        r2 = xx * xx + yy * yy
         base = np.empty((self.n, self.n, 3), np.float32)
         base[:] = np.array(scene.floor_bgr, np.float32)
-        base[wall > 0] = np.array(WALL_BGR, np.float32)
+        base[r2 >= 1] = np.array(WALL_BGR, np.float32)
         self.base = base
         # Light: a gradient across the arena and a fall-off towards the rim.
-        grad = xx / scene.radius_m * 0.6 - yy / scene.radius_m * 0.4
-        fall = (r / scene.radius_m) ** 2
-        self.light = (1.0 + scene.light * (0.5 * grad - 0.6 * fall + 0.3)).astype(np.float32)
+        grad = xx * 0.6 - yy * 0.4
+        self.light = 1 + np.float32(scene.light) * (0.5 * grad - 0.6 * r2 + 0.3)
 
     def _box(self, x: float, y: float, half: float) -> tuple[slice, slice, np.ndarray, np.ndarray]:
         c0 = max(int((x - half + self.extent) / self.res_m), 0)
@@ -339,10 +338,48 @@ def _distort(xn: np.ndarray, yn: np.ndarray, dist: tuple[float, ...]) -> tuple[n
                                                                                   np.ndarray]:
     k1, k2, p1, p2, k3 = (tuple(dist) + (0.0,) * 5)[:5]
     r2 = xn * xn + yn * yn
-    radial = 1 + k1 * r2 + k2 * r2 * r2 + k3 * r2 ** 3
+    radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3))
     xd = xn * radial + 2 * p1 * xn * yn + p2 * (r2 + 2 * xn * xn)
     yd = yn * radial + p1 * (r2 + 2 * yn * yn) + 2 * p2 * xn * yn
     return xd, yd
+
+
+def _undistort(scene: Scene, u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Pixels → normalised undistorted coordinates: Newton's method on the lens model (OpenCV's
+    model, not its code) with its analytic Jacobian, until no coordinate moves by 1e-13.
+    In blocks of rows: whole-image temporaries (tens of MB each) made this the tests' slowest
+    step."""
+    k = scene.camera_matrix()
+    xd, yd = (u - k[0, 2]) / k[0, 0], (v - k[1, 2]) / k[1, 1]
+    if not any(scene.dist):
+        return xd, yd
+    xn, yn = np.empty_like(xd), np.empty_like(yd)
+    rows = max(1, 65536 // max(1, xd.shape[-1]))
+    for start in range(0, xd.shape[0], rows):
+        block = slice(start, start + rows)
+        xn[block], yn[block] = _newton(xd[block], yd[block], scene.dist)
+    return xn, yn
+
+
+def _newton(xd: np.ndarray, yd: np.ndarray, dist: tuple[float, ...]) -> tuple[np.ndarray,
+                                                                               np.ndarray]:
+    k1, k2, p1, p2, k3 = (tuple(dist) + (0.0,) * 5)[:5]
+    xn, yn = xd.copy(), yd.copy()
+    for _ in range(30):
+        ex, ey = _distort(xn, yn, dist)
+        fx, fy = ex - xd, ey - yd
+        r2 = xn * xn + yn * yn
+        radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3))
+        slope = k1 + r2 * (2 * k2 + 3 * k3 * r2)  # d radial / d r²
+        cross = 2 * xn * yn * slope + 2 * p1 * xn + 2 * p2 * yn
+        jxx = radial + 2 * xn * xn * slope + 2 * p1 * yn + 6 * p2 * xn
+        jyy = radial + 2 * yn * yn * slope + 6 * p1 * yn + 2 * p2 * xn
+        det = jxx * jyy - cross * cross
+        step_x, step_y = (jyy * fx - cross * fy) / det, (jxx * fy - cross * fx) / det
+        xn, yn = xn - step_x, yn - step_y
+        if max(np.abs(step_x).max(), np.abs(step_y).max()) < 1e-13:
+            break
+    return xn, yn
 
 
 def _camera_centre(scene: Scene) -> np.ndarray:
@@ -364,17 +401,12 @@ def _floor_of_pixels(scene: Scene, u: np.ndarray, v: np.ndarray) -> tuple[np.nda
                                                                          np.ndarray]:
     """Image pixels → the floor points they see (m): undistorted by fixed-point iteration,
     then the ray intersected with the floor."""
-    k = scene.camera_matrix()
-    xd, yd = (u - k[0, 2]) / k[0, 0], (v - k[1, 2]) / k[1, 1]
-    xn, yn = xd.copy(), yd.copy()
-    if any(scene.dist):
-        for _ in range(30):
-            ex, ey = _distort(xn, yn, scene.dist)
-            xn, yn = xn + (xd - ex), yn + (yd - ey)
-    rays = np.stack([xn, yn, np.ones_like(xn)], axis=-1) @ _rotation(scene)  # R^T r, rowwise
+    xn, yn = _undistort(scene, u, v)
+    rot = _rotation(scene)  # the ray R^T (xn, yn, 1), one component at a time
+    ray_x, ray_y, ray_z = (xn * rot[0, i] + yn * rot[1, i] + rot[2, i] for i in range(3))
     c = _camera_centre(scene)
-    t = -c[2] / rays[..., 2]
-    return c[0] + t * rays[..., 0], c[1] + t * rays[..., 1]
+    t = -c[2] / ray_z
+    return c[0] + t * ray_x, c[1] + t * ray_y
 
 
 class _Lens:
@@ -489,6 +521,7 @@ def board_views(scene: Scene, directory: Path, *, n: int = 10, square_m: float =
     sub = np.arange(size, dtype=np.float64)
     u, v = np.meshgrid(sub, sub)
     paths = []
+    xn, yn = _undistort(scene, u, v)  # the same camera for every view
     for i in range(n):
         rvec = rng.uniform(-0.35, 0.35, 3)
         rot, _ = cv2.Rodrigues(rvec)
@@ -496,11 +529,6 @@ def board_views(scene: Scene, directory: Path, *, n: int = 10, square_m: float =
         distance = k[0, 0] * (cols + 2) * square_m / (0.7 * size)
         tvec = np.array([rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), 1.0]) * [
             distance, distance, distance] - rot @ centre
-        xd, yd = (u - k[0, 2]) / k[0, 0], (v - k[1, 2]) / k[1, 1]
-        xn, yn = xd.copy(), yd.copy()
-        for _ in range(30):
-            ex, ey = _distort(xn, yn, scene.dist)
-            xn, yn = xn + (xd - ex), yn + (yd - ey)
         plane = np.linalg.inv(np.column_stack([rot[:, 0], rot[:, 1], tvec]))
         board = np.einsum("ij,jhw->ihw", plane, np.stack([xn, yn, np.ones_like(xn)]))
         bx, by = board[0] / board[2], board[1] / board[2]

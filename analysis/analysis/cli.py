@@ -7,7 +7,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from .clusters import DEFAULT_LINK_FACTOR
+from .defaults import DEFAULT_LINK_FACTOR
 
 
 def register_reprocess(subparsers: argparse._SubParsersAction) -> None:

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-DEFAULT_LINK_FACTOR = 1.2
+from .defaults import DEFAULT_LINK_FACTOR
 
 
 @numba.njit(cache=True)

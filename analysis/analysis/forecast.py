@@ -38,7 +38,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy import stats
+from scipy import special
 
 from .growth import GrowthFit, fit_growth
 
@@ -412,4 +412,6 @@ def _lag_one(resid: np.ndarray) -> float:
 
 
 def _t975(dof: int) -> float:
-    return float(stats.t.ppf(0.975, max(dof, 1)))
+    # Student-t quantile: scipy.special rather than scipy.stats, whose import costs 0.6 s
+    # in every process that loads the pipeline.
+    return float(special.stdtrit(max(dof, 1), 0.975))

@@ -4,18 +4,30 @@
 from __future__ import annotations
 
 import argparse
+import ast
+from importlib.util import find_spec
 from pathlib import Path
 
 from bags.errors import FilamentLabError
 
 
+def _doc(module: str) -> str | None:
+    """A module's docstring, read from its source without importing it: ``--help`` of any
+    command builds every subparser, and importing figures or compare (numba, scipy) for their
+    descriptions cost a second per call."""
+    spec = find_spec(module)
+    if spec is None or spec.origin is None:
+        return None
+    return ast.get_docstring(ast.parse(Path(spec.origin).read_text(encoding="utf-8")),
+                             clean=False)
+
+
 def register_sweep(subparsers: argparse._SubParsersAction) -> None:
     """Add ``sweep CONFIG``: parameter grids of the simulator or the sweeping model on Dask."""
-    from . import sweep
-
     parser = subparsers.add_parser(
         "sweep", help="parameter sweep on Dask (one task per run; the same command continues it)",
-        description=sweep.__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+        description=_doc("filament_lab.sweep"),
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("config", type=Path, help="sweep YAML file (format above)")
     parser.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://host:8786 "
                         "(default: a LocalCluster with one worker per core)")
@@ -74,11 +86,10 @@ def _sweep(args: argparse.Namespace) -> int:
 
 def register_compare(subparsers: argparse._SubParsersAction) -> None:
     """Add ``compare BAG --out DIR``: a recording against the matched simulation."""
-    from . import compare
-
     parser = subparsers.add_parser(
         "compare", help="reprocess a bag, simulate at matched ℓ_p/ℓ_c, ℓ_c/D and N_t, overlay",
-        description=compare.__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+        description=_doc("filament_lab.compare"),
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("bag", type=Path, help="bag directory or .mcap file")
     parser.add_argument("--out", type=Path, required=True,
                         help="output directory: measured/, simulated/, simulated_bag/, "
@@ -110,12 +121,11 @@ def _compare(args: argparse.Namespace) -> int:
 
 def register_figures(subparsers: argparse._SubParsersAction) -> None:
     """Add ``figures DIR… --out FIG``: the paper's figures from sweeps, reports and bags."""
-    from . import figures
-
     parser = subparsers.add_parser(
         "figures", help="the paper's figures (Fig. 3, Fig. 4, τ/t*, Table S2, …) from sweeps, "
                         "reports and bags",
-        description=figures.__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+        description=_doc("filament_lab.figures"),
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("inputs", type=Path, nargs="+", metavar="DIR",
                         help="sweep folders, reprocess output folders or bags")
     parser.add_argument("--out", type=Path, required=True,
