@@ -48,12 +48,17 @@ demo: setup
 	echo "  bags:    $$out/sim_bag (with /analysis/*), $$out/toy_bag"; \
 	echo "  reports: $$out/sim_report/report.html, $$out/toy_report/report.html"
 
-# Two workers, each test file on one (its module fixtures built once); ROS tests are isolated
-# by per-worker domain ranges (tests/ros_graph.py).
+# Three workers on two cores, each test file on one (its module fixtures built once): a third of
+# the suite waits on ROS discovery and on child processes, and a third worker fills that time
+# (9:39 → 7:21 here). ROS tests are isolated by per-worker domain ranges (tests/ros_graph.py).
+# glibc returns every freed block over 128 kB to the kernel and maps it again on the next
+# allocation; on this VM each fresh page costs a fault, which made the test renderers' image
+# arithmetic 5–10× slower. The two MALLOC_ settings keep freed memory in the process.
+TEST_MALLOC := MALLOC_MMAP_MAX_=0 MALLOC_TRIM_THRESHOLD_=17179869184
 test: setup
 	$(BIN)/ruff check .
 	$(BIN)/mypy
-	$(BIN)/python -m pytest -n 2 --dist loadfile
+	$(TEST_MALLOC) $(BIN)/python -m pytest -n 3 --dist loadfile
 
 bench: setup
 	$(BIN)/pip install --quiet -r bench/requirements.txt

@@ -10,11 +10,11 @@ from typing import Any
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from .distribution import PowerLawCutoff, size_pdf  # noqa: E402
-from .growth import saturating, smoluchowski  # noqa: E402
+from .distribution import PowerLawCutoff, size_pdf
+from .growth import saturating, smoluchowski
 
 FIGURES = {
     "cluster_size_distribution.png":

@@ -149,7 +149,7 @@ def run(name: str, factory: Callable[[], Node], args: list[str] | None = None) -
     except (ValueError, FilamentLabError, OSError) as err:
         print(f"{name}: error: {err}", file=sys.stderr)
         status = 2
-    except Exception as err:  # noqa: BLE001 - rclpy's own (parameter types …): still one line
+    except Exception as err:
         if os.environ.get("FILAMENT_LAB_DEBUG"):
             raise
         print(f"{name}: error: {type(err).__name__}: {err}", file=sys.stderr)

@@ -64,3 +64,146 @@ def test_the_raster_is_bounded_for_a_huge_arena():
     sw = SweepWidth(0.01, 0.1, 1000.0)
     assert max(sw.footprint().shape) <= 4098
     assert sw.pixel_m == pytest.approx(2 * 1000.01 / 4096)
+
+
+# --- the raster itself, against a brute-force one ------------------------------------------
+
+def _brute_raster(beads, x0, y0, pixel, radius, shape):
+    """Every pixel centre within ``radius`` of the polyline (or of the one bead), by the
+    point–segment distance of each centre to each segment: no intervals, no rows. Also the
+    pixels too close to the boundary to call (|distance − radius| < 1e-9 m)."""
+    ny, nx = shape
+    cx = x0 + (np.arange(nx) + 0.5) * pixel
+    cy = y0 + (np.arange(ny) + 0.5) * pixel
+    px, py = np.meshgrid(cx, cy)
+    dist = np.full(shape, np.inf)
+    ends = zip(beads[:-1], beads[1:]) if len(beads) > 1 else [(beads[0], beads[0])]
+    for a, b in ends:
+        e = b - a
+        t = np.clip(((px - a[0]) * e[0] + (py - a[1]) * e[1]) / max(e @ e, 1e-300), 0, 1)
+        dist = np.minimum(dist, np.hypot(px - a[0] - t * e[0], py - a[1] - t * e[1]))
+    return dist <= radius, np.abs(dist - radius) < 1e-9
+
+
+def _chains():
+    rng = np.random.default_rng(7)
+    yield "one bead", np.array([[0.31, -0.17]])
+    yield "two beads", np.array([[-0.4, 0.1], [0.35, 0.42]])
+    yield "horizontal", np.array([[-0.5, 0.123], [0.5, 0.123]])
+    yield "vertical", np.array([[0.2, -0.6], [0.2, 0.5]])
+    yield "coincident beads", np.array([[0.1, 0.1], [0.1, 0.1], [0.3, 0.05]])
+    yield "off the grid", np.array([[-1.3, 0.2], [-0.7, 0.25], [-0.6, 1.4]])
+    for k in range(6):
+        steps = rng.normal(0, 0.08, (int(rng.integers(3, 30)), 2))
+        yield f"random walk {k}", rng.uniform(-0.4, 0.4, 2) + np.cumsum(steps, axis=0)
+
+
+@pytest.mark.parametrize(("name", "beads"), list(_chains()), ids=[n for n, _ in _chains()])
+def test_raster_is_every_pixel_centre_within_the_radius(name, beads):
+    """The capsule-interval raster against the brute-force distance of every pixel centre,
+    on an offset grid with non-square extent; its bounding box is that of the set pixels."""
+    from analysis.footprint import _rasterise
+
+    shape, x0, y0, pixel, radius = (90, 130), -0.83, -0.61, 0.0123, 0.047
+    grid = np.zeros(shape, np.uint8)
+    bbox = np.array([shape[1], -1, shape[0], -1], np.int64)
+    _rasterise(grid, np.ascontiguousarray(beads, np.float64), x0, y0, pixel, radius, bbox)
+    inside, tie = _brute_raster(beads, x0, y0, pixel, radius, shape)
+    wrong = (grid.astype(bool) != inside) & ~tie
+    assert not wrong.any(), (name, np.argwhere(wrong)[:5], int(inside.sum()), int(grid.sum()))
+    rows, cols = np.nonzero(grid)
+    if len(rows):
+        assert list(bbox) == [cols.min(), cols.max(), rows.min(), rows.max()], name
+    else:
+        assert list(bbox) == [shape[1], -1, shape[0], -1], name
+    # A second chain adds to the grid and the box, never clears them.
+    more = np.array([[0.6, -0.5], [0.7, -0.45]])
+    _rasterise(grid, more, x0, y0, pixel, radius, bbox)
+    inside2, tie2 = _brute_raster(more, x0, y0, pixel, radius, shape)
+    assert not ((grid.astype(bool) != (inside | inside2)) & ~(tie | tie2)).any(), name
+    rows, cols = np.nonzero(grid)
+    assert list(bbox) == [cols.min(), cols.max(), rows.min(), rows.max()], name
+
+
+@pytest.mark.parametrize("width_px", [1, 2, 3, 4, 5, 8])
+def test_inscribed_diameter_of_a_band_is_exact(width_px):
+    """A band n pixels wide: the transform peaks at n/2 (n even) or (n + 1)/2 (n odd), so the
+    diameter is n − ½ or n + ½ pixels, exactly; the band may touch the image edge."""
+    mask = np.zeros((40, 60), bool)
+    mask[10 : 10 + width_px, :] = True
+    want = width_px + (0.5 if width_px % 2 else -0.5)
+    assert inscribed_diameter(mask, 0.02) == pytest.approx(want * 0.02, abs=1e-6)
+    assert inscribed_diameter(mask.T.copy(), 1.0) == pytest.approx(want, abs=1e-5)
+
+
+def test_windows_close_after_one_contour_length_of_travel():
+    """A rod stepping 1/8 of ℓ_c per frame (its centre given, so the travel is exact in
+    binary): a window closes at every 8th step, then starts from the frame that closed it; a
+    centre of mass that does not move closes none; an empty frame is skipped."""
+    d, n, b = 0.05, 10, 0.05
+    lc = 1.0
+    sw = SweepWidth(d, lc, 3.0)
+    assert sw.pixel_m == d / 16
+
+    def push(k):
+        centre = np.array([-1.5 + 0.125 * k, 0.0])
+        sw.push(_rod(n, b, centre), com_m=centre)
+
+    for k in range(8):
+        push(k)
+    assert sw.n_windows == 0
+    push(8)
+    assert sw.n_windows == 1
+    start = sw.footprint()
+    # The new window holds only the frame that closed the last one: a rod of length 9 b + d.
+    assert start.any(axis=0).sum() * sw.pixel_m == pytest.approx(9 * b + d, abs=2 * sw.pixel_m)
+    for k in range(9, 41):
+        push(k)
+        sw.push(np.zeros((0, 2)))
+    assert sw.n_windows == 5 and len(sw.widths_m) == 5
+    assert all(abs(w - d) <= sw.pixel_m for w in sw.widths_m)
+    # Without com_m the centre is the beads' mean: the same windows, to rounding.
+    free = SweepWidth(d, lc, 3.0)
+    for k in range(41):
+        free.push(_rod(n, b, np.array([-1.5 + 0.125 * k + 1e-9 * k, 0.0])))
+    assert free.n_windows == 5
+    still = SweepWidth(d, lc, 3.0)
+    for k in range(40):
+        still.push(_rod(n, b, np.array([-1.5 + 0.125 * k, 0.0])), com_m=np.zeros(2))
+    assert still.n_windows == 0 and still.median_m is None
+
+
+def _back_and_forth(k: int) -> float:
+    """x (m) of a chain stepping 2 mm per frame between −1 and 0.6 m and back."""
+    phase = k % 1600
+    return -1.0 + 0.002 * (phase if phase < 800 else 1600 - phase)
+
+
+def test_max_windows_keeps_the_latest_widths():
+    """Two straight windows, then windows of a snake of known width: with max_windows = 2 the
+    median is the snake's, with None it is the middle of all windows."""
+    d, amplitude = 0.03, 0.1
+    x = np.linspace(0, 0.8, 161)[::-1]
+    snake = np.column_stack([x - 0.4, amplitude * np.sin(2 * np.pi * x / 0.4)])
+    rod = np.column_stack([x - 0.4, np.zeros_like(x)])
+    arc = np.hypot(*np.diff(snake, axis=0).T).sum()
+    runs = {}
+    for keep in (2, None):
+        sw = SweepWidth(d, arc, 2.0, max_windows=keep)
+        straight = int(2.05 * arc / 0.002)
+        for k in range(straight):
+            sw.push(rod + [_back_and_forth(k), 0.0])
+        assert sw.n_windows == 2
+        for k in range(straight, straight + int(3.0 * arc / 0.002)):
+            sw.push(snake + [_back_and_forth(k), 0.0])
+        assert sw.n_windows == 5
+        runs[keep] = sw
+    assert len(runs[2].widths_m) == 2 and len(runs[None].widths_m) == 5
+    assert runs[2].median_m == pytest.approx(2 * amplitude + d, abs=2 * runs[2].pixel_m)
+    every = list(runs[None].widths_m)
+    assert every[:2] == pytest.approx([d, d], abs=runs[2].pixel_m)
+    assert every[2:] == pytest.approx([2 * amplitude + d] * 3, abs=2 * runs[2].pixel_m)
+    assert list(runs[2].widths_m) == every[3:]
+    # The median of [d, d, W, W, W] is W; the mean would be 0.6 W + 0.4 d.
+    assert runs[None].median_m == sorted(every)[2]
+    assert eval(repr(runs[2])).max_windows == 2  # the repr is eval-able

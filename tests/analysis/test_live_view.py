@@ -49,7 +49,7 @@ def _client(url: str, received: list, subscribed: threading.Event, stop: threadi
     asyncio.run(run())
 
 
-def _scene(payload: bytes):  # noqa: ANN202 - a protobuf SceneUpdate
+def _scene(payload: bytes):
     from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
 
     update = SceneUpdate()

@@ -66,7 +66,7 @@ def _as_dict(msg: object) -> object:
     return msg
 
 
-def _messages(src: Path):  # noqa: ANN202 - (connection, log time, raw, decoded) tuples
+def _messages(src: Path):
     from rosbags.highlevel import AnyReader
 
     with AnyReader([src]) as reader:
