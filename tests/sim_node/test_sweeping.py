@@ -78,3 +78,109 @@ def test_bad_parameters(kwargs):
     args = dict(L=100, n_tracers=10, w=2, n_sweeps=1) | kwargs
     with pytest.raises(ValueError):
         run_sweeping(**args)
+
+
+# --- the SI rule, against a reference written from its statement --------------------------
+
+def _reference_sweep(cells, L, w, vertical, x):
+    """The SI rule as stated, on a set of occupied cells: on every line across the band, the
+    tracers at x−w < x_t < x go to x−w−1 and those at x ≤ x_t < x+w to x+w+1, each sliding on
+    (away from the band, around the torus, never into it) to the first free site; the ones
+    lifted left of x are placed first. None when a tracer finds no free site."""
+    occupied = {(int(a), int(b)) for a, b in cells}
+    if not vertical:  # a horizontal band is the vertical one with x and y exchanged
+        occupied = {(b, a) for a, b in occupied}
+    after = set()
+    for line in range(L):
+        row = {a for a, b in occupied if b == line}
+        lifted_left = [c for c in row if 0 < (x - c) % L < w]
+        lifted_right = [c for c in row if (c - x) % L < w]
+        stay = row - set(lifted_left) - set(lifted_right)
+        band = {(x + d) % L for d in range(-w, w + 1)}
+        for movers, start, step in ((lifted_left, x - w - 1, -1), (lifted_right, x + w + 1, 1)):
+            for _ in movers:
+                for k in range(L):
+                    site = (start + step * k) % L
+                    if site in band:
+                        return None
+                    if site not in stay:
+                        stay.add(site)
+                        break
+        after |= {(a, line) for a in stay}
+    if not vertical:
+        after = {(b, a) for a, b in after}
+    return after
+
+
+def test_one_sweep_equals_the_rule_as_stated():
+    """Random configurations from sparse to nearly full, both orientations, every band
+    position, w from 1 to the largest the grid allows: the same occupied cells, tracers
+    conserved, and a halt exactly when the stated rule finds no free site."""
+    rng = np.random.default_rng(11)
+    checked = halted = 0
+    for _ in range(600):
+        L = int(rng.integers(4, 14))
+        w = int(rng.integers(1, (L - 2) // 2 + 1))
+        assert 2 * w + 1 < L
+        n = int(rng.integers(1, int(0.6 * L * L) + 1))
+        sites = rng.choice(L * L, n, replace=False)
+        cells = np.column_stack([sites // L, sites % L])
+        vertical, x = bool(rng.integers(2)), int(rng.integers(L))
+        want = _reference_sweep(cells, L, w, vertical, x)
+        if want is None:
+            with pytest.raises(SweepHalted):
+                sweep_once(cells, L=L, w=w, vertical=vertical, x=x)
+            halted += 1
+            continue
+        got = sweep_once(cells, L=L, w=w, vertical=vertical, x=x)
+        assert len(got) == n and {tuple(c) for c in got} == want, (L, w, vertical, x)
+        assert ((got >= 0) & (got < L)).all()
+        checked += 1
+    assert checked > 250 and halted > 50, (checked, halted)
+
+
+def test_a_whole_run_replays_under_the_stated_rule():
+    """Every sweep of a run (its recorded bands applied to its recorded start by the reference
+    rule) lands on the occupancy the run recorded, and each cluster count equals scipy's."""
+    res = run_sweeping(L=16, n_tracers=40, w=2, n_sweeps=150, seed=5, record_every=1)
+    assert res.positions.shape == (151, 40, 2) and res.halted_at is None
+    state = {tuple(c) for c in res.positions[0]}
+    for k, (orientation, x) in enumerate(res.bands):
+        state = _reference_sweep(np.array(sorted(state)), 16, 2, orientation == 0, int(x))
+        assert state == {tuple(c) for c in res.positions[k + 1]}, k
+        sizes = periodic_cluster_sizes(res.positions[k + 1], 16)
+        assert res.n_clusters[k + 1] == len(sizes)
+        assert res.mean_cluster_size[k + 1] == 40 / len(sizes)
+    assert res.n_clusters[0] == len(periodic_cluster_sizes(res.positions[0], 16))
+
+
+def test_bands_are_uniform_in_orientation_and_position():
+    """Equal odds for vertical and horizontal, every position equally likely (χ² over the L
+    positions of each orientation, 99.9 % bound)."""
+    from scipy import stats
+
+    res = run_sweeping(L=20, n_tracers=1, w=2, n_sweeps=20_000, seed=2)
+    vertical = res.bands[:, 0] == 0
+    assert set(np.unique(res.bands[:, 0])) == {0, 1}
+    assert abs(vertical.mean() - 0.5) < 4 * 0.5 / np.sqrt(20_000)
+    for side in (vertical, ~vertical):
+        counts = np.bincount(res.bands[side, 1], minlength=20)
+        assert len(counts) == 20
+        assert stats.chisquare(counts).pvalue > 1e-3
+
+
+def test_a_halted_run_keeps_what_it_did():
+    """A nearly full grid halts: halted_at is the sweep that found no free site (the stated
+    rule agrees), and every array stops there."""
+    res = run_sweeping(L=9, n_tracers=78, w=2, n_sweeps=500, seed=1, record_every=1)
+    assert res.halted_at is not None and res.halted_at < 500
+    k = res.halted_at
+    assert res.bands.shape == (k, 2) and res.n_clusters.shape == (k + 1,)
+    assert res.positions.shape == (k + 1, 78, 2)
+    # Replaying its sweeps: each one placed every tracer (the recorded states follow).
+    for j, (orientation, x) in enumerate(res.bands):
+        after = _reference_sweep(res.positions[j], 9, 2, orientation == 0, int(x))
+        assert after == {tuple(c) for c in res.positions[j + 1]}
+    records = run_sweeping(L=9, n_tracers=78, w=2, n_sweeps=500, seed=1, record_every=4)
+    assert records.halted_at == k and records.positions.shape == (k // 4 + 1, 78, 2)
+    assert np.array_equal(records.positions, res.positions[::4])
