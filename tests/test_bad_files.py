@@ -65,3 +65,71 @@ def test_a_bag_cut_before_its_arena_is_reported_as_truncated(cli, tmp_path):
     assert_one_line_error(cli("reprocess", tmp_path / "cut" / "cut.mcap", "--out",
                               tmp_path / "o"),
                           "truncated or damaged before /arena (read 60 of 60 bytes)")
+
+
+def _checkpoint(tmp_path: Path) -> Path:
+    from sim_node.model import SimParams
+    from sim_node.run import Simulation
+
+    sim = Simulation(SimParams(n_beads=6, n_tracers=20, arena_diameter=20.0, seed=1))
+    sim.run(50)
+    sim.checkpoint(tmp_path / "c.npz")
+    return tmp_path / "c.npz"
+
+
+def test_a_cut_or_altered_checkpoint_is_one_line(cli, tmp_path):
+    """A checkpoint cut short (a kill during a save by other tools), with a member missing, a
+    position array of the wrong shape or type, or a broken random state: refused by name."""
+    import numpy as np
+    import pytest
+    from bags.errors import FilamentLabError
+    from sim_node.run import Simulation
+
+    good = _checkpoint(tmp_path)
+    with np.load(good) as data:
+        members = {k: data[k] for k in data.files}
+    cut = tmp_path / "cut.npz"
+    cut.write_bytes(good.read_bytes()[:2000])
+    assert_one_line_error(cli("sim", "--duration", "1", "--out", tmp_path / "b", "--resume",
+                              cut), "not a filament-lab checkpoint (unreadable, perhaps cut")
+    assert not (tmp_path / "b").exists()
+    cases = {"no pos": ({k: v for k, v in members.items() if k != "pos"}, r"\(no pos\)"),
+             "pos shape": ({**members, "pos": members["pos"][:-1]}, "pos has shape"),
+             "pos text": ({**members, "pos": np.array(["a"] * len(members["pos"]))},
+                          "pos has shape"),
+             "ref_t shape": ({**members, "ref_t": members["ref_t"].T}, "ref_t has shape"),
+             "rng": ({**members, "rng": np.array('{"state": 1}')}, "random state"),
+             "step": ({**members, "step": np.array("x")}, "step or random state")}
+    for name, (arrays, words) in cases.items():
+        path = tmp_path / f"{name.replace(' ', '_')}.npz"
+        np.savez(path, **arrays)
+        with pytest.raises(FilamentLabError, match=words):
+            Simulation.resume(path)
+    assert Simulation.resume(good).step == 50
+
+
+def test_a_checkpoint_save_that_dies_leaves_the_last_one_whole(tmp_path, monkeypatch):
+    """The save goes to a temporary file and is renamed: a save stopped half-way (here numpy
+    raising after writing some bytes) leaves the previous checkpoint as it was, and no
+    temporary file behind."""
+    import pytest
+    import sim_node.run as run_module
+    from sim_node.run import Simulation
+
+    path = _checkpoint(tmp_path)
+    before = path.read_bytes()
+    sim = Simulation.resume(path)
+    sim.run(10)
+
+    def dies(out, **arrays):
+        out.write(b"PK\x03\x04 half a zip")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(run_module.np, "savez", dies)
+    with pytest.raises(KeyboardInterrupt):
+        sim.checkpoint(path)
+    monkeypatch.undo()
+    assert path.read_bytes() == before and Simulation.resume(path).step == 50
+    sim.checkpoint(tmp_path / "plain")  # numpy's rule: the .npz suffix is added
+    assert (tmp_path / "plain.npz").is_file() and Simulation.resume(tmp_path / "plain.npz")
+    assert not [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]

@@ -32,7 +32,7 @@ values = st.recursive(scalars, lambda inner: st.one_of(
 
 TRACK_KEYS = ["system", "arena_diameter_m", "tracer_diameter_m", "bead_diameter_m", "n_beads",
               "chain_hsv", "tracer_hsv", "tracer_shape", "wall_margin", "gap_close", "blur_px",
-              "calibration", "fps", "contour_length_m", "wal_margin"]
+              "calibration", "fps", "contour_length_m", "wal_margin", "n_tracers"]
 GOOD_TRACK = {"system": "robot", "arena_diameter_m": 1.2, "tracer_diameter_m": 0.02,
               "bead_diameter_m": 0.045, "n_beads": 8,
               "chain_hsv": [[95, 120, 80], [125, 255, 255]],
@@ -61,6 +61,37 @@ def test_tracking_configs(tmp_path_factory, changes, drop):
         assert "\n" not in str(err).strip()
         return
     assert loaded.arena_diameter_m > 0 and loaded.n_beads >= 1
+
+
+@pytest.fixture(scope="module")
+def small_video(tmp_path_factory) -> Path:
+    from render_arena import render
+
+    path = tmp_path_factory.mktemp("video") / "arena.avi"
+    render(path, n_frames=3, size=(320, 320))
+    return path
+
+
+sizes = st.one_of(values, st.integers(-3, 10**12), st.sampled_from([2, 10_000, 10_001]),
+                  st.floats(1e-9, 1e9))
+
+
+@settings(max_examples=30, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(changes=st.dictionaries(st.sampled_from(TRACK_KEYS), sizes, min_size=1, max_size=3))
+def test_a_config_that_loads_tracks_or_says_why(small_video, tmp_path_factory, changes):
+    """What ``load_config`` accepts, ``track`` runs on a short video: to the end, or with one
+    line of the project's own error (a billion midline points once loaded and then hung)."""
+    from tracker_node.config import load_config
+    from tracker_node.video import track
+
+    where = tmp_path_factory.mktemp("track")
+    (where / "c.yaml").write_text(_yaml_text({**GOOD_TRACK, **changes}))
+    try:
+        config = load_config(where / "c.yaml")
+        track(small_video, config, where / "bag", progress=False)
+    except FilamentLabError as err:
+        assert "\n" not in str(err).strip()
 
 
 @FAST

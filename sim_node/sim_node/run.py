@@ -9,7 +9,10 @@ same order.
 from __future__ import annotations
 
 import json
+import os
 import time
+import zipfile
+import zlib
 from pathlib import Path
 from typing import Any
 
@@ -31,6 +34,14 @@ class SimulationError(FilamentLabError):
     """A guard stopped the run (NaN, a blown-up overlap, a particle outside the wall)."""
 
 
+#: Most arms of a starfish: arms leave the centre bead one σ apart, so seven overlap at once.
+MAX_ARMS = 6
+
+
+def _whole(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
 def build_topology(params: SimParams) -> topo.Topology:
     """The filament of ``params`` (its topology, κ, f_p and extra arguments)."""
     args: dict[str, Any] = dict(params.topology_args)
@@ -41,9 +52,18 @@ def build_topology(params: SimParams) -> topo.Topology:
         if params.topology == "split_tail":
             return topo.split_tail(params.n_beads, **kw, **args)
         if params.topology == "starfish":
-            arms = int(args.pop("arms", 3))
-            arm_beads = int(args.pop("arm_beads", max((params.n_beads - 1) // arms, 1)))
-            return topo.starfish(arms, arm_beads, **kw)
+            arms = args.pop("arms", 3)
+            if not (_whole(arms) and 1 <= arms <= MAX_ARMS):
+                raise ParameterError(f"topology_args: arms must be a whole number from 1 to "
+                                     f"{MAX_ARMS} (more overlap at the centre), got {arms!r}")
+            arm_beads = args.pop("arm_beads", max((params.n_beads - 1) // arms, 1))
+            if not (_whole(arm_beads) and 1 <= arm_beads
+                    and 2 * arm_beads + 3 <= params.arena_diameter):
+                raise ParameterError(f"topology_args: arm_beads must be a whole number from 1 "
+                                     f"to {int((params.arena_diameter - 3) // 2)} (two arms "
+                                     f"across the arena of {params.arena_diameter:g} σ), got "
+                                     f"{arm_beads!r}")
+            return topo.starfish(arms, arm_beads, **kw, **args)
         if params.topology == "snake":
             return topo.snake(params.n_beads, **kw, **args)
         return topo.scoop(params.n_beads, **kw, **args)
@@ -221,32 +241,58 @@ class Simulation:
                 f"{engine.STATUS_TEXT[status]}")
 
     def checkpoint(self, path: Path | str) -> None:
-        """Save everything a bit-identical resume needs (``.npz``)."""
+        """Save everything a bit-identical resume needs (``.npz``; numpy's rule: a name without
+        that suffix gets it). Written to a temporary file beside it and renamed, so a kill
+        during the save leaves the previous checkpoint whole."""
+        path = Path(path)
+        if path.suffix != ".npz":
+            path = path.with_name(path.name + ".npz")
         state = json.dumps(self.noise_rng.bit_generator.state)
-        np.savez(Path(path), pos=self.pos, ref_b=self.ref_b, ref_t=self.ref_t, step=self.step,
-                 rng=state,
-                 params=json.dumps(self.params.to_dict()))
+        tmp = path.with_name(f".{path.name}.tmp")
+        try:
+            with open(tmp, "wb") as out:
+                np.savez(out, pos=self.pos, ref_b=self.ref_b, ref_t=self.ref_t, step=self.step,
+                         rng=state, params=json.dumps(self.params.to_dict()))
+                out.flush()
+                os.fsync(out.fileno())
+            os.replace(tmp, path)
+        except BaseException:
+            tmp.unlink(missing_ok=True)
+            raise
 
     @classmethod
     def resume(cls, path: Path | str) -> Simulation:
         """A simulation continued from a checkpoint written by :meth:`checkpoint`."""
+        def refuse(why: object) -> FilamentLabError:
+            return FilamentLabError(f"{path}: not a filament-lab checkpoint ({why})")
+
         try:
-            data = np.load(Path(path), allow_pickle=False)  # never pickle: a file runs code
+            with np.load(Path(path), allow_pickle=False) as data:  # never pickle: a file runs code
+                keys = ("pos", "ref_b", "ref_t", "step", "rng", "params")
+                missing = [key for key in keys if key not in data.files]
+                if missing:
+                    raise refuse(f"no {', '.join(missing)}")
+                arrays = {key: data[key] for key in keys}
         except ValueError:  # not .npy/.npz: numpy would suggest allow_pickle, which is unsafe
-            raise FilamentLabError(f"{path}: not a filament-lab checkpoint (not an .npz "
-                                   "archive)") from None
-        except OSError as err:
-            raise FilamentLabError(f"{path}: not a filament-lab checkpoint ({err})") from None
+            raise refuse("not an .npz archive") from None
+        except (OSError, EOFError, zipfile.BadZipFile, zlib.error) as err:  # cut or corrupted
+            raise refuse(f"unreadable, perhaps cut short: {err}") from None
         try:
-            params = SimParams(**json.loads(str(data["params"])))
+            params = SimParams(**json.loads(str(arrays["params"])))
         except (ValueError, KeyError, TypeError, IndexError) as err:
-            raise FilamentLabError(f"{path}: not a filament-lab checkpoint ({err})") from None
+            raise refuse(err) from None
         sim = cls(params)
-        sim.pos[:] = data["pos"]
-        sim.ref_b[:] = data["ref_b"]
-        sim.ref_t[:] = data["ref_t"]
-        sim.step = int(data["step"])
-        sim.noise_rng.bit_generator.state = json.loads(str(data["rng"]))
+        for name in ("pos", "ref_b", "ref_t"):
+            got, want = arrays[name], getattr(sim, name)
+            if got.shape != want.shape or not np.issubdtype(got.dtype, np.floating):
+                raise refuse(f"{name} has shape {got.shape} ({got.dtype}) where its parameters "
+                             f"give {want.shape}")
+            want[:] = got
+        try:
+            sim.step = int(arrays["step"])
+            sim.noise_rng.bit_generator.state = json.loads(str(arrays["rng"]))
+        except (ValueError, TypeError, KeyError) as err:
+            raise refuse(f"step or random state: {err}") from None
         sim._build()
         return sim
 

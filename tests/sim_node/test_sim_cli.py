@@ -64,6 +64,13 @@ def test_resume_continues_bit_identically(cli, tmp_path):
     (["--set", "n_tracers=2.5"], "n_tracers needs int"),
     (["--set", "n_tracers=100000"], "do not fit"),
     (["--set", "n_beads"], "key=value"),
+    (["--set", "topology=starfish", "--set", 'topology_args={"arms": 3, "arm_beads": 100000000}'],
+     "arm_beads must be a whole number from 1 to 23"),
+    (["--set", "topology=starfish", "--set", 'topology_args={"arms": 7}'],
+     "arms must be a whole number from 1 to 6"),
+    (["--set", "topology=starfish", "--set", 'topology_args={"arms": "x"}'], "got 'x'"),
+    (["--set", "topology=starfish", "--set", 'topology_args={"arms": 2, "branch": 1}'],
+     "topology_args for starfish"),
 ])
 def test_bad_input_is_one_line(cli, tmp_path, args, words):
     proc = cli("sim", *args, "--duration", "1", "--out", tmp_path / "bag", "--quiet")

@@ -140,3 +140,20 @@ def test_blur_px_rescues_a_noisy_camera(seed):
     frame = _frame(truth, noise=70.0, seed=seed)
     assert _sizes(_detect(frame, blur_px=5)) == sorted(SIZES)
     assert _sizes(_detect(frame)) != sorted(SIZES)
+
+
+@pytest.mark.parametrize(("change", "words"), [
+    ({"n_beads": 10**9}, "n_beads must be an integer from 2 to 10000"),
+    ({"tracer_diameter_m": 5.0}, "tracer_diameter_m = 5.0 is not smaller than half the arena"),
+    ({"bead_diameter_m": 0.6}, "bead_diameter_m = 0.6 is not smaller than half"),
+    ({"n_tracers": 10**12}, "n_tracers must be a whole number from 0 (not known) to"),
+])
+def test_sizes_that_cannot_be_are_refused(change, words):
+    """A billion midline points (which hung `track`), tracers wider than the arena, more tracers
+    than fit: refused when the configuration is read."""
+    from tracker_node.config import TrackConfigError
+
+    with pytest.raises(TrackConfigError) as err:
+        TrackConfig.from_dict({**BASE, **change})
+    assert words in str(err.value)
+    assert TrackConfig.from_dict({**BASE, "n_beads": 10_000, "n_tracers": 1}).n_beads == 10_000

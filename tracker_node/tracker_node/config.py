@@ -89,8 +89,13 @@ class TrackConfig:
             _number(data[key], key, source, low=0.0, low_open=True)
         if "contour_length_m" in data:
             _number(data["contour_length_m"], "contour_length_m", source, low=0.0, low_open=True)
-        if not (_is_int(data["n_beads"]) and data["n_beads"] >= 2):
-            raise TrackConfigError(f"{source}: n_beads must be an integer >= 2")
+        if not (_is_int(data["n_beads"]) and 2 <= data["n_beads"] <= MAX_BEADS):
+            raise TrackConfigError(f"{source}: n_beads must be an integer from 2 to "
+                                   f"{MAX_BEADS}, got {data['n_beads']!r}")
+        for key in ("tracer_diameter_m", "bead_diameter_m"):
+            if not data[key] < 0.5 * data["arena_diameter_m"]:
+                raise TrackConfigError(f"{source}: {key} = {data[key]!r} is not smaller than "
+                                       f"half the arena ({data['arena_diameter_m']!r} m across)")
         for key in ("chain_hsv", "tracer_hsv"):
             _hsv(data[key], key, source)
         if data.get("tracer_shape", "disc") not in ("disc", "square"):
@@ -102,9 +107,12 @@ class TrackConfig:
                 _number(data[key], key, source, low=0.0)
         if "blur_px" in data and not (_is_int(data["blur_px"]) and 0 <= data["blur_px"] <= 99):
             raise TrackConfigError(f"{source}: blur_px must be a whole number of pixels, 0–99")
-        if "n_tracers" in data and not (_is_int(data["n_tracers"]) and data["n_tracers"] >= 0):
-            raise TrackConfigError(f"{source}: n_tracers must be a whole number >= 0 (0: not "
-                                   "known)")
+        if "n_tracers" in data:
+            most = int((data["arena_diameter_m"] / data["tracer_diameter_m"]) ** 2)
+            if not (_is_int(data["n_tracers"]) and 0 <= data["n_tracers"] <= most):
+                raise TrackConfigError(f"{source}: n_tracers must be a whole number from 0 (not "
+                                       f"known) to {most} (tracers of that diameter that fit "
+                                       f"the arena), got {data['n_tracers']!r}")
         if not isinstance(data.get("calibration", ""), str):
             raise TrackConfigError(f"{source}: calibration must be a file name")
         if not isinstance(data.get("metadata", {}), dict):
@@ -118,6 +126,9 @@ class TrackConfig:
         values["tracer_hsv"] = tuple(tuple(int(x) for x in b) for b in data["tracer_hsv"])
         return cls(**values, extra={k: v for k, v in data.items() if k not in known})
 
+
+#: The most midline points a configuration may ask for: a chain of bots or a worm has tens.
+MAX_BEADS = 10_000
 
 #: Keys beyond the fields, copied into /arena: a measured contour length, and lab notes.
 EXTRA_KEYS = ("contour_length_m", "metadata")
