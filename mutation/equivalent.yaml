@@ -61,11 +61,6 @@ clusters:
   why: 'a wrong extent only changes the grid: cell indices are clipped into the last cell and each
     cell stays at least one radius wide, so the 3 × 3 search still sees every pair (the offset strips
     of test_agrees_with_scipy exercise it).'
-- plus: cx = min(int((xy[i, 0] - xmin) * cell_x), nx - 1)
-  why: 'the same clipping: every point lands in a consistent cell, the last one holding the overflow,
-    and neighbours of the same or adjacent cells are all compared.'
-- plus: cy = min(int((xy[i, 1] - ymin) * cell_y), ny - 1)
-  why: as above.
 growth:
 - plus: 'reason: str & None = None'
   why: an annotation; with `from __future__ import annotations` it is never evaluated.

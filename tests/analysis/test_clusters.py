@@ -70,3 +70,19 @@ def test_agrees_with_scipy(n, where):
     assert c.n_clusters == k
     # Same partition: a bijection between label sets.
     assert len(set(zip(c.labels.tolist(), labels.tolist()))) == k
+
+
+@pytest.mark.parametrize("scale", [1e-3, 1.0, 2.0, 40.0])
+@pytest.mark.parametrize("where", ["square", "x strip far up", "tiny"])
+def test_the_partition_does_not_depend_on_the_unit(scale, where):
+    """The same configuration in metres, σ or larger units (a link distance below, at and far
+    above 1): the partition is scipy's in every unit. Cell arithmetic that is right only for
+    link distances below one unit (a cell index multiplied by the cell size instead of
+    divided) passed every other test."""
+    (x0, x1), (y0, y1) = STRIPS[where]
+    rng = np.random.default_rng(3)
+    xy = np.column_stack([rng.uniform(x0, x1, 600), rng.uniform(y0, y1, 600)]) * scale
+    c = Clusters(0.5 * scale).compute(xy)
+    k, labels = scipy_cluster_labels(xy, 0.6 * scale)
+    assert c.n_clusters == k
+    assert len(set(zip(c.labels.tolist(), labels.tolist()))) == k

@@ -148,3 +148,19 @@ def test_figures_never_replace_their_inputs_and_refuse_damaged_ones(cli, tmp_pat
     (sweep / "sweep.csv").write_text("\n".join([rows[0], ",".join(cells), *rows[2:]]) + "\n")
     assert_one_line_error(cli("figures", sweep, "--out", tmp_path / "f"), "not a number")
     assert not (tmp_path / "f").exists()
+
+
+def test_the_readme_quotes_the_committed_figures():
+    """The README's Table S2 row and master-curve exponent are the committed figures'
+    (a row once quoted three runs after the sweep had grown to twelve)."""
+    readme = (ROOT / "README.md").read_text()
+    committed = json.loads((ROOT / "sweeps" / "figures" / "figures.json").read_text())
+    row = next(line for line in readme.splitlines() if line.startswith("| P(s) exponents"))
+    cells = [committed["table_s2"]["sim"][w] for w in ("start", "15 t*", "late")]
+    quoted = ", ".join(f"{c['exponent']:.2f} ± {c['exponent_err']:.2f}".replace("-", "−")
+                       for c in cells)
+    assert quoted in row, (quoted, row)
+    assert f"the {cells[0]['n_runs']} Fig. 3 runs pooled" in row
+    curve = committed["master_curve"]
+    low, high = curve["W_exponent_ci95"]
+    assert (f"(W/D)^{curve['W_exponent']:.2f} (95 %: {low:.2f}…{high:.2f}" in readme)
