@@ -76,9 +76,10 @@ def _counts(work: Path) -> dict[str, int]:
     return {status: n for status, n in rows}
 
 
-def _survivors(work: Path, env: dict[str, str]) -> list[str]:
+def _survivors(work: Path, env: dict[str, str], status: str) -> list[str]:
+    """The diffs of the mutants with this mutmut status."""
     db = sqlite3.connect(work / ".mutmut-cache")
-    ids = [r[0] for r in db.execute("SELECT id FROM Mutant WHERE status = 'bad_survived'")]
+    ids = [r[0] for r in db.execute("SELECT id FROM Mutant WHERE status = ?", (status,))]
     diffs = []
     for i in ids:
         out = subprocess.run([sys.executable, "-m", "mutmut", "show", str(i)], cwd=work,
@@ -121,12 +122,19 @@ def collect(name: str) -> dict[str, object]:
     counts = _counts(work)
     killed = counts.get("ok_killed", 0)
     survived = counts.get("bad_survived", 0)
-    timeout = counts.get("bad_timeout", 0) + counts.get("ok_suspicious", 0)
+    # mutmut 2's "suspicious": the tests failed, but slower than twice the baseline (a loaded
+    # machine, or a mutant that slows a kernel): killed. "timeout": they never finished, which
+    # is not counted as killed.
+    slow = counts.get("ok_suspicious", 0)
+    timeout = counts.get("bad_timeout", 0)
     result = {"file": path, "tests": tests, "functions": list(functions or []), "jit": jit,
-              "killed": killed, "survived": survived, "timeout_or_suspicious": timeout,
-              "untested": counts.get("untested", 0), "skipped": counts.get("skipped", 0),
-              "survivors": _survivors(work, env)}
-    print(f"{name}: {killed} killed, {survived} survived, {timeout} timeout/suspicious")
+              "killed": killed, "killed_slowly": slow, "survived": survived,
+              "timeout": timeout, "untested": counts.get("untested", 0),
+              "skipped": counts.get("skipped", 0),
+              "survivors": _survivors(work, env, "bad_survived"),
+              "timeouts": _survivors(work, env, "bad_timeout")}
+    print(f"{name}: {killed + slow} killed ({slow} slowly), {survived} survived, "
+          f"{timeout} timed out")
     return result
 
 
@@ -142,21 +150,21 @@ def _equivalent() -> dict[str, list[dict[str, str]]]:
 def table(scores: dict[str, dict]) -> str:
     """The Markdown table of docs/mutation.md: killed / (mutants − equivalent)."""
     equivalent = _equivalent()
-    lines = ["| module | tests | mutants | killed | survived | equivalent | score |",
-             "|---|---|---|---|---|---|---|"]
+    lines = ["| module | tests | mutants | killed (slowly) | survived | timed out | equivalent "
+             "| score |", "|---|---|---|---|---|---|---|---|"]
     for name, r in scores.items():
         marks = equivalent.get(name, [])
         same = [d for d in r["survivors"]
                 if any(m["plus"] in line for m in marks for line in d.splitlines()
                        if line.startswith("+"))]
-        total = r["killed"] + r["survived"] + r["timeout_or_suspicious"]
+        total = r["killed"] + r["killed_slowly"] + r["survived"] + r["timeout"]
         judged = total - len(same)
-        killed = r["killed"] + r["timeout_or_suspicious"]
+        killed = r["killed"] + r["killed_slowly"]
         scope = f" ({', '.join(r['functions'])})" if r["functions"] else ""
         lines.append(f"| `{r['file']}`{scope} "
-                     f"| {', '.join('`' + t + '`' for t in r['tests'])} | {total} | {killed} "
-                     f"| {r['survived'] - len(same)} | {len(same)} "
-                     f"| {100 * killed / judged:.0f} % |")
+                     f"| {', '.join('`' + t + '`' for t in r['tests'])} | {total} "
+                     f"| {killed} ({r['killed_slowly']}) | {r['survived'] - len(same)} "
+                     f"| {r['timeout']} | {len(same)} | {100 * killed / judged:.0f} % |")
     return "\n".join(lines)
 
 

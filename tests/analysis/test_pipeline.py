@@ -96,3 +96,39 @@ def test_smoluchowski_fit_of_the_summary_recovers_the_kernel():
     assert fit["tau_s"] == pytest.approx(3.0, rel=0.05)
     assert fit["k_per_s"] == pytest.approx(2 / (fit["tau_s"] * fit["n_tot"]), rel=1e-9)
     assert fit["t_max_s"] < 40.0  # early times only
+
+
+def _psd_pipeline():
+    """80 frames, one a second, of 4 tracers: all apart in frames 0–31 except two pairs in
+    24–31, one pair in 32–63, all four together from 64 on. Blocks of 8 frames start at 0, 8,
+    16, …"""
+    p = Pipeline(ARENA)
+    beads = np.array([[2.0, 0.0], [1.0, 0.0], [0.0, 0.0]])
+    apart = np.array([[-4.0, 0.0], [-2.0, 0.0], [0.0, 2.0], [2.0, 2.0]])
+    pairs = np.array([[-4.0, 0.0], [-3.0, 0.0], [0.0, 2.0], [1.0, 2.0]])
+    pair = np.array([[-4.0, 0.0], [-3.0, 0.0], [0.0, 2.0], [2.0, 2.0]])
+    pile = np.array([[-4.0, 0.0], [-3.0, 0.0], [-3.0, 1.0], [-4.0, 1.0]])
+    for k in range(80):
+        tracers = pairs if 24 <= k < 32 else apart if k < 32 else pair if k < 64 else pile
+        p.push(Frame(k * 10**9, tracers, beads))
+    return p
+
+
+def test_psd_windows_by_hand():
+    """t* = 2 s: start is t ≤ 1 s (the first block, 8 frames of 4 singletons), 15 t* is
+    29–31 s (the block of frames 24–31: two pairs each), late is the last fifth, 63.2–79 s
+    (the blocks from frame 64: one cluster of 4)."""
+    w = _psd_pipeline().psd_windows(2.0)
+    assert w["start"]["counts"].tolist() == [0, 32]
+    assert (w["start"]["t_from_s"], w["start"]["t_to_s"]) == (0.0, 1.0)
+    assert w["15 t*"]["counts"].tolist() == [0, 0, 16]
+    assert (w["15 t*"]["t_from_s"], w["15 t*"]["t_to_s"]) == (29.0, 31.0)
+    assert w["late"]["counts"].tolist() == [0, 0, 0, 0, 16]
+    assert w["late"]["t_from_s"] == pytest.approx(63.2) and w["late"]["t_to_s"] == 79.0
+    # A run shorter than 15.5 t* has no 15 t* window; without t* the start is the first 5 %.
+    short = _psd_pipeline().psd_windows(6.0)
+    assert short["15 t*"] is None and short["start"]["t_to_s"] == 3.0
+    assert _psd_pipeline().psd_windows(None)["start"]["t_to_s"] == pytest.approx(0.05 * 79)
+    # A window reaching into the next block pools it too: t* = 2.1 puts 15 t* at 30.45–32.55 s
+    # (frames 24–31: two pairs; 32–39: one pair and two singletons).
+    assert _psd_pipeline().psd_windows(2.1)["15 t*"]["counts"].tolist() == [0, 16, 24]
