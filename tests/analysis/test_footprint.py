@@ -98,13 +98,24 @@ def _chains():
         yield f"random walk {k}", rng.uniform(-0.4, 0.4, 2) + np.cumsum(steps, axis=0)
 
 
+#: Grids: metres with the origin below and left of the arena (as SweepWidth lays it out), and
+#: pixel-sized units with the origin up and to the right (a pixel above one unit, an origin
+#: above zero: arithmetic that is right only for the first passed with it alone).
+GRIDS = {"metres": (-0.83, -0.61, 0.0123), "pixel units": (310.0, 1450.0, 1.7)}
+
+
+@pytest.mark.parametrize("grid_units", GRIDS)
 @pytest.mark.parametrize(("name", "beads"), list(_chains()), ids=[n for n, _ in _chains()])
-def test_raster_is_every_pixel_centre_within_the_radius(name, beads):
+def test_raster_is_every_pixel_centre_within_the_radius(name, beads, grid_units):
     """The capsule-interval raster against the brute-force distance of every pixel centre,
     on an offset grid with non-square extent; its bounding box is that of the set pixels."""
     from analysis.footprint import _rasterise
 
-    shape, x0, y0, pixel, radius = (90, 130), -0.83, -0.61, 0.0123, 0.047
+    shape, radius = (90, 130), 0.047
+    x0, y0, pixel = GRIDS[grid_units]
+    scale = pixel / GRIDS["metres"][2]  # the same picture on the other grid
+    beads = (beads - GRIDS["metres"][:2]) * scale + (x0, y0)
+    radius *= scale
     grid = np.zeros(shape, np.uint8)
     bbox = np.array([shape[1], -1, shape[0], -1], np.int64)
     _rasterise(grid, np.ascontiguousarray(beads, np.float64), x0, y0, pixel, radius, bbox)
@@ -117,7 +128,7 @@ def test_raster_is_every_pixel_centre_within_the_radius(name, beads):
     else:
         assert list(bbox) == [shape[1], -1, shape[0], -1], name
     # A second chain adds to the grid and the box, never clears them.
-    more = np.array([[0.6, -0.5], [0.7, -0.45]])
+    more = (np.array([[0.6, -0.5], [0.7, -0.45]]) - GRIDS["metres"][:2]) * scale + (x0, y0)
     _rasterise(grid, more, x0, y0, pixel, radius, bbox)
     inside2, tie2 = _brute_raster(more, x0, y0, pixel, radius, shape)
     assert not ((grid.astype(bool) != (inside | inside2)) & ~(tie | tie2)).any(), name
