@@ -1,8 +1,8 @@
 """`filament-lab track` on synthetic videos of known truth (tests/render_arena.py).
 
-Thresholds a user would accept, stated in the README: arena centre within 1 px and scale
-within 1 %; tracer recall ≥ 98 % with mean position error ≤ 3 % of a tracer diameter; cluster
-sizes exact; midline within a quarter of a bot width on average; head first in every frame.
+The README's table: arena centre and scale, tracer recall and position error, cluster sizes,
+midline error and head first, for the robot arena and the worm dish. ``measure`` computes them,
+the tests hold them to about twice the measured values, and running this file prints them.
 """
 
 import json
@@ -17,18 +17,22 @@ from render_arena import render
 from support import assert_one_line_error
 from tracker_node.arena import find_arena
 
+#: The two arenas of the README's table: renderer, tracer and filament width (m), frames.
+SCENES = {"robot": ("render", 0.020, 0.045, 40), "worm": ("render_worm", 0.0007, 0.0008, 30)}
 
-@pytest.fixture(scope="module")
-def tracked(tmp_path_factory):
+
+def _track(kind, work):
+    """Render the scene, track it with the CLI; the truth and the bag's frames."""
+    import render_arena
     from support import run_cli
 
-    work = tmp_path_factory.mktemp("track")
-    truth = render(work / "robot.avi", n_frames=40)
-    (work / "robot.yaml").write_text(yaml.safe_dump(truth.config))
-    proc = run_cli("track", work / "robot.avi", "--config", work / "robot.yaml", "--out",
-                   work / "bag", "--quiet")
+    renderer, _, _, n_frames = SCENES[kind]
+    truth = getattr(render_arena, renderer)(work / f"{kind}.avi", n_frames=n_frames)
+    (work / f"{kind}.yaml").write_text(yaml.safe_dump(truth.config))
+    proc = run_cli("track", work / f"{kind}.avi", "--config", work / f"{kind}.yaml", "--out",
+                   work / f"{kind}-bag", "--quiet")
     assert proc.returncode == 0, proc.stderr
-    return truth, list(BagFrames(work / "bag")), work
+    return truth, list(BagFrames(work / f"{kind}-bag"))
 
 
 def _truth_m(truth, points_px):
@@ -37,53 +41,76 @@ def _truth_m(truth, points_px):
                             -(p[:, 1] - truth.centre_px[1]) * truth.metres_per_px])
 
 
+def measure(kind, truth, frames, video):
+    """The README table's quantities for one tracked scene: the arena's centre error (px) and
+    scale error (relative) on the first frame; over the frames the worst tracer recall, the
+    mean tracer position error over d, the fraction of frames with exact cluster sizes, the
+    mean midline error over the width, and the fraction of frames with the head first."""
+    _, d, width, _ = SCENES[kind]
+    calibration = find_arena(cv2.VideoCapture(str(video)).read()[1],
+                             truth.config["arena_diameter_m"])
+    true_tracers = _truth_m(truth, truth.tracers_px)
+    recall, error, exact, midline, head = [], [], [], [], []
+    for frame in frames:
+        dist = np.hypot(*(frame.tracers[:, None] - true_tracers[None]).transpose(2, 0, 1))
+        recall.append((dist.min(axis=0) < d / 2).mean())
+        error.append(dist.min(axis=1).mean() / d)
+        exact.append(sorted(Clusters(d).compute(frame.tracers).sizes.tolist())
+                     == sorted(truth.cluster_sizes))
+        true = _truth_m(truth, truth.beads_px[int(round(frame.stamp_ns * 20 / 1e9))])
+        assert frame.beads.shape == true.shape
+        midline.append(np.hypot(*(frame.beads - true).T).mean() / width)
+        head.append(np.hypot(*(frame.beads[0] - true[0]))
+                    < np.hypot(*(frame.beads[0] - true[-1])))
+    return {"centre_px": float(np.hypot(*(np.array(calibration.centre_px) - truth.centre_px))),
+            "scale_rel": abs(calibration.metres_per_px / truth.metres_per_px - 1),
+            "recall_min": min(recall), "error_over_d": float(np.mean(error)),
+            "error_px": float(np.mean(error)) * d / truth.metres_per_px,
+            "exact_frames": float(np.mean(exact)), "midline_over_width": float(np.mean(midline)),
+            "head_first_frames": float(np.mean(head)), "frames": len(frames)}
+
+
+@pytest.fixture(scope="module", params=list(SCENES))
+def tracked(request, tmp_path_factory):
+    work = tmp_path_factory.mktemp("track")
+    truth, frames = _track(request.param, work)
+    return request.param, truth, frames, work
+
+
+def test_the_readme_table(tracked):
+    """The README's table, robot arena and worm dish (measured: centre 0.01 px, scale 0.01 %,
+    recall 100 %, tracer error 1.1 and 1.6 % of d, clusters exact, midline 4.6 and 9.7 % of the
+    width, head first in every frame; `PYTHONPATH=tests .venv/bin/python
+    tests/tracker_node/test_track.py` prints them). The thresholds are about twice those."""
+    kind, truth, frames, work = tracked
+    got = measure(kind, truth, frames, work / f"{kind}.avi")
+    assert got["frames"] >= SCENES[kind][3] - 1, got
+    assert got["centre_px"] < 0.05 and got["scale_rel"] < 5e-4, got
+    assert got["recall_min"] >= 0.98 and got["exact_frames"] == 1.0, got
+    assert got["error_over_d"] <= 0.025, got
+    assert got["midline_over_width"] <= 0.15 and got["head_first_frames"] == 1.0, got
+
+
 @pytest.mark.parametrize("kind", ["robot", "worm"])
-def test_arena_is_found_and_calibrated(tmp_path, kind):
-    """The arena's inner edge gives the centre and the scale. Measured: centre within 0.02 px,
-    scale within 0.01 % of the wall as drawn (asserted 0.1 px and 0.1 %). A wall drawn with
-    OpenCV's thick circle has its inner edge 0.9 px inside the nominal radius, and the scale
-    then came out 0.26 % off: the tolerance is set to catch that."""
+def test_a_wall_drawn_thick_is_caught(tmp_path, kind):
+    """A wall drawn with OpenCV's thick circle has its inner edge 0.9 px inside the nominal
+    radius, and the scale came out 0.26 % off: the 0.05 % tolerance above catches that. Here
+    the arena is found on the first frame alone, as the tracker does."""
     from render_arena import render_worm
 
     truth = (render if kind == "robot" else render_worm)(tmp_path / "v.avi", n_frames=1)
     frame = cv2.VideoCapture(str(tmp_path / "v.avi")).read()[1]
     calibration = find_arena(frame, truth.config["arena_diameter_m"])
-    assert np.hypot(*(np.array(calibration.centre_px) - truth.centre_px)) < 0.1
-    assert calibration.metres_per_px == pytest.approx(truth.metres_per_px, rel=1e-3)
-
-
-def test_tracers_recall_position_and_clusters(tracked):
-    truth, frames, _ = tracked
-    d = 0.020
-    true_m = _truth_m(truth, truth.tracers_px)
-    for frame in frames:
-        dist = np.hypot(*(frame.tracers[:, None] - true_m[None]).transpose(2, 0, 1))
-        recall = (dist.min(axis=0) < d / 2).mean()
-        assert recall >= 0.98
-        # Measured: 0.13 px = 0.22 mm (1.1 % of d) on average over the frames.
-        assert dist.min(axis=1).mean() <= 0.03 * d
-        sizes = sorted(Clusters(d).compute(frame.tracers).sizes.tolist())
-        assert sizes == sorted(truth.cluster_sizes)
-
-
-def test_midline_error_and_head_first(tracked):
-    truth, frames, _ = tracked
-    assert len(frames) >= len(truth.beads_px) - 1
-    width = 0.045
-    for frame in frames:
-        k = int(round(frame.stamp_ns * 20 / 1e9))
-        true = _truth_m(truth, truth.beads_px[k])
-        assert frame.beads.shape == true.shape
-        assert np.hypot(*(frame.beads - true).T).mean() <= 0.25 * width
-        assert np.hypot(*(frame.beads[0] - true[0])) < np.hypot(*(frame.beads[0] - true[-1]))
+    assert np.hypot(*(np.array(calibration.centre_px) - truth.centre_px)) < 0.05
+    assert calibration.metres_per_px == pytest.approx(truth.metres_per_px, rel=5e-4)
 
 
 def test_the_tracked_bag_reprocesses(tracked, cli):
-    truth, _, work = tracked
-    proc = cli("reprocess", work / "bag", "--out", work / "rep", "--quiet", "--no-report")
+    kind, truth, _, work = tracked
+    proc = cli("reprocess", work / f"{kind}-bag", "--out", work / "rep", "--quiet", "--no-report")
     assert proc.returncode == 0, proc.stderr
     summary = json.loads((work / "rep" / "summary.json").read_text())
-    assert summary["system"] == "robot" and summary["n_tracers"] == len(truth.tracers_px)
+    assert summary["system"] == kind and summary["n_tracers"] == len(truth.tracers_px)
     assert summary["arena"]["camera"]["metres_per_px"] == pytest.approx(truth.metres_per_px,
                                                                         rel=0.01)
 
@@ -134,30 +161,6 @@ def test_self_touching_worm(cli, tmp_path):
     assert len(errors) >= 38 and max(errors) <= 0.35, np.round(errors, 2)
 
 
-def test_worm_mode(cli, tmp_path):
-    """The paper's worm setup: 35 mm dish, 0.7 mm grains, a thin dark worm, its own config."""
-    from render_arena import render_worm
-
-    truth = render_worm(tmp_path / "worm.avi", n_frames=30)
-    (tmp_path / "worm.yaml").write_text(yaml.safe_dump(truth.config))
-    proc = cli("track", tmp_path / "worm.avi", "--config", tmp_path / "worm.yaml", "--out",
-               tmp_path / "bag", "--quiet")
-    assert proc.returncode == 0, proc.stderr
-    frames = list(BagFrames(tmp_path / "bag"))
-    true_grains = _truth_m(truth, truth.tracers_px)
-    for frame in frames:
-        dist = np.hypot(*(frame.tracers[:, None] - true_grains[None]).transpose(2, 0, 1))
-        assert (dist.min(axis=0) < 0.00035).mean() >= 0.98
-        # Measured: 0.24 px = 12 µm (1.6 % of d) on average over the frames.
-        assert dist.min(axis=1).mean() <= 0.03 * 0.0007
-        assert sorted(Clusters(0.0007).compute(frame.tracers).sizes.tolist()) == sorted(
-            truth.cluster_sizes)
-        k = int(round(frame.stamp_ns * 20 / 1e9))
-        true = _truth_m(truth, truth.beads_px[k])
-        assert np.hypot(*(frame.beads - true).T).mean() <= 0.25 * 0.0008
-        assert np.hypot(*(frame.beads[0] - true[0])) < np.hypot(*(frame.beads[0] - true[-1]))
-
-
 @pytest.mark.parametrize("n_frames", [40, 60])
 def test_self_touching_filament(cli, tmp_path, n_frames):
     """The chain curls until its head touches its tail and stays touching for the last 40 % of
@@ -181,3 +184,14 @@ def test_self_touching_filament(cli, tmp_path, n_frames):
         errors.append(np.hypot(*(frame.beads - true).T).mean() / 0.045)
         assert np.hypot(*(frame.beads[0] - true[0])) < np.hypot(*(frame.beads[0] - true[-1]))
     assert max(errors) <= 0.20, np.round(errors, 2)
+
+
+if __name__ == "__main__":  # PYTHONPATH=tests .venv/bin/python tests/tracker_node/test_track.py
+    import tempfile
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in SCENES:
+            work = Path(tmp)
+            result = measure(name, *_track(name, work), work / f"{name}.avi")
+            print(name, {k: round(v, 4) for k, v in result.items()})
