@@ -7,6 +7,7 @@ exit status 2), never another exception (a traceback). Each example runs in-proc
 
 from __future__ import annotations
 
+import json
 import math
 import shutil
 from pathlib import Path
@@ -133,9 +134,12 @@ def test_sweep_files_are_checked_before_anything_runs(tmp_path_factory, config, 
         return
     from sim_node.presets import preset
     base = preset(load_config(path)["preset"])
-    for run in runs:
+    from sim_node.run import build_topology
+
+    for run in runs:  # what a worker would do first: every run validates and builds
         params = base.with_updates(run["overrides"])
         assert isinstance(params, SimParams)
+        build_topology(params.validate())
     assert not (folder / "out").exists()
 
 
@@ -149,17 +153,25 @@ set_values = st.one_of(
                      '{"branch": -3}', "starfish", "linear", "1_000"]))
 
 
+topology_args = st.dictionaries(
+    st.sampled_from(["arms", "arm_beads", "branch", "head_f_p", "kappa_head", "x"]),
+    st.one_of(st.integers(-5, 10**12), st.floats(allow_nan=True), st.text(max_size=4),
+              st.booleans()), max_size=3).map(lambda d: json.dumps(d))
+set_values = st.one_of(set_values, topology_args)
+
+
 @FAST
 @given(items=st.lists(st.tuples(st.sampled_from(SIM_KEYS), set_values), min_size=1,
-                      max_size=3))
-def test_sim_set_values(items):
+                      max_size=3),
+       topology=st.sampled_from(["linear", "split_tail", "starfish", "snake", "scoop"]))
+def test_sim_set_values(items, topology):
     """`sim --set K=V` (and sim_node's parameters, parsed the same way): a bad value is a
     FilamentLabError before the simulation is built; a good set of values validates."""
     from sim_node.model import parse_set
     from sim_node.presets import preset
     from sim_node.run import build_topology
 
-    base = preset("paper")
+    base = preset("paper").with_updates({"topology": topology})
     try:
         params = base.with_updates(parse_set([f"{k}={v}" for k, v in items], base)).validate()
         build_topology(params)
@@ -183,6 +195,38 @@ def test_node_parameter_validators(value):
             assert "count" in str(err) or "rate" in str(err)
             continue
         assert math.isfinite(result) and not isinstance(result, bool)
+
+
+@pytest.fixture(scope="module")
+def checkpoint_bytes(tmp_path_factory):
+    from sim_node.model import SimParams
+    from sim_node.run import Simulation
+
+    sim = Simulation(SimParams(n_beads=5, n_tracers=8, arena_diameter=20.0, seed=2))
+    sim.run(20)
+    path = tmp_path_factory.mktemp("ck") / "c.npz"
+    sim.checkpoint(path)
+    return path.read_bytes()
+
+
+@settings(max_examples=60, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(cut=st.floats(0, 1), flips=st.lists(st.tuples(st.floats(0, 1), st.integers(0, 255)),
+                                           max_size=6))
+def test_corrupted_checkpoints_are_one_error(tmp_path_factory, checkpoint_bytes, cut, flips):
+    """A checkpoint cut at any length or with bytes overwritten anywhere: resumed (the change
+    hit nothing that matters), or refused with the project's error, never another exception."""
+    from sim_node.run import Simulation
+
+    data = bytearray(checkpoint_bytes[: max(1, int(cut * len(checkpoint_bytes)))])
+    for where, byte in flips:
+        data[min(int(where * len(data)), len(data) - 1)] = byte
+    path = tmp_path_factory.mktemp("ck") / "c.npz"
+    path.write_bytes(bytes(data))
+    try:
+        Simulation.resume(path)
+    except FilamentLabError as err:
+        assert "\n" not in str(err).strip()
 
 
 @pytest.fixture(scope="module")
