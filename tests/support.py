@@ -159,3 +159,18 @@ def numeric_gradient(energy: Any, pos: np.ndarray, h: float = 1e-6) -> np.ndarra
             minus[i, a] -= h
             grad[i, a] = (energy(plus) - energy(minus)) / (2 * h)
     return grad
+
+
+def assert_a_drawn_figure(path: Path) -> None:
+    """Decoded by OpenCV (not the library that drew it): a figure of at least 400 × 300 px with
+    axes and curves, not a blank canvas."""
+    import cv2
+    import numpy as np
+
+    image = cv2.imread(str(path))
+    assert image is not None, f"{path.name} does not decode"
+    height, width = image.shape[:2]
+    assert width >= 400 and height >= 300, (path.name, width, height)
+    ink = (image.min(axis=2) < 200).mean()
+    assert 0.002 < ink < 0.6, (path.name, ink)  # a "no tracers" panel has only its text
+    assert len(np.unique(image.reshape(-1, 3), axis=0)) > 20, path.name

@@ -5,7 +5,7 @@ import importlib.util
 import json
 
 import pytest
-from support import REFERENCE
+from support import REFERENCE, assert_a_drawn_figure
 
 spec = importlib.util.spec_from_file_location("make_reference", REFERENCE / "make_reference.py")
 make_reference = importlib.util.module_from_spec(spec)
@@ -46,23 +46,8 @@ def test_outputs_follow_the_design(reprocessed):
         assert rows[0]["t"] == "0"
         for png in ("cluster_size_distribution", "mean_cluster_size", "mean_radius",
                     "sweep_width", "tangent_correlation", "smoluchowski"):
-            _assert_a_drawn_figure(target / f"{png}.png")
+            assert_a_drawn_figure(target / f"{png}.png")
         assert "summary.json" in (target / "report.html").read_text()
-
-
-def _assert_a_drawn_figure(path):
-    """Decoded by OpenCV (not the library that drew it): a figure of at least 400 × 300 px with
-    axes and curves, not a blank canvas."""
-    import cv2
-    import numpy as np
-
-    image = cv2.imread(str(path))
-    assert image is not None, f"{path.name} does not decode"
-    height, width = image.shape[:2]
-    assert width >= 400 and height >= 300, (path.name, width, height)
-    ink = (image.min(axis=2) < 200).mean()
-    assert 0.002 < ink < 0.6, (path.name, ink)  # a "no tracers" panel has only its text
-    assert len(np.unique(image.reshape(-1, 3), axis=0)) > 20, path.name
 
 
 def test_glide(reprocessed):

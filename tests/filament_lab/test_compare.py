@@ -8,7 +8,7 @@ promises, and what is tested, is the dimensionless match.
 import json
 
 import pytest
-from support import assert_one_line_error
+from support import assert_a_drawn_figure, assert_one_line_error
 
 
 def test_matches_geometry_and_lp_over_lc(cli, tmp_path):
@@ -25,10 +25,14 @@ def test_matches_geometry_and_lp_over_lc(cli, tmp_path):
     target = result["measured"]["lp_over_lc"]
     best = min(abs(h["lp_over_lc"] / target - 1) for h in result["kappa_calibration"])
     assert best < 0.15
+    # The matched run is 40 τ̃ of one seed: its ℓ_p/ℓ_c scatters as much as the bag's (0.29
+    # against 0.55 between two seeds, above), so the run itself is held to 35 % and the
+    # calibration, which averages, to 15 %.
     assert result["simulated"]["lp_over_lc"] == pytest.approx(target, rel=0.35)
-    for name in ("compare.png", "measured/summary.json", "simulated/summary.json",
+    for name in ("measured/summary.json", "simulated/summary.json",
                  "simulated_bag/metadata.yaml"):
         assert (tmp_path / "cmp" / name).exists()
+    assert_a_drawn_figure(tmp_path / "cmp" / "compare.png")
 
 
 def test_unmatchable_bag_is_one_line(cli, tmp_path, reference):
