@@ -111,10 +111,14 @@ def test_a_guard_stops_the_run_and_keeps_the_bag(cli, tmp_path):
                "record_every=0.005", "--duration", "1", "--out", tmp_path / "bag", "--quiet")
     assert proc.returncode == 2
     assert_one_line_error(proc, "blown-up overlap")
-    fault = re.search(r"t = ([\d.]+) τ̃", proc.stderr)
+    fault = re.search(r"step (\d+) \(t = ([\d.]+) τ̃", proc.stderr)
     assert fault, proc.stderr
     assert (tmp_path / "bag" / "metadata.yaml").is_file()
     frames = list(BagFrames(tmp_path / "bag"))
-    assert len(frames) >= 3
-    stamps = [f.stamp_ns for f in frames]
-    assert stamps == sorted(stamps) and stamps[-1] <= float(fault[1]) * 1e9
+    # A frame every round(0.005 / dt) = 40 steps (0.00504 τ̃, τ̃ = 1 s here): every one due
+    # before the faulty step is in the bag, and none after it.
+    frame_steps = round(0.005 / 0.000126)
+    due = (int(fault[1]) - 1) // frame_steps + 1
+    assert len(frames) == due >= 3, (len(frames), fault[0])
+    assert [f.stamp_ns for f in frames] == [round(k * frame_steps * 0.000126e9)
+                                            for k in range(due)]
