@@ -28,8 +28,8 @@ PACKAGES = ("analysis", "bags", "sim_node", "tracker_node")
 
 #: name: (file, tests, functions to mutate or None for the whole file, numba JIT on).
 #: With the JIT off (NUMBA_DISABLE_JIT=1) the kernels run as the Python they are written in,
-#: which is fast enough for these tests and saves a compilation per mutant; footprint's and
-#: sweeping's tests need the compiled kernels.
+#: which is fast enough for these tests and saves a compilation per mutant; footprint's tests
+#: need the compiled kernel.
 MODULES: dict[str, tuple[str, list[str], tuple[str, ...] | None, bool]] = {
     "cdr": ("bags/bags/cdr.py", ["tests/bags/test_cdr.py"], None, False),
     "clusters": ("analysis/analysis/clusters.py", ["tests/analysis/test_clusters.py"], None,
@@ -41,8 +41,14 @@ MODULES: dict[str, tuple[str, list[str], tuple[str, ...] | None, bool]] = {
                  False),
     "footprint": ("analysis/analysis/footprint.py", ["tests/analysis/test_footprint.py"], None,
                   True),
-    "sweeping": ("sim_node/sim_node/sweeping.py", ["tests/sim_node/test_sweeping.py"], None,
-                 True),
+    # The JIT off, and without the two statistical tests (⟨s⟩ saturating, ⟨s⟩_L ∝ W²: 59 000
+    # sweeps of L = 100), which take minutes as Python: with the JIT on, a compilation per
+    # mutant made the run about three hours here. The exact tests stay.
+    "sweeping": ("sim_node/sim_node/sweeping.py",
+                 ["tests/sim_node/test_sweeping.py",
+                  "--deselect=tests/sim_node/test_sweeping.py::test_mean_size_saturates",
+                  "--deselect=tests/sim_node/test_sweeping.py::"
+                  "test_long_time_size_grows_like_w_squared"], None, False),
     "engine_forces": ("sim_node/sim_node/engine.py", ["tests/sim_node/test_forces.py"],
                       ("_wca", "_rows", "compute_forces", "total_energy"), False),
 }
@@ -161,8 +167,11 @@ def table(scores: dict[str, dict]) -> str:
         judged = total - len(same)
         killed = r["killed"] + r["killed_slowly"]
         scope = f" ({', '.join(r['functions'])})" if r["functions"] else ""
-        lines.append(f"| `{r['file']}`{scope} "
-                     f"| {', '.join('`' + t + '`' for t in r['tests'])} | {total} "
+        files = [t for t in r["tests"] if not t.startswith("-")]
+        dropped = len(r["tests"]) - len(files)
+        tests = ", ".join(f"`{t}`" for t in files) + (f" ({dropped} deselected)" if dropped
+                                                       else "")
+        lines.append(f"| `{r['file']}`{scope} | {tests} | {total} "
                      f"| {killed} ({r['killed_slowly']}) | {r['survived'] - len(same)} "
                      f"| {r['timeout']} | {len(same)} | {100 * killed / judged:.0f} % |")
     return "\n".join(lines)
