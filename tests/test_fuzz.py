@@ -277,3 +277,23 @@ def test_the_cli_turns_these_errors_into_one_line(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 2 and all(line.startswith("filament-lab ") for line in err), err
     assert not Path(tmp_path / "s").exists()
+
+
+@FAST
+@given(L=st.integers(-3, 40), n_tracers=st.integers(-3, 1700), w=st.integers(-2, 25),
+       n_sweeps=st.integers(-2, 60), record_every=st.integers(-2, 70))
+def test_sweeping_model_parameters(L, n_tracers, w, n_sweeps, record_every):
+    """`filament-lab toy`'s parameters: refused with a ValueError (one line from the CLI), or a
+    run that conserves its tracers on the grid and halts only with an empty site left nowhere."""
+    from sim_node.sweeping import run_sweeping
+
+    try:
+        res = run_sweeping(L=L, n_tracers=n_tracers, w=w, n_sweeps=n_sweeps,
+                           record_every=record_every)
+    except ValueError as err:
+        assert "\n" not in str(err)
+        return
+    assert res.n_clusters.shape == (len(res.bands) + 1,) and (res.n_clusters >= 1).all()
+    for cells in res.positions:
+        assert len({tuple(c) for c in cells}) == n_tracers
+        assert ((cells >= 0) & (cells < L)).all()
