@@ -133,3 +133,54 @@ engine_forces:
   why: at the cut the WCA energy is 4(¼ − ½) + 1 = 0, so including it adds nothing.
 - plus: excluded = None
   why: None is falsy exactly where False was (with the JIT on, numba refuses to compile the mixed type, which fails every test).
+sweeping:
+- plus: size = grid.shape[1]
+  why: the grid is always L × L.
+- plus: j = grid[(px[i] - dx) % size, (py[i] + dy) % size]
+  why: each tracer is joined to its left instead of its right neighbour; over all tracers every
+    adjacent pair is still joined once from one side, so the clusters are the same.
+- plus: j = grid[(px[i] + dx) % size, (py[i] - dy) % size]
+  why: as above, below instead of above.
+- plus: while offset <= span
+  why: one more look, at offset = span, which is the band's far edge cell; found free or not, the
+    next line returns "no free site", as before.
+- plus: '        offset = 1'
+  why: after a tracer is placed, the next search starts at offset 1 instead of just past it; every
+    site in between is occupied (skipped or just filled), so it stops at the same free site.
+- plus: ' = -2'
+  why: a lifted tracer's cell is marked −2 instead of −1; every test of a cell is "< 0" or ">= 0".
+footprint:
+- plus: pixel - 1.5)), 0)
+  why: the scan starts one row lower, on a row whose centre lies below the capsule (below min y − r);
+    that row has no interval and nothing is set.
+- plus: pixel + 0.5)), ny - 1)
+  why: as above, one row above the capsule.
+- plus: if h2 > 0
+  why: differs only for a pixel row exactly tangent to an end disc (a tie, a centre at distance r).
+- plus: if abs(coef) <= 1e-15
+  why: the degenerate branch is for axis-parallel segments, whose coefficient is exactly 0; no direction
+    has a component of exactly 1e-15.
+- plus: if abs(coef) < 2e-15
+  why: as above, for components between 1e-15 and 2e-15.
+- plus: if not low < const <= high
+  why: differs only when a pixel row passes exactly through an end bead (a tie), which the end disc covers
+    anyway.
+- plus: if not low <= const < high
+  why: as above, at the other end.
+- plus: r_lo, r_hi = np.inf, +np.inf
+  why: the empty interval of an excluding constraint; the scanned rows lie within r of the segment, so
+    the across constraint (the second) never excludes, and after the first an infinite r_lo stays infinite
+    and the interval stays empty.
+- plus: if r_lo < r_hi
+  why: differs only for an interval of one point (a tie).
+- plus: if lo >= hi
+  why: as above.
+- plus: '                break'
+  why: 'the row without an interval never occurs: the scan is clipped to the capsule''s y extent, and
+    a convex capsule meets every row inside it.'
+- plus: 'grid[j, i0 : i1 + 1] = 2'
+  why: every reader of the raster takes it as zero or nonzero (the distance transform, the bounding box,
+    the plots).
+- plus: np.pad(mask.astype(np.uint8), 2)
+  why: one more ring of zeros outside the one that bounds the mask; the distance to the nearest zero is
+    the same.

@@ -8,7 +8,12 @@ when the tests change, so its cache is removed first. The scores go to
 (``mutation/equivalent.yaml``).
 
 Usage: python mutation/run.py [MODULE_NAME ...]   (default: all, in the order below)
+       python mutation/run.py --resume MODULE ...  (continue stopped runs where they were)
        python mutation/run.py --table             (the Markdown table of docs/mutation.md)
+
+While a run is going, do not call ``mutmut show`` in its work tree: mutmut 2 then re-reads the
+file, which holds the current mutant, into its line table, and the run fails on its next
+mutant.
 """
 
 from __future__ import annotations
@@ -96,15 +101,18 @@ def _survivors(work: Path, env: dict[str, str], status: str) -> list[str]:
     return diffs
 
 
-def run(name: str) -> dict[str, object]:
+def run(name: str, *, resume: bool = False) -> dict[str, object]:
+    """Mutate one module in its work tree; ``resume`` continues a run that was stopped (its
+    cache and its copy of the tree kept, the mutant it was on put back first)."""
     path, tests, functions, jit = MODULES[name]
     work = RUNS / name
     work.mkdir(parents=True, exist_ok=True)
-    # mutmut 2 keeps a mutant's old status when the tests change: start each module afresh.
-    (work / ".mutmut-cache").unlink(missing_ok=True)
-    for stale in work.rglob("*.py.bak"):  # a run that was killed mid-mutant
-        stale.unlink()
-    _copy_tree(work)
+    for stale in work.rglob("*.py.bak"):  # a run killed mid-mutant: the original is the .bak
+        shutil.move(stale, stale.with_suffix(""))
+    if not resume or not (work / ".mutmut-cache").exists():
+        # mutmut 2 keeps a mutant's old status when the tests change: start each module afresh.
+        (work / ".mutmut-cache").unlink(missing_ok=True)
+        _copy_tree(work)
     scope = {path: _function_ranges(ROOT / path, functions)} if functions else {}
     (work / "scope.json").write_text(json.dumps(scope))
     shutil.copy2(ROOT / "mutation" / "mutmut_config.py", work / "mutmut_config.py")
@@ -188,7 +196,9 @@ def main(argv: list[str]) -> int:
     if argv[:1] == ["--table"]:
         print(table(json.loads((ROOT / "mutation" / "scores.json").read_text())))
         return 0
-    names = argv or list(MODULES)
+    resume = argv[:1] == ["--resume"]
+    names = argv[1:] if resume else argv
+    names = names or list(MODULES)
     unknown = set(names) - set(MODULES)
     if unknown:
         print(f"mutation: unknown module {sorted(unknown)}; known: {', '.join(MODULES)}",
@@ -196,7 +206,7 @@ def main(argv: list[str]) -> int:
         return 2
     scores_path = ROOT / "mutation" / "scores.json"
     for name in names:
-        result = run(name)
+        result = run(name, resume=resume)
         # Read again: another runner may have written other modules meanwhile.
         scores = json.loads(scores_path.read_text()) if scores_path.exists() else {}
         scores[name] = result
