@@ -99,7 +99,11 @@ def test_a_cut_or_altered_checkpoint_is_one_line(cli, tmp_path):
                           "pos has shape"),
              "ref_t shape": ({**members, "ref_t": members["ref_t"].T}, "ref_t has shape"),
              "rng": ({**members, "rng": np.array('{"state": 1}')}, "random state"),
-             "step": ({**members, "step": np.array("x")}, "step or random state")}
+             "step": ({**members, "step": np.array("x")}, "step or random state"),
+             "negative step": ({**members, "step": np.array(-5)}, "step -5 is negative"),
+             "huge step": ({**members, "step": np.array(10**19, np.uint64)}, "past any run"),
+             "nan pos": ({**members, "pos": np.full_like(members["pos"], np.nan)},
+                         "pos holds a position that is not a finite number")}
     for name, (arrays, words) in cases.items():
         path = tmp_path / f"{name.replace(' ', '_')}.npz"
         np.savez(path, **arrays)
@@ -133,3 +137,68 @@ def test_a_checkpoint_save_that_dies_leaves_the_last_one_whole(tmp_path, monkeyp
     sim.checkpoint(tmp_path / "plain")  # numpy's rule: the .npz suffix is added
     assert (tmp_path / "plain.npz").is_file() and Simulation.resume(tmp_path / "plain.npz")
     assert not [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]
+
+
+def test_what_a_second_outside_read_found(cli, tmp_path):
+    """Each of these ended in a traceback, a MemoryError or a hang: a board pattern OpenCV
+    cannot use or a mistyped size, a damaged summary given to figures, the sweeping model asked
+    for an endless or enormous run, a tracking configuration in the wrong unit, a sweep of a
+    billion replicas."""
+    import json
+    import shutil
+
+    import yaml
+    from render_arena import render
+
+    png = tmp_path / "board.png"
+    png.write_bytes(b"")
+    for pattern in ("2x5", "100000x100000"):
+        assert_one_line_error(cli("calibrate", png, "--pattern", pattern, "--square-m", "0.025",
+                                  "--out", tmp_path / "c.yaml"),
+                              "--pattern counts inner corners, from 3x3 to 1000x1000")
+    assert_one_line_error(cli("calibrate", png, "--pattern", "9x6", "--square-m", "inf",
+                              "--out", tmp_path / "c.yaml"), "--square-m must be a positive")
+    report = tmp_path / "report"
+    assert cli("reprocess", REFERENCE / "glide", "--out", report, "--no-report",
+               "--quiet").returncode == 0
+    good = json.loads((report / "summary.json").read_text())
+    for change, words in (({"psd": {"start": {"counts": "x"}}}, "psd window 'start' is damaged"),
+                          ({"psd": {"late": {"counts": [0, 3]}}}, "psd window 'late' is damaged"),
+                          ({"psd": {"late": {"counts": [0, 3], "t_from_s": 0, "t_to_s": 1,
+                                             "fit": {"gamma": "a"}}}}, "has a damaged fit"),
+                          ({"n_tracers": 1e400}, "a value is not a number")):
+        damaged = tmp_path / "damaged"
+        shutil.rmtree(damaged, ignore_errors=True)
+        damaged.mkdir()
+        (damaged / "summary.json").write_text(json.dumps({**good, **change}))
+        assert_one_line_error(cli("figures", damaged, "--out", tmp_path / "fig"), words)
+        assert not (tmp_path / "fig").exists()
+    for args, words in ((["--bag", tmp_path / "toy", "--sweep-s", "inf"],
+                         "--sweep-s must be a positive number"),
+                        (["--sweeps", "1000000000000"], "n_sweeps must be at most 10,000,000"),
+                        (["--L", "100000", "--nt", "5"], "L must be at most 4096"),
+                        (["--bag", tmp_path / "toy", "--sweeps", "100000", "--record-every",
+                          "1"], "record less often"),
+                        (["--bag", tmp_path / "toy", "--sweeps", "2000000", "--sweep-s", "1000"],
+                         "does not fit a bag's nanosecond stamps")):
+        assert_one_line_error(cli("toy", "--out", tmp_path / "t.csv", *args), words)
+        assert not (tmp_path / "toy").exists() and not (tmp_path / "t.csv").exists()
+    config = render(tmp_path / "v.avi", n_frames=1).config
+    for change, words in (({"gap_close": 1e6}, "gap_close must be a number at least 0 and at "
+                                               "most 5"),
+                          ({"arena_diameter_m": 1e300}, "arena_diameter_m must be a number at "
+                                                        "least 1e-06 and at most 1000"),
+                          ({"tracer_diameter_m": 1e-300}, "tracer_diameter_m must be"),
+                          ({"fps": 1e9}, "fps must be a number at least 0 and at most 10000")):
+        (tmp_path / "bad.yaml").write_text(yaml.safe_dump({**config, **change}))
+        assert_one_line_error(cli("track", tmp_path / "v.avi", "--config", tmp_path / "bad.yaml",
+                                  "--out", tmp_path / "bag"), words)
+    (tmp_path / "s.yaml").write_text(yaml.safe_dump({"duration": 1, "out": str(tmp_path / "o"),
+                                                     "replicas": 10**9}))
+    assert_one_line_error(cli("sweep", tmp_path / "s.yaml", "--dry-run"),
+                          "replicas must be a whole number from 1 to 100000")
+    (tmp_path / "s.yaml").write_text(yaml.safe_dump({"duration": 1, "out": str(tmp_path / "o"),
+                                                     "replicas": 50_000,
+                                                     "grid": {"kappa": [1.0, 2.0, 3.0]}}))
+    assert_one_line_error(cli("sweep", tmp_path / "s.yaml", "--dry-run"),
+                          "150,000 runs (grid × replicas); at most 100000")

@@ -95,6 +95,7 @@ def _report_run(folder: Path, *, name: str, source: str, params: dict[str, str])
         raise FiguresError(f"{folder}/summary.json: unreadable ({err})") from None
     if not isinstance(summary, dict):
         raise FiguresError(f"{folder}/summary.json: not a reprocess summary (a JSON mapping)")
+    _check_psd(summary.get("psd"), f"{folder}/summary.json")
     series = folder / "timeseries_thin.csv"  # a committed sweep's (sweep_run.thin_timeseries)
     if not series.is_file():
         series = folder / "timeseries.csv"
@@ -105,8 +106,34 @@ def _report_run(folder: Path, *, name: str, source: str, params: dict[str, str])
 def _record(values: dict[str, Any], where: str) -> RunSummary:
     try:
         return RunSummary.from_dict(values)
-    except (ValueError, TypeError) as err:
+    except (ValueError, TypeError, OverflowError) as err:
         raise FiguresError(f"{where}: a value is not a number ({err})") from None
+
+
+def _check_psd(psd: Any, where: str) -> None:
+    """The P(s) windows of a summary as reprocess writes them: each null, or a mapping with
+    the window's start and end (s) and the cluster counts by size (whole numbers ≥ 0)."""
+    if psd is None:
+        return
+    if not isinstance(psd, dict):
+        raise FiguresError(f"{where}: psd is not a mapping of windows")
+    for window, entry in psd.items():
+        if entry is None:
+            continue
+        counts = entry.get("counts") if isinstance(entry, dict) else None
+        times = [entry.get(k) for k in ("t_from_s", "t_to_s")] if isinstance(entry, dict) else []
+        if not (isinstance(counts, list) and all(isinstance(c, int) and not isinstance(c, bool)
+                                                 and c >= 0 for c in counts)
+                and all(isinstance(t, (int, float)) and not isinstance(t, bool)
+                        and math.isfinite(t) for t in times) and len(times) == 2):
+            raise FiguresError(f"{where}: psd window {window!r} is damaged (counts must be whole "
+                               "numbers, t_from_s and t_to_s numbers)")
+        fit = entry.get("fit")
+        if fit is not None and not (isinstance(fit, dict) and all(
+                isinstance(fit.get(k), (int, float)) and not isinstance(fit.get(k), bool)
+                for k in ("gamma", "inv_s_star"))):
+            raise FiguresError(f"{where}: psd window {window!r} has a damaged fit (gamma and "
+                               "inv_s_star must be numbers)")
 
 
 def load_runs(paths: list[Path], *, work: Path) -> list[Run]:

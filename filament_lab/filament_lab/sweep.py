@@ -56,6 +56,10 @@ SWEEPING_KEYS = {"L": 100, "n_tracers": 800, "w": 5, "seed": 0}
 MAX_L = 4096
 
 
+#: The most runs one sweep file may ask for (the paper's whole grid is 1 000).
+MAX_RUNS = 100_000
+
+
 class SweepConfigError(FilamentLabError):
     """The sweep file is missing, malformed or names unknown parameters."""
 
@@ -116,8 +120,13 @@ def load_config(path: Path) -> dict[str, Any]:
                                + ("sweeps" if config["model"] == "sweeping" else "τ̃")
                                + _yaml_hint(config["duration"]))
     replicas = config["replicas"]
-    if not (isinstance(replicas, int) and not isinstance(replicas, bool) and replicas >= 1):
-        raise SweepConfigError(f"{path}: replicas must be a positive integer")
+    if not (isinstance(replicas, int) and not isinstance(replicas, bool)
+            and 1 <= replicas <= MAX_RUNS):
+        raise SweepConfigError(f"{path}: replicas must be a whole number from 1 to {MAX_RUNS}")
+    n_runs = replicas * math.prod(len(v) for v in config["grid"].values())
+    if n_runs > MAX_RUNS:
+        raise SweepConfigError(f"{path}: {n_runs:,} runs (grid × replicas); at most {MAX_RUNS} "
+                               "in one sweep")
     if not isinstance(config["report"], bool):
         raise SweepConfigError(f"{path}: report must be true or false")
     if "seed" in config["set"] and "seed" not in config["grid"]:

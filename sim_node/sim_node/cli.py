@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -156,8 +157,11 @@ def _toy(args: argparse.Namespace) -> int:
     from .toybag import write_toy_bag
 
     for name in ("cell_m", "sweep_s"):
-        if not getattr(args, name) > 0:
-            raise FilamentLabError(f"--{name.replace('_', '-')} must be positive")
+        if not (getattr(args, name) > 0 and math.isfinite(getattr(args, name))):
+            raise FilamentLabError(f"--{name.replace('_', '-')} must be a positive number")
+    if args.bag is not None and args.sweeps * args.sweep_s > 1e9:  # int64 nanosecond stamps
+        raise FilamentLabError(f"--sweeps × --sweep-s = {args.sweeps * args.sweep_s:g} s does not "
+                               "fit a bag's nanosecond stamps (at most 1e9 s)")
     if args.record_every < 1:
         raise FilamentLabError("--record-every must be at least 1")
     for path in (args.out, args.bag):

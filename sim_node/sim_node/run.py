@@ -287,11 +287,15 @@ class Simulation:
             if got.shape != want.shape or not np.issubdtype(got.dtype, np.floating):
                 raise refuse(f"{name} has shape {got.shape} ({got.dtype}) where its parameters "
                              f"give {want.shape}")
+            if not np.isfinite(got).all():
+                raise refuse(f"{name} holds a position that is not a finite number")
             want[:] = got
         try:
             sim.step = int(arrays["step"])
+            if not 0 <= sim.step < 2**62:
+                raise ValueError(f"step {sim.step} is negative or past any run")
             sim.noise_rng.bit_generator.state = json.loads(str(arrays["rng"]))
-        except (ValueError, TypeError, KeyError) as err:
+        except (ValueError, TypeError, KeyError, OverflowError) as err:
             raise refuse(f"step or random state: {err}") from None
         sim._build()
         return sim

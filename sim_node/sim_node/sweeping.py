@@ -138,6 +138,13 @@ def _run(size: int, n_tracers: int, w: int, n_sweeps: int, seed: int, record_eve
     return n_sweeps, -1
 
 
+#: Limits that keep a mistyped number from asking for gigabytes: the grid (int32, L²), the
+#: per-sweep arrays (24 bytes a sweep) and the recorded states (16 bytes a tracer a state).
+MAX_L = 4096
+MAX_SWEEPS = 10_000_000
+MAX_RECORDED_CELLS = 25_000_000
+
+
 @dataclass(frozen=True)
 class SweepResult:
     """Outcome of a sweeping-model run.
@@ -178,11 +185,19 @@ def run_sweeping(*, L: int, n_tracers: int, w: int, n_sweeps: int, seed: int = 0
     """
     if L < 3 or w < 1 or 2 * w + 1 >= L:
         raise ValueError(f"need L >= 3 and 1 <= w with 2w + 1 < L, got L={L}, w={w}")
+    if L > MAX_L:
+        raise ValueError(f"L must be at most {MAX_L} cells, got {L}")
     if not 1 <= n_tracers <= L * L:
         raise ValueError(f"n_tracers must be in 1..L² = {L * L}, got {n_tracers}")
     if n_sweeps < 0 or record_every < 0:
         raise ValueError("n_sweeps and record_every must be non-negative")
+    if n_sweeps > MAX_SWEEPS:
+        raise ValueError(f"n_sweeps must be at most {MAX_SWEEPS:,}, got {n_sweeps:,}")
     n_records = n_sweeps // record_every + 1 if record_every else 0
+    if n_records * n_tracers > MAX_RECORDED_CELLS:
+        raise ValueError(f"recording {n_records:,} states of {n_tracers} tracers would hold "
+                         f"{n_records * n_tracers:,} cells (at most {MAX_RECORDED_CELLS:,}); "
+                         "record less often")
     records = np.zeros((max(n_records, 1), n_tracers, 2), dtype=np.int64)
     bands = np.zeros((n_sweeps, 2), dtype=np.int64)
     n_clusters = np.zeros(n_sweeps + 1, dtype=np.int64)

@@ -110,6 +110,26 @@ def test_missing_config_is_one_line(tmp_path):
     assert proc.returncode == 2 and "config" in proc.stderr and "Traceback" not in proc.stderr
 
 
+@pytest.mark.parametrize(("parameter", "words"), [
+    ("reconnect_max_s:=-1.0", "parameter reconnect_max_s must be positive, got -1.0"),
+    ("reconnect_max_s:=.nan", "parameter reconnect_max_s must be a finite number, got nan"),
+    ("fps:=-5.0", "parameter fps must be positive, got -5.0"),
+])
+def test_bad_parameters_are_one_line_before_the_camera_opens(tmp_path, parameter, words):
+    """A negative or NaN back-off and a negative frame rate (the fallback for a source that
+    does not give one) are refused at start, whatever the source."""
+    truth = render(tmp_path / "v.avi", n_frames=2)
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(truth.config))
+    with Graph(tmp_path) as graph:
+        proc = subprocess.run([executable("tracker_node"), "--ros-args", "-p",
+                               f"config:={tmp_path / 'c.yaml'}", "-p",
+                               f"source:={tmp_path / 'v.avi'}", "-p", parameter],
+                              env=graph.env, capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.strip().splitlines()[-1].endswith(words), proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
 def test_live_and_offline_arena_of_the_same_video_are_equal(tmp_path):
     """tracker_node and `filament-lab track` build /arena with one function from the same
     frames (those held until the head is known): the same JSON for the same video."""

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
@@ -157,9 +158,14 @@ def _calibrate(args: argparse.Namespace) -> int:
         columns, rows = (int(v) for v in args.pattern.lower().split("x"))
     except ValueError:
         raise FilamentLabError(f"--pattern takes COLUMNSxROWS, got {args.pattern!r}") from None
-    if columns < 2 or rows < 2 or not args.square_m > 0 or args.every < 1:
-        raise FilamentLabError("--pattern needs at least 2x2 corners, --square-m > 0, "
-                               "--every >= 1")
+    # OpenCV's chessboard finder needs at least 3 inner corners a side; a printed board has
+    # tens, and a thousand a side would be a mistyped number.
+    if not (3 <= columns <= 1000 and 3 <= rows <= 1000):
+        raise FilamentLabError(f"--pattern counts inner corners, from 3x3 to 1000x1000, got "
+                               f"{args.pattern!r}")
+    if not (args.square_m > 0 and math.isfinite(args.square_m)) or args.every < 1:
+        raise FilamentLabError("--square-m must be a positive length in metres and --every at "
+                               "least 1")
     refuse_existing(args.out, force=args.force)
     result = calibrate(args.views, pattern=(columns, rows), square_m=args.square_m,
                        every=args.every, floor=args.floor)

@@ -86,7 +86,9 @@ class TrackConfig:
         if data["system"] not in SYSTEMS:
             raise TrackConfigError(f"{source}: system must be one of {', '.join(SYSTEMS)}")
         for key in ("arena_diameter_m", "tracer_diameter_m", "bead_diameter_m"):
-            _number(data[key], key, source, low=0.0, low_open=True)
+            # A micron to a kilometre: beyond that a number was mistyped (or is in the wrong
+            # unit), and pixel arithmetic overflows.
+            _number(data[key], key, source, low=1e-6, high=1e3)
         if "contour_length_m" in data:
             _number(data["contour_length_m"], "contour_length_m", source, low=0.0, low_open=True)
         if not (_is_int(data["n_beads"]) and 2 <= data["n_beads"] <= MAX_BEADS):
@@ -102,9 +104,10 @@ class TrackConfig:
             raise TrackConfigError(f"{source}: tracer_shape must be disc or square")
         if "wall_margin" in data:
             _number(data["wall_margin"], "wall_margin", source, low=0.0, high=0.5)
-        for key in ("gap_close", "fps"):
-            if key in data:
-                _number(data[key], key, source, low=0.0)
+        if "gap_close" in data:  # a fraction of the width: more than a few widths joins all
+            _number(data["gap_close"], "gap_close", source, low=0.0, high=5.0)
+        if "fps" in data:
+            _number(data["fps"], "fps", source, low=0.0, high=10_000.0)
         if "blur_px" in data and not (_is_int(data["blur_px"]) and 0 <= data["blur_px"] <= 99):
             raise TrackConfigError(f"{source}: blur_px must be a whole number of pixels, 0–99")
         if "n_tracers" in data:

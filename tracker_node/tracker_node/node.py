@@ -61,7 +61,12 @@ class TrackerNode(Node):
         self.config = load_config(Path(path))
         self.source = str(self.get_parameter("source").value)
         self.annotate = bool(self.get_parameter("annotate").value)
-        self.backoff_max = float(self.get_parameter("reconnect_max_s").value)
+        self.backoff_max = rosnode.as_number("reconnect_max_s",
+                                             self.get_parameter("reconnect_max_s").value)
+        fps_default = rosnode.as_number("fps", self.get_parameter("fps").value)
+        for name, value in (("reconnect_max_s", self.backoff_max), ("fps", fps_default)):
+            if not value > 0:
+                raise ValueError(f"parameter {name} must be positive, got {value!r}")
         self.pub_chain = self.create_publisher(PoseArray, CHAIN_TOPIC, rosnode.FRAMES_OUT)
         self.pub_tracers = self.create_publisher(PoseArray, TRACERS_TOPIC, rosnode.FRAMES_OUT)
         self.pub_arena = self.create_publisher(String, ARENA_TOPIC, rosnode.LATCHED)
@@ -79,9 +84,7 @@ class TrackerNode(Node):
         self.frames = 0
         self._open()
         fps = self.capture.get(cv2.CAP_PROP_FPS) if self.capture is not None else 0
-        self.fps = float(fps if fps and fps > 0 else self.get_parameter("fps").value)
-        if not self.fps > 0:
-            raise ValueError(f"fps must be positive, got {self.fps}")
+        self.fps = float(fps if fps and fps > 0 else fps_default)
         self.timer = self.create_timer(1.0 / self.fps, self._tick)
         #: What ``ros2 param set`` changes while it runs.
         self.live_parameters = {"annotate": self._set_annotate}
