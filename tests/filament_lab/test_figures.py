@@ -164,3 +164,4 @@ def test_the_readme_quotes_the_committed_figures():
     curve = committed["master_curve"]
     low, high = curve["W_exponent_ci95"]
     assert (f"(W/D)^{curve['W_exponent']:.2f} (95 %: {low:.2f}…{high:.2f}" in readme)
+    assert f"r² = {curve['r2']:.2f}, `master_curve.r2`" in readme

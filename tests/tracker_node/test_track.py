@@ -79,7 +79,7 @@ def tracked(request, tmp_path_factory):
 
 def test_the_readme_table(tracked):
     """The README's table, robot arena and worm dish (measured: centre 0.01 px, scale 0.01 %,
-    recall 100 %, tracer error 1.1 and 1.6 % of d, clusters exact, midline 4.6 and 9.7 % of the
+    recall 100 %, tracer error 1.3 and 1.6 % of d, clusters exact, midline 4.6 and 9.7 % of the
     width, head first in every frame; `PYTHONPATH=tests .venv/bin/python
     tests/tracker_node/test_track.py` prints them). The thresholds are about twice those."""
     kind, truth, frames, work = tracked
