@@ -8,7 +8,8 @@ when the tests change, so its cache is removed first. The scores go to
 (``mutation/equivalent.yaml``).
 
 Usage: python mutation/run.py [MODULE_NAME ...]   (default: all, in the order below)
-       python mutation/run.py --resume MODULE ...  (continue stopped runs where they were)
+       python mutation/run.py --resume MODULE ...  (continue a stopped run; after new tests,
+                                                  try only what was not killed)
        python mutation/run.py --table             (the Markdown table of docs/mutation.md)
 
 While a run is going, do not call ``mutmut show`` in its work tree: mutmut 2 then re-reads the
@@ -102,17 +103,18 @@ def _survivors(work: Path, env: dict[str, str], status: str) -> list[str]:
 
 
 def run(name: str, *, resume: bool = False) -> dict[str, object]:
-    """Mutate one module in its work tree; ``resume`` continues a run that was stopped (its
-    cache and its copy of the tree kept, the mutant it was on put back first)."""
+    """Mutate one module in its work tree. ``resume`` keeps mutmut's cache: a stopped run goes
+    on where it was (the mutant it was on put back first), and after new tests only the
+    survivors, timeouts and changed lines are tried again (mutmut 2 keeps every kill)."""
     path, tests, functions, jit = MODULES[name]
     work = RUNS / name
     work.mkdir(parents=True, exist_ok=True)
     for stale in work.rglob("*.py.bak"):  # a run killed mid-mutant: the original is the .bak
         shutil.move(stale, stale.with_suffix(""))
-    if not resume or not (work / ".mutmut-cache").exists():
-        # mutmut 2 keeps a mutant's old status when the tests change: start each module afresh.
+    if not resume:
+        # mutmut 2 keeps a survivor's status when the tests change: a full run starts afresh.
         (work / ".mutmut-cache").unlink(missing_ok=True)
-        _copy_tree(work)
+    _copy_tree(work)
     scope = {path: _function_ranges(ROOT / path, functions)} if functions else {}
     (work / "scope.json").write_text(json.dumps(scope))
     shutil.copy2(ROOT / "mutation" / "mutmut_config.py", work / "mutmut_config.py")

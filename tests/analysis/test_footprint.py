@@ -218,3 +218,57 @@ def test_max_windows_keeps_the_latest_widths():
     # The median of [d, d, W, W, W] is W; the mean would be 0.6 W + 0.4 d.
     assert runs[None].median_m == sorted(every)[2]
     assert eval(repr(runs[2])).max_windows == 2  # the repr is eval-able
+
+
+@pytest.mark.parametrize("direction", [(1.0, 0.0), (0.0, 1.0), (-0.6, -0.8)])
+def test_each_window_is_the_inscribed_circle_of_its_frames(direction):
+    """Every window's W equals the inscribed diameter of the brute-force raster of exactly the
+    frames it holds (the one that closes a window starts the next), for a snake moving along
+    x, along y and diagonally back towards the extent's lower left corner, where the raster's
+    origin is: no window loses or gains a row, a column or a frame."""
+    d, extent = 0.05, 1.0
+    x = np.linspace(0, 0.3, 21)
+    snake = np.column_stack([x - 0.15, 0.04 * np.sin(2 * np.pi * x / 0.15)])
+    u = np.array(direction) / np.hypot(*direction)
+    shape = snake @ np.array([[u[0], u[1]], [-u[1], u[0]]])  # the snake turned along u
+    arc = float(np.hypot(*np.diff(snake, axis=0).T).sum())
+    sw = SweepWidth(d, arc, extent)
+    n = sw.footprint().shape[0]
+    start = -0.8 * u  # to 0.8 u: the first or last frames within a width of the extent's edge
+    frames, closed_at = [], []
+    for k in range(201):
+        beads = shape + start + u * 0.008 * k
+        frames.append(beads)
+        before = sw.n_windows
+        sw.push(beads)
+        if sw.n_windows > before:
+            closed_at.append(k)
+    assert len(closed_at) >= 2
+
+    def brute(held):  # brute force over each frame's own box of pixels
+        mask = np.zeros((n, n), bool)
+        for beads in held:
+            lo = np.maximum(((beads.min(axis=0) - d - sw._origin) / sw.pixel_m).astype(int), 0)
+            hi = np.minimum(((beads.max(axis=0) + d - sw._origin) / sw.pixel_m).astype(int), n)
+            x0, y0 = sw._origin + lo * sw.pixel_m
+            inside, _ = _brute_raster(beads, x0, y0, sw.pixel_m, d / 2,
+                                      (hi[1] - lo[1], hi[0] - lo[0]))
+            mask[lo[1]:hi[1], lo[0]:hi[0]] |= inside
+        return mask
+
+    first = 0
+    for k, width in zip(closed_at, sw.widths_m):
+        assert width == pytest.approx(inscribed_diameter(brute(frames[first:k + 1]),
+                                                         sw.pixel_m), abs=1e-9), k
+        first = k
+    # The open window, pixel for pixel, with the origin at −(extent + d) − one pixel.
+    assert sw._origin == pytest.approx(-(extent + d) - sw.pixel_m)
+    assert (sw.footprint().astype(bool) != brute(frames[first:])).sum() <= 2
+
+
+def test_a_filament_without_length_closes_no_window():
+    """ℓ_c = 0 (a single bead): no window ever closes, however far it travels."""
+    sw = SweepWidth(0.05, 0.0, 1.0)
+    for k in range(100):
+        sw.push(np.array([[-0.5 + 0.01 * k, 0.0]]))
+    assert sw.n_windows == 0 and sw.median_m is None
