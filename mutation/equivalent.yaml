@@ -1,5 +1,3 @@
-# Survivors judged equivalent: the mutant cannot change any result (only speed, or nothing).
-# `plus` is a substring of the mutant's "+" line; mutation/run.py --table counts them apart.
 cdr:
 - plus: reshape(-2, 2)
   why: numpy reads any negative size as "infer", as it does -1.
@@ -58,18 +56,18 @@ clusters:
 - plus: cell_y = max((ymax + ymin) / ny, radius)
   why: as above.
 - plus: xmax = max(xmax, xy[i, 1])
-  why: 'a wrong extent only changes the grid: cell indices are clipped into the last cell and each
-    cell stays at least one radius wide, so the 3 × 3 search still sees every pair (the offset strips
-    of test_agrees_with_scipy exercise it).'
+  why: 'a wrong extent only changes the grid: cell indices are clipped into the last cell and each cell
+    stays at least one radius wide, so the 3 × 3 search still sees every pair (the offset strips of test_agrees_with_scipy
+    exercise it).'
 growth:
 - plus: 'reason: str & None = None'
   why: an annotation; with `from __future__ import annotations` it is never evaluated.
 - plus: np.dot(x, sl + sl.mean())
-  why: x has zero mean, so adding instead of subtracting the mean of sl changes the dot product by
-    mean · Σx = 0 (to rounding).
+  why: x has zero mean, so adding instead of subtracting the mean of sl changes the dot product by mean
+    · Σx = 0 (to rounding).
 - plus: np.log(10001.0 / span)
-  why: the top of the k_eff range moved by 0.01 %; the residual is flat there (e^(−k t) is below
-    rounding for every frame but the first), so no optimum lies near it.
+  why: the top of the k_eff range moved by 0.01 %; the residual is flat there (e^(−k t) is below rounding
+    for every frame but the first), so no optimum lies near it.
 - plus: grid = np.linspace(lo, hi, 42)
   why: a finer grid; the bracket around the grid minimum still holds the one minimum of the residual.
 - plus: grid[best - 2], grid[best + 1]
@@ -79,15 +77,15 @@ growth:
 - plus: '"xatol": 2e-10'
   why: 2 × 10⁻¹⁰ in log k_eff is below every tolerance a result is compared to (10⁻⁸).
 - plus: if best in (0, len(grid) + 1)
-  why: the grid's top is never its minimum (the residual is flat long before it, and argmin takes
-    the first of equal values), so only the lower-edge test ever fires.
+  why: the grid's top is never its minimum (the residual is flat long before it, and argmin takes the
+    first of equal values), so only the lower-edge test ever fires.
 - plus: if best in (0, len(grid) - 2)
   why: as above; index 39 is never the first minimum either (the flat region begins below it).
 - plus: if not rise >= 0
   why: differs only when the fitted rise is exactly zero.
 - plus: 1.0 + decay, rise * t * decay
-  why: the columns (1, 1 + e^(−kt)) span the same space as (1, 1 − e^(−kt)); the asymptote s_0 +
-    rise and k_eff, and so their covariances, are unchanged.
+  why: the columns (1, 1 + e^(−kt)) span the same space as (1, 1 − e^(−kt)); the asymptote s_0 + rise
+    and k_eff, and so their covariances, are unchanged.
 - plus: dof = max(len(t) - 3, 2)
   why: at least five points, so len(t) − 3 ≥ 2 already.
 - plus: reshape(-2, 4)
@@ -98,8 +96,8 @@ growth:
   why: one more evaluation allowed; no fit here needs that many.
 conformation:
 - plus: np.log(1001.0 * guess)
-  why: the top of the ℓ_p search range moved by 0.1 %; a decay length that close to the edge is
-    reported as None either way (the edge test).
+  why: the top of the ℓ_p search range moved by 0.1 %; a decay length that close to the edge is reported
+    as None either way (the edge test).
 - plus: '"xatol": 2e-10'
   why: 2 × 10⁻¹⁰ in log ℓ is below every tolerance a result is compared to (10⁻⁷).
 - plus: found.x - lo <= 1e-6
@@ -107,13 +105,13 @@ conformation:
 - plus: hi - found.x <= 1e-6
   why: as above.
 - plus: found.x - lo < 2e-06
-  why: the edge margin doubled within the bounded search's own resolution; an optimum between 1
-    and 2 ppm of the edge is an edge result either way.
+  why: the edge margin doubled within the bounded search's own resolution; an optimum between 1 and 2
+    ppm of the edge is an edge result either way.
 - plus: hi - found.x < 2e-06
   why: as above.
 - plus: lags = max(self.n_beads + 1, 1)
-  why: two more lag slots that no frame fills (a chain of N beads has N − 1 bonds, lags 0…N − 2);
-    lags without data are dropped.
+  why: two more lag slots that no frame fills (a chain of N beads has N − 1 bonds, lags 0…N − 2); lags
+    without data are dropped.
 - plus: lags = max(self.n_beads - 1, 2)
   why: one more slot only for N = 2, which no frame fills.
 - plus: reshape(-2, beads.shape[-2], 2)
@@ -121,34 +119,68 @@ conformation:
 - plus: c[-1] > 1.0 - 1e-9
   why: differs only when c is exactly 1 − 10⁻⁹.
 - plus: guess = -s[+1] / np.log(c[-1])
-  why: the guess only centres the search range of 10⁻³…10³ × guess, and from the first lag it is
-    N − 2 times smaller, inside the range for every chain of fewer than 1000 beads.
+  why: the guess only centres the search range of 10⁻³…10³ × guess, and from the first lag it is N − 2
+    times smaller, inside the range for every chain of fewer than 1000 beads.
 - plus: guess = -s[-1] / np.log(c[+1])
-  why: as above, from the first lag's correlation, which makes it about N − 2 times larger, inside
-    the range.
+  why: as above, from the first lag's correlation, which makes it about N − 2 times larger, inside the
+    range.
 engine_forces:
 - plus: if r2 > cut * cut
   why: at r = 2^(1/6) σ the WCA force is 24 (2·½ − 1)·… = 0, so including that one radius adds nothing.
 - plus: if r2 <= (WCA_CUT * s) ** 2
   why: at the cut the WCA energy is 4(¼ − ½) + 1 = 0, so including it adds nothing.
 - plus: excluded = None
-  why: None is falsy exactly where False was (with the JIT on, numba refuses to compile the mixed type, which fails every test).
+  why: None is falsy exactly where False was (with the JIT on, numba refuses to compile the mixed type,
+    which fails every test).
 sweeping:
 - plus: size = grid.shape[1]
   why: the grid is always L × L.
 - plus: j = grid[(px[i] - dx) % size, (py[i] + dy) % size]
-  why: each tracer is joined to its left instead of its right neighbour; over all tracers every
-    adjacent pair is still joined once from one side, so the clusters are the same.
+  why: each tracer is joined to its left instead of its right neighbour; over all tracers every adjacent
+    pair is still joined once from one side, so the clusters are the same.
 - plus: j = grid[(px[i] + dx) % size, (py[i] - dy) % size]
   why: as above, below instead of above.
 - plus: while offset <= span
-  why: one more look, at offset = span, which is the band's far edge cell; found free or not, the
-    next line returns "no free site", as before.
+  why: one more look, at offset = span, which is the band's far edge cell; found free or not, the next
+    line returns "no free site", as before.
 - plus: '        offset = 1'
-  why: after a tracer is placed, the next search starts at offset 1 instead of just past it; every
-    site in between is occupied (skipped or just filled), so it stops at the same free site.
+  why: after a tracer is placed, the next search starts at offset 1 instead of just past it; every site
+    in between is occupied (skipped or just filled), so it stops at the same free site.
 - plus: ' = -2'
   why: a lifted tracer's cell is marked −2 instead of −1; every test of a cell is "< 0" or ">= 0".
+- plus: sites[i] / size, sites[i] % size
+  why: 'px is an int64 array: the float quotient of two non-negative integers is truncated on assignment,
+    which is the floor.'
+- plus: n_rec = 1
+  why: n_rec is set to 1 before it is read whenever records are kept, and never read otherwise.
+- plus: n_rec = None
+  why: as above.
+- plus: 'if record_every >= 0:'
+  why: with record_every = 0 the start is written into the one spare row of records, of which none is
+    returned.
+- plus: np.random.randint(0, 2) != 0
+  why: 'relabels the two outcomes of a fair draw: the same process (bands uniform in orientation, tested),
+    another trajectory per seed, and the recorded orientation matches the sweep applied.'
+- plus: np.random.randint(0, 2) == 1
+  why: as above.
+- plus: return n_sweeps, +1
+  why: the halting line of a run is not read (run_sweeping keeps only the sweeps done).
+- plus: return n_sweeps, -2
+  why: as above.
+- plus: if L <= 3 or
+  why: 'L = 3 is refused either way: no w ≥ 1 has 2w + 1 < 3.'
+- plus: if L < 4 or
+  why: as above.
+- plus: n_sweeps // record_every + 2 if record_every else 0
+  why: one more row of records, never returned (positions are cut to the states kept).
+- plus: np.zeros((max(n_records, 2), n_tracers, 2)
+  why: as above.
+- plus: n_clusters = np.zeros(n_sweeps + 2
+  why: one more entry, cut off (counts are the first done + 1).
+- plus: reshape(-2, 2)
+  why: numpy reads any negative size as "infer".
+- plus: '    return -2'
+  why: callers test the line for >= 0 only.
 footprint:
 - plus: pixel - 1.5)), 0)
   why: the scan starts one row lower, on a row whose centre lies below the capsule (below min y − r);
@@ -184,3 +216,33 @@ footprint:
 - plus: np.pad(mask.astype(np.uint8), 2)
   why: one more ring of zeros outside the one that bounds the mask; the distance to the nearest zero is
     the same.
+- plus: span / self.pixel_m < MAX_PIXELS
+  why: differs only for an extent of exactly 4096 pixels.
+- plus: n = int(np.ceil(span / self.pixel_m)) - 2
+  why: the raster ends 4 pixels sooner, still beyond extent + d/2, the farthest a bead within the extent
+    reaches.
+- plus: self._bbox = np.array([n, +1, n, -1]
+  why: the running maximum starts at 1 instead of −1; every chain within the extent sets pixels beyond
+    column 1 (the margin is d + a pixel).
+- plus: self._bbox = np.array([n, -2, n, -1]
+  why: as above, from −2.
+- plus: self._bbox = np.array([n, -1, n, +1]
+  why: as above, for rows.
+- plus: self._bbox = np.array([n, -1, n, -2]
+  why: as above, for rows.
+- plus: (self._grid.shape[1], +1, self._grid.shape[0], -1)
+  why: as above, after a window closes.
+- plus: (self._grid.shape[1], -2, self._grid.shape[0], -1)
+  why: as above.
+- plus: (self._grid.shape[1], -1, self._grid.shape[1], -1)
+  why: the grid is square.
+- plus: (self._grid.shape[1], -1, self._grid.shape[0], +1)
+  why: as above, for rows.
+- plus: (self._grid.shape[1], -1, self._grid.shape[0], -2)
+  why: as above, for rows.
+- plus: np.ndarray & None = None
+  why: an annotation; with `from __future__ import annotations` it is never evaluated.
+- plus: 'self._grid[j0 : j1 + 2, i0 : i1 + 1]'
+  why: one more row beyond the window's box, all zeros, like the padding the distance transform adds.
+- plus: 'self._grid[j0 : j1 + 1, i0 : i1 + 2]'
+  why: as above, one more column.

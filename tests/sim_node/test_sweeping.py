@@ -27,8 +27,9 @@ def test_sliding_wraps_around_the_torus():
 
 def test_halts_when_no_free_site_is_left():
     row = [[x, 0] for x in range(10) if x != 5]  # row full except the band centre
-    with pytest.raises(SweepHalted, match="no free site"):
+    with pytest.raises(SweepHalted) as err:
         sweep_once(np.array(row), L=10, w=2, vertical=True, x=5)
+    assert str(err.value) == "no free site left along the sweep on line 0"
 
 
 def test_cluster_count_matches_scipy_on_the_torus():
@@ -72,12 +73,40 @@ def test_long_time_size_grows_like_w_squared():
     assert 1.6 <= slope <= 2.4, slope
 
 
-@pytest.mark.parametrize("kwargs", [dict(w=0), dict(w=50), dict(n_tracers=0),
-                                    dict(n_tracers=10001), dict(n_sweeps=-1)])
-def test_bad_parameters(kwargs):
+@pytest.mark.parametrize(("kwargs", "message"), [
+    (dict(w=0), "need L >= 3 and 1 <= w with 2w + 1 < L, got L=100, w=0"),
+    (dict(w=50), "need L >= 3 and 1 <= w with 2w + 1 < L, got L=100, w=50"),
+    (dict(L=9, w=4), "need L >= 3 and 1 <= w with 2w + 1 < L, got L=9, w=4"),
+    (dict(n_tracers=0), "n_tracers must be in 1..L² = 10000, got 0"),
+    (dict(n_tracers=10001), "n_tracers must be in 1..L² = 10000, got 10001"),
+    (dict(n_sweeps=-1), "n_sweeps and record_every must be non-negative"),
+    (dict(record_every=-1), "n_sweeps and record_every must be non-negative"),
+])
+def test_bad_parameters(kwargs, message):
     args = dict(L=100, n_tracers=10, w=2, n_sweeps=1) | kwargs
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError) as err:
         run_sweeping(**args)
+    assert str(err.value) == message
+
+
+def test_the_edges_of_the_parameters_are_accepted():
+    """w = 1, the widest band 2w + 1 = L − 1, a full grid, no sweeps; the defaults are seed 0
+    and nothing recorded (positions of shape (0, N_t, 2))."""
+    assert run_sweeping(L=10, n_tracers=5, w=1, n_sweeps=3).n_clusters.shape == (4,)
+    assert run_sweeping(L=10, n_tracers=1, w=4, n_sweeps=3).bands.shape == (3, 2)
+    full = run_sweeping(L=5, n_tracers=25, w=1, n_sweeps=0, record_every=1)
+    assert full.n_clusters.tolist() == [1] and full.positions.shape == (1, 25, 2)
+    plain = run_sweeping(L=20, n_tracers=30, w=2, n_sweeps=40)
+    assert plain.positions.shape == (0, 30, 2) and plain.record_every == 0
+    assert np.array_equal(plain.n_clusters,
+                          run_sweeping(L=20, n_tracers=30, w=2, n_sweeps=40, seed=0).n_clusters)
+
+
+def test_recording_every_third_sweep_keeps_those_states():
+    every = run_sweeping(L=16, n_tracers=40, w=2, n_sweeps=30, seed=5, record_every=1)
+    third = run_sweeping(L=16, n_tracers=40, w=2, n_sweeps=30, seed=5, record_every=3)
+    assert third.positions.shape == (11, 40, 2)
+    assert np.array_equal(third.positions, every.positions[::3])
 
 
 # --- the SI rule, against a reference written from its statement --------------------------
