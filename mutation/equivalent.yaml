@@ -181,6 +181,8 @@ sweeping:
   why: numpy reads any negative size as "infer".
 - plus: '    return -2'
   why: callers test the line for >= 0 only.
+- plus: n_sweeps // record_every + 1 if record_every else 1
+  why: with nothing recorded, records keeps one spare row either way (max(n_records, 1)) and none is returned.
 footprint:
 - plus: pixel - 1.5)), 0)
   why: the scan starts one row lower, on a row whose centre lies below the capsule (below min y − r);

@@ -213,3 +213,34 @@ def test_a_halted_run_keeps_what_it_did():
     records = run_sweeping(L=9, n_tracers=78, w=2, n_sweeps=500, seed=1, record_every=4)
     assert records.halted_at == k and records.positions.shape == (k // 4 + 1, 78, 2)
     assert np.array_equal(records.positions, res.positions[::4])
+
+
+def test_size_limits_at_their_edges(monkeypatch):
+    """The limits that keep a mistyped number from asking for gigabytes, each refused one past
+    its edge with its message and accepted at it (the model itself stubbed out: only the
+    checks and the arrays are under test)."""
+    import sim_node.sweeping as sweeping
+
+    def refused(message, **kwargs):
+        args = dict(L=100, n_tracers=10, w=2, n_sweeps=1) | kwargs
+        with pytest.raises(ValueError) as err:
+            run_sweeping(**args)
+        assert str(err.value) == message
+
+    refused("L must be at most 4096 cells, got 4097", L=4097)
+    refused("n_sweeps must be at most 10,000,000, got 10,000,001", n_sweeps=10_000_001)
+    refused("recording 1,923,077 states of 13 tracers would hold 25,000,001 cells (at most "
+            "25,000,000); record less often", n_tracers=13, n_sweeps=1_923_076,
+            record_every=1)
+    def stub(*args):  # no sweep done; one cluster counted at the start
+        args[-1][0] = 1
+        return 0, -1
+
+    monkeypatch.setattr(sweeping, "_run", stub)
+    assert run_sweeping(L=4096, n_tracers=1, w=1, n_sweeps=0).n_clusters.shape == (1,)
+    assert run_sweeping(L=10, n_tracers=1, w=1, n_sweeps=10_000_000).bands.shape == (0, 2)
+    monkeypatch.setattr(sweeping, "MAX_RECORDED_CELLS", 100)
+    assert run_sweeping(L=10, n_tracers=10, w=1, n_sweeps=9, record_every=1).positions.shape \
+        == (1, 10, 2)
+    refused("recording 11 states of 10 tracers would hold 110 cells (at most 100); record less "
+            "often", L=10, n_tracers=10, w=1, n_sweeps=10, record_every=1)
