@@ -112,7 +112,8 @@ def _record(values: dict[str, Any], where: str) -> RunSummary:
 
 def _check_psd(psd: Any, where: str) -> None:
     """The P(s) windows of a summary as reprocess writes them: each null, or a mapping with
-    the window's start and end (s) and the cluster counts by size (whole numbers ≥ 0)."""
+    the window's start and end (s), the cluster counts by size (whole numbers ≥ 0; a committed
+    sweep's thinned summaries leave them out) and the fit (null or its numbers)."""
     if psd is None:
         return
     if not isinstance(psd, dict):
@@ -120,12 +121,16 @@ def _check_psd(psd: Any, where: str) -> None:
     for window, entry in psd.items():
         if entry is None:
             continue
-        counts = entry.get("counts") if isinstance(entry, dict) else None
-        times = [entry.get(k) for k in ("t_from_s", "t_to_s")] if isinstance(entry, dict) else []
-        if not (isinstance(counts, list) and all(isinstance(c, int) and not isinstance(c, bool)
-                                                 and c >= 0 for c in counts)
+        if not isinstance(entry, dict):
+            raise FiguresError(f"{where}: psd window {window!r} is not a mapping")
+        counts = entry.get("counts")
+        times = [entry.get(k) for k in ("t_from_s", "t_to_s")]
+        if counts is not None and not (
+                isinstance(counts, list)
+                and all(isinstance(c, int) and not isinstance(c, bool) and c >= 0
+                        for c in counts)
                 and all(isinstance(t, (int, float)) and not isinstance(t, bool)
-                        and math.isfinite(t) for t in times) and len(times) == 2):
+                        and math.isfinite(t) for t in times)):
             raise FiguresError(f"{where}: psd window {window!r} is damaged (counts must be whole "
                                "numbers, t_from_s and t_to_s numbers)")
         fit = entry.get("fit")
