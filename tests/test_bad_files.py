@@ -3,7 +3,7 @@ nothing written."""
 
 from pathlib import Path
 
-from support import REFERENCE, assert_one_line_error
+from support import REFERENCE, ROOT, assert_one_line_error
 
 BAG = REFERENCE / "glide" / "glide.mcap"
 
@@ -193,6 +193,19 @@ def test_what_a_second_outside_read_found(cli, tmp_path):
         (tmp_path / "bad.yaml").write_text(yaml.safe_dump({**config, **change}))
         assert_one_line_error(cli("track", tmp_path / "v.avi", "--config", tmp_path / "bad.yaml",
                                   "--out", tmp_path / "bag"), words)
+    sweep_csv = tmp_path / "sweeping"
+    shutil.copytree(ROOT / "sweeps" / "sweeping", sweep_csv)
+    rows = (sweep_csv / "sweep.csv").read_text().splitlines()
+    header = rows[0].split(",")
+    cells = rows[1].split(",")
+    cells[header.index("s_L")] = "inf"
+    (sweep_csv / "sweep.csv").write_text("\n".join([rows[0], ",".join(cells), *rows[2:]]) + "\n")
+    assert_one_line_error(cli("figures", sweep_csv, "--out", tmp_path / "fig"),
+                          "s_L is inf, not a finite number")
+    (tmp_path / "m.yaml").write_text(yaml.safe_dump({"model": "sweeping", "duration": 10**11,
+                                                     "out": str(tmp_path / "o")}))
+    assert_one_line_error(cli("sweep", tmp_path / "m.yaml", "--dry-run"),
+                          "duration must be at most 10,000,000 sweeps")
     (tmp_path / "s.yaml").write_text(yaml.safe_dump({"duration": 1, "out": str(tmp_path / "o"),
                                                      "replicas": 10**9}))
     assert_one_line_error(cli("sweep", tmp_path / "s.yaml", "--dry-run"),

@@ -105,9 +105,13 @@ def _report_run(folder: Path, *, name: str, source: str, params: dict[str, str])
 
 def _record(values: dict[str, Any], where: str) -> RunSummary:
     try:
-        return RunSummary.from_dict(values)
+        record = RunSummary.from_dict(values)
     except (ValueError, TypeError, OverflowError) as err:
         raise FiguresError(f"{where}: a value is not a number ({err})") from None
+    for name, value in record.to_dict().items():
+        if isinstance(value, float) and not math.isfinite(value):
+            raise FiguresError(f"{where}: {name} is {value}, not a finite number")
+    return record
 
 
 def _check_psd(psd: Any, where: str) -> None:

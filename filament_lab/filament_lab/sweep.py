@@ -187,6 +187,10 @@ def _check_sweeping(config: dict[str, Any]) -> None:
     if not float(config["duration"]).is_integer():
         raise FilamentLabError("duration must be a whole number of sweeps")
     config["duration"] = int(config["duration"])
+    from sim_node.sweeping import MAX_SWEEPS
+
+    if config["duration"] > MAX_SWEEPS:
+        raise FilamentLabError(f"duration must be at most {MAX_SWEEPS:,} sweeps")
     config.setdefault("checkpoint_every", None)
     for section in ("set", "grid"):
         values = config[section].items() if section == "set" else \

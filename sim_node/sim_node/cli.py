@@ -13,6 +13,10 @@ if TYPE_CHECKING:
     from .sweeping import SweepResult
 
 
+#: The longest run `sim` starts: 10¹¹ steps is about a week of one core at the paper's size.
+MAX_STEPS = 10**11
+
+
 def register_sim(subparsers: argparse._SubParsersAction) -> None:
     """Add ``sim``: a Brownian-dynamics run recorded to a rosbag2 MCAP directory."""
     from .presets import PRESETS
@@ -59,8 +63,8 @@ def _sim(args: argparse.Namespace) -> int:
     from .presets import preset
     from .run import Simulation, record
 
-    if not args.duration > 0:
-        raise FilamentLabError(f"--duration must be positive, got {args.duration}")
+    if not (args.duration > 0 and math.isfinite(args.duration)):
+        raise FilamentLabError(f"--duration must be a positive number of τ̃, got {args.duration}")
     if args.checkpoint_every < 1:
         raise FilamentLabError("--checkpoint-every must be at least 1")
     refuse_existing(args.out, force=args.force)
@@ -77,6 +81,10 @@ def _sim(args: argparse.Namespace) -> int:
         base = preset(args.preset or "paper")
         sim = Simulation(base.with_updates(parse_set(args.set, base)))
     steps = int(round(args.duration / sim.params.dt))
+    if steps > MAX_STEPS:
+        raise FilamentLabError(f"--duration {args.duration:g} τ̃ is {steps:.3g} steps of dt = "
+                               f"{sim.params.dt:g} τ̃; at most {MAX_STEPS:.0e} (about a week "
+                               "of one core)")
     bar = tqdm(total=steps, unit="step", unit_scale=True, disable=args.quiet, file=sys.stderr,
                desc=f"sim {sim.params.preset}", smoothing=0.1)
     with BagWriter(args.out, arena=sim.arena(), force=args.force) as bag:

@@ -93,6 +93,10 @@ class SimParams:
                 raise ParameterError(f"{name} must be non-negative, got {getattr(self, name)!r}")
         if not 0 <= self.seed < 2**63:
             raise ParameterError(f"seed must be in 0 … 2^63 − 1, got {self.seed}")
+        for name, (low, high) in LIMITS.items():
+            if not low <= getattr(self, name) <= high:
+                raise ParameterError(f"{name} must be from {low:g} to {high:g}, got "
+                                     f"{getattr(self, name)!r}")
         if self.n_beads < 1:
             raise ParameterError(f"n_beads must be at least 1, got {self.n_beads}")
         if self.n_tracers < 0 or self.n_reinjectors < 0:
@@ -129,6 +133,13 @@ class SimParams:
         """Plain dictionary (JSON-ready)."""
         return dataclasses.asdict(self)
 
+
+#: Ranges beyond which a value is a mistyped number (or another unit): the cell grid of an
+#: arena of 10⁵ σ needs 150 GiB, a σ of 10³⁰⁰ m overflows the bag's nanosecond stamps.
+LIMITS: dict[str, tuple[float, float]] = {
+    "arena_diameter": (0.0, 5000.0), "n_reinjectors": (0, 10_000), "dt": (1e-9, 1.0),
+    "length_unit_m": (1e-12, 1e6), "time_unit_s": (1e-12, 1e6), "record_every": (0.0, 1e9),
+}
 
 #: Largest N_t d² / D² (the tracers' area over the arena's, both times 4/π) that is accepted.
 MAX_TRACER_COVER = 0.5

@@ -165,3 +165,9 @@ def test_the_readme_quotes_the_committed_figures():
     low, high = curve["W_exponent_ci95"]
     assert (f"(W/D)^{curve['W_exponent']:.2f} (95 %: {low:.2f}…{high:.2f}" in readme)
     assert f"r² = {curve['r2']:.2f}, `master_curve.r2`" in readme
+    model = committed["sweeping_model"]
+    low, high = model["exponent_ci95"] if "exponent_ci95" in model else model["W_exponent_ci95"]
+    exponent = model.get("exponent", model.get("W_exponent"))
+    err = model.get("exponent_err", model.get("W_exponent_err"))
+    assert (f"⟨s⟩_L ∝ (W/L)^{exponent:.2f} ± {err:.2f} (95 %: {low:.2f}…{high:.2f})"
+            in readme)

@@ -71,9 +71,19 @@ def test_resume_continues_bit_identically(cli, tmp_path):
     (["--set", "topology=starfish", "--set", 'topology_args={"arms": "x"}'], "got 'x'"),
     (["--set", "topology=starfish", "--set", 'topology_args={"arms": 2, "branch": 1}'],
      "topology_args for starfish"),
+    (["--set", "arena_diameter=2e5"], "arena_diameter must be from 0 to 5000, got 200000.0"),
+    (["--set", "time_unit_s=1e300"], "time_unit_s must be from 1e-12 to 1e+06"),
+    (["--set", "n_reinjectors=1e9"], "n_reinjectors must be from 0 to 10000"),
+    (["--set", "dt=1e-300"], "dt must be from 1e-09 to 1"),
+    (["--set", "dt=1e300"], "dt must be from 1e-09 to 1"),
+    (["--duration", "1e300"], "at most 1e+11 (about a week of one core)"),
+    (["--duration", "inf"], "--duration must be a positive number of τ̃"),
 ])
 def test_bad_input_is_one_line(cli, tmp_path, args, words):
-    proc = cli("sim", *args, "--duration", "1", "--out", tmp_path / "bag", "--quiet")
+    """(arena_diameter 2e5 once asked for 147 GiB, time_unit_s 1e300 overflowed the stamps,
+    n_reinjectors 1e9, dt 1e-300 and a duration of 1e300 τ̃ ran on without end.)"""
+    duration = [] if "--duration" in args else ["--duration", "1"]
+    proc = cli("sim", *args, *duration, "--out", tmp_path / "bag", "--quiet")
     assert_one_line_error(proc, words)
     assert not (tmp_path / "bag").exists()
 

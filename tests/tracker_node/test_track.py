@@ -81,11 +81,11 @@ def test_the_readme_table(tracked):
     """The README's table, robot arena and worm dish (measured: centre 0.01 px, scale 0.01 %,
     recall 100 %, tracer error 1.3 and 1.6 % of d, clusters exact, midline 4.6 and 9.7 % of the
     width, head first in every frame; `PYTHONPATH=tests .venv/bin/python
-    tests/tracker_node/test_track.py` prints them). The thresholds are about twice those."""
+    tests/tracker_node/test_track.py` prints them). The thresholds are 1.5–3× those."""
     kind, truth, frames, work = tracked
     got = measure(kind, truth, frames, work / f"{kind}.avi")
     assert got["frames"] >= SCENES[kind][3] - 1, got
-    assert got["centre_px"] < 0.05 and got["scale_rel"] < 5e-4, got
+    assert got["centre_px"] < 0.03 and got["scale_rel"] < 3e-4, got
     assert got["recall_min"] >= 0.98 and got["exact_frames"] == 1.0, got
     assert got["error_over_d"] <= 0.025, got
     assert got["midline_over_width"] <= 0.15 and got["head_first_frames"] == 1.0, got
@@ -94,7 +94,7 @@ def test_the_readme_table(tracked):
 @pytest.mark.parametrize("kind", ["robot", "worm"])
 def test_a_wall_drawn_thick_is_caught(tmp_path, kind):
     """A wall drawn with OpenCV's thick circle has its inner edge 0.9 px inside the nominal
-    radius, and the scale came out 0.26 % off: the 0.05 % tolerance above catches that. Here
+    radius, and the scale came out 0.26 % off: the 0.05 % tolerance here catches that. Here
     the arena is found on the first frame alone, as the tracker does."""
     from render_arena import render_worm
 
