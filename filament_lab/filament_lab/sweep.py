@@ -52,10 +52,6 @@ ALLOWED = {"model", "preset", "duration", "until_plateau", "checkpoint_every", "
 #: The keys that make two sweeps the same sweep (grid and replicas may grow).
 BASE_KEYS = ("model", "preset", "duration", "until_plateau", "set")
 SWEEPING_KEYS = {"L": 100, "n_tracers": 800, "w": 5, "seed": 0}
-#: Largest sweeping-model grid side (cells): 4096² int64 cells are 128 MiB.
-MAX_L = 4096
-
-
 #: The most runs one sweep file may ask for (the paper's whole grid is 1 000).
 MAX_RUNS = 100_000
 
@@ -205,9 +201,6 @@ def _check_sweeping(config: dict[str, Any]) -> None:
         p = {**SWEEPING_KEYS, **run["overrides"]}
         if not 0 <= p["seed"] < 2**63:
             raise FilamentLabError(f"run {run['name']}: seed must be in 0 … 2^63 − 1")
-        if p["L"] > MAX_L:
-            raise FilamentLabError(f"run {run['name']}: L = {p['L']} cells is more than the "
-                                   f"{MAX_L} × {MAX_L} grid this machine's memory allows")
         try:
             run_sweeping(L=p["L"], n_tracers=p["n_tracers"], w=p["w"], n_sweeps=0,
                          seed=p["seed"])
