@@ -55,10 +55,14 @@ def listed_topics(graph: Graph) -> set[str]:
     return set(proc.stdout.split())
 
 
-def topic_hz(graph: Graph, topic: str, reports: int = 3, timeout: float = 40) -> float | None:
+def topic_hz(graph: Graph, topic: str, reports: int = 3, timeout: float = 40,
+             window: int | None = None) -> float | None:
     """The average rate ``ros2 topic hz`` prints in its ``reports``-th report (one a second
-    once messages flow; None: none within ``timeout``)."""
-    proc = subprocess.Popen(["ros2", "topic", "hz", topic], env=graph.env, text=True,
+    once messages flow; None: none within ``timeout``), over its last ``window`` messages
+    (``ros2 topic hz``'s default, 10 000, when None)."""
+    proc = subprocess.Popen(["ros2", "topic", "hz", topic,
+                             *(["--window", str(window)] if window else [])],
+                            env=graph.env, text=True,
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                             start_new_session=True)
     rates: list[float] = []
@@ -74,6 +78,26 @@ def topic_hz(graph: Graph, topic: str, reports: int = 3, timeout: float = 40) ->
     os.killpg(proc.pid, signal.SIGINT)
     proc.wait(timeout=20)
     return rates[-1] if rates else None
+
+
+def paced_rate(graph: Graph, topic: str, low: float, high: float, *, log: str,
+               tries: int = 3) -> float:
+    """The rate of a paced ``topic`` (Hz), asserted to lie in (``low``, ``high``).
+
+    Measured over its last 12 messages from ``ros2 topic hz``'s fifth report, so a stall at
+    the start (a first compile in a neighbouring node) drops out; measured again, up to
+    ``tries`` times in all, while it stays below ``low`` (two cores shared with other test
+    files: a clean-clone CI run once saw 0.96 Hz of 4). A rate above ``high`` fails at once:
+    pacing can be slowed by a busy machine but never sped up. The assertion shows each rate
+    and the tail of ``log``, where the source says how far behind it fell."""
+    rates: list[float | None] = []
+    for _ in range(tries):
+        rate = topic_hz(graph, topic, reports=5, window=12)
+        rates.append(rate)
+        if rate is not None and rate > low:
+            break
+    assert rate is not None and low < rate < high, (rates, graph.log(log)[-3000:])
+    return rate
 
 
 def echo_once(graph: Graph, topic: str, *qos: str) -> dict:

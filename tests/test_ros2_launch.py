@@ -14,6 +14,7 @@ from ros2_cli_steps import (
     assert_closed_bag,
     echo_once,
     interrupt,
+    paced_rate,
     ros2_param,
     ros2_params,
     topic_hz,
@@ -37,11 +38,10 @@ def test_sim_launch(ros2, tmp_path):
         wanted = {"/chain", "/tracers", "/arena", "/clock"} | ANALYSIS_TOPICS
         seen = wait_for_topics(graph, wanted)
         assert wanted <= seen, (wanted - seen, graph.log("launch")[-2000:])
-        rate = topic_hz(graph, "/chain")
-        assert rate is not None and 3 < rate < 5, rate
         arena = json.loads(echo_once(graph, "/arena", *LATCHED)["data"])
         assert arena["system"] == "sim" and arena["n_tracers"] == 120
         assert echo_once(graph, "/analysis/mean_cluster_size")["data"] >= 1.0
+        paced_rate(graph, "/chain", 3, 5, log="launch")
         got = ros2_params(graph, ("get", "/sim_node", "kappa"),
                       ("get", "/analysis_node", "use_sim_time"), ("get", "/recorder", "output"),
                       ("set", "/sim_node", "kappa", "3.0"),
@@ -55,8 +55,7 @@ def test_sim_launch(ros2, tmp_path):
         assert "read at start-up" in got[3], got
         assert "this node publishes /clock; it does not follow one" in got[6], got
         assert all("Set parameter successful" in g for g in (*got[4:6], got[7])), got
-        faster = topic_hz(graph, "/chain")
-        assert faster is not None and 6.5 < faster < 9.5, faster
+        paced_rate(graph, "/chain", 6.5, 9.5, log="launch")
         code, log = interrupt(graph, "launch")
     assert_clean_launch(code, log, ["recorder", "analysis_node", "sim_node"])
     assert_closed_bag(bag)

@@ -9,7 +9,8 @@ preset's value. Node parameters:
 - ``duration`` (τ̃; 0 = until stopped);
 - ``real_time_factor`` (0 = as fast as the engine goes; r > 0 paces the run so that r seconds
   of simulated time (τ̃ × ``time_unit_s``) pass per wall second; when the engine falls behind
-  by more than a frame, the schedule restarts from there instead of catching up in a burst);
+  by more than a frame, the schedule restarts from there instead of catching up in a burst,
+  with a warning at most every 10 s);
 - ``wait_for_subscribers`` (0): start only once /chain and /tracers each have this many
   subscribers (at most ``wait_timeout_s``, 10 s), so that a recorder misses nothing.
 
@@ -165,6 +166,11 @@ class SimNode(Node):
                 if due > now:
                     break
                 if now - due > frame_s:  # fell behind (the first compile, a busy machine):
+                    if self.frames > 1:
+                        self.get_logger().warning(
+                            f"{now - due:.1f} s behind real_time_factor {self.rtf:g} (a busy "
+                            "machine, or a factor the engine cannot keep up with); the pace "
+                            "goes on from here", throttle_duration_sec=10.0)
                     self.wall0, self.sim0 = now - frame_s, self.sim.time  # no burst after
             self.sim.run(self.every if self.end is None else min(self.every,
                                                                  self.end - self.sim.step))

@@ -52,6 +52,18 @@ def test_publishes_the_contract_topics_paced_and_stamped(tmp_path):
     assert 0.7 < wall < 2.0, wall  # paced at 2× (1 s); unpaced it takes a few ms per frame
 
 
+def test_a_pace_the_engine_cannot_keep_is_said_once_and_every_frame_still_comes(tmp_path):
+    """At 10⁵ × real time a 0.1-τ̃ frame is due every microsecond; the engine needs about a
+    millisecond a frame. The node says so (at most every 10 s) and publishes every frame."""
+    with Graph(tmp_path) as graph:
+        graph.start("sim", "sim_node", preset="robot", n_tracers=30, duration=2.0,
+                    record_every=0.1, time_unit_s=1.0, real_time_factor=1e5)
+        assert graph.wait("sim", timeout=60) == 0, graph.log("sim")
+        log = graph.log("sim")
+    assert log.count("s behind real_time_factor 100000 (a busy machine") == 1, log
+    assert "published 21 frames to t = 2.00 τ̃" in log, log
+
+
 @pytest.mark.parametrize("params,words", [
     (["preset:=nonsense"], "unknown preset"),
     (["kappa:=-1.0"], "kappa must be non-negative"),
