@@ -81,18 +81,18 @@ def topic_hz(graph: Graph, topic: str, reports: int = 3, timeout: float = 40,
 
 
 def paced_rate(graph: Graph, topic: str, low: float, high: float, *, log: str,
-               tries: int = 3) -> float:
+               tries: int = 3, window: int = 12) -> float:
     """The rate of a paced ``topic`` (Hz), asserted to lie in (``low``, ``high``).
 
-    Measured over its last 12 messages from ``ros2 topic hz``'s fifth report, so a stall at
-    the start (a first compile in a neighbouring node) drops out; measured again, up to
-    ``tries`` times in all, while it stays below ``low`` (two cores shared with other test
-    files: a clean-clone CI run once saw 0.96 Hz of 4). A rate above ``high`` fails at once:
-    pacing can be slowed by a busy machine but never sped up. The assertion shows each rate
-    and the tail of ``log``, where the source says how far behind it fell."""
+    Measured over its last ``window`` messages from the fifth report of ``ros2 topic hz``, so
+    a stall at the start (a first compile in a neighbouring node) drops out; measured again,
+    up to ``tries`` times in all, while it stays below ``low`` (two cores shared with other
+    test files: a clean-clone CI run once saw 0.96 Hz of 4). A rate above ``high`` fails at
+    once: pacing can be slowed by a busy machine but never sped up. The assertion shows each
+    rate and the tail of ``log``, where the source says how far behind it fell."""
     rates: list[float | None] = []
     for _ in range(tries):
-        rate = topic_hz(graph, topic, reports=5, window=12)
+        rate = topic_hz(graph, topic, reports=5, window=window)
         rates.append(rate)
         if rate is not None and rate > low:
             break

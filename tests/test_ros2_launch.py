@@ -17,7 +17,6 @@ from ros2_cli_steps import (
     paced_rate,
     ros2_param,
     ros2_params,
-    topic_hz,
     wait_for_topics,
 )
 from ros_graph import Graph
@@ -110,8 +109,7 @@ def test_arena_launch_on_a_video(ros2, tmp_path):
         wanted = {"/chain", "/tracers", "/arena", "/tracker/image"} | ANALYSIS_TOPICS
         seen = wait_for_topics(graph, wanted)
         assert wanted <= seen, (wanted - seen, graph.log("launch")[-2000:])
-        rate = topic_hz(graph, "/tracers")
-        assert rate is not None and rate > 5, rate
+        paced_rate(graph, "/tracers", 5, float("inf"), log="launch")
         arena = json.loads(echo_once(graph, "/arena", *LATCHED)["data"])
         assert arena["system"] == "robot" and arena["n_tracers"] == len(truth.tracers_px)
         got = ros2_params(graph, ("get", "/tracker_node", "source"),
@@ -138,8 +136,7 @@ def test_replay_launch_on_a_reference_bag(ros2, tmp_path):
         wanted = {"/chain", "/tracers", "/arena", "/clock"} | ANALYSIS_TOPICS
         seen = wait_for_topics(graph, wanted)
         assert wanted <= seen, (wanted - seen, graph.log("launch")[-2000:])
-        before = topic_hz(graph, "/chain")
-        assert before is not None and before > 2, before
+        paced_rate(graph, "/chain", 7.5, 12.5, log="launch")  # the bag's 10 frames/s
         got = ros2_params(graph, ("get", "/replay", "rate"),
                       ("get", "/analysis_node", "reliable"), ("get", "/recorder", "output"),
                       ("set", "/replay", "rate", "-1.0"))
@@ -148,8 +145,7 @@ def test_replay_launch_on_a_reference_bag(ros2, tmp_path):
         assert f"String value is: {bag}" in got[2], got
         assert "must be positive" in got[3], got
         assert "Set parameter successful" in ros2_param(graph, "set", "/replay", "rate", "3.0")
-        after = topic_hz(graph, "/chain")
-        assert after is not None and 2.2 < after / before < 3.8, (before, after)
+        paced_rate(graph, "/chain", 22.5, 37.5, log="launch", window=60)
         code, log = interrupt(graph, "launch")
     assert_clean_launch(code, log, ["recorder", "analysis_node", "replay"])
     assert_closed_bag(bag)
