@@ -12,7 +12,7 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    install_requires=['numpy', 'rosbags>=0.10', 'mcap>=1.1', 'pyyaml'],
+    install_requires=['numpy', 'rosbags>=0.10', 'mcap>=1.1', 'pyyaml', 'ruamel.yaml>=0.17'],
     extras_require={'test': ['pytest']},
     zip_safe=True,
     maintainer="filament-lab maintainers",

@@ -195,13 +195,16 @@ def test_what_a_second_outside_read_found(cli, tmp_path):
                                   "--out", tmp_path / "bag"), words)
     sweep_csv = tmp_path / "sweeping"
     shutil.copytree(ROOT / "sweeps" / "sweeping", sweep_csv)
-    rows = (sweep_csv / "sweep.csv").read_text().splitlines()
-    header = rows[0].split(",")
-    cells = rows[1].split(",")
-    cells[header.index("s_L")] = "inf"
-    (sweep_csv / "sweep.csv").write_text("\n".join([rows[0], ",".join(cells), *rows[2:]]) + "\n")
-    assert_one_line_error(cli("figures", sweep_csv, "--out", tmp_path / "fig"),
-                          "s_L is inf, not a finite number")
+    table = (sweep_csv / "sweep.csv").read_text()
+    for column, value, words in (("s_L", "inf", "s_L is inf, not a finite number"),
+                                 ("W_over_D", "-1", "W_over_D is -1.0; no run has a negative "
+                                                    "W_over_D")):
+        rows = table.splitlines()
+        header, cells = rows[0].split(","), rows[1].split(",")
+        cells[header.index(column)] = value
+        (sweep_csv / "sweep.csv").write_text("\n".join([rows[0], ",".join(cells), *rows[2:]])
+                                             + "\n")
+        assert_one_line_error(cli("figures", sweep_csv, "--out", tmp_path / "fig"), words)
     (tmp_path / "m.yaml").write_text(yaml.safe_dump({"model": "sweeping", "duration": 10**11,
                                                      "out": str(tmp_path / "o")}))
     assert_one_line_error(cli("sweep", tmp_path / "m.yaml", "--dry-run"),
@@ -215,3 +218,11 @@ def test_what_a_second_outside_read_found(cli, tmp_path):
                                                      "grid": {"kappa": [1.0, 2.0, 3.0]}}))
     assert_one_line_error(cli("sweep", tmp_path / "s.yaml", "--dry-run"),
                           "150,000 runs (grid × replicas); at most 100000")
+    for config, words in (({"duration": 1e300}, "duration 1e+300 τ̃ is 1e+304 steps of dt = "
+                                                "0.0001 τ̃; at most 1e+11"),
+                          ({"duration": 10, "until_plateau": {"max_duration": 1e300}},
+                           "until_plateau: max_duration 1e+300 τ̃ is"),
+                          ({"duration": 1000, "grid": {"dt": [1e-4, 1e-9]}},
+                           "duration 1000 τ̃ is 1e+12 steps of dt = 1e-09 τ̃")):
+        (tmp_path / "s.yaml").write_text(yaml.safe_dump({"out": str(tmp_path / "o"), **config}))
+        assert_one_line_error(cli("sweep", tmp_path / "s.yaml", "--dry-run"), words)

@@ -64,6 +64,17 @@ def test_tracking_configs(tmp_path_factory, changes, drop):
     assert loaded.arena_diameter_m > 0 and loaded.n_beads >= 1
 
 
+def test_a_tracking_config_in_e_notation_is_read_as_numbers(tmp_path):
+    """``tracer_diameter_m: 2e-2`` is 2 cm (YAML 1.2), not the text that PyYAML would make of
+    it and the range check would then refuse."""
+    from tracker_node.config import load_config
+
+    rest = {k: v for k, v in GOOD_TRACK.items() if k != "tracer_diameter_m"}
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump(rest) + "tracer_diameter_m: 2e-2\n")
+    assert load_config(path).tracer_diameter_m == 0.02
+
+
 @pytest.fixture(scope="module")
 def small_video(tmp_path_factory) -> Path:
     from render_arena import render

@@ -24,6 +24,7 @@ IMPORT_KEYS = {
     "scipy": "python3-scipy",
     "matplotlib": "python3-matplotlib",
     "yaml": "python3-yaml",
+    "ruamel": "python3-ruamel.yaml",
     "cv2": "python3-opencv",
     "numba": "python3-numba",
     "skimage": "python3-skimage",

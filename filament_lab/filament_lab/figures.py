@@ -111,6 +111,8 @@ def _record(values: dict[str, Any], where: str) -> RunSummary:
     for name, value in record.to_dict().items():
         if isinstance(value, float) and not math.isfinite(value):
             raise FiguresError(f"{where}: {name} is {value}, not a finite number")
+        if isinstance(value, (int, float)) and not isinstance(value, bool) and value < 0:
+            raise FiguresError(f"{where}: {name} is {value}; no run has a negative {name}")
     return record
 
 

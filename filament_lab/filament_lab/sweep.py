@@ -60,15 +60,6 @@ class SweepConfigError(FilamentLabError):
     """The sweep file is missing, malformed or names unknown parameters."""
 
 
-def _yaml_hint(value: Any) -> str:
-    """A hint when YAML has read a number in e-notation as text (PyYAML wants 1.0e-3)."""
-    try:
-        float(value) if isinstance(value, str) else None
-    except ValueError:
-        return ""
-    return " (YAML reads 1e-3 as text: write 1.0e-3)" if isinstance(value, str) else ""
-
-
 def _positive(value: Any) -> bool:
     return (isinstance(value, (int, float)) and not isinstance(value, bool)
             and math.isfinite(value) and value > 0)
@@ -113,8 +104,7 @@ def load_config(path: Path) -> dict[str, Any]:
             raise SweepConfigError(f"{path}: {key!r} is in both set and grid")
     if not _positive(config["duration"]):
         raise SweepConfigError(f"{path}: duration must be a positive number of "
-                               + ("sweeps" if config["model"] == "sweeping" else "τ̃")
-                               + _yaml_hint(config["duration"]))
+                               + ("sweeps" if config["model"] == "sweeping" else "τ̃"))
     replicas = config["replicas"]
     if not (isinstance(replicas, int) and not isinstance(replicas, bool)
             and 1 <= replicas <= MAX_RUNS):
@@ -142,7 +132,7 @@ def load_config(path: Path) -> dict[str, Any]:
 
 
 def _check_bd(config: dict[str, Any]) -> None:
-    from sim_node.model import coerce_updates
+    from sim_node.model import coerce_updates, steps_in
     from sim_node.presets import preset
     from sim_node.run import build_topology
 
@@ -170,8 +160,10 @@ def _check_bd(config: dict[str, Any]) -> None:
     config["set"] = coerce_updates(config["set"], base, where="set: ")
     config["grid"] = {key: [coerce_updates({key: v}, base, where="grid: ")[key]
                             for v in values] for key, values in config["grid"].items()}
+    longest = until["max_duration"] if until is not None else duration
     for run in expand(config):  # every run is checked before anything is created or submitted
         params = base.with_updates(run["overrides"]).validate()
+        steps_in(longest, params.dt, name="until_plateau: max_duration" if until else "duration")
         build_topology(params)
 
 

@@ -13,9 +13,6 @@ if TYPE_CHECKING:
     from .sweeping import SweepResult
 
 
-#: The longest run `sim` starts: 10¹¹ steps is about a week of one core at the paper's size.
-MAX_STEPS = 10**11
-
 
 def register_sim(subparsers: argparse._SubParsersAction) -> None:
     """Add ``sim``: a Brownian-dynamics run recorded to a rosbag2 MCAP directory."""
@@ -59,7 +56,7 @@ def _sim(args: argparse.Namespace) -> int:
     from bags.writer import BagWriter, refuse_existing
     from tqdm import tqdm
 
-    from .model import parse_set
+    from .model import parse_set, steps_in
     from .presets import preset
     from .run import Simulation, record
 
@@ -80,11 +77,7 @@ def _sim(args: argparse.Namespace) -> int:
     else:
         base = preset(args.preset or "paper")
         sim = Simulation(base.with_updates(parse_set(args.set, base)))
-    steps = int(round(args.duration / sim.params.dt))
-    if steps > MAX_STEPS:
-        raise FilamentLabError(f"--duration {args.duration:g} τ̃ is {steps:.3g} steps of dt = "
-                               f"{sim.params.dt:g} τ̃; at most {MAX_STEPS:.0e} (about a week "
-                               "of one core)")
+    steps = steps_in(args.duration, sim.params.dt, name="--duration")
     bar = tqdm(total=steps, unit="step", unit_scale=True, disable=args.quiet, file=sys.stderr,
                desc=f"sim {sim.params.preset}", smoothing=0.1)
     with BagWriter(args.out, arena=sim.arena(), force=args.force) as bag:

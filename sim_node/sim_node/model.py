@@ -144,6 +144,25 @@ LIMITS: dict[str, tuple[float, float]] = {
 #: Largest N_t d² / D² (the tracers' area over the arena's, both times 4/π) that is accepted.
 MAX_TRACER_COVER = 0.5
 
+#: The most time steps one run may take: about a week of one core at 200 000 steps/s.
+MAX_STEPS = 10**11
+
+
+def steps_in(duration: float, dt: float, *, name: str = "duration") -> int:
+    """The number of time steps of ``dt`` in ``duration`` (both τ̃), refused past
+    :data:`MAX_STEPS` (``duration: 1e300`` is a mistyped number, not a run).
+
+    Raises:
+        ParameterError: Not a positive finite number, or more than MAX_STEPS steps.
+    """
+    if not (duration > 0 and math.isfinite(duration)):
+        raise ParameterError(f"{name} must be a positive number of τ̃, got {duration}")
+    steps = int(round(duration / dt))
+    if steps > MAX_STEPS:
+        raise ParameterError(f"{name} {duration:g} τ̃ is {steps:.3g} steps of dt = {dt:g} τ̃; "
+                             f"at most {MAX_STEPS:.0e} (about a week of one core)")
+    return steps
+
 
 def coerce_updates(updates: dict[str, Any], base: SimParams, *,
                    where: str = "") -> dict[str, Any]:
@@ -173,14 +192,7 @@ def coerce_updates(updates: dict[str, Any], base: SimParams, *,
         if not ok:
             what = {int: "a whole number", float: "a finite number", str: "text",
                     dict: "a mapping"}.get(kind, kind.__name__)
-            hint = ""
-            if isinstance(value, str):
-                try:
-                    float(value)
-                    hint = " (YAML reads 1e-3 as text: write 1.0e-3)"
-                except ValueError:
-                    pass
-            raise ParameterError(f"{where}{key} must be {what}, got {value!r}{hint}")
+            raise ParameterError(f"{where}{key} must be {what}, got {value!r}")
         out[key] = typed
     return out
 

@@ -64,6 +64,9 @@ def test_expand_and_bad_configs(tmp_path):
     path = tmp_path / "s.yaml"
     path.write_text(CONFIG.format(out=tmp_path / "o"))
     assert len(expand(load_config(path))) == 4
+    path.write_text("duration: 2e1\nout: x\ngrid: {kappa: [1e-2, 1e1]}\n")  # YAML 1.2 numbers
+    config = load_config(path)
+    assert config["duration"] == 20.0 and config["grid"]["kappa"] == [0.01, 10.0]
     cases = [("duration: 1\n", "missing key 'out'"),
              ("duration: 1\nout: x\ncolour: 3\n", "unknown keys colour"),
              ("duration: 1\nout: x\ngrid: {zeta: [1]}\n", "unknown parameter .zeta."),
@@ -89,8 +92,8 @@ def test_expand_and_bad_configs(tmp_path):
              ("duration: 1\nout: x\nset: {seed: 5}\n", "seed goes in grid"),
              ("duration: 1\nout: x\ngrid: {seed: [-5]}\n", "seed must be in 0"),
              ("duration: 0.00001\nout: x\n", "at least one time step"),
-             ("duration: 1e3\nout: x\n", "write 1.0e-3"),
-             ("duration: 1\nout: x\ngrid: {kappa: [1e-3]}\n", "write 1.0e-3"),
+             ("duration: 1\nout: x\ngrid: {kappa: ['1e-3']}\n",
+              "kappa must be a finite number, got '1e-3'"),
              ("model: sweeping\nduration: 10\nout: x\nset: {L: 100000000}\n", "4096"),
              ("model: sweeping\nduration: 10\nout: x\ngrid: {seed: [99999999999999999999999]}\n",
               "seed must be in 0"),

@@ -114,13 +114,13 @@ def _floor(path: Path, board_m: np.ndarray, pattern: tuple[int, int], matrix: np
 
 def load_calibration(path: Path) -> dict:
     """Read a calibration YAML written by :func:`calibrate`."""
-    import yaml
+    from bags.yamlfile import load_yaml
 
+    data = load_yaml(Path(path), error=CalibrationError, what="calibration file")
     try:
-        data = yaml.safe_load(Path(path).read_text())
         matrix = np.array(data["camera_matrix"], dtype=np.float64).reshape(3, 3)
         dist = np.array(data["dist_coeffs"], dtype=np.float64).ravel()
-    except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError) as err:
+    except (KeyError, TypeError, ValueError) as err:
         raise CalibrationError(
             f"{path}: not a calibration file ({err.__class__.__name__})") from None
     out = {**data, "camera_matrix": matrix, "dist_coeffs": dist}

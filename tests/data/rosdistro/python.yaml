@@ -26,6 +26,12 @@ python3-rosbags-pip:
   ubuntu:
     pip:
       packages: [rosbags]
+python3-ruamel.yaml:
+  debian:
+    buster: [python3-ruamel.yaml]
+    jessie: [python3-ruamel.yaml]
+    stretch: [python3-ruamel.yaml]
+  ubuntu: [python3-ruamel.yaml]
 python3-scipy:
   debian: [python3-scipy]
   ubuntu: [python3-scipy]
