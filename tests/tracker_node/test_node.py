@@ -79,6 +79,33 @@ def test_node_publishes_and_survives_a_lost_source(tmp_path):
     assert code == 0 and "Traceback" not in text, text
 
 
+def test_a_source_missing_at_start_is_waited_for_and_sets_its_own_rate(tmp_path):
+    """The camera file appears 2 s after the node starts: the node polls for it (at the fps
+    parameter's rate, the only one it knows), then tracks at the video's own 20 frames/s,
+    which /arena reports."""
+    from rclpy.qos import DurabilityPolicy, QoSProfile
+    from std_msgs.msg import String
+
+    truth = render(tmp_path / "later.avi", n_frames=30)
+    (tmp_path / "robot.yaml").write_text(yaml.safe_dump(truth.config))
+    arenas: list[str] = []
+    with Graph(tmp_path) as graph:
+        graph.listener().create_subscription(
+            String, "/arena", lambda m: arenas.append(m.data),
+            QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        graph.start("tracker", "tracker_node", config=tmp_path / "robot.yaml",
+                    source=tmp_path / "camera.avi", fps=5.0, reconnect_max_s=0.5)
+        graph.spin(2.0)
+        assert graph.procs["tracker"].poll() is None, graph.log("tracker")
+        (tmp_path / "later.avi").rename(tmp_path / "camera.avi")
+        assert graph.spin_until(lambda: arenas, 30), graph.log("tracker")
+        code = graph.stop("tracker")
+    assert json.loads(arenas[0])["fps"] == 20.0
+    log = graph.log("tracker")
+    assert log.count("lost (cannot open)") == 1 and "reconnected" in log, log
+    assert code == 0 and "Traceback" not in log, log
+
+
 def test_annotate_false_publishes_no_image(tmp_path):
     from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data
     from sensor_msgs.msg import Image

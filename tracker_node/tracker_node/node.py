@@ -3,7 +3,8 @@
 A thin adapter over :class:`tracker_node.video.FrameTracker`. Parameters:
 - ``config``: tracking YAML (required; the keys of ``filament-lab track``);
 - ``source``: a camera index (``0``), a file or a stream URL;
-- ``fps``: frame rate to poll at when the source does not say (default 30);
+- ``fps``: frame rate to poll at when the source does not say (default 30); a source that
+  was missing at start-up and opens later sets the rate it reports then;
 - ``annotate``: publish ``/tracker/image`` (default true; ``ros2 param set`` changes it while
   the node runs).
 
@@ -20,6 +21,7 @@ is sensor data.
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 from collections.abc import Callable
@@ -82,12 +84,17 @@ class TrackerNode(Node):
         self.footprint_logged = False
         self.arena_logged = False
         self.frames = 0
+        self.fps_default = fps_default
         self._open()
-        fps = self.capture.get(cv2.CAP_PROP_FPS) if self.capture is not None else 0
-        self.fps = float(fps if fps and fps > 0 else fps_default)
+        self.fps = self._source_fps()
         self.timer = self.create_timer(1.0 / self.fps, self._tick)
         #: What ``ros2 param set`` changes while it runs.
         self.live_parameters = {"annotate": self._set_annotate}
+
+    def _source_fps(self) -> float:
+        """The frame rate the open source reports, else the ``fps`` parameter (frames/s)."""
+        fps = self.capture.get(cv2.CAP_PROP_FPS) if self.capture is not None else 0
+        return float(fps if fps and fps > 0 and math.isfinite(fps) else self.fps_default)
 
     def _set_annotate(self, value: object) -> None:
         if not isinstance(value, bool):
@@ -122,6 +129,10 @@ class TrackerNode(Node):
                 return
             self.get_logger().info(f"source {self.source!r} reconnected")
             self.lost_logged, self.backoff = False, 0.5
+            fps = self._source_fps()
+            if fps != self.fps and self.hold is None:  # no frame stamped at the old rate yet
+                self.fps = fps
+                self.timer.timer_period_ns = int(1e9 / fps)
         assert self.capture is not None  # opened above
         ok, frame = self.capture.read()
         if not ok:
