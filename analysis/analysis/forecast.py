@@ -38,6 +38,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from bags.values import is_real
 from scipy import special
 
 from .growth import GrowthFit, fit_growth
@@ -170,8 +171,7 @@ class MasterCurve:
             value = values.get(name)
             if value is None:
                 raise ValueError(f"not a master curve: {name} is missing")
-            if isinstance(value, bool) or not isinstance(value, (int, float)) \
-                    or not math.isfinite(value):
+            if not is_real(value):
                 raise ValueError(f"not a master curve: {name} is {value!r}, not a number")
             if name in ("n_runs", "n_tracers") and value != int(value):
                 raise ValueError(f"not a master curve: {name} is {value!r}, not a whole number")
@@ -184,7 +184,7 @@ class MasterCurve:
         curve = cls(**parsed)
         given = values.get("prefactor")
         if isinstance(given, (int, float)) and not isinstance(given, bool) and \
-                not math.isclose(given, curve.prefactor, rel_tol=1e-6):
+                not math.isclose(given, curve.prefactor, rel_tol=1e-6):  # NaN disagrees too
             raise ValueError(f"not a master curve: prefactor {given!r} disagrees with "
                              f"exp(log_size_at_centre − exponent·log_centre) = "
                              f"{curve.prefactor:.6g}; the forecast reads the latter (edit those)")

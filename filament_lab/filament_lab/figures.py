@@ -42,6 +42,7 @@ import numpy as np
 from analysis.forecast import MasterCurve
 from analysis.summary import RunSummary
 from bags.errors import FilamentLabError
+from bags.values import is_real, is_whole
 
 from .forecast_error import held_out_run, score, summarise
 from .forecast_error import write as write_forecast_error
@@ -111,7 +112,7 @@ def _record(values: dict[str, Any], where: str) -> RunSummary:
     for name, value in record.to_dict().items():
         if isinstance(value, float) and not math.isfinite(value):
             raise FiguresError(f"{where}: {name} is {value}, not a finite number")
-        if isinstance(value, (int, float)) and not isinstance(value, bool) and value < 0:
+        if is_real(value) and value < 0:
             raise FiguresError(f"{where}: {name} is {value}; no run has a negative {name}")
     return record
 
@@ -133,16 +134,13 @@ def _check_psd(psd: Any, where: str) -> None:
         times = [entry.get(k) for k in ("t_from_s", "t_to_s")]
         if counts is not None and not (
                 isinstance(counts, list)
-                and all(isinstance(c, int) and not isinstance(c, bool) and c >= 0
-                        for c in counts)
-                and all(isinstance(t, (int, float)) and not isinstance(t, bool)
-                        and math.isfinite(t) for t in times)):
+                and all(is_whole(c) and c >= 0 for c in counts)
+                and all(is_real(t) for t in times)):
             raise FiguresError(f"{where}: psd window {window!r} is damaged (counts must be whole "
                                "numbers, t_from_s and t_to_s numbers)")
         fit = entry.get("fit")
         if fit is not None and not (isinstance(fit, dict) and all(
-                isinstance(fit.get(k), (int, float)) and not isinstance(fit.get(k), bool)
-                for k in ("gamma", "inv_s_star"))):
+                is_real(fit.get(k)) for k in ("gamma", "inv_s_star"))):
             raise FiguresError(f"{where}: psd window {window!r} has a damaged fit (gamma and "
                                "inv_s_star must be numbers)")
 

@@ -41,6 +41,7 @@ from pathlib import Path
 from typing import Any
 
 from bags.errors import FilamentLabError, OutputExistsError
+from bags.values import is_real, is_whole
 from bags.yamlfile import load_yaml
 
 from .sweep_run import SUMMARY_KEYS, finished_row, run_point, write_json_atomic
@@ -61,8 +62,7 @@ class SweepConfigError(FilamentLabError):
 
 
 def _positive(value: Any) -> bool:
-    return (isinstance(value, (int, float)) and not isinstance(value, bool)
-            and math.isfinite(value) and value > 0)
+    return is_real(value) and value > 0
 
 
 def load_config(path: Path) -> dict[str, Any]:
@@ -106,8 +106,7 @@ def load_config(path: Path) -> dict[str, Any]:
         raise SweepConfigError(f"{path}: duration must be a positive number of "
                                + ("sweeps" if config["model"] == "sweeping" else "τ̃"))
     replicas = config["replicas"]
-    if not (isinstance(replicas, int) and not isinstance(replicas, bool)
-            and 1 <= replicas <= MAX_RUNS):
+    if not (is_whole(replicas) and 1 <= replicas <= MAX_RUNS):
         raise SweepConfigError(f"{path}: replicas must be a whole number from 1 to {MAX_RUNS}")
     n_runs = replicas * math.prod(len(v) for v in config["grid"].values())
     if n_runs > MAX_RUNS:
@@ -187,7 +186,7 @@ def _check_sweeping(config: dict[str, Any]) -> None:
             if key not in SWEEPING_KEYS:
                 raise FilamentLabError(f"{section}: unknown parameter {key!r} of the sweeping "
                                        f"model; known: {', '.join(SWEEPING_KEYS)}")
-            if not (isinstance(value, int) and not isinstance(value, bool)):
+            if not is_whole(value):
                 raise FilamentLabError(f"{section}: {key} must be a whole number, got {value!r}")
     for run in expand(config):
         p = {**SWEEPING_KEYS, **run["overrides"]}

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from bags.errors import FilamentLabError
+from bags.values import is_real, is_whole
 
 TOPOLOGIES = ("linear", "split_tail", "starfish", "snake", "scoop")
 
@@ -76,12 +77,9 @@ class SimParams:
         """
         for f in dataclasses.fields(self):
             value = getattr(self, f.name)
-            if f.type in ("int", int) and not (isinstance(value, int)
-                                               and not isinstance(value, bool)):
+            if f.type in ("int", int) and not is_whole(value):
                 raise ParameterError(f"{f.name} must be a whole number, got {value!r}")
-            if f.type in ("float", float) and not (
-                    isinstance(value, (int, float)) and not isinstance(value, bool)
-                    and math.isfinite(value)):
+            if f.type in ("float", float) and not is_real(value):
                 raise ParameterError(f"{f.name} must be a finite number, got {value!r}")
         positive = ("arena_diameter", "record_every", "length_unit_m", "time_unit_s", "dt",
                     "tracer_diameter", "tracer_gamma", "k_bond", "skin")
@@ -183,8 +181,7 @@ def coerce_updates(updates: dict[str, Any], base: SimParams, *,
         kind = names[key]
         ok = False
         typed = value
-        if kind in (int, float) and isinstance(value, (int, float)) \
-                and not isinstance(value, bool) and math.isfinite(value):
+        if kind in (int, float) and is_real(value):
             ok = kind is float or float(value).is_integer()
             typed = kind(value)
         elif kind is str or kind is dict:

@@ -20,6 +20,7 @@ import numpy as np
 from bags import __version__ as bags_version
 from bags.contract import Arena
 from bags.errors import FilamentLabError
+from bags.values import is_whole
 from bags.writer import BagWriter
 
 from . import engine
@@ -38,10 +39,6 @@ class SimulationError(FilamentLabError):
 MAX_ARMS = 6
 
 
-def _whole(value: Any) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool)
-
-
 def build_topology(params: SimParams) -> topo.Topology:
     """The filament of ``params`` (its topology, κ, f_p and extra arguments)."""
     args: dict[str, Any] = dict(params.topology_args)
@@ -53,11 +50,11 @@ def build_topology(params: SimParams) -> topo.Topology:
             return topo.split_tail(params.n_beads, **kw, **args)
         if params.topology == "starfish":
             arms = args.pop("arms", 3)
-            if not (_whole(arms) and 1 <= arms <= MAX_ARMS):
+            if not (is_whole(arms) and 1 <= arms <= MAX_ARMS):
                 raise ParameterError(f"topology_args: arms must be a whole number from 1 to "
                                      f"{MAX_ARMS} (more overlap at the centre), got {arms!r}")
             arm_beads = args.pop("arm_beads", max((params.n_beads - 1) // arms, 1))
-            if not (_whole(arm_beads) and 1 <= arm_beads
+            if not (is_whole(arm_beads) and 1 <= arm_beads
                     and 2 * arm_beads + 3 <= params.arena_diameter):
                 raise ParameterError(f"topology_args: arm_beads must be a whole number from 1 "
                                      f"to {int((params.arena_diameter - 3) // 2)} (two arms "

@@ -32,19 +32,19 @@ def _report(folder, *, W_over_D, s_L, lp_over_lc, n_beads, counts, saturated=Tru
 
 
 def test_exact_master_curve_and_table_s2(tmp_path):
-    # ⟨s⟩_L = 3 (W/D)^1.5 exactly, and P(s) ∝ s^-2 e^(-s/10) exactly (counts × 10⁹, rounded).
+    # ⟨s⟩_L = 300 (W/D)^1.5 exactly (s_L = ⟨s⟩_L − 1 > 0 at every W), and P(s) ∝ s^-2 e^(-s/10) exactly (counts × 10⁹, rounded).
     sizes = np.arange(60)
     pdf = np.where(sizes > 0, np.maximum(sizes, 1.0) ** -2.0 * np.exp(-sizes / 10), 0)
     counts = [int(c) for c in np.round(1e9 * pdf)]
     for k, x in enumerate((0.05, 0.08, 0.12, 0.2, 0.3)):
-        _report(tmp_path / "in" / f"r{k}", W_over_D=x, s_L=3 * x**1.5 - 1,
+        _report(tmp_path / "in" / f"r{k}", W_over_D=x, s_L=300 * x**1.5 - 1,
                 lp_over_lc=0.1 * (k + 1), n_beads=(9, 37)[k % 2], counts=counts)
     _report(tmp_path / "in" / "open", W_over_D=0.1, s_L=50.0, lp_over_lc=0.3, n_beads=18,
             counts=counts, saturated=False)  # not saturated: drawn open, never fitted
     result = figures(sorted((tmp_path / "in").iterdir()), tmp_path / "out")
     master = result["master_curve"]
     assert master["W_exponent"] == pytest.approx(1.5, abs=1e-9) and master["n_runs"] == 5
-    assert master["prefactor"] == pytest.approx(3.0, rel=1e-9)
+    assert master["prefactor"] == pytest.approx(300.0, rel=1e-9)
     assert master["W_exponent_ci95"] == pytest.approx([1.5, 1.5], abs=1e-6)
     for window in ("start", "15 t*", "late"):
         cell = result["table_s2"]["sim"][window]

@@ -11,6 +11,7 @@ from typing import Any
 
 from bags.contract import SYSTEMS
 from bags.errors import FilamentLabError
+from bags.values import is_real, is_whole
 from bags.yamlfile import load_yaml
 
 REQUIRED = ("system", "arena_diameter_m", "tracer_diameter_m", "bead_diameter_m", "n_beads",
@@ -91,7 +92,7 @@ class TrackConfig:
             _number(data[key], key, source, low=1e-6, high=1e3)
         if "contour_length_m" in data:
             _number(data["contour_length_m"], "contour_length_m", source, low=0.0, low_open=True)
-        if not (_is_int(data["n_beads"]) and 2 <= data["n_beads"] <= MAX_BEADS):
+        if not (is_whole(data["n_beads"]) and 2 <= data["n_beads"] <= MAX_BEADS):
             raise TrackConfigError(f"{source}: n_beads must be an integer from 2 to "
                                    f"{MAX_BEADS}, got {data['n_beads']!r}")
         for key in ("tracer_diameter_m", "bead_diameter_m"):
@@ -108,11 +109,11 @@ class TrackConfig:
             _number(data["gap_close"], "gap_close", source, low=0.0, high=5.0)
         if "fps" in data:
             _number(data["fps"], "fps", source, low=0.0, high=10_000.0)
-        if "blur_px" in data and not (_is_int(data["blur_px"]) and 0 <= data["blur_px"] <= 99):
+        if "blur_px" in data and not (is_whole(data["blur_px"]) and 0 <= data["blur_px"] <= 99):
             raise TrackConfigError(f"{source}: blur_px must be a whole number of pixels, 0–99")
         if "n_tracers" in data:
             most = int((data["arena_diameter_m"] / data["tracer_diameter_m"]) ** 2)
-            if not (_is_int(data["n_tracers"]) and 0 <= data["n_tracers"] <= most):
+            if not (is_whole(data["n_tracers"]) and 0 <= data["n_tracers"] <= most):
                 raise TrackConfigError(f"{source}: n_tracers must be a whole number from 0 (not "
                                        f"known) to {most} (tracers of that diameter that fit "
                                        f"the arena), got {data['n_tracers']!r}")
@@ -137,14 +138,9 @@ MAX_BEADS = 10_000
 EXTRA_KEYS = ("contour_length_m", "metadata")
 
 
-def _is_int(value: Any) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool)
-
-
 def _number(value: Any, key: str, source: str, *, low: float, high: float = math.inf,
             low_open: bool = False) -> None:
-    ok = (isinstance(value, (int, float)) and not isinstance(value, bool)
-          and math.isfinite(value) and (value > low if low_open else value >= low)
+    ok = (is_real(value) and (value > low if low_open else value >= low)
           and value <= high)
     if not ok:
         span = f"above {low:g}" if low_open else f"at least {low:g}"
@@ -155,7 +151,7 @@ def _number(value: Any, key: str, source: str, *, low: float, high: float = math
 
 def _hsv(bounds: Any, key: str, source: str) -> None:
     shape_ok = (isinstance(bounds, list) and len(bounds) == 2
-                and all(isinstance(b, list) and len(b) == 3 and all(_is_int(x) for x in b)
+                and all(isinstance(b, list) and len(b) == 3 and all(is_whole(x) for x in b)
                         for b in bounds))
     if not shape_ok:
         raise TrackConfigError(f"{source}: {key} must be [[h, s, v], [h, s, v]] (whole numbers)")
