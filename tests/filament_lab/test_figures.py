@@ -32,7 +32,8 @@ def _report(folder, *, W_over_D, s_L, lp_over_lc, n_beads, counts, saturated=Tru
 
 
 def test_exact_master_curve_and_table_s2(tmp_path):
-    # ⟨s⟩_L = 300 (W/D)^1.5 exactly (s_L = ⟨s⟩_L − 1 > 0 at every W), and P(s) ∝ s^-2 e^(-s/10) exactly (counts × 10⁹, rounded).
+    # ⟨s⟩_L = 300 (W/D)^1.5 exactly (s_L = ⟨s⟩_L − 1 > 0 at every W), and P(s) ∝ s^-2
+    # e^(-s/10) exactly (counts × 10⁹, rounded).
     sizes = np.arange(60)
     pdf = np.where(sizes > 0, np.maximum(sizes, 1.0) ** -2.0 * np.exp(-sizes / 10), 0)
     counts = [int(c) for c in np.round(1e9 * pdf)]
