@@ -1,0 +1,186 @@
+"""The README's table of the paper's claims quotes the committed sweeps' summaries.
+
+Each number the table gives for a run of `sweeps/fig3` or `sweeps/arena` (τ/t*, t*, τ, s_L,
+ℓ_p/ℓ_c, ⟨r⟩/R, W/D) is read back from the README next to the words that name it and compared
+with that run's `report/summary.json`, to the precision the README prints. A table that was
+written from an earlier state of a sweep, or rounded wrongly, fails here.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from functools import cache
+
+import pytest
+from support import ROOT
+
+
+@cache
+def run(sweep: str, name: str) -> dict:
+    return json.loads((ROOT / "sweeps" / sweep / name / "report" / "summary.json").read_text())
+
+
+def fig3(n: int, kappa: float) -> dict:
+    return run("fig3", f"n_beads={n}_kappa={kappa}_seed=0")
+
+
+def arena(n: int, d: float) -> dict:
+    return run("arena", f"n_beads={n}_arena_diameter={d}_seed=0")
+
+
+def tau(summary: dict) -> float:
+    return 1 / summary["growth"]["k_eff"]  # τ = 1/k_eff (saturated or not: the fit's value)
+
+
+def s_l(summary: dict) -> float:
+    return summary["s_L"] if summary["saturated"] else summary["growth"]["s_L"]
+
+
+def radius(summary: dict, end: str) -> float:
+    return summary[f"mean_radius_{end}_m"] / (summary["arena_diameter_m"] / 2)
+
+
+@cache
+def table() -> str:
+    text = (ROOT / "README.md").read_text()
+    start = text.index("## The paper's claims beside what the stack measures")
+    return text[start:text.index("### The live forecast", start)]
+
+
+def _number(text: str) -> float:
+    return float(text.replace(" ", "").replace("−", "-"))
+
+
+def _step(text: str) -> float:
+    """The rounding step a number is written to: 1 for "84", 0.01 for "0.66", 10 for
+    "4 820" (τ in τ̃ is quoted to three or four figures)."""
+    if "." in text:
+        return 10.0 ** -len(text.split(".")[1])
+    digits = text.replace(" ", "")
+    return 10.0 ** (len(digits) - len(digits.rstrip("0"))) if len(digits) >= 4 else 1.0
+
+
+def check(pattern: str, *values: float, step: float | None = None) -> None:
+    """The numbers the README gives in the groups of ``pattern`` are ``values`` rounded to
+    the digits written (or to ``step``: 100 for "τ ≈ 13 600")."""
+    found = re.search(pattern, table())
+    assert found, f"the README no longer says {pattern!r}"
+    for text, value in zip(found.groups(), values, strict=True):
+        tolerance = (step or _step(text)) / 2 + 1e-9
+        assert abs(_number(text) - value) <= tolerance, (pattern, text, value)
+
+
+N = r"(\d[\d ]*)"  # a whole number, thousands separated by a space
+X = r"(\d+\.\d+)"  # a decimal
+
+
+def test_t_star_row():
+    check(rf"the Fig. 3 sweep's runs \(`summary.json` `t_star`\): {N} τ̃ at N = 37, κ = 10; {N} τ̃ "
+          rf"at N = 9, κ = 10; {N} τ̃ at N = 9, κ = 3; {N} τ̃ at N = 9, κ = 0.1",
+          *(fig3(n, k)["t_star"] for n, k in ((37, 10.0), (9, 10.0), (9, 3.0), (9, 0.1))))
+
+
+def test_tau_over_t_star_row():
+    for n, k, pattern in ((37, 0.1, rf"κ = 0.1: about {N} \(τ ≈ {N} τ̃, t\* = {N} τ̃\)"),
+                          (37, 3.0, rf"κ = 3: about {N} \(τ ≈ {N} τ̃, t\* = {N} τ̃\)")):
+        s = fig3(n, k)
+        check(pattern, tau(s) / s["t_star"], tau(s), s["t_star"])
+    for pattern, (n, k) in ((rf"κ = 10: {N} \(τ = {N} τ̃, t\* = {N} τ̃\)", (37, 10.0)),):
+        s = fig3(n, k)
+        check(pattern, s["tau_over_t_star"], tau(s), s["t_star"])
+    for n in (28, 18):
+        for k, pattern in ((0.1, rf"N = {n}: κ = 0.1: {N} \(t\* = {N} τ̃\)"),
+                           (3.0, rf"N = {n}: κ = 0.1: \d+ \(t\* = \d+ τ̃\); κ = 3: {N} \({N} τ̃\)"),
+                           (10.0, rf"N = {n}:[^;]*;[^;]*; κ = 10: {N} \({N} τ̃\)")):
+            s = fig3(n, k)
+            check(pattern, s["tau_over_t_star"], s["t_star"])
+    check(rf"N = 9: κ = 3: {N}; κ = 10: {N}; κ = 0.1: about {N} \(τ ≈ {N} τ̃",
+          fig3(9, 3.0)["tau_over_t_star"], fig3(9, 10.0)["tau_over_t_star"],
+          tau(fig3(9, 0.1)) / fig3(9, 0.1)["t_star"], tau(fig3(9, 0.1)))
+
+
+def test_the_rounded_tau_values_within_their_hundreds():
+    for n, k in ((37, 0.1), (37, 3.0), (9, 0.1)):
+        s = fig3(n, k)
+        assert not s["saturated"]  # the README calls these fits unsaturated
+    for pattern, s in ((rf"about \d+ \(τ ≈ {N} τ̃, t\* = 222", fig3(37, 0.1)),
+                       (rf"about \d+ \(τ ≈ {N} τ̃, t\* = 135", fig3(37, 3.0)),
+                       (rf"about \d+ \(τ ≈ {N} τ̃, not saturated", fig3(9, 0.1))):
+        check(pattern, tau(s), step=100)
+
+
+def test_arena_row():
+    for n, d, pattern in (
+            (9, 30.0, rf"N = 9: τ/t\* = {N} at D = 30 σ \(τ = {N} τ̃, t\* = {N} τ̃\)"),
+            (9, 40.0, rf"{N} at D = 40 σ \({N}, {N}\), \d+ at D = 50"),
+            (18, 40.0, rf"N = 18: {N} at D = 40 σ \({N}, {N}\)")):
+        s = arena(n, d)
+        check(pattern, s["tau_over_t_star"], tau(s), s["t_star"])
+    check(rf"{N} at D = 50 σ \({N}, {N}\); N = 18",
+          fig3(9, 3.0)["tau_over_t_star"], tau(fig3(9, 3.0)), fig3(9, 3.0)["t_star"])
+    check(rf"N = 18: \d+ at D = 40 σ \(\d[\d ]*, \d+\), {N} at D = 50 σ \({N}, {N}\)",
+          fig3(18, 3.0)["tau_over_t_star"], tau(fig3(18, 3.0)), fig3(18, 3.0)["t_star"])
+    check(rf"s_L rises with the density: {X} → {X} → {X}", fig3(9, 3.0)["s_L"],
+          arena(9, 40.0)["s_L"], arena(9, 30.0)["s_L"])
+
+
+@pytest.mark.parametrize("n,runs", [
+    (9, ((3.0, "at κ = 3"), (10.0, "and at κ = 10"), (0.1, "≥"))),
+    (18, ((0.1, ""), (3.0, ""), (10.0, ""))),
+    (28, ((0.1, ""), (3.0, ""), (10.0, ""))),
+])
+def test_flexible_row_s_l_and_lp(n, runs):
+    row = next(line for line in table().splitlines()
+               if line.startswith("| more flexible filaments collect more"))
+    part = row[row.index(f"N = {n}:"):]
+    part = part[:part.index(". N = ") if ". N = " in part else len(part)]
+    numbers = [_number(x) for x in re.findall(r"(?<!κ = )\d+\.\d+", part)]
+    expected = []
+    for k, _ in runs:
+        expected += [s_l(fig3(n, k)), fig3(n, k)["lp_over_lc"]]
+    if n == 9:  # "7.2 at κ = 3 (0.66) and at κ = 10 (2.0)": one s_L for both, then the ℓ_p
+        expected = [s_l(fig3(9, 3.0)), fig3(9, 3.0)["lp_over_lc"], fig3(9, 10.0)["lp_over_lc"],
+                    s_l(fig3(9, 0.1)), fig3(9, 0.1)["lp_over_lc"]]
+        assert round(s_l(fig3(9, 10.0)), 1) == round(s_l(fig3(9, 3.0)), 1)
+    assert len(numbers) == len(expected), (part, numbers)
+    for got, value in zip(numbers, expected, strict=True):
+        assert abs(got - value) <= 0.05 + 1e-9 if got >= 1 else abs(got - value) <= 0.005, (
+            n, part, got, value)
+
+
+def test_flexible_row_n37_and_the_lengths_row():
+    check(rf"N = 37: ≥ {X} \({X}\), ≥ {X} \({X}\), neither saturated at 30 000 τ̃, and {X} "
+          rf"\({X}\)", s_l(fig3(37, 0.1)), fig3(37, 0.1)["lp_over_lc"], s_l(fig3(37, 3.0)),
+          fig3(37, 3.0)["lp_over_lc"], fig3(37, 10.0)["s_L"], fig3(37, 10.0)["lp_over_lc"])
+    for k, pattern in ((3.0, rf"at κ = 3: N = 9 → 18 → 28 → 37 gives {X} → {X} → {X} → ≥ {X}"),
+                       (10.0, rf"at κ = 10: {X} → {X} → {X} → {X}")):
+        check(pattern, *(s_l(fig3(n, k)) for n in (9, 18, 28, 37)))
+    check(rf"at κ = 0.1: N = 18 → 28 → 37 gives {X} → {X} → ≥ {X} \(N = 9 has not saturated: "
+          rf"≥ {X}\)", *(s_l(fig3(n, 0.1)) for n in (18, 28, 37, 9)))
+
+
+def test_radius_row():
+    row = next(line for line in table().splitlines()
+               if line.startswith("| long filaments centralise"))
+    for n, pattern in ((18, rf"goes {X} → {X} \(N = 18, κ = 0.1\), {X} → {X} \(κ = 3\), {X} → "
+                            rf"{X} \(κ = 10\)"),
+                       (28, rf"N = 28: {X} → {X} \(κ = 0.1\), {X} \(κ = 3\), {X} \(κ = 10\)"),
+                       (37, rf"N = 37: {X} → {X} \(κ = 0.1\), {X} \(κ = 3\), {X} \(κ = 10\)")):
+        found = re.search(pattern, row)
+        assert found, pattern
+        got = [float(g) for g in found.groups()]
+        if n == 18:
+            want = [radius(fig3(18, k), e) for k in (0.1, 3.0, 10.0) for e in ("start", "end")]
+        else:
+            want = [radius(fig3(n, 0.1), "start"), radius(fig3(n, 0.1), "end"),
+                    radius(fig3(n, 3.0), "end"), radius(fig3(n, 10.0), "end")]
+        for g, w in zip(got, want, strict=True):
+            assert abs(g - w) <= 0.0005 + 1e-9, (n, g, w)
+
+
+def test_master_curve_range():
+    saturated = [s for s in (fig3(n, k) for n in (9, 18, 28, 37) for k in (0.1, 3.0, 10.0))
+                 if s["saturated"]]
+    check(rf"over W/D = {X}–{X}", min(s["W_over_D"] for s in saturated),
+          max(s["W_over_D"] for s in saturated))
