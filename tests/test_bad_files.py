@@ -226,3 +226,45 @@ def test_what_a_second_outside_read_found(cli, tmp_path):
                            "duration 1000 τ̃ is 1e+12 steps of dt = 1e-09 τ̃")):
         (tmp_path / "s.yaml").write_text(yaml.safe_dump({"out": str(tmp_path / "o"), **config}))
         assert_one_line_error(cli("sweep", tmp_path / "s.yaml", "--dry-run"), words)
+
+
+def test_what_a_fourth_outside_read_found(cli, tmp_path):
+    """A binary or odd metadata.yaml, a bare .npy as checkpoint, a folder as checkpoint, and
+    calibration files no camera has: each one line (or, for the bag, read by its .mcap)."""
+    import shutil
+
+    import numpy as np
+    import yaml
+    from render_arena import render
+
+    for k, metadata in enumerate((BAG.read_bytes()[:3000], b"rosbag2_bagfile_information:\n"
+                                  b"  relative_file_paths: [5, [x]]\n")):
+        bag = tmp_path / f"bag{k}"
+        shutil.copytree(REFERENCE / "glide", bag)
+        (bag / "metadata.yaml").write_bytes(metadata)
+        proc = cli("reprocess", bag, "--out", tmp_path / f"r{k}")
+        assert proc.returncode == 0 and "Traceback" not in proc.stderr, proc.stderr
+        assert (tmp_path / f"r{k}" / "summary.json").is_file()
+    np.save(tmp_path / "plain.npy", np.zeros(3))
+    assert_one_line_error(cli("sim", "--duration", "1", "--out", tmp_path / "b", "--resume",
+                              tmp_path / "plain.npy"),
+                          "a single .npy array, not the .npz archive a checkpoint is")
+    (tmp_path / "dir.npz").mkdir()
+    assert_one_line_error(cli("sim", "--duration", "1", "--out", tmp_path / "b", "--force",
+                              "--checkpoint", tmp_path / "dir.npz"), "dir.npz is a folder")
+    assert not (tmp_path / "b").exists()
+    truth = render(tmp_path / "v.avi", n_frames=2)
+    good = {"camera_matrix": [[800.0, 0, 400], [0, 800, 400], [0, 0, 1]],
+            "dist_coeffs": [0.0, 0, 0, 0, 0]}
+    for change, words in (({"dist_coeffs": [0.1]}, "dist_coeffs must be 4, 5, 8, 12 or 14"),
+                          ({"dist_coeffs": [0.1, 0, 0, float("nan")]}, "dist_coeffs must be"),
+                          ({"camera_matrix": [[0.0] * 3] * 3}, "camera_matrix is not a camera's"),
+                          ({"camera_matrix": [[float("nan")] * 3] * 3}, "camera_matrix is not"),
+                          ({"floor_homography": [[1.0, 0, 0], [2, 0, 0], [0, 0, 1]]},
+                           "floor_homography is not an invertible")):
+        (tmp_path / "camera.yaml").write_text(yaml.safe_dump({**good, **change}))
+        (tmp_path / "c.yaml").write_text(yaml.safe_dump({**truth.config,
+                                                         "calibration": "camera.yaml"}))
+        assert_one_line_error(cli("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml",
+                                  "--out", tmp_path / "t"), words)
+        assert not (tmp_path / "t").exists()

@@ -58,10 +58,12 @@ def _files_from_metadata(path: Path) -> list[Path]:
         return []
     import yaml
 
-    try:
-        info = yaml.safe_load(meta.read_text()) or {}
+    try:  # a damaged metadata.yaml (binary, cut, other keys): the .mcap files are globbed
+        info = yaml.safe_load(meta.read_text(encoding="utf-8")) or {}
         names = info["rosbag2_bagfile_information"]["relative_file_paths"]
-    except (yaml.YAMLError, KeyError, TypeError):
+    except (yaml.YAMLError, KeyError, TypeError, UnicodeDecodeError, RecursionError):
+        return []
+    if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
         return []
     return [path / name for name in names if (path / name).is_file()]
 

@@ -98,10 +98,13 @@ def _check_checkpoint_path(path: Path, *, resume: Path | None, force: bool) -> N
     only with ``--force`` or when it is the one being resumed (a run continued in place).
 
     Raises:
-        FilamentLabError: The folder is missing, or the file exists.
+        FilamentLabError: The folder is missing, the path is a folder, or the file exists.
     """
     if not path.parent.is_dir():
         raise FilamentLabError(f"--checkpoint {path}: the folder {path.parent} does not exist")
+    if path.is_dir():
+        raise FilamentLabError(f"--checkpoint {path} is a folder; name the checkpoint file "
+                               "(runs/long.npz)")
     resumed = resume is not None and path.resolve() == resume.resolve()
     if path.exists() and not (force or resumed):
         raise FilamentLabError(f"--checkpoint {path} exists; pass --force to overwrite it")

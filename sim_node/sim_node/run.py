@@ -264,7 +264,10 @@ class Simulation:
             return FilamentLabError(f"{path}: not a filament-lab checkpoint ({why})")
 
         try:
-            with np.load(Path(path), allow_pickle=False) as data:  # never pickle: a file runs code
+            loaded = np.load(Path(path), allow_pickle=False)  # never pickle: a file runs code
+            if not isinstance(loaded, np.lib.npyio.NpzFile):
+                raise refuse("a single .npy array, not the .npz archive a checkpoint is")
+            with loaded as data:
                 keys = ("pos", "ref_b", "ref_t", "step", "rng", "params")
                 missing = [key for key in keys if key not in data.files]
                 if missing:

@@ -132,3 +132,32 @@ def test_psd_windows_by_hand():
     # A window reaching into the next block pools it too: t* = 2.1 puts 15 t* at 30.45–32.55 s
     # (frames 24–31: two pairs; 32–39: one pair and two singletons).
     assert _psd_pipeline().psd_windows(2.1)["15 t*"]["counts"].tolist() == [0, 16, 24]
+
+
+def test_each_p_of_s_window_is_fitted_to_its_own_counts():
+    """Two regimes of cluster sizes (mostly singles for 50 s, then larger clusters): the
+    summary's fit of each window is the fit of that window's counts, and the two differ (a
+    summary that fitted one window's counts everywhere passed every other test)."""
+    from analysis.distribution import fit_power_law_cutoff
+
+    start = [1] * 16 + [2] * 6 + [3] * 2 + [4] + [6]
+    late = [1] * 4 + [2] * 2 + [3] * 2 + [4] * 3 + [5, 6, 7]
+
+    def place(sizes: list[int]) -> np.ndarray:  # clusters in rows, 10 and 4 apart
+        return np.array([[-40 + 10.0 * (k % 8) + j, -30 + 4.0 * (k // 8)]
+                         for k, m in enumerate(sizes) for j in range(m)])
+
+    arena = Arena(system="sim", arena_diameter_m=100.0, tracer_diameter_m=1.0, n_tracers=44,
+                  bead_diameter_m=1.0, n_beads=3, contour_length_m=2.0)
+    p = Pipeline(arena)
+    beads = np.array([[2.0, 40.0], [1.0, 40.0], [0.0, 40.0]])
+    for k in range(100):
+        p.push(Frame(k * 10**9, place(start if k < 50 else late), beads))
+    psd = p.summary()["psd"]
+    assert psd["start"]["counts"] == (8 * np.bincount(start)).tolist()  # one block of 8 frames
+    assert psd["late"]["counts"] == (20 * np.bincount(late)).tolist()  # the last 20 frames
+    fits = {}
+    for window in ("start", "late"):
+        fits[window] = fit_power_law_cutoff(np.array(psd[window]["counts"])).to_dict()
+        assert psd[window]["fit"] == pytest.approx(fits[window], rel=1e-12), window
+    assert abs(fits["start"]["gamma"] - fits["late"]["gamma"]) > 1.0

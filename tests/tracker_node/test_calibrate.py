@@ -135,10 +135,8 @@ def test_a_tilted_camera_and_a_distorting_lens_are_calibrated_away(tmp_path, til
     """The camera off vertical (the arena an ellipse, its scale changing across the floor) or
     a lens that bends straight lines: ten views of a board held in front of the same camera
     and one of it lying on the floor go to `filament-lab calibrate --floor`; tracked with that
-    calibration, tracers land within 0.025 d of the truth (measured 0.021, 0.019 and 0.025 d),
-    and without it 0.19–0.39 d off (asserted > 0.15 d), with a third of them beyond d/2 in the
-    tilted cases. The floor homography matters for the lens too: undistortion alone leaves the
-    barrel lens at 0.044 d (a calibration that ignores the homography fails all three)."""
+    calibration, tracers land within 0.03 d of the truth, and without it more than 0.15 d off
+    (``pytest -s`` prints both errors)."""
     from support import run_cli
 
     scene = variant(BASE, tilt_deg=tilt_deg, dist=dist)
@@ -156,6 +154,8 @@ def test_a_tilted_camera_and_a_distorting_lens_are_calibrated_away(tmp_path, til
                        "--out", tmp_path / name, "--quiet")
         assert proc.returncode == 0, proc.stderr
         got[name] = measure(truth, list(BagFrames(tmp_path / name)))
+    print(f"tilt {tilt_deg:g}°, lens k = {dist[:2]}: tracer error {got['plain']['error_d']:.3f} d "
+          f"uncalibrated, {got['calibrated']['error_d']:.3f} d calibrated")
     assert got["calibrated"]["error_d"] <= 0.03, got
     assert got["calibrated"]["recall"] >= 0.98 and got["calibrated"]["exact"] >= 0.95, got
     assert got["plain"]["error_d"] > 0.15, got

@@ -74,8 +74,8 @@ def test_a_wrong_shape_or_size_is_named_once(footage):
 
 
 def test_n_tracers_rounds_each_frame_to_the_known_total(tmp_path):
-    """Discs of ±15 % in size, one by one: counted by coverage alone the frames read 164–165
-    of 160 (measured); with `n_tracers: 160` every frame's counts are rounded to 160 and the
+    """Discs of ±15 % in size, one by one: counted by coverage alone the frames read more
+    than 160 (printed); with `n_tracers: 160` every frame's counts are rounded to 160 and the
     clusters come out right in more frames. `track` ends with the tracers per frame against
     it, and /arena carries the configured number."""
     from support import run_cli
@@ -91,6 +91,8 @@ def test_n_tracers_rounds_each_frame_to_the_known_total(tmp_path):
         assert proc.returncode == 0, proc.stderr
         got[known] = measure(truth, list(BagFrames(tmp_path / f"bag{known}"))), proc.stdout
     alone, constrained = got[0][0], got[scene.n_tracers][0]
+    print(f"±15 % sizes counted by coverage alone: {160 + alone['count_min']}–"
+          f"{160 + alone['count_max']} of 160 tracers a frame")
     assert alone["count_min"] > 0
     assert constrained["count_min"] == constrained["count_max"] == 0
     assert constrained["exact"] > alone["exact"]
@@ -160,14 +162,16 @@ if __name__ == "__main__":  # PYTHONPATH=tests .venv/bin/python tests/tracker_no
 def test_the_arena_centre_and_scale_at_real_scale(footage, name):
     """The worm dish at 35 mm (and the robot arena): /arena's centre within 0.1 px of where
     the camera sees the arena's centre, and its scale within 0.1 % of the camera's pixels per
-    metre on the floor (f / height). Measured: 0.015 px and 0.012 % (worm dish), 0.022 px and
-    0.007 % (robot arena)."""
+    metre on the floor (f / height); ``pytest -s`` prints both."""
     from render_camera import project
 
     truth, _, _, arena = footage(name)
     scene = truth.scene
     camera = arena.extra["camera"]
     centre = project(scene, np.zeros((1, 2)))[0]
-    assert np.hypot(*(np.array(camera["centre_px"]) - centre)) < 0.1, (camera, centre)
+    offset = np.hypot(*(np.array(camera["centre_px"]) - centre))
     metres_per_px = scene.arena_diameter_m / (scene.fill * scene.size_px)
+    print(f"{name}: /arena's centre {offset:.4f} px from the camera's, scale off by "
+          f"{abs(camera['metres_per_px'] / metres_per_px - 1) * 100:.4f} %")
+    assert offset < 0.1, (camera, centre)
     assert camera["metres_per_px"] == pytest.approx(metres_per_px, rel=1e-3)

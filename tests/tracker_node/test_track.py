@@ -142,8 +142,7 @@ def test_self_touching_worm(cli, tmp_path):
     """A worm slides along a track into a ring slightly longer than itself and keeps turning:
     from frame 16 of 40 its mask is a closed ring with no pattern along the body, so the
     hidden ends come from the speed along the body measured before (and the midline's own
-    feedback). Measured: mean error at most 0.29 width, growing by about 0.01 width per frame
-    of contact (24 frames here); the head stays first."""
+    feedback). The head stays first; the error it prints (``pytest -s``) is in the README."""
     from render_arena import render_worm
 
     truth = render_worm(tmp_path / "worm.avi", n_frames=40, curl=True)
@@ -158,6 +157,9 @@ def test_self_touching_worm(cli, tmp_path):
         errors.append(np.hypot(*(frame.beads - true).T).mean() / 0.0008)
         # In a closed ring head and tail nearly meet: head first means the order, not the end.
         assert errors[-1] < np.hypot(*(frame.beads[::-1] - true).T).mean() / 0.0008
+    contact = np.diff(errors[16:])
+    print(f"self-touching worm: mean midline error at most {max(errors):.3f} width, growing by "
+          f"{np.mean(contact):.3f} width a frame of contact ({len(errors) - 16} frames)")
     assert len(errors) >= 38 and max(errors) <= 0.35, np.round(errors, 2)
 
 
@@ -167,8 +169,7 @@ def test_self_touching_filament(cli, tmp_path, n_frames):
     the video: the mask is then a closed ring that hides both ends. The midline follows the
     body head first through every frame: the previous midline slid along itself by the
     measured slide of the pattern of bots and gaps, snapped sideways onto the skeleton.
-    Measured: the worst frame's mean error 0.148 width (40 frames) and 0.177 width (60 frames);
-    asserted ≤ 0.20. Before the hidden ends were predicted: 0.7 and 2.2 widths at the end."""
+    Asserted: the worst frame's mean error ≤ 0.20 width; ``pytest -s`` prints it."""
     truth = render(tmp_path / "curl.avi", n_frames=n_frames, curl=True, n_bots=10)
     config = {**truth.config, "n_beads": 10}
     (tmp_path / "curl.yaml").write_text(yaml.safe_dump(config))
@@ -183,6 +184,8 @@ def test_self_touching_filament(cli, tmp_path, n_frames):
         true = _truth_m(truth, truth.beads_px[k])
         errors.append(np.hypot(*(frame.beads - true).T).mean() / 0.045)
         assert np.hypot(*(frame.beads[0] - true[0])) < np.hypot(*(frame.beads[0] - true[-1]))
+    print(f"self-touching filament, {n_frames} frames: mean midline error at most "
+          f"{max(errors):.3f} width")
     assert max(errors) <= 0.20, np.round(errors, 2)
 
 

@@ -123,13 +123,23 @@ def load_calibration(path: Path) -> dict:
     except (KeyError, TypeError, ValueError) as err:
         raise CalibrationError(
             f"{path}: not a calibration file ({err.__class__.__name__})") from None
+    if not (np.isfinite(matrix).all() and matrix[0, 0] > 0 and matrix[1, 1] > 0
+            and np.allclose(matrix[2], [0, 0, 1])):
+        raise CalibrationError(f"{path}: camera_matrix is not a camera's [[fx, 0, cx], "
+                               "[0, fy, cy], [0, 0, 1]] with fx, fy > 0 px")
+    if len(dist) not in (4, 5, 8, 12, 14) or not np.isfinite(dist).all():
+        raise CalibrationError(f"{path}: dist_coeffs must be 4, 5, 8, 12 or 14 finite numbers "
+                               f"(OpenCV's k1 k2 p1 p2 [k3 …]), got {len(dist)}")
     out = {**data, "camera_matrix": matrix, "dist_coeffs": dist}
     if "floor_homography" in data:
         try:
-            out["floor_homography"] = np.array(data["floor_homography"],
-                                               dtype=np.float64).reshape(3, 3)
+            floor = np.array(data["floor_homography"], dtype=np.float64).reshape(3, 3)
         except (TypeError, ValueError):
             raise CalibrationError(f"{path}: floor_homography is not a 3×3 matrix") from None
+        if not np.isfinite(floor).all() or np.linalg.cond(floor) > 1e12:
+            raise CalibrationError(f"{path}: floor_homography is not an invertible 3×3 matrix "
+                                   "of finite numbers")
+        out["floor_homography"] = floor
     return out
 
 
