@@ -184,3 +184,55 @@ def test_master_curve_range():
                  if s["saturated"]]
     check(rf"over W/D = {X}–{X}", min(s["W_over_D"] for s in saturated),
           max(s["W_over_D"] for s in saturated))
+
+
+def _readme() -> str:
+    return (ROOT / "README.md").read_text()
+
+
+def _fig3_runs() -> list[dict]:
+    return [fig3(n, k) for n in (9, 18, 28, 37) for k in (0.1, 3.0, 10.0)]
+
+
+def test_the_sweeps_wall_time():
+    import csv
+
+    with (ROOT / "sweeps" / "fig3" / "sweep.csv").open() as stream:
+        rows = list(csv.DictReader(stream))
+    total = [float(r["wall_s_total"]) for r in rows if r.get("wall_s_total")]
+    hours = (sum(total) + sum(float(r["wall_s"]) for r in rows if not r.get("wall_s_total")))
+    check(rf"records {X} h of wall time \(`wall_s_total` where a\nrun has it, (\d+) of the (\d+)",
+          hours / 3600, len(total), len(rows))
+
+
+def test_the_late_window_and_the_distance_from_the_paper_in_table_s2():
+    late = [(s["psd"]["late"]["t_from_s"] / s["t_star"], s["psd"]["late"]["t_to_s"] / s["t_star"])
+            for s in _fig3_runs()]
+    check(rf"from {N}–{N} t\* to its end at {N}–{N} t\*", min(a for a, _ in late),
+          max(a for a, _ in late), min(b for _, b in late), max(b for _, b in late))
+    cells = json.loads((ROOT / "sweeps" / "figures" / "figures.json").read_text())["table_s2"]
+    paper = {"start": -7.2, "15 t*": -2.3}
+    sigma = {w: abs(cells["sim"][w]["exponent"] - paper[w]) / cells["sim"][w]["exponent_err"]
+             for w in paper}
+    check(rf"at 15 t\*, close \({X} σ\); at the start, flatter than the paper's \({X} σ\)",
+          sigma["15 t*"], sigma["start"])
+
+
+def test_the_forecast_paragraphs():
+    saturated = [s["tau_over_t_star"] for s in _fig3_runs() if s["saturated"]]
+    found = re.search(rf"3 τ ≈ {N}–{N} t\*", _readme())
+    assert found, "3 τ ≈ …"
+    for text, value in zip(found.groups(), (3 * min(saturated), 3 * max(saturated)),
+                           strict=True):
+        assert abs(_number(text) - value) <= 0.5, (text, value)
+    curve = json.loads((ROOT / "analysis" / "analysis" / "data" / "master_curve.json")
+                       .read_text())
+    ratios = []
+    for n, d in ((9, 30.0), (9, 40.0), (18, 40.0)):
+        s = arena(n, d)
+        at = curve["prefactor"] * s["W_over_D"] ** curve["exponent"] - 1  # s_L on the curve
+        ratios.append(s["s_L"] / at)
+    found = re.search(rf"their s_L is {X}–{X}× the curve's", _readme())
+    assert found, "their s_L is …× the curve's"
+    for text, value in zip(found.groups(), (min(ratios), max(ratios)), strict=True):
+        assert abs(_number(text) - value) <= 0.05 + 1e-9, (text, value)

@@ -93,9 +93,10 @@ def test_the_readme_table(tracked):
 
 @pytest.mark.parametrize("kind", ["robot", "worm"])
 def test_a_wall_drawn_thick_is_caught(tmp_path, kind):
-    """A wall drawn with OpenCV's thick circle has its inner edge 0.9 px inside the nominal
-    radius, and the scale came out 0.26 % off: the 0.05 % tolerance here catches that. Here
-    the arena is found on the first frame alone, as the tracker does."""
+    """The arena found on the first frame alone, as the tracker does: centre within 0.05 px,
+    scale within 0.05 %. The same frame with its wall drawn by OpenCV's thick ``circle`` at the
+    same nominal radius (how the renderers drew it once) is outside that tolerance: the ring's
+    inner edge lies inside the nominal radius, and the tracker finds the edge where it is."""
     from render_arena import render_worm
 
     truth = (render if kind == "robot" else render_worm)(tmp_path / "v.avi", n_frames=1)
@@ -103,6 +104,15 @@ def test_a_wall_drawn_thick_is_caught(tmp_path, kind):
     calibration = find_arena(frame, truth.config["arena_diameter_m"])
     assert np.hypot(*(np.array(calibration.centre_px) - truth.centre_px)) < 0.05
     assert calibration.metres_per_px == pytest.approx(truth.metres_per_px, rel=5e-4)
+    thick, grey = (18, 60) if kind == "robot" else (12, 90)
+    old = frame.copy()
+    centre = tuple(int(round(c)) for c in truth.centre_px)
+    cv2.circle(old, centre, int(round(truth.radius_px + thick / 2)), (grey,) * 3, thick,
+               lineType=cv2.LINE_AA)
+    found = find_arena(old, truth.config["arena_diameter_m"]).metres_per_px
+    off = found / truth.metres_per_px - 1
+    print(f"{kind}: a wall drawn thick reads the scale {off * 100:+.2f} %")
+    assert abs(off) > 5e-4
 
 
 def test_the_tracked_bag_reprocesses(tracked, cli):
