@@ -59,7 +59,7 @@ def test_active_force_of_a_straight_chain_is_f_p_along_it():
 def _exact_cos(kappa):
     """⟨cos ψ⟩ under exp(−κψ²/2 − U_WCA(r₁₃)): the ends of a trimer repel once |ψ| ≳ 1.95.
 
-    Bond-length fluctuations change this by < 1e-4 (checked by integrating over r₁, r₂).
+    Bonds are taken rigid (k_b = 4000 kT/σ² holds them to about 1.6 % of σ).
     """
     def weight(psi):
         r13 = 2 * abs(np.cos(psi / 2))
@@ -75,7 +75,7 @@ def test_passive_bond_angles_follow_boltzmann(kappa):
     """64 passive trimers at kT = 1: ⟨cos(π − θ)⟩ equals the Boltzmann integral within 0.01.
 
     (At κ = 1 the chain folds into the steep WCA contact of beads i and i+2, where dt = 1e-4
-    leaves a time-step bias of −0.010; see docs/engine.md.)
+    leaves a time-step bias; see docs/engine.md.) ``pytest -s`` prints both numbers.
     """
     trimers = topology.many(topology.linear(3, kappa=kappa, f_p=0.0), 64)
     sim = _sim(n_beads=3, n_tracers=0, arena_diameter=120, n_reinjectors=0, f_p=0.0,
@@ -89,6 +89,7 @@ def test_passive_bond_angles_follow_boltzmann(kappa):
         samples.append(np.cos(np.arctan2(u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0],
                                          (u * v).sum(axis=1))))
     measured = np.mean(samples)
+    print(f"κ = {kappa:g}: ⟨cos(π − θ)⟩ = {measured:.4f}, exact {_exact_cos(kappa):.4f}")
     assert measured == pytest.approx(_exact_cos(kappa), abs=0.01)
 
 
@@ -145,6 +146,21 @@ def test_sleeping_tracers_change_no_bit(tmp_path):
     assert np.array_equal(sim.pos, full.pos)
 
 
+def test_list_rebuilds_at_the_paper_preset():
+    """docs/engine.md's rates: the beads' list is rebuilt every few tens of steps (the bead
+    noise), the tracers' list every few thousand (only pushed tracers move); printed with -s."""
+    from sim_node.presets import preset
+
+    sim = Simulation(preset("paper"))
+    sim.run(2_000)
+    sim.stats[:] = 0
+    sim.run(100_000)
+    per_bead, per_tracer = 100_000 / sim.stats[0], 100_000 / max(sim.stats[1], 1)
+    print(f"paper preset, 100 000 steps: a beads' list build every {per_bead:.0f} steps, a "
+          f"tracers' list build every {per_tracer:.0f}")
+    assert 10 < per_bead < 40 and 1_000 < per_tracer < 20_000, sim.stats
+
+
 def test_reinjectors_deflect_the_filament():
     """Without re-injectors an active chain spends long stretches glued to the wall."""
     glued = {}
@@ -158,9 +174,10 @@ def test_reinjectors_deflect_the_filament():
                 sim.run(5_000)
                 radii.append(np.hypot(*sim.pos[:8].mean(axis=0)))
             fractions.append(np.mean(np.array(radii[40:]) > 15 - 2.5))
-        glued[n_inj] = np.mean(fractions)
-    # Measured: 0.20–0.38 without, 0.03–0.06 with re-injectors.
-    assert glued[12] < 0.5 * glued[0]
+        glued[n_inj] = fractions
+    print(f"time within 2.5 σ of the wall, seeds 0 and 1: {glued[0][0]:.2f}, {glued[0][1]:.2f} "
+          f"without re-injectors, {glued[12][0]:.2f}, {glued[12][1]:.2f} with 12")
+    assert np.mean(glued[12]) < 0.5 * np.mean(glued[0])
 
 
 def test_same_seed_same_trajectory_and_resume(tmp_path):
