@@ -131,11 +131,11 @@ def test_forces_are_minus_the_gradient_plus_the_active_force(term):
         force - expected).max()
 
 
-def _straight_starfish(arms, arm_beads, f_p=0.9):
+def _straight_starfish(arms, arm_beads, f_p=0.9, angles=None):
     filament = topology.starfish(arms, arm_beads, kappa=0.0, f_p=f_p)
     pos = np.zeros((filament.n_beads, 2))
     for a in range(arms):
-        angle = 2 * np.pi * a / arms + 0.3
+        angle = 2 * np.pi * a / arms + 0.3 if angles is None else angles[a]
         for k in range(arm_beads):
             pos[1 + a * arm_beads + k] = (k + 1) * np.array([np.cos(angle), np.sin(angle)])
     return filament, pos, f_p
@@ -143,13 +143,23 @@ def _straight_starfish(arms, arm_beads, f_p=0.9):
 
 def test_active_force_of_a_starfish_by_hand():
     """Straight arms at 120°, bonds at rest: the hub's three pushes cancel; every arm bead is
-    pushed outwards along its arm with f_p (halves from two bonds, or the tip's one bond)."""
+    pushed outwards along its arm with f_p (halves from two bonds, or the tip's one bond).
+    Then the arms in a T, where the hub's share of each bond shows."""
     filament, pos, f_p = _straight_starfish(3, 2)
     sim = _sim(filament, n_tracers=0, arena_diameter=20, n_reinjectors=0, f_p=f_p,
                kappa=0.0)
     place(sim, pos)
     force = engine_forces(sim)
     assert np.allclose(force[0], 0.0, atol=1e-12)
+    outward = pos[1:] / np.linalg.norm(pos[1:], axis=1)[:, None]
+    assert np.allclose(force[1:], f_p * outward, atol=1e-12)
+    # Arms in a T (two opposite, one at right angles): the hub's three shares no longer cancel,
+    # and f_p/3 along each bond leaves f_p/3 along the odd arm.
+    filament, pos, f_p = _straight_starfish(3, 2, angles=(0.3, 0.3 + np.pi / 2, 0.3 + np.pi))
+    place(sim, pos)
+    force = engine_forces(sim)
+    odd = np.array([np.cos(0.3 + np.pi / 2), np.sin(0.3 + np.pi / 2)])
+    assert np.allclose(force[0], f_p / 3 * odd, atol=1e-12)
     outward = pos[1:] / np.linalg.norm(pos[1:], axis=1)[:, None]
     assert np.allclose(force[1:], f_p * outward, atol=1e-12)
 
