@@ -30,7 +30,10 @@ def test_sweep_runs_every_point(cli, tmp_path):
     assert sorted(r["name"] for r in rows) == ["kappa=0.5_seed=0", "kappa=0.5_seed=1",
                                                "kappa=5.0_seed=0", "kappa=5.0_seed=1"]
     for row in rows:
-        assert row["n_frames"] == "5" and float(row["steps_per_s"]) > 0
+        assert row["n_frames"] == "5" and float(row["duration_tau"]) == 1.0
+        # 10 000 steps of dt = 1e-4 in less than the run's whole wall time (which also holds
+        # the bag and the reprocess): the rate is at least 10 000 / wall_s.
+        assert 10_000 / float(row["wall_s"]) <= float(row["steps_per_s"]) < 1e7, row
         # Each row is its own run's summary (not a neighbour's), at its own grid point.
         summary = json.loads((tmp_path / "out" / row["name"] / "report" /
                               "summary.json").read_text())
