@@ -236,3 +236,36 @@ def test_the_forecast_paragraphs():
     assert found, "their s_L is …× the curve's"
     for text, value in zip(found.groups(), (min(ratios), max(ratios)), strict=True):
         assert abs(_number(text) - value) <= 0.05 + 1e-9, (text, value)
+
+
+def test_the_collection_run_as_its_benchmark_wrote_it():
+    """The README's and docs/engine.md's figures of the paper-length run are those of
+    `bench/results/bench_collection.json` (written by `bench_collection.py --json`)."""
+    result = json.loads((ROOT / "bench" / "results" / "bench_collection.json").read_text())
+    r = next(run for run in result["runs"] if run["kappa"] == 1.0)
+    readme = _readme()
+    engine = (ROOT / "docs" / "engine.md").read_text()
+    for text, pattern, values in (
+            (readme, rf"{X} over\n10 000–12 000 τ̃, {X}–{X} in each 800 τ̃ window after",
+             (r["s_10000_12000"], *r["s_windows_after_12000"])),
+            (readme, rf"s_L = ⟨s⟩_L − 1 = {X} ± {X}, τ = {N} τ̃, t\* = {N} τ̃ \(ballistic\), "
+                     rf"ℓ_p/ℓ_c = {X}, W/D = {X}",
+             (r["s_L"], r["s_L_err"], r["tau"], r["t_star"], r["lp_over_lc"], r["W_over_D"])),
+            (readme, rf"N = 37, κ = 1: τ = {N} τ̃, t\* = {N} τ̃, τ/t\* = {X} \(`bench_collection",
+             (r["tau"], r["t_star"], r["tau_over_t_star"])),
+            (engine, rf"⟨s⟩ rises from {X} to {X} at 500 τ̃,\n  creeps to {X} by 2 500 τ̃, rises "
+                     rf"fastest between 2 500 and 5 000 τ̃ \({X} at 5 000\), and\n  levels off: "
+                     rf"{X} over 10 000–12 000 τ̃ and {X}–{X} in each 800 τ̃ window",
+             (r["first_s"], r["s_at_500"], r["s_at_2500"], r["s_at_5000"], r["s_10000_12000"],
+              *r["s_windows_after_12000"])),
+            (engine, rf"\| fit s_L = ⟨s⟩_L − 1 [^|]*\| {X} ± {X} \(s_L/N_t = {X}\)",
+             (r["s_L"], r["s_L_err"], r["s_L"] / 600)),
+            (engine, rf"\| τ = 1/k_eff \| {N} τ̃", (r["tau"],)),
+            (engine, rf"\| t\* = D/v̄ \| {N} τ̃", (r["t_star"],)),
+            (engine, rf"\| τ/t\* \| {X} \|", (r["tau_over_t_star"],)),
+            (engine, rf"\| ℓ_p/ℓ_c, W/D \| {X}, {X} \|", (r["lp_over_lc"], r["W_over_D"]))):
+        found = re.search(pattern, text)
+        assert found, pattern
+        for quoted, value in zip(found.groups(), values, strict=True):
+            assert abs(_number(quoted) - value) <= _step(quoted) / 2 + 1e-9, (pattern, quoted)
+    assert r["saturated"] and r["record_every"] == 2.0
