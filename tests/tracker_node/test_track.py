@@ -67,6 +67,8 @@ def measure(kind, truth, frames, video):
             "recall_min": min(recall), "error_over_d": float(np.mean(error)),
             "error_px": float(np.mean(error)) * d / truth.metres_per_px,
             "exact_frames": float(np.mean(exact)), "midline_over_width": float(np.mean(midline)),
+            "midline_px": float(np.mean(midline)) * width / truth.metres_per_px,
+            "error_mm": float(np.mean(error)) * d * 1e3,
             "head_first_frames": float(np.mean(head)), "frames": len(frames)}
 
 
