@@ -268,3 +268,58 @@ def test_what_a_fourth_outside_read_found(cli, tmp_path):
         assert_one_line_error(cli("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml",
                                   "--out", tmp_path / "t"), words)
         assert not (tmp_path / "t").exists()
+
+
+def test_force_never_eats_an_input_and_a_fifth_read(cli, tmp_path):
+    """`--force` with --out naming an input (or a folder holding one) is refused and the input
+    stays; an /arena of impossible lengths, a sweep out with a NUL, and an existing
+    arena-detection image are one line each."""
+    import json
+    import shutil
+
+    import yaml
+    from render_arena import render
+
+    project = tmp_path / "proj"
+    project.mkdir()
+    truth = render(project / "v.avi", n_frames=2)
+    (project / "robot.yaml").write_text(yaml.safe_dump(truth.config))
+    before = (project / "v.avi").read_bytes()
+    for out in (project / "v.avi", project / "robot.yaml", project):
+        assert_one_line_error(cli("track", project / "v.avi", "--config", project / "robot.yaml",
+                                  "--out", out, "--force"), "holds the input")
+    assert (project / "v.avi").read_bytes() == before and (project / "robot.yaml").is_file()
+    bag = tmp_path / "glide"
+    shutil.copytree(REFERENCE / "glide", bag)
+    for out in (bag, tmp_path):
+        assert_one_line_error(cli("reprocess", bag, "--out", out, "--force"), "holds the input")
+    assert (bag / "glide.mcap").is_file()
+    assert_one_line_error(cli("reprocess", bag, "--out", tmp_path / "r", "--link-factor", "inf"),
+                          "--link-factor must be a positive number")
+    from bags.contract import Arena
+    from bags.errors import ContractError
+
+    good = {"system": "sim", "arena_diameter_m": 0.05, "tracer_diameter_m": 0.0005,
+            "bead_diameter_m": 0.001, "n_tracers": 10, "n_beads": 5, "contour_length_m": 0.004}
+    Arena.from_dict(good)
+    for change, words in (({"tracer_diameter_m": 1e308}, "lies outside 1e-12…1e12 m"),
+                          ({"arena_diameter_m": 1e-300}, "lies outside"),
+                          ({"bead_diameter_m": 0.03}, "is not smaller than half the arena")):
+        try:
+            Arena.from_dict({**good, **change})
+        except ContractError as err:
+            assert words in str(err), err
+        else:
+            raise AssertionError(change)
+    (tmp_path / "s.yaml").write_text(json.dumps({"model": "sweeping", "duration": 5,
+                                                 "out": str(tmp_path / "a\0b")}))
+    assert_one_line_error(cli("sweep", tmp_path / "s.yaml", "--dry-run"),
+                          "out must be a folder name")
+    png = tmp_path / "frame.png"
+    import cv2
+    import numpy as np
+    cv2.imwrite(str(png), np.full((64, 64, 3), 200, np.uint8))  # no arena in it
+    (tmp_path / "b.arena-detection.png").write_text("mine")
+    assert_one_line_error(cli("track", png, "--config", project / "robot.yaml", "--out",
+                              tmp_path / "b"), "(--force replaces it)")
+    assert (tmp_path / "b.arena-detection.png").read_text() == "mine"

@@ -87,6 +87,13 @@ class Arena:
             values[key] = _number(data, key)
             if not values[key] > 0:
                 raise ContractError(f"/arena {key} must be positive, got {data[key]!r}")
+            if not 1e-12 <= values[key] <= 1e12:  # metres: a mistyped number, not an arena
+                raise ContractError(f"/arena {key} = {values[key]:g} m lies outside "
+                                    "1e-12…1e12 m")
+        for key in ("tracer_diameter_m", "bead_diameter_m"):
+            if key in values and not values[key] < values["arena_diameter_m"] / 2:
+                raise ContractError(f"/arena {key} = {values[key]:g} m is not smaller than half "
+                                    f"the arena ({values['arena_diameter_m']:g} m)")
         for key, least in (("n_tracers", 0), ("n_beads", 1)):
             value = data[key]
             if isinstance(value, bool) or not isinstance(value, int) or value < least:

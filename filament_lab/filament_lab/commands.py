@@ -103,10 +103,13 @@ def register_compare(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _compare(args: argparse.Namespace) -> int:
+    from bags.writer import refuse_existing
+
     from .compare import compare
 
     if not args.max_duration > 0:
         raise FilamentLabError("--max-duration must be positive")
+    refuse_existing(args.out, force=args.force, keep=(args.bag,))
     result = compare(args.bag, args.out, force=args.force, max_duration=args.max_duration,
                      seed=args.seed)
     import sys

@@ -92,7 +92,7 @@ def load_config(path: Path) -> dict[str, Any]:
         raise SweepConfigError(f"{path}: model must be bd (Brownian dynamics) or sweeping")
     if not isinstance(config["preset"], str):
         raise SweepConfigError(f"{path}: preset must be a preset's name")
-    if not isinstance(config["out"], str) or not config["out"]:
+    if not isinstance(config["out"], str) or not config["out"] or "\0" in config["out"]:
         raise SweepConfigError(f"{path}: out must be a folder name")
     for section in ("set", "grid"):
         if not isinstance(config[section], dict):

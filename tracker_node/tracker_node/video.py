@@ -278,6 +278,9 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
     except ArenaNotFound as err:
         capture.release()
         image = out.with_name(out.name + ".arena-detection.png")
+        if image.exists() and not force:  # a file of the user's, or an earlier attempt's
+            raise ArenaNotFound(f"{err}; the frame was not written: {image} exists "
+                                "(--force replaces it)") from None
         image.parent.mkdir(parents=True, exist_ok=True)
         cv2.imwrite(str(image), first)
         raise ArenaNotFound(f"{err}; the frame is in {image}") from None
