@@ -315,6 +315,13 @@ def test_force_never_eats_an_input_and_a_fifth_read(cli, tmp_path):
                                                  "out": str(tmp_path / "a\0b")}))
     assert_one_line_error(cli("sweep", tmp_path / "s.yaml", "--dry-run"),
                           "out must be a folder name")
+    (tmp_path / "notes.txt").write_text("mine")
+    (tmp_path / "s.yaml").write_text(json.dumps({"model": "sweeping", "duration": 5,
+                                                 "out": str(tmp_path / "notes.txt")}))
+    for force in ((), ("--force",)):
+        assert_one_line_error(cli("sweep", tmp_path / "s.yaml", "--dry-run", *force),
+                              "is a file, not a sweep folder")
+    assert (tmp_path / "notes.txt").read_text() == "mine"
     png = tmp_path / "frame.png"
     import cv2
     import numpy as np

@@ -50,7 +50,8 @@ def _reprocess(args: argparse.Namespace) -> int:
 
     if not (args.link_factor > 0 and math.isfinite(args.link_factor)):
         raise FilamentLabError(f"--link-factor must be a positive number, got {args.link_factor}")
-    refuse_existing(args.out, force=args.force, keep=(args.bag,))  # --force never eats the bag
+    if args.force:
+        refuse_existing(args.out, force=True, keep=(args.bag,))  # --force never eats the bag
     curve: MasterCurve | bool | None = True
     if str(args.master_curve) == "none":
         curve = None

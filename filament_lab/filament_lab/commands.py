@@ -109,7 +109,8 @@ def _compare(args: argparse.Namespace) -> int:
 
     if not args.max_duration > 0:
         raise FilamentLabError("--max-duration must be positive")
-    refuse_existing(args.out, force=args.force, keep=(args.bag,))
+    if args.force:
+        refuse_existing(args.out, force=True, keep=(args.bag,))  # --force never eats the bag
     result = compare(args.bag, args.out, force=args.force, max_duration=args.max_duration,
                      seed=args.seed)
     import sys

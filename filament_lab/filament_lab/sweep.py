@@ -293,6 +293,9 @@ def check_out(config: dict[str, Any], *, force: bool, keep: tuple[Path, ...] = (
     out = Path(config["out"])
     if not out.exists():
         return
+    if not out.is_dir():  # a file of the user's: a sweep is a folder
+        raise OutputExistsError(f"out {out} is a file, not a sweep folder: not replaced even "
+                                "with --force; choose another out")
     if force:
         refuse_existing(out, force=True, keep=keep)
         return

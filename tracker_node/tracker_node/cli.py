@@ -67,11 +67,11 @@ def _track(args: argparse.Namespace) -> int:
     config = load_config(args.config)
     from bags.writer import refuse_existing
 
-    inputs = (args.video, args.config,
-              *((args.config.parent / config.calibration,) if config.calibration else ()))
-    for out in (args.out, args.preview, args.annotate):  # --force never eats an input
-        if out is not None:
-            refuse_existing(out, force=args.force, keep=inputs)
+    if args.out is not None and args.force:  # --force never eats an input (--preview and
+        # --annotate must end in .png and .mp4 …, and are checked against the video)
+        refuse_existing(args.out, force=True, keep=(
+            args.video, args.config,
+            *((args.config.parent / config.calibration,) if config.calibration else ())))
     if args.preview is not None:
         shown = preview(args.video, config, args.preview, frame_index=args.frame,
                         force=args.force)
@@ -173,7 +173,7 @@ def _calibrate(args: argparse.Namespace) -> int:
     if not (args.square_m > 0 and math.isfinite(args.square_m)) or args.every < 1:
         raise FilamentLabError("--square-m must be a positive length in metres and --every at "
                                "least 1")
-    refuse_existing(args.out, force=args.force,
+    refuse_existing(args.out, force=args.force,  # --force never eats a view
                     keep=(*args.views, *((args.floor,) if args.floor else ())))
     result = calibrate(args.views, pattern=(columns, rows), square_m=args.square_m,
                        every=args.every, floor=args.floor)
