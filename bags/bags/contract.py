@@ -7,11 +7,11 @@ what is here and nothing else, so a bag written by any source reprocesses unchan
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
 from .errors import ContractError
+from .values import is_real, is_whole
 
 CHAIN_TOPIC = "/chain"
 TRACERS_TOPIC = "/tracers"
@@ -96,7 +96,7 @@ class Arena:
                                     f"the arena ({values['arena_diameter_m']:g} m)")
         for key, least in (("n_tracers", 0), ("n_beads", 1)):
             value = data[key]
-            if isinstance(value, bool) or not isinstance(value, int) or value < least:
+            if not is_whole(value) or value < least:
                 raise ContractError(f"/arena {key} must be an integer >= {least}, got {value!r}")
             values[key] = value
         values["contour_length_m"] = _number(data, "contour_length_m")
@@ -136,6 +136,6 @@ class Arena:
 
 def _number(data: dict[str, Any], key: str) -> float:
     value = data[key]
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+    if not is_real(value):
         raise ContractError(f"/arena {key} must be a finite number, got {value!r}")
     return float(value)

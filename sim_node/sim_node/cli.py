@@ -13,7 +13,6 @@ if TYPE_CHECKING:
     from .sweeping import SweepResult
 
 
-
 def register_sim(subparsers: argparse._SubParsersAction) -> None:
     """Add ``sim``: a Brownian-dynamics run recorded to a rosbag2 MCAP directory."""
     from .presets import PRESETS
