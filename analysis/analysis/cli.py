@@ -43,15 +43,12 @@ def register_reprocess(subparsers: argparse._SubParsersAction) -> None:
 
 def _reprocess(args: argparse.Namespace) -> int:
     from bags.errors import FilamentLabError
-    from bags.writer import refuse_existing
 
     from .forecast import MasterCurve
     from .reprocess import reprocess
 
     if not (args.link_factor > 0 and math.isfinite(args.link_factor)):
         raise FilamentLabError(f"--link-factor must be a positive number, got {args.link_factor}")
-    if args.force:
-        refuse_existing(args.out, force=True, keep=(args.bag,))  # --force never eats the bag
     curve: MasterCurve | bool | None = True
     if str(args.master_curve) == "none":
         curve = None

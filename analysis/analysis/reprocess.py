@@ -61,11 +61,12 @@ def reprocess(
     Raises:
         BagError: The bag is missing or unreadable.
         ContractError: The bag breaks the topic contract.
-        OutputExistsError: ``out`` exists and ``force`` is false.
+        OutputExistsError: ``out`` exists and ``force`` is false, or is (or holds) ``bag``.
     """
     out = Path(out)
     frames = BagFrames(bag)
-    refuse_existing(out, force=force)
+    keep = (Path(bag),)  # --force never eats the bag
+    refuse_existing(out, force=force, keep=keep)
     bar = tqdm(total=frames.total_bytes, unit="B", unit_scale=True, delay=2.0, leave=False,
                disable=not progress, desc="reprocess", file=sys.stderr)
     frames.on_bytes = bar.update
@@ -105,7 +106,7 @@ def reprocess(
             from .report import write_report
 
             write_report(staging, ts, summary, pipeline.details())
-        prepare_output(out, force=force)
+        prepare_output(out, force=force, keep=keep)
         staging.rename(out)
     except BaseException:
         shutil.rmtree(staging, ignore_errors=True)

@@ -103,14 +103,10 @@ def register_compare(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _compare(args: argparse.Namespace) -> int:
-    from bags.writer import refuse_existing
-
     from .compare import compare
 
     if not args.max_duration > 0:
         raise FilamentLabError("--max-duration must be positive")
-    if args.force:
-        refuse_existing(args.out, force=True, keep=(args.bag,))  # --force never eats the bag
     result = compare(args.bag, args.out, force=args.force, max_duration=args.max_duration,
                      seed=args.seed)
     import sys

@@ -115,7 +115,8 @@ def compare(bag: Path, out: Path, *, force: bool = False, max_duration: float = 
     """Reprocess ``bag``, simulate the matched system and write the overlay into ``out``."""
     from analysis.reprocess import reprocess
 
-    refuse_existing(out, force=force)
+    keep = (Path(bag),)  # --force never eats the bag
+    refuse_existing(out, force=force, keep=keep)
     work = Path(tempfile.mkdtemp(prefix="compare-"))
     try:
         measured = reprocess(bag, work / "measured", progress=False)
@@ -140,7 +141,7 @@ def compare(bag: Path, out: Path, *, force: bool = False, max_duration: float = 
         warnings += [f"κ calibration: {note}" for note in notes]
         params = params.with_updates({"record_every": max(duration / 300, params.dt * 100)})
         simulated_summary = _measure(params, duration, work / "simulated")
-        prepare_output(out, force=force)
+        prepare_output(out, force=force, keep=keep)
         out.mkdir(parents=True)
         shutil.copytree(work / "measured", out / "measured")
         shutil.copytree(work / "simulated" / "report", out / "simulated")

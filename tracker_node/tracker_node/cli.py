@@ -65,13 +65,6 @@ def _track(args: argparse.Namespace) -> int:
     if args.frame and args.preview is None:
         raise FilamentLabError("--frame goes with --preview")
     config = load_config(args.config)
-    from bags.writer import refuse_existing
-
-    if args.out is not None and args.force:  # --force never eats an input (--preview and
-        # --annotate must end in .png and .mp4 …, and are checked against the video)
-        refuse_existing(args.out, force=True, keep=(
-            args.video, args.config,
-            *((args.config.parent / config.calibration,) if config.calibration else ())))
     if args.preview is not None:
         shown = preview(args.video, config, args.preview, frame_index=args.frame,
                         force=args.force)
@@ -81,7 +74,7 @@ def _track(args: argparse.Namespace) -> int:
         if args.out is None:
             return 0
     report = track(args.video, config, args.out, force=args.force, progress=not args.quiet,
-                   annotate=args.annotate)
+                   annotate=args.annotate, keep=(args.config,))
     for note in (report["footprint_note"], report["skipped_note"]):
         if note:
             print(f"warning: {note}", file=sys.stderr)

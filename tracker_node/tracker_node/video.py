@@ -252,18 +252,22 @@ class HeadFirst:
 
 
 def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
-          progress: bool = True, annotate: Path | None = None) -> dict:
+          progress: bool = True, annotate: Path | None = None,
+          keep: tuple[Path, ...] = ()) -> dict:
     """Track ``video`` into a contract bag at ``out``; returns a short report. With
     ``annotate``, every frame is also written there with the overlay of :mod:`.preview`.
+    ``keep``: other inputs (the configuration file) that ``force`` must not delete, besides
+    the video and the calibration.
 
     Raises:
         BagError: The video cannot be read.
         ArenaNotFound: No arena circle (the detection image is written beside ``out``).
-        OutputExistsError: ``out`` exists and ``force`` is false.
+        OutputExistsError: ``out`` exists and ``force`` is false, or is (or holds) an input.
     """
     from tqdm import tqdm
 
-    refuse_existing(out, force=force)
+    refuse_existing(out, force=force, keep=(
+        video, *keep, *((Path(config.calibration),) if config.calibration else ())))
     capture, fps, count = frames_of(video)
     fps = fps or config.fps
     if not fps > 0:
