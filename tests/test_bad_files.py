@@ -156,8 +156,11 @@ def test_what_a_second_outside_read_found(cli, tmp_path):
         assert_one_line_error(cli("calibrate", png, "--pattern", pattern, "--square-m", "0.025",
                                   "--out", tmp_path / "c.yaml"),
                               "--pattern counts inner corners, from 3x3 to 1000x1000")
-    assert_one_line_error(cli("calibrate", png, "--pattern", "9x6", "--square-m", "inf",
+    assert_one_line_error(cli("calibrate", png, "--pattern", "9x6", "--square-m", "0",
                               "--out", tmp_path / "c.yaml"), "--square-m must be a positive")
+    assert_one_line_error(cli("calibrate", png, "--pattern", "9x6", "--square-m", "inf",
+                              "--out", tmp_path / "c.yaml"),
+                          "argument --square-m: must be a finite number")
     report = tmp_path / "report"
     assert cli("reprocess", REFERENCE / "glide", "--out", report, "--no-report",
                "--quiet").returncode == 0
@@ -173,8 +176,11 @@ def test_what_a_second_outside_read_found(cli, tmp_path):
         (damaged / "summary.json").write_text(json.dumps({**good, **change}))
         assert_one_line_error(cli("figures", damaged, "--out", tmp_path / "fig"), words)
         assert not (tmp_path / "fig").exists()
-    for args, words in ((["--bag", tmp_path / "toy", "--sweep-s", "inf"],
+    for args, words in ((["--bag", tmp_path / "toy", "--sweep-s", "0"],
                          "--sweep-s must be a positive number"),
+                        (["--bag", tmp_path / "toy", "--sweep-s", "inf"],
+                         "argument --sweep-s: must be a finite number"),
+                        (["--sweeps", "1e3", "--L", "2.5"], "argument --L: must be a whole"),
                         (["--sweeps", "1000000000000"], "n_sweeps must be at most 10,000,000"),
                         (["--L", "100000", "--nt", "5"], "L must be at most 4096"),
                         (["--bag", tmp_path / "toy", "--sweeps", "100000", "--record-every",
@@ -294,8 +300,10 @@ def test_force_never_eats_an_input_and_a_fifth_read(cli, tmp_path):
     for out in (bag, tmp_path):
         assert_one_line_error(cli("reprocess", bag, "--out", out, "--force"), "holds the input")
     assert (bag / "glide.mcap").is_file()
-    assert_one_line_error(cli("reprocess", bag, "--out", tmp_path / "r", "--link-factor", "inf"),
+    assert_one_line_error(cli("reprocess", bag, "--out", tmp_path / "r", "--link-factor", "0"),
                           "--link-factor must be a positive number")
+    assert_one_line_error(cli("reprocess", bag, "--out", tmp_path / "r", "--link-factor", "inf"),
+                          "argument --link-factor: must be a finite number")
     from bags.contract import Arena
     from bags.errors import ContractError
 
@@ -330,3 +338,93 @@ def test_force_never_eats_an_input_and_a_fifth_read(cli, tmp_path):
     assert_one_line_error(cli("track", png, "--config", project / "robot.yaml", "--out",
                               tmp_path / "b"), "(--force replaces it)")
     assert (tmp_path / "b.arena-detection.png").read_text() == "mine"
+
+
+def test_what_a_sixth_outside_read_found(cli, tmp_path):
+    """Calibration files with unknown or missing keys, or made at another resolution; an empty
+    calibration name; summaries and sweep rows that are no run; values past any run's; a sweep
+    out under ~; a run that cannot be laid out, named at --dry-run; a bag's metadata pointing
+    outside it; a folder where a file is wanted; whole numbers as 8e2 in every file."""
+    import json
+    import shutil
+
+    import yaml
+    from render_arena import render
+
+    truth = render(tmp_path / "v.avi", n_frames=2)  # 800 × 800 px
+    good = {"camera_matrix": [[800.0, 0, 400], [0, 800, 400], [0, 0, 1]],
+            "dist_coeffs": [0.0, 0, 0, 0, 0], "image_width": 800, "image_height": 800}
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump({**truth.config,
+                                                     "calibration": "camera.yaml"}))
+    for data, words in (
+            ({**good, "camera_matrx": 1}, "unknown key 'camera_matrx'; did you mean "
+                                          "'camera_matrix'?"),
+            ({"camera_matrix": good["camera_matrix"]}, "not a calibration file: no dist_coeffs"),
+            ({**good, "camera_matrix": "x"}, "camera_matrix is not a camera's"),
+            ({**good, "camera_matrix": [[1, 2], [3]]}, "camera_matrix is not a camera's"),
+            ({**good, "dist_coeffs": {"k1": 0}}, "dist_coeffs must be 4, 5, 8, 12 or 14"),
+            ({**good, "image_width": 640, "image_height": 480},
+             "made on 640×480 px images and the video is 800×800 px"),
+            ({**good, "image_width": 0}, "image_width must be a whole number from 1"),
+            ([1, 2], "a calibration file is a mapping")):
+        (tmp_path / "camera.yaml").write_text(yaml.safe_dump(data))
+        proc = cli("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml", "--out",
+                   tmp_path / "t")
+        assert_one_line_error(proc, words)
+        assert not any(name in proc.stderr for name in ("KeyError", "ValueError", "TypeError"))
+        assert not (tmp_path / "t").exists()
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump({**truth.config, "calibration": " "}))
+    assert_one_line_error(cli("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml",
+                              "--out", tmp_path / "t"),
+                          "calibration must be a file name (leave the key out")
+    # The figures count only runs.
+    report = tmp_path / "report"
+    assert cli("reprocess", REFERENCE / "glide", "--out", report, "--no-report",
+               "--quiet").returncode == 0
+    summary = json.loads((report / "summary.json").read_text())
+    for data, words in (({}, "not a run's summary (n_frames is missing or 0)"),
+                        ({**summary, "t_star": 1e308}, "t_star is 1e+308, past any run's")):
+        (report / "summary.json").write_text(json.dumps(data))
+        assert_one_line_error(cli("figures", report, "--out", tmp_path / "fig"), words)
+    sweep = tmp_path / "sweep"
+    sweep.mkdir()
+    (sweep / "sweep.csv").write_text("name,s_L,n_frames\nrun_a,1.5,100\njunk\n")
+    assert_one_line_error(cli("figures", sweep, "--out", tmp_path / "fig"),
+                          "sweep.csv, line 3: not a row of the sweep table")
+    assert not (tmp_path / "fig").exists()
+    # Sweeps: ~ expands; every run is laid out at --dry-run, and a failing one is named.
+    from filament_lab.sweep import expand, load_config
+
+    (tmp_path / "s.yaml").write_text("model: sweeping\nduration: 1e3\nout: ~/runs/x\n"
+                                     "grid:\n  n_tracers: [8e2, 50]\n")
+    config = load_config(tmp_path / "s.yaml")
+    assert config["out"] == str(Path.home() / "runs" / "x")
+    assert [run["name"] for run in expand(config)] == ["n_tracers=800_seed=0",
+                                                       "n_tracers=50_seed=0"]
+    (tmp_path / "s.yaml").write_text(json.dumps({
+        "duration": 1, "out": str(tmp_path / "o"), "grid": {"n_beads": [9, 45]},
+        "set": {"topology": "split_tail", "topology_args": {"branch": 10}}}))
+    assert_one_line_error(cli("sweep", tmp_path / "s.yaml", "--dry-run"),
+                          "run n_beads=45_seed=0: the filament's initial layout reaches")
+    # Whole numbers as 3e1 in a tracking configuration, as in a sweep file and --set.
+    from tracker_node.config import TrackConfig
+
+    config = TrackConfig.from_dict({**truth.config, "n_beads": 3e1}, source="c.yaml")
+    assert config.n_beads == 30 and type(config.n_beads) is int
+    # A bag whose metadata.yaml names a file outside it.
+    bag = tmp_path / "glide"
+    shutil.copytree(REFERENCE / "glide", bag)
+    meta = yaml.safe_load((bag / "metadata.yaml").read_text())
+    meta["rosbag2_bagfile_information"]["relative_file_paths"] = ["../v.avi"]
+    (bag / "metadata.yaml").write_text(yaml.safe_dump(meta))
+    assert_one_line_error(cli("reprocess", bag, "--out", tmp_path / "r"),
+                          "relative_file_paths names '../v.avi', not a file in the bag")
+    # A folder where a file is wanted says so.
+    for args, words in ((("sweep", tmp_path, "--dry-run"), "a folder, not a sweep file"),
+                        (("track", tmp_path, "--config", tmp_path / "c.yaml", "--out",
+                          tmp_path / "t"), "a folder, not a video file"),
+                        (("track", tmp_path / "v.avi", "--config", tmp_path, "--out",
+                          tmp_path / "t"), "a folder, not a configuration file"),
+                        (("sim", "--duration", "1", "--resume", tmp_path, "--out",
+                          tmp_path / "b"), "a folder, not a checkpoint")):
+        assert_one_line_error(cli(*args), f"{tmp_path}: {words}")

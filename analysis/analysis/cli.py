@@ -8,6 +8,8 @@ import math
 import sys
 from pathlib import Path
 
+from bags.values import real_arg
+
 from .defaults import DEFAULT_LINK_FACTOR
 
 
@@ -28,7 +30,7 @@ def register_reprocess(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("bag", type=Path, help="bag directory or .mcap file")
     parser.add_argument("--out", type=Path, required=True, help="output directory")
     parser.add_argument("--force", action="store_true", help="replace an existing --out")
-    parser.add_argument("--link-factor", type=float, default=DEFAULT_LINK_FACTOR,
+    parser.add_argument("--link-factor", type=real_arg, default=DEFAULT_LINK_FACTOR,
                         help="tracers closer than this many tracer diameters are linked "
                              "(default %(default)s)")
     parser.add_argument("--master-curve", type=Path, metavar="JSON",

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .errors import ContractError
-from .values import is_real, is_whole
+from .values import is_real, is_whole, whole
 
 CHAIN_TOPIC = "/chain"
 TRACERS_TOPIC = "/tracers"
@@ -98,7 +98,7 @@ class Arena:
             value = data[key]
             if not is_whole(value) or value < least:
                 raise ContractError(f"/arena {key} must be an integer >= {least}, got {value!r}")
-            values[key] = value
+            values[key] = whole(value)
         values["contour_length_m"] = _number(data, "contour_length_m")
         if values["contour_length_m"] < 0 or (
             values["n_beads"] > 1 and values["contour_length_m"] == 0

@@ -65,6 +65,14 @@ def _files_from_metadata(path: Path) -> list[Path]:
         return []
     if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
         return []
+    inside = path.resolve()
+    for name in names:  # rosbag2 writes names in the bag's folder; others are not its files
+        try:
+            outside = inside not in (path / name).resolve().parents
+        except (OSError, ValueError):  # a NUL byte, a loop of links
+            outside = True
+        if outside:
+            raise BagError(f"{meta}: relative_file_paths names {name!r}, not a file in the bag")
     return [path / name for name in names if (path / name).is_file()]
 
 

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import difflib
 import importlib
-import math
 import os
 import sys
 import time
@@ -35,6 +34,7 @@ from rclpy.signals import SignalHandlerOptions
 from .contract import ARENA_TOPIC
 from .errors import FilamentLabError
 from .nodestart import stop_flag
+from .values import is_real, whole
 
 
 def reliable_qos(depth: int) -> QoSProfile:
@@ -314,12 +314,12 @@ def integer(name: str, value: Any, *, minimum: int) -> int:
     Raises:
         ValueError: Not a whole number, or below ``minimum``.
     """
-    if isinstance(value, bool) or not isinstance(value, (int, float)) \
-            or not float(value).is_integer():
+    count = whole(value)
+    if count is None:
         raise ValueError(f"parameter {name} must be a whole number, got {value!r}")
-    if value < minimum:
-        raise ValueError(f"parameter {name} must be at least {minimum}, got {int(value)}")
-    return int(value)
+    if count < minimum:
+        raise ValueError(f"parameter {name} must be at least {minimum}, got {count}")
+    return count
 
 
 def as_number(name: str, value: Any) -> float:
@@ -328,7 +328,6 @@ def as_number(name: str, value: Any) -> float:
     Raises:
         ValueError: ``value`` is not a number.
     """
-    if isinstance(value, bool) or not isinstance(value, (int, float)) \
-            or not math.isfinite(value):
+    if not is_real(value):
         raise ValueError(f"parameter {name} must be a finite number, got {value!r}")
     return float(value)

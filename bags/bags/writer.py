@@ -208,6 +208,7 @@ class BagWriter:
         self._topics = TopicWriter(self.path, force=force, compress=compress,
                                    flush_every_s=flush_every_s)
         self._arena_written = False
+        self.n_frames = 0
 
     def __enter__(self) -> BagWriter:
         self._topics.open()
@@ -248,6 +249,7 @@ class BagWriter:
         for topic, data in frame_messages(stamp_ns, tracers_m=tracers_m, beads_m=beads_m,
                                           bead_yaw_rad=bead_yaw_rad, clock=clock):
             self._write(topic, stamp_ns, data)
+        self.n_frames += 1
 
     def write_raw(self, topic: str, stamp_ns: int, data: bytes) -> None:
         """Write already serialised bytes on a contract topic."""

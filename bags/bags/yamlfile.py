@@ -9,10 +9,11 @@ traceback.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Any
 
-from .errors import FilamentLabError
+from .errors import FilamentLabError, not_a_file
 
 #: The most values (scalars, lists, mappings, with aliases expanded) a user's file may hold:
 #: a configuration has dozens, a sweep hundreds. An alias inside its own anchor (``&a [*a]``)
@@ -69,16 +70,22 @@ def load_yaml(path: Path, *, error: type[FilamentLabError], what: str) -> Any:
             line and the problem).
     """
     from ruamel.yaml import YAMLError
+    from ruamel.yaml.constructor import DuplicateKeyError
     from ruamel.yaml.error import MarkedYAMLError
 
     if not path.is_file():
-        raise error(f"{path}: no such {what}")
+        raise error(not_a_file(path, what))
     try:
         return parse_yaml(path.read_text(encoding="utf-8"))
     except UnicodeDecodeError:
         raise error(f"{path}: not a text file (a {what} is YAML)") from None
     except TooLargeError as err:
         raise error(f"{path}: not a {what}: {err}") from None
+    except DuplicateKeyError as err:  # ruamel's message shows lists and mappings as "[]"
+        key = re.search(r'duplicate key "(.*)" with value', str(err.problem))
+        where = f", again on line {err.problem_mark.line + 1}" if err.problem_mark else ""
+        raise error(f"{path}: not valid YAML (key {key.group(1) if key else '?'!r} is given "
+                    f"twice{where})") from None
     except MarkedYAMLError as err:
         mark = err.problem_mark
         where = f"line {mark.line + 1}: " if mark is not None else ""

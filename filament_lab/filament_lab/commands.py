@@ -9,6 +9,7 @@ from importlib.util import find_spec
 from pathlib import Path
 
 from bags.errors import FilamentLabError
+from bags.values import real_arg, whole_arg
 
 
 def _doc(module: str) -> str | None:
@@ -94,10 +95,10 @@ def register_compare(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--out", type=Path, required=True,
                         help="output directory: measured/, simulated/, simulated_bag/, "
                              "compare.json, compare.png")
-    parser.add_argument("--max-duration", type=float, default=500.0,
+    parser.add_argument("--max-duration", type=real_arg, default=500.0,
                         help="longest matched simulation in τ̃ (default 500); a warning says "
                              "when that is fewer crossings t* than the recording has")
-    parser.add_argument("--seed", type=int, default=0, help="simulation seed (default 0)")
+    parser.add_argument("--seed", type=whole_arg, default=0, help="simulation seed (default 0)")
     parser.add_argument("--force", action="store_true", help="replace an existing --out")
     parser.set_defaults(func=_compare)
 

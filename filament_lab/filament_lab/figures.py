@@ -104,6 +104,11 @@ def _report_run(folder: Path, *, name: str, source: str, params: dict[str, str])
                summary=summary, timeseries=series if series.is_file() else None, params=params)
 
 
+#: Largest scalar of a run that the figures take: no length, time or rate in SI units, nor
+#: a cluster size, comes near it; 1e308 is a damaged file.
+MAX_VALUE = 1e30
+
+
 def _record(values: dict[str, Any], where: str) -> RunSummary:
     try:
         record = RunSummary.from_dict(values)
@@ -114,6 +119,11 @@ def _record(values: dict[str, Any], where: str) -> RunSummary:
             raise FiguresError(f"{where}: {name} is {value}, not a finite number")
         if is_real(value) and value < 0:
             raise FiguresError(f"{where}: {name} is {value}; no run has a negative {name}")
+        if is_real(value) and value > MAX_VALUE:  # matplotlib overflows on such axes
+            raise FiguresError(f"{where}: {name} is {value:g}, past any run's (at most "
+                               f"{MAX_VALUE:g} in SI units)")
+    if not record.n_frames >= 1:  # what reprocess and the sweeps always write
+        raise FiguresError(f"{where}: not a run's summary (n_frames is missing or 0)")
     return record
 
 
@@ -163,7 +173,10 @@ def load_runs(paths: list[Path], *, work: Path) -> list[Run]:
                 raise FiguresError(f"{path}/sweep.csv: not a sweep table ({err})") from None
             if rows and "name" not in rows[0]:
                 raise FiguresError(f"{path}/sweep.csv: not a sweep table (no name column)")
-            for row in rows:
+            for line, row in enumerate(rows, start=2):
+                if not row.get("name") or None in row or None in row.values():
+                    raise FiguresError(f"{path}/sweep.csv, line {line}: not a row of the sweep "
+                                       "table (a name and one value per column)")
                 report = path / row["name"] / "report"
                 params = {key: value for key, value in row.items() if key not in
                           RunSummary.names()}

@@ -41,7 +41,7 @@ from pathlib import Path
 from typing import Any
 
 from bags.errors import FilamentLabError, OutputExistsError
-from bags.values import is_real, is_whole
+from bags.values import is_real, is_whole, whole
 from bags.yamlfile import load_yaml
 
 from .sweep_run import SUMMARY_KEYS, finished_row, run_point, write_json_atomic
@@ -94,6 +94,7 @@ def load_config(path: Path) -> dict[str, Any]:
         raise SweepConfigError(f"{path}: preset must be a preset's name")
     if not isinstance(config["out"], str) or not config["out"] or "\0" in config["out"]:
         raise SweepConfigError(f"{path}: out must be a folder name")
+    config["out"] = str(Path(config["out"]).expanduser())  # the shell would have: ~/runs/x
     for section in ("set", "grid"):
         if not isinstance(config[section], dict):
             raise SweepConfigError(f"{path}: {section!r} must be a mapping")
@@ -108,6 +109,7 @@ def load_config(path: Path) -> dict[str, Any]:
     replicas = config["replicas"]
     if not (is_whole(replicas) and 1 <= replicas <= MAX_RUNS):
         raise SweepConfigError(f"{path}: replicas must be a whole number from 1 to {MAX_RUNS}")
+    config["replicas"] = replicas = int(replicas)
     n_runs = replicas * math.prod(len(v) for v in config["grid"].values())
     if n_runs > MAX_RUNS:
         raise SweepConfigError(f"{path}: {n_runs:,} runs (grid × replicas); at most {MAX_RUNS} "
@@ -133,7 +135,7 @@ def load_config(path: Path) -> dict[str, Any]:
 def _check_bd(config: dict[str, Any]) -> None:
     from sim_node.model import coerce_updates, steps_in
     from sim_node.presets import preset
-    from sim_node.run import build_topology
+    from sim_node.run import build_topology, check_layout
 
     base = preset(config["preset"])
     duration = float(config["duration"])
@@ -161,9 +163,13 @@ def _check_bd(config: dict[str, Any]) -> None:
                             for v in values] for key, values in config["grid"].items()}
     longest = until["max_duration"] if until is not None else duration
     for run in expand(config):  # every run is checked before anything is created or submitted
-        params = base.with_updates(run["overrides"]).validate()
-        steps_in(longest, params.dt, name="until_plateau: max_duration" if until else "duration")
-        build_topology(params)
+        try:
+            params = base.with_updates(run["overrides"]).validate()
+            steps_in(longest, params.dt,
+                     name="until_plateau: max_duration" if until else "duration")
+            check_layout(params, build_topology(params))
+        except FilamentLabError as err:
+            raise FilamentLabError(f"run {run['name']}: {err}") from None
 
 
 def _check_sweeping(config: dict[str, Any]) -> None:
@@ -179,15 +185,17 @@ def _check_sweeping(config: dict[str, Any]) -> None:
     if config["duration"] > MAX_SWEEPS:
         raise FilamentLabError(f"duration must be at most {MAX_SWEEPS:,} sweeps")
     config.setdefault("checkpoint_every", None)
-    for section in ("set", "grid"):
-        values = config[section].items() if section == "set" else \
-            ((k, v) for k, vs in config[section].items() for v in vs)
-        for key, value in values:
-            if key not in SWEEPING_KEYS:
-                raise FilamentLabError(f"{section}: unknown parameter {key!r} of the sweeping "
-                                       f"model; known: {', '.join(SWEEPING_KEYS)}")
-            if not is_whole(value):
-                raise FilamentLabError(f"{section}: {key} must be a whole number, got {value!r}")
+    def typed(section: str, key: Any, value: Any) -> int:
+        if key not in SWEEPING_KEYS:
+            raise FilamentLabError(f"{section}: unknown parameter {key!r} of the sweeping "
+                                   f"model; known: {', '.join(SWEEPING_KEYS)}")
+        number = whole(value)  # 800 or 8e2, as everywhere
+        if number is None:
+            raise FilamentLabError(f"{section}: {key} must be a whole number, got {value!r}")
+        return number
+
+    config["set"] = {k: typed("set", k, v) for k, v in config["set"].items()}
+    config["grid"] = {k: [typed("grid", k, v) for v in vs] for k, vs in config["grid"].items()}
     for run in expand(config):
         p = {**SWEEPING_KEYS, **run["overrides"]}
         if not 0 <= p["seed"] < 2**63:

@@ -7,7 +7,8 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from bags.errors import FilamentLabError
+from bags.errors import FilamentLabError, not_a_file
+from bags.values import real_arg, whole_arg
 
 if TYPE_CHECKING:
     from .sweeping import SweepResult
@@ -34,13 +35,13 @@ def register_sim(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--preset", help="one of: " + ", ".join(PRESETS) + " (default paper)")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="override a parameter (repeatable)")
-    parser.add_argument("--duration", type=float, required=True, help="simulated time T in τ̃")
+    parser.add_argument("--duration", type=real_arg, required=True, help="simulated time T in τ̃")
     parser.add_argument("--out", type=Path, required=True, help="bag directory to write")
     parser.add_argument("--force", action="store_true", help="replace an existing --out")
     parser.add_argument("--checkpoint", type=Path,
                         help="checkpoint file (.npz), written every --checkpoint-every steps "
                              "and at the end")
-    parser.add_argument("--checkpoint-every", type=int, default=1_000_000,
+    parser.add_argument("--checkpoint-every", type=whole_arg, default=1_000_000,
                         help="steps between checkpoints (default 1e6)")
     parser.add_argument("--resume", type=Path,
                         help="continue bit-identically from a checkpoint (parameters come "
@@ -57,7 +58,7 @@ def _sim(args: argparse.Namespace) -> int:
 
     from .model import parse_set, steps_in
     from .presets import preset
-    from .run import Simulation, record
+    from .run import Simulation, SimulationError, record
 
     if not (args.duration > 0 and math.isfinite(args.duration)):
         raise FilamentLabError(f"--duration must be a positive number of τ̃, got {args.duration}")
@@ -71,7 +72,7 @@ def _sim(args: argparse.Namespace) -> int:
             raise FilamentLabError("--set and --preset cannot change a resumed run (its "
                                    "parameters come from the checkpoint)")
         if not args.resume.is_file():
-            raise FilamentLabError(f"{args.resume}: no such checkpoint")
+            raise FilamentLabError(not_a_file(args.resume, "checkpoint"))
         sim = Simulation.resume(args.resume)
     else:
         base = preset(args.preset or "paper")
@@ -84,6 +85,11 @@ def _sim(args: argparse.Namespace) -> int:
             timing = record(sim, bag, duration=args.duration, checkpoint=args.checkpoint,
                             checkpoint_every=args.checkpoint_every,
                             progress=_Progress(bar, sim))
+        except SimulationError as err:  # one line: the bar goes, the bag stays and says so
+            bar.leave = False
+            bar.close()
+            raise SimulationError(f"{err}; {args.out} keeps the {bag.n_frames} frame(s) "
+                                  "recorded before it") from None
         finally:
             bar.close()
     if not args.quiet:
@@ -135,19 +141,21 @@ def register_toy(subparsers: argparse._SubParsersAction) -> None:
             "midline as /chain, so `filament-lab reprocess` applies unchanged."
         ),
     )
-    parser.add_argument("--L", type=int, default=100, help="grid side in cells (default 100)")
-    parser.add_argument("--nt", type=int, default=800, help="number of tracers N_t (default 800)")
-    parser.add_argument("--w", type=int, default=5,
+    parser.add_argument("--L", type=whole_arg, default=100, help="grid side in cells (default 100)")
+    parser.add_argument("--nt", type=whole_arg, default=800,
+                        help="number of tracers N_t (default 800)")
+    parser.add_argument("--w", type=whole_arg, default=5,
                         help="half-width w of the SI rule in cells; W = 2w+1 (default 5)")
-    parser.add_argument("--sweeps", type=int, default=400, help="number of sweeps (default 400)")
-    parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    parser.add_argument("--sweeps", type=whole_arg, default=400,
+                        help="number of sweeps (default 400)")
+    parser.add_argument("--seed", type=whole_arg, default=0, help="random seed (default 0)")
     parser.add_argument("--out", type=Path, required=True, help="CSV file to write")
     parser.add_argument("--bag", type=Path, help="also write a rosbag2 MCAP directory")
-    parser.add_argument("--cell-m", type=float, default=0.01,
+    parser.add_argument("--cell-m", type=real_arg, default=0.01,
                         help="cell size in metres for --bag (default 0.01)")
-    parser.add_argument("--sweep-s", type=float, default=1.0,
+    parser.add_argument("--sweep-s", type=real_arg, default=1.0,
                         help="seconds per sweep for --bag (default 1)")
-    parser.add_argument("--record-every", type=int, default=1,
+    parser.add_argument("--record-every", type=whole_arg, default=1,
                         help="sweeps between recorded frames for --bag (default 1)")
     parser.add_argument("--force", action="store_true", help="replace existing outputs")
     parser.set_defaults(func=_toy)

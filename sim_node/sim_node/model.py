@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from bags.errors import FilamentLabError
-from bags.values import is_real, is_whole
+from bags.values import is_real, is_whole, parse_real, parse_whole, whole
 
 TOPOLOGIES = ("linear", "split_tail", "starfish", "snake", "scoop")
 
@@ -77,8 +77,10 @@ class SimParams:
         """
         for f in dataclasses.fields(self):
             value = getattr(self, f.name)
-            if f.type in ("int", int) and not is_whole(value):
-                raise ParameterError(f"{f.name} must be a whole number, got {value!r}")
+            if f.type in ("int", int):
+                if not is_whole(value):
+                    raise ParameterError(f"{f.name} must be a whole number, got {value!r}")
+                setattr(self, f.name, whole(value))
             if f.type in ("float", float) and not is_real(value):
                 raise ParameterError(f"{f.name} must be a finite number, got {value!r}")
         positive = ("arena_diameter", "record_every", "length_unit_m", "time_unit_s", "dt",
@@ -100,7 +102,8 @@ class SimParams:
         if self.n_tracers < 0 or self.n_reinjectors < 0:
             raise ParameterError("n_tracers and n_reinjectors must be non-negative")
         if self.topology not in TOPOLOGIES:
-            raise ParameterError(f"topology must be one of {', '.join(TOPOLOGIES)}")
+            raise ParameterError(f"topology {self.topology!r} is not one of "
+                                 f"{', '.join(TOPOLOGIES)}")
         if self.n_beads + 3 > self.arena_diameter:
             raise ParameterError(f"a filament of {self.n_beads} beads does not fit in an arena "
                                  f"of diameter {self.arena_diameter} σ")
@@ -151,11 +154,15 @@ def steps_in(duration: float, dt: float, *, name: str = "duration") -> int:
     :data:`MAX_STEPS` (``duration: 1e300`` is a mistyped number, not a run).
 
     Raises:
-        ParameterError: Not a positive finite number, or more than MAX_STEPS steps.
+        ParameterError: Not a positive finite number, less than one step, or more than
+            MAX_STEPS steps.
     """
     if not (duration > 0 and math.isfinite(duration)):
         raise ParameterError(f"{name} must be a positive number of τ̃, got {duration}")
     steps = int(round(duration / dt))
+    if steps < 1:
+        raise ParameterError(f"{name} {duration:g} τ̃ is less than one time step "
+                             f"(dt = {dt:g} τ̃)")
     if steps > MAX_STEPS:
         raise ParameterError(f"{name} {duration:g} τ̃ is {steps:.3g} steps of dt = {dt:g} τ̃; "
                              f"at most {MAX_STEPS:.0e} (about a week of one core)")
@@ -181,9 +188,11 @@ def coerce_updates(updates: dict[str, Any], base: SimParams, *,
         kind = names[key]
         ok = False
         typed = value
-        if kind in (int, float) and is_real(value):
-            ok = kind is float or float(value).is_integer()
-            typed = kind(value)
+        if kind is int:
+            typed = whole(value)
+            ok = typed is not None
+        elif kind is float and is_real(value):
+            ok, typed = True, float(value)
         elif kind is str or kind is dict:
             ok = isinstance(value, kind)
         if not ok:
@@ -211,22 +220,27 @@ def parse_set(items: list[str], base: SimParams) -> dict[str, Any]:
             raise ParameterError(f"--set takes key=value, got {item!r}")
         if key not in names:
             raise ParameterError(f"unknown --set key {key!r}; known: {', '.join(sorted(names))}")
+        if key in out:
+            raise ParameterError(f"--set {key} is given twice")
         out[key] = _convert(key, text.strip(), type(getattr(base, key)))
     return out
 
 
 def _convert(key: str, text: str, kind: type) -> Any:
-    try:
-        if kind is int:
-            value = float(text)
-            if not value.is_integer():
-                raise ValueError
-            return int(value)
-        if kind is dict:
+    if kind is dict:
+        try:
             value = json.loads(text)
-            if not isinstance(value, dict):
-                raise ValueError
-            return value
-        return kind(text)
-    except (TypeError, ValueError):
-        raise ParameterError(f"--set {key} needs {kind.__name__}, got {text!r}") from None
+        except (json.JSONDecodeError, RecursionError) as err:
+            why = err.msg if isinstance(err, json.JSONDecodeError) else "nested too deep"
+            raise ParameterError(f"--set {key} takes a JSON object such as "
+                                 f"'{{\"branch\": 3}}'; {text!r} is not JSON ({why})") from None
+        if not isinstance(value, dict):
+            raise ParameterError(f"--set {key} takes a JSON object such as "
+                                 f"'{{\"branch\": 3}}', got {text!r}")
+        return value
+    if kind is str:
+        return text
+    try:
+        return parse_whole(text) if kind is int else parse_real(text)
+    except ValueError as err:
+        raise ParameterError(f"--set {key} {err}") from None

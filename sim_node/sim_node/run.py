@@ -9,6 +9,7 @@ same order.
 from __future__ import annotations
 
 import json
+import math
 import os
 import time
 import zipfile
@@ -20,7 +21,7 @@ import numpy as np
 from bags import __version__ as bags_version
 from bags.contract import Arena
 from bags.errors import FilamentLabError
-from bags.values import is_whole
+from bags.values import is_real, whole
 from bags.writer import BagWriter
 
 from . import engine
@@ -39,33 +40,79 @@ class SimulationError(FilamentLabError):
 MAX_ARMS = 6
 
 
+#: The arguments each topology takes in ``topology_args``: (whole number?, lowest, highest).
+#: A branch or arm longer than the arena fails the layout check that follows.
+TOPOLOGY_ARGS: dict[str, dict[str, tuple[bool, float, float]]] = {
+    "linear": {},
+    "split_tail": {"branch": (True, 1, 10_000)},
+    "starfish": {"arms": (True, 1, MAX_ARMS), "arm_beads": (True, 1, 10_000)},  # see below
+    "snake": {"head_f_p": (False, 0.0, 1e6), "head_gamma": (False, 1e-6, 1e6)},
+    "scoop": {"curvature_rad": (False, -math.pi, math.pi)},
+}
+
+
+def topology_args(params: SimParams) -> dict[str, Any]:
+    """``params.topology_args`` checked against :data:`TOPOLOGY_ARGS` (whole numbers as int).
+
+    Raises:
+        ParameterError: An argument the topology does not take, or a value out of range.
+    """
+    spec = dict(TOPOLOGY_ARGS[params.topology])
+    if params.topology == "starfish":  # two arms across the arena, and the hub between them
+        spec["arm_beads"] = (True, 1, max(1, int((params.arena_diameter - 3) // 2)))
+    out: dict[str, Any] = {}
+    for key, value in params.topology_args.items():
+        if key not in spec:
+            known = ", ".join(spec) if spec else "none"
+            raise ParameterError(f"topology_args: {params.topology} takes no argument {key!r} "
+                                 f"(it takes: {known})")
+        is_int, low, high = spec[key]
+        typed = whole(value) if is_int else (float(value) if is_real(value) else None)
+        if typed is None or not low <= typed <= high:
+            what = "a whole number" if is_int else "a number"
+            raise ParameterError(f"topology_args: {key} of {params.topology} must be {what} "
+                                 f"from {low:g} to {high:g}, got {value!r}")
+        out[key] = typed
+    return out
+
+
 def build_topology(params: SimParams) -> topo.Topology:
     """The filament of ``params`` (its topology, κ, f_p and extra arguments)."""
-    args: dict[str, Any] = dict(params.topology_args)
+    args = topology_args(params)
     kw: dict[str, Any] = dict(kappa=params.kappa, f_p=params.f_p)
-    try:
-        if params.topology == "linear":
-            return topo.linear(params.n_beads, **kw)
-        if params.topology == "split_tail":
-            return topo.split_tail(params.n_beads, **kw, **args)
-        if params.topology == "starfish":
-            arms = args.pop("arms", 3)
-            if not (is_whole(arms) and 1 <= arms <= MAX_ARMS):
-                raise ParameterError(f"topology_args: arms must be a whole number from 1 to "
-                                     f"{MAX_ARMS} (more overlap at the centre), got {arms!r}")
-            arm_beads = args.pop("arm_beads", max((params.n_beads - 1) // arms, 1))
-            if not (is_whole(arm_beads) and 1 <= arm_beads
-                    and 2 * arm_beads + 3 <= params.arena_diameter):
-                raise ParameterError(f"topology_args: arm_beads must be a whole number from 1 "
-                                     f"to {int((params.arena_diameter - 3) // 2)} (two arms "
-                                     f"across the arena of {params.arena_diameter:g} σ), got "
-                                     f"{arm_beads!r}")
-            return topo.starfish(arms, arm_beads, **kw, **args)
-        if params.topology == "snake":
-            return topo.snake(params.n_beads, **kw, **args)
-        return topo.scoop(params.n_beads, **kw, **args)
-    except TypeError as err:
-        raise ParameterError(f"topology_args for {params.topology}: {err}") from None
+    if params.topology == "linear":
+        return topo.linear(params.n_beads, **kw)
+    if params.topology == "split_tail":
+        return topo.split_tail(params.n_beads, **kw, **args)
+    if params.topology == "starfish":
+        arms = args.pop("arms", 3)
+        arm_beads = args.pop("arm_beads", max((params.n_beads - 1) // arms, 1))
+        if not 2 * arm_beads + 3 <= params.arena_diameter:
+            raise ParameterError(f"topology_args: arm_beads must be a whole number from 1 "
+                                 f"to {int((params.arena_diameter - 3) // 2)} (two arms "
+                                 f"across the arena of {params.arena_diameter:g} σ), got "
+                                 f"{arm_beads!r}")
+        return topo.starfish(arms, arm_beads, **kw)
+    if params.topology == "snake":
+        return topo.snake(params.n_beads, **kw, **args)
+    return topo.scoop(params.n_beads, **kw, **args)
+
+
+def check_layout(params: SimParams, filament: topo.Topology) -> np.ndarray:
+    """The filament's initial layout (σ, centred), checked to fit inside the wall and the
+    re-injectors whatever its rotation.
+
+    Raises:
+        ParameterError: It does not fit (the message gives both radii).
+    """
+    beads = layout(filament)
+    inner = params.arena_diameter / 2 - 1.0 - (np.sqrt(3) if params.n_reinjectors else 0.0)
+    reach = float(np.hypot(beads[:, 0], beads[:, 1]).max())
+    if reach > inner:
+        raise ParameterError(f"the filament's initial layout reaches {reach:.1f} σ from the "
+                             f"centre, past the {inner:.1f} σ free inside the arena (more "
+                             "arena_diameter, or fewer beads)")
+    return beads
 
 
 class Simulation:
@@ -88,10 +135,7 @@ class Simulation:
         self.static_sig = np.full(len(self.static), WALL_SIGMA)
         angle = setup_rng.uniform(0, 2 * np.pi)
         rot = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
-        beads = layout(f) @ rot.T
-        inner = p.arena_diameter / 2 - 1.0 - (np.sqrt(3) if p.n_reinjectors else 0.0)
-        if np.hypot(beads[:, 0], beads[:, 1]).max() > inner:
-            raise ParameterError("the filament's initial layout does not fit inside the arena")
+        beads = check_layout(p, f) @ rot.T
         try:
             tracers = place_tracers(
                 setup_rng, p.n_tracers, radius=p.arena_diameter / 2 - 0.9, sigma=p.tracer_diameter,

@@ -52,8 +52,9 @@ def test_hand_cases():
 
 
 @pytest.mark.parametrize("text,words", [
-    ("a: 1\na: 2\n", 'not valid YAML (line 2: found duplicate key "a" with value "2" '
-                     '(original value: "1"))'),
+    ("a: 1\na: 2\n", "not valid YAML (key 'a' is given twice, again on line 2)"),
+    # ruamel's own message showed both as "[]" (a fifth outside read)
+    ("x: 0\nset: [1]\nset: [2]\n", "not valid YAML (key 'set' is given twice, again on line 3)"),
     ("a: [1\n", "not valid YAML (line 2: expected ',' or ']'"),
     ("a: !!python/object/apply:os.system [ls]\n", "could not determine a constructor"),
     ("a: " + "[" * 5000 + "]" * 5000 + "\n", "not a sweep file: nested too deep"),

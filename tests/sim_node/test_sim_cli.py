@@ -61,23 +61,41 @@ def test_resume_continues_bit_identically(cli, tmp_path):
     (["--set", "colour=3"], "unknown --set key"),
     (["--set", "arena_diameter=-5"], "arena_diameter must be positive"),
     (["--set", "n_beads=0"], "n_beads"),
-    (["--set", "n_tracers=2.5"], "n_tracers needs int"),
+    (["--set", "n_tracers=2.5"], "--set n_tracers must be a whole number"),
     (["--set", "n_tracers=100000"], "do not fit"),
     (["--set", "n_beads"], "key=value"),
     (["--set", "topology=starfish", "--set", 'topology_args={"arms": 3, "arm_beads": 100000000}'],
-     "arm_beads must be a whole number from 1 to 23"),
+     "arm_beads of starfish must be a whole number from 1 to 23"),
     (["--set", "topology=starfish", "--set", 'topology_args={"arms": 7}'],
-     "arms must be a whole number from 1 to 6"),
+     "arms of starfish must be a whole number from 1 to 6"),
     (["--set", "topology=starfish", "--set", 'topology_args={"arms": "x"}'], "got 'x'"),
     (["--set", "topology=starfish", "--set", 'topology_args={"arms": 2, "branch": 1}'],
-     "topology_args for starfish"),
+     "starfish takes no argument 'branch' (it takes: arms, arm_beads)"),
+    # Each of these ended in a traceback or a NaN warning before the arguments were checked.
+    (["--set", "topology=split_tail", "--set", 'topology_args={"branch": -1}'],
+     "branch of split_tail must be a whole number from 1 to 10000, got -1"),
+    (["--set", "topology=snake", "--set", 'topology_args={"head_f_p": "x"}'],
+     "head_f_p of snake must be a number from 0 to 1e+06, got 'x'"),
+    (["--set", "topology=snake", "--set", 'topology_args={"head_gamma": 0}'],
+     "head_gamma of snake must be a number from 1e-06"),
+    (["--set", "topology=scoop", "--set", 'topology_args={"curvature_rad": null}'],
+     "curvature_rad of scoop must be a number from -3.14159 to 3.14159, got None"),
+    (["--set", "topology_args=[1"], "'[1' is not JSON (Expecting ',' delimiter)"),
+    (["--set", "topology_args=[1]"], "takes a JSON object such as"),
+    (["--set", "topology=blob"], "topology 'blob' is not one of linear, split_tail"),
+    (["--set", "seed=1", "--set", "seed=2"], "--set seed is given twice"),
+    (["--set", "seed=\uff11"], "--set seed must be a whole number (such as 600 or 6e2), got"),
+    (["--duration", "\uff11"], "argument --duration: must be a finite number"),
+    (["--duration", "1e-5"], "--duration 1e-05 τ̃ is less than one time step (dt = 0.0001 τ̃)"),
+    (["--duration", "-1"], "--duration must be a positive number of τ̃"),
+    (["--checkpoint-every", "2.5"], "argument --checkpoint-every: must be a whole number"),
     (["--set", "arena_diameter=2e5"], "arena_diameter must be from 0 to 5000, got 200000.0"),
     (["--set", "time_unit_s=1e300"], "time_unit_s must be from 1e-12 to 1e+06"),
     (["--set", "n_reinjectors=1e9"], "n_reinjectors must be from 0 to 10000"),
     (["--set", "dt=1e-300"], "dt must be from 1e-09 to 1"),
     (["--set", "dt=1e300"], "dt must be from 1e-09 to 1"),
     (["--duration", "1e300"], "at most 1e+11 (about a week of one core)"),
-    (["--duration", "inf"], "--duration must be a positive number of τ̃"),
+    (["--duration", "inf"], "argument --duration: must be a finite number"),
 ])
 def test_bad_input_is_one_line(cli, tmp_path, args, words):
     """(arena_diameter 2e5 once asked for 147 GiB, time_unit_s 1e300 overflowed the stamps,
@@ -130,5 +148,6 @@ def test_a_guard_stops_the_run_and_keeps_the_bag(cli, tmp_path):
     frame_steps = round(0.005 / 0.000126)
     due = (int(fault[1]) - 1) // frame_steps + 1
     assert len(frames) == due >= 3, (len(frames), fault[0])
+    assert f"keeps the {due} frame(s) recorded before it" in proc.stderr  # and the bar is gone
     assert [f.stamp_ns for f in frames] == [round(k * frame_steps * 0.000126e9)
                                             for k in range(due)]

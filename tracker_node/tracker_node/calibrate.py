@@ -20,7 +20,7 @@ from pathlib import Path
 
 import cv2
 import numpy as np
-from bags.errors import FilamentLabError
+from bags.errors import FilamentLabError, not_a_file
 
 VIDEO_SUFFIXES = {".avi", ".mp4", ".mov", ".mkv", ".mjpg", ".webm"}
 
@@ -33,7 +33,7 @@ def _views(paths: list[Path], every: int) -> list[np.ndarray]:
     images = []
     for path in paths:
         if not path.is_file():
-            raise CalibrationError(f"{path}: no such file")
+            raise CalibrationError(not_a_file(path, "file"))
         if path.suffix.lower() in VIDEO_SUFFIXES:
             capture = cv2.VideoCapture(str(path))
             index, (ok, frame) = 0, capture.read()
@@ -112,35 +112,77 @@ def _floor(path: Path, board_m: np.ndarray, pattern: tuple[int, int], matrix: np
     return {"floor_homography": homography.tolist(), "floor_rms_px": rms}
 
 
+#: The keys :func:`calibrate` writes; a file with others is not one of its files.
+CALIBRATION_KEYS = ("camera_matrix", "dist_coeffs", "image_width", "image_height", "rms_px",
+                    "views", "floor_homography", "floor_rms_px")
+
+
 def load_calibration(path: Path) -> dict:
-    """Read a calibration YAML written by :func:`calibrate`."""
+    """Read a calibration YAML written by :func:`calibrate`.
+
+    Raises:
+        CalibrationError: Not a mapping, a key missing or unknown, or a value that is not what
+            OpenCV takes (named in one line).
+    """
+    import difflib
+
+    from bags.values import is_real, is_whole
     from bags.yamlfile import load_yaml
 
     data = load_yaml(Path(path), error=CalibrationError, what="calibration file")
-    try:
-        matrix = np.array(data["camera_matrix"], dtype=np.float64).reshape(3, 3)
-        dist = np.array(data["dist_coeffs"], dtype=np.float64).ravel()
-    except (KeyError, TypeError, ValueError) as err:
-        raise CalibrationError(
-            f"{path}: not a calibration file ({err.__class__.__name__})") from None
-    if not (np.isfinite(matrix).all() and matrix[0, 0] > 0 and matrix[1, 1] > 0
-            and np.allclose(matrix[2], [0, 0, 1])):
+    if not isinstance(data, dict):
+        raise CalibrationError(f"{path}: a calibration file is a mapping of "
+                               f"{', '.join(CALIBRATION_KEYS[:5])}, …")
+    for key in data:
+        if key not in CALIBRATION_KEYS:
+            near = difflib.get_close_matches(str(key), CALIBRATION_KEYS, n=1)
+            raise CalibrationError(f"{path}: unknown key {key!r}"
+                                   + (f"; did you mean {near[0]!r}?" if near else "")
+                                   + f" (a calibration file has {', '.join(CALIBRATION_KEYS)})")
+    missing = [key for key in ("camera_matrix", "dist_coeffs") if key not in data]
+    if missing:
+        raise CalibrationError(f"{path}: not a calibration file: no {' and no '.join(missing)}")
+    matrix = _numbers(data["camera_matrix"], 9)
+    if matrix is None or not (matrix[0] > 0 and matrix[4] > 0
+                              and np.allclose(matrix[6:], [0, 0, 1])):
         raise CalibrationError(f"{path}: camera_matrix is not a camera's [[fx, 0, cx], "
                                "[0, fy, cy], [0, 0, 1]] with fx, fy > 0 px")
-    if len(dist) not in (4, 5, 8, 12, 14) or not np.isfinite(dist).all():
+    dist = _numbers(data["dist_coeffs"], None)
+    if dist is None or len(dist) not in (4, 5, 8, 12, 14):
         raise CalibrationError(f"{path}: dist_coeffs must be 4, 5, 8, 12 or 14 finite numbers "
-                               f"(OpenCV's k1 k2 p1 p2 [k3 …]), got {len(dist)}")
-    out = {**data, "camera_matrix": matrix, "dist_coeffs": dist}
+                               "(OpenCV's k1 k2 p1 p2 [k3 …])")
+    for key in ("image_width", "image_height", "views"):
+        if key in data and not (is_whole(data[key]) and 0 < data[key] <= 100_000):
+            raise CalibrationError(f"{path}: {key} must be a whole number from 1 to 100000, "
+                                   f"got {data[key]!r}")
+    for key in ("rms_px", "floor_rms_px"):
+        if key in data and not (is_real(data[key]) and data[key] >= 0):
+            raise CalibrationError(f"{path}: {key} must be a number of pixels ≥ 0, got "
+                                   f"{data[key]!r}")
+    out = {**data, "camera_matrix": matrix.reshape(3, 3), "dist_coeffs": dist}
     if "floor_homography" in data:
-        try:
-            floor = np.array(data["floor_homography"], dtype=np.float64).reshape(3, 3)
-        except (TypeError, ValueError):
-            raise CalibrationError(f"{path}: floor_homography is not a 3×3 matrix") from None
-        if not np.isfinite(floor).all() or np.linalg.cond(floor) > 1e12:
+        floor = _numbers(data["floor_homography"], 9)
+        if floor is None or np.linalg.cond(floor.reshape(3, 3)) > 1e12:
             raise CalibrationError(f"{path}: floor_homography is not an invertible 3×3 matrix "
                                    "of finite numbers")
-        out["floor_homography"] = floor
+        out["floor_homography"] = floor.reshape(3, 3)
     return out
+
+
+def _numbers(value: object, size: int | None) -> np.ndarray | None:
+    """``value`` as a flat float64 array of finite numbers (a list, or a list of equal rows, of
+    ``size`` numbers when given), or None."""
+    from bags.values import is_real
+
+    rows = value if isinstance(value, list) else None
+    if rows and all(isinstance(row, list) for row in rows):
+        if len({len(row) for row in rows}) != 1:
+            return None
+        rows = [x for row in rows for x in row]
+    if not rows or not all(is_real(x) for x in rows) or (size is not None
+                                                           and len(rows) != size):
+        return None
+    return np.array(rows, dtype=np.float64)
 
 
 def top_view(homography: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
@@ -178,6 +220,11 @@ class Undistorter:
 
     def __init__(self, calibration: dict, shape: tuple[int, int]) -> None:
         h, w = shape
+        made = (calibration.get("image_width"), calibration.get("image_height"))
+        if None not in made and made != (w, h):
+            raise CalibrationError(f"the calibration was made on {made[0]}×{made[1]} px images "
+                                   f"and the video is {w}×{h} px: calibrate this camera at "
+                                   "this resolution")
         matrix = calibration["camera_matrix"]
         target = matrix
         if calibration.get("floor_homography") is not None:

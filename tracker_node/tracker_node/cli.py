@@ -7,6 +7,8 @@ import math
 import sys
 from pathlib import Path
 
+from bags.values import real_arg, whole_arg
+
 
 def register_track(subparsers: argparse._SubParsersAction) -> None:
     """Add ``track``."""
@@ -32,7 +34,7 @@ def register_track(subparsers: argparse._SubParsersAction) -> None:
                         help="write one frame with the masks (filament magenta, tracers green), "
                         "the arena circle, tracers numbered by cluster and the midline with its "
                         "head, then stop (unless --out is given)")
-    parser.add_argument("--frame", type=int, default=0,
+    parser.add_argument("--frame", type=whole_arg, default=0,
                         help="with --preview: the frame it shows (0 = the first)")
     parser.add_argument("--suggest-hsv", action="store_true",
                         help="propose chain_hsv and tracer_hsv from the first frame by colour "
@@ -47,13 +49,13 @@ def register_track(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _track(args: argparse.Namespace) -> int:
-    from bags.errors import BagError, FilamentLabError
+    from bags.errors import BagError, FilamentLabError, not_a_file
 
     from .config import load_config
     from .video import preview, track
 
     if not args.video.is_file():
-        raise BagError(f"{args.video}: no such video file")
+        raise BagError(not_a_file(args.video, "video file"))
     if args.suggest_hsv:
         _suggest(args)
         if args.out is None and args.preview is None:
@@ -135,8 +137,8 @@ def register_calibrate(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("views", type=Path, nargs="+", help="images and/or videos of the board")
     parser.add_argument("--pattern", required=True,
                         help="inner corners as COLUMNSxROWS, e.g. 9x6")
-    parser.add_argument("--square-m", type=float, required=True, help="square side in metres")
-    parser.add_argument("--every", type=int, default=10, help="use every Nth video frame")
+    parser.add_argument("--square-m", type=real_arg, required=True, help="square side in metres")
+    parser.add_argument("--every", type=whole_arg, default=10, help="use every Nth video frame")
     parser.add_argument("--floor", type=Path, default=None,
                         help="one image of the same board lying flat on the arena floor: adds "
                         "floor_homography, so that a tilted camera's frames are rectified into "

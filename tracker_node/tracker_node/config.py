@@ -11,7 +11,7 @@ from typing import Any
 
 from bags.contract import SYSTEMS
 from bags.errors import FilamentLabError
-from bags.values import is_real, is_whole
+from bags.values import is_real, is_whole, whole
 from bags.yamlfile import load_yaml
 
 REQUIRED = ("system", "arena_diameter_m", "tracer_diameter_m", "bead_diameter_m", "n_beads",
@@ -117,8 +117,10 @@ class TrackConfig:
                 raise TrackConfigError(f"{source}: n_tracers must be a whole number from 0 (not "
                                        f"known) to {most} (tracers of that diameter that fit "
                                        f"the arena), got {data['n_tracers']!r}")
-        if not isinstance(data.get("calibration", ""), str):
-            raise TrackConfigError(f"{source}: calibration must be a file name")
+        if "calibration" in data and not (isinstance(data["calibration"], str)
+                                          and data["calibration"].strip()):
+            raise TrackConfigError(f"{source}: calibration must be a file name (leave the key "
+                                   f"out to track without one), got {data['calibration']!r}")
         if not isinstance(data.get("metadata", {}), dict):
             raise TrackConfigError(f"{source}: metadata must be a mapping")
         values = {k: v for k, v in data.items() if k in known}
@@ -126,6 +128,9 @@ class TrackConfig:
                     "gap_close", "fps"):
             if key in values:
                 values[key] = float(values[key])
+        for key in ("n_beads", "blur_px", "n_tracers"):
+            if key in values:
+                values[key] = whole(values[key])
         values["chain_hsv"] = tuple(tuple(int(x) for x in b) for b in data["chain_hsv"])
         values["tracer_hsv"] = tuple(tuple(int(x) for x in b) for b in data["tracer_hsv"])
         return cls(**values, extra={k: v for k, v in data.items() if k not in known})
