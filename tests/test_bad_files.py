@@ -48,6 +48,11 @@ def test_an_existing_checkpoint_needs_force_unless_it_is_resumed(cli, tmp_path):
                "--checkpoint", c, "--quiet")
     assert proc.returncode == 0, proc.stderr
     assert c.read_bytes() != before  # continued in place
+    after = c.read_bytes()
+    for out in (tmp_path, c):  # --force with --out holding the resumed checkpoint: kept
+        assert_one_line_error(cli("sim", "--duration", "0.5", "--out", out, "--resume", c,
+                                  "--force"), "holds the input")
+        assert c.read_bytes() == after
 
 
 def test_resume_refuses_a_preset(cli, tmp_path):
@@ -228,6 +233,9 @@ def test_what_a_second_outside_read_found(cli, tmp_path):
                                                 "0.0001 τ̃; at most 1e+11"),
                           ({"duration": 10, "until_plateau": {"max_duration": 1e300}},
                            "until_plateau: max_duration 1e+300 τ̃ is"),
+                          ({"duration": 1e308}, "duration 1e+308 τ̃ is over 1e308 steps"),
+                          ({"duration": 10, "until_plateau": {"max_duration": 1e308}},
+                           "until_plateau: max_duration 1e+308 τ̃ is over 1e308 steps"),
                           ({"duration": 1000, "grid": {"dt": [1e-4, 1e-9]}},
                            "duration 1000 τ̃ is 1e+12 steps of dt = 1e-09 τ̃")):
         (tmp_path / "s.yaml").write_text(yaml.safe_dump({"out": str(tmp_path / "o"), **config}))

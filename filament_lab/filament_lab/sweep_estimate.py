@@ -19,8 +19,12 @@ from .sweep import SWEEPING_KEYS, plan
 from .sweep_run import checkpoints
 
 #: A long run's mean time per step over a fresh state's: tracers gathered into clusters have
-#: fuller neighbour lists (measured over 25 M steps at N = 37: bench_engine.py --paper-length).
-LONG_RUN_FACTOR = 1.2
+#: fuller neighbour lists (1.14 measured over 25 M steps at N = 37: bench_engine.py
+#: --paper-length, bench/results/bench_engine_paper_length.txt).
+LONG_RUN_FACTOR = 1.14
+#: Speed of each of several runs at once over one run alone: two runs on this machine's two
+#: cores gave 1.83× one core (the same benchmark), so workers do not add up to n× one core.
+PARALLEL_EFFICIENCY = 1.83 / 2
 #: Keys that do not change the engine's cost per step (a size is the rest).
 _NO_COST = ("seed", "kappa", "record_every", "preset", "f_p", "length_unit_m", "time_unit_s")
 
@@ -104,10 +108,13 @@ def dry_run(config: dict[str, Any], *, workers: int) -> list[str]:
                 f": {speed:,.0f} {unit}" for size, speed in speeds.items()]
     ranged = hi > lo * 1.0001
     total = _hours(lo) + (f" to {_hours(hi)}" if ranged else "")
-    wall = _hours(lo / workers) + (f" to {_hours(hi / workers)}" if ranged else "")
+    speedup = workers * PARALLEL_EFFICIENCY if workers > 1 else 1.0
+    wall = _hours(lo / speedup) + (f" to {_hours(hi / speedup)}" if ranged else "")
     tail = (f"estimate: {total} core-hours of simulation left"
             + (" (every run stopping at duration, or going on to max_duration)" if ranged else "")
             + f"; {wall} h on {workers} worker{'s' if workers != 1 else ''}"
+            + (f" (each at {PARALLEL_EFFICIENCY:.3g} of a lone run's speed, as two runs on two "
+               "cores measured)" if workers > 1 else "")
             + (f" (a long run is {LONG_RUN_FACTOR:g}× slower per step than a fresh one; "
                "recording and reprocessing add a few per cent)" if bd else ""))
     return [head, *lines, *measured, tail]

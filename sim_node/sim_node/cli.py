@@ -64,7 +64,8 @@ def _sim(args: argparse.Namespace) -> int:
         raise FilamentLabError(f"--duration must be a positive number of τ̃, got {args.duration}")
     if args.checkpoint_every < 1:
         raise FilamentLabError("--checkpoint-every must be at least 1")
-    refuse_existing(args.out, force=args.force)
+    refuse_existing(args.out, force=args.force,
+                    keep=(args.resume,) if args.resume is not None else ())
     if args.checkpoint is not None:
         _check_checkpoint_path(args.checkpoint, resume=args.resume, force=args.force)
     if args.resume is not None:

@@ -159,13 +159,14 @@ def steps_in(duration: float, dt: float, *, name: str = "duration") -> int:
     """
     if not (duration > 0 and math.isfinite(duration)):
         raise ParameterError(f"{name} must be a positive number of τ̃, got {duration}")
+    if duration / dt > MAX_STEPS:  # before int(): 1e308 / 1e-4 is infinite
+        many = f"{duration / dt:.3g}" if math.isfinite(duration / dt) else "over 1e308"
+        raise ParameterError(f"{name} {duration:g} τ̃ is {many} steps of dt = {dt:g} τ̃; "
+                             f"at most {MAX_STEPS:.0e} (about a week of one core)")
     steps = int(round(duration / dt))
     if steps < 1:
         raise ParameterError(f"{name} {duration:g} τ̃ is less than one time step "
                              f"(dt = {dt:g} τ̃)")
-    if steps > MAX_STEPS:
-        raise ParameterError(f"{name} {duration:g} τ̃ is {steps:.3g} steps of dt = {dt:g} τ̃; "
-                             f"at most {MAX_STEPS:.0e} (about a week of one core)")
     return steps
 
 

@@ -41,7 +41,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
-from .model import SimParams
+from .model import ParameterError, SimParams, steps_in
 from .presets import preset
 from .run import Simulation
 
@@ -126,8 +126,12 @@ class SimNode(Node):
         duration = rosnode.as_number("duration", value)
         if duration < 0:
             raise ValueError("must be non-negative (τ̃; 0 = until stopped)")
+        try:
+            steps = steps_in(duration, self.params.dt, name="duration") if duration else 0
+        except ParameterError as err:
+            raise ValueError(str(err)) from None
         self.duration = duration
-        self.end = self.start_step + int(round(duration / self.params.dt)) if duration else None
+        self.end = self.start_step + steps if duration else None
 
     def _set_rtf(self, value: object) -> None:
         rtf = rosnode.as_number("real_time_factor", value)

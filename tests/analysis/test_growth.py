@@ -435,3 +435,14 @@ def test_smoluchowski_fit_below_one_cluster():
     fit = fit_smoluchowski(t, counts)
     assert fit.n_tot == pytest.approx(0.5, rel=1e-4) and fit.tau_s == pytest.approx(2.0,
                                                                                      rel=1e-4)
+
+
+@pytest.mark.parametrize("k_t,shown", [(2.996, "2.99"), (1.2349, "1.23"), (1.0, "1"),
+                                       (0.5, "0.5"), (0.0123, "0.012"), (0.999, "1")])
+def test_the_short_run_message_rounds_down_and_never_says_3_of_3(k_t, shown):
+    """By hand: from one relaxation time up the count is cut to two decimals (2.996 would
+    round to "3 of the 3", the number the run lacks), below it two significant figures."""
+    from analysis.growth import _verdict
+
+    reason = _verdict(k_t, 5.0, 0.1, 0.0, 0.1, 5.0, k_eff=0.01, k_eff_err=0.0001)
+    assert reason == f"the run covers {shown} of the 3 relaxation times 1/k_eff needed"

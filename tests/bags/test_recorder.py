@@ -74,6 +74,11 @@ def test_signals_close_the_bag(tmp_path, sig):
 
 
 def test_kill9_loses_at_most_the_last_second(tmp_path):
+    """Frames of 50 tracers are about 3 kB, so rosbags' 1 MiB chunk would hold all of the
+    60-odd frames recorded before the kill: without the writer's one-second flush the bag keeps
+    none of them (a no-op flush, put in, leaves a file with no MCAP data in it). With 600
+    tracers the chunk filled by itself every 30 frames, and the test passed with the flush
+    broken."""
     from geometry_msgs.msg import PoseArray
     from rclpy.qos import QoSProfile, ReliabilityPolicy
 
@@ -87,7 +92,7 @@ def test_kill9_loses_at_most_the_last_second(tmp_path):
             QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE), raw=True)
         graph.start("recorder", "recorder", output=bag, discovery_period_s=0.2)
         graph.start("sim", "sim_node", **{**SIM, "duration": 0.0, "wait_for_subscribers": 2,
-                                          "real_time_factor": 2.0, "n_tracers": 600})
+                                          "real_time_factor": 2.0, "n_tracers": 50})
         assert graph.spin_until(lambda: len(seen) > 60, 60), graph.log("sim")
         killed_at = time.monotonic()
         graph.stop("recorder", signal.SIGKILL)

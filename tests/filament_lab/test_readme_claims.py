@@ -269,3 +269,26 @@ def test_the_collection_run_as_its_benchmark_wrote_it():
         for quoted, value in zip(found.groups(), values, strict=True):
             assert abs(_number(quoted) - value) <= _step(quoted) / 2 + 1e-9, (pattern, quoted)
     assert r["saturated"] and r["record_every"] == 2.0
+
+
+def test_the_paper_grids_dry_run_as_committed():
+    """The README's estimate of the paper's whole grid is the last line of the committed
+    `sweep --dry-run` output, and its two-core hours are the core-hours over 2 × 0.915 (the
+    parallel efficiency bench_engine --paper-length measured), not the core-hours halved."""
+    from filament_lab.sweep_estimate import LONG_RUN_FACTOR, PARALLEL_EFFICIENCY
+
+    last = (ROOT / "sweeps" / "paper_grid.dry-run.txt").read_text().splitlines()[-1]
+    found = re.match(r"estimate: (\d+) to (\d+) core-hours .*; (\d+) to (\d+) h on 2 workers",
+                     last)
+    assert found, last
+    low, high, wall_low, wall_high = map(int, found.groups())
+    for core_h, wall_h in ((low, wall_low), (high, wall_high)):
+        assert abs(core_h / (2 * PARALLEL_EFFICIENCY) - wall_h) <= 1, (core_h, wall_h)
+    check(rf"estimates {N} to\n{N} core-hours, {N} to {N} h on this machine's two cores",
+          low, high, wall_low, wall_high)
+    # Both constants are the benchmark's committed figures (LONG_RUN_FACTOR was 1.2 where the
+    # benchmark printed 1.14).
+    bench = (ROOT / "bench" / "results" / "bench_engine_paper_length.txt").read_text()
+    assert f"the two cores give {2 * PARALLEL_EFFICIENCY:.2f}x one core" in bench
+    assert f"averages {LONG_RUN_FACTOR:.2f}x the fresh time per step" in bench
+    assert f"a long run is {LONG_RUN_FACTOR:g}× slower" in last

@@ -203,6 +203,29 @@ def test_dry_run_lists_the_runs_and_creates_nothing(cli, tmp_path):
     assert "kappa=5.0_seed=1  cut off at 1 τ̃" in proc.stdout
 
 
+def test_dry_run_hours_add_up_from_its_own_speeds(tmp_path):
+    """The estimate is the listed steps at the printed speeds times the long-run factor, and
+    the workers' hours are the core-hours over workers × the measured parallel efficiency
+    (the core-hours halved, put in, fails)."""
+    import re
+
+    from filament_lab.sweep_estimate import LONG_RUN_FACTOR, PARALLEL_EFFICIENCY, dry_run
+
+    (tmp_path / "s.yaml").write_text(CONFIG.format(out=tmp_path / "out").replace(
+        "duration: 1", "duration: 100000"))
+    config = load_config(tmp_path / "s.yaml")
+    lines = dry_run(config, workers=2)
+    speed = float(re.search(r"n_tracers=40: ([\d,]+) steps/s", "\n".join(lines))[1]
+                  .replace(",", ""))
+    core_h = 4 * 100_000 / 1e-4 / speed * LONG_RUN_FACTOR / 3600
+    found = re.search(r"estimate: ([\d.]+) core-hours .*; ([\d.]+) h on 2 workers", lines[-1])
+    assert found, lines[-1]
+    assert float(found[1]) == pytest.approx(core_h, rel=0.05)
+    assert float(found[2]) == pytest.approx(core_h / (2 * PARALLEL_EFFICIENCY), rel=0.05)
+    one = re.search(r"; ([\d.]+) h on 1 worker ", dry_run(config, workers=1)[-1])
+    assert one and float(one[1]) == pytest.approx(float(found[1]), rel=0.3)  # its own speed
+
+
 def test_the_sweeping_model_sweeps_with_the_same_table(cli, tmp_path):
     from sim_node.sweeping import run_sweeping
 

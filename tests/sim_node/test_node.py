@@ -69,6 +69,8 @@ def test_a_pace_the_engine_cannot_keep_is_said_once_and_every_frame_still_comes(
     (["kappa:=-1.0"], "kappa must be non-negative"),
     (["n_tracers:=many"], "parameter n_tracers must be a whole number, got 'many'"),
     (["duration:=-5.0"], "non-negative"),
+    (["duration:=1e308"], "duration 1e+308 τ̃ is over 1e308 steps"),  # was OverflowError
+    (["n_tracers:=2.5"], "parameter n_tracers must be a whole number, got 2.5"),
     (["topology_args:=oops"], "topology_args must be JSON"),
 ])
 def test_bad_parameters_are_one_line(tmp_path, params, words):

@@ -95,6 +95,7 @@ def test_resume_continues_bit_identically(cli, tmp_path):
     (["--set", "dt=1e-300"], "dt must be from 1e-09 to 1"),
     (["--set", "dt=1e300"], "dt must be from 1e-09 to 1"),
     (["--duration", "1e300"], "at most 1e+11 (about a week of one core)"),
+    (["--duration", "1e308"], "--duration 1e+308 τ̃ is over 1e308 steps"),  # an OverflowError
     (["--duration", "inf"], "argument --duration: must be a finite number"),
 ])
 def test_bad_input_is_one_line(cli, tmp_path, args, words):
