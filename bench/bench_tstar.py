@@ -3,7 +3,7 @@ speed of the centre of mass (what `reprocess` uses) against the path per frame (
 
 The table of docs/analysis.md: for each filament (N = 37 at κ = 1 and 10, N = 9 at κ = 0.1;
 N_t = 600, D = 50 σ, seed 0), 1 500 τ̃ with the centre of mass taken every 0.1 τ̃, then thinned to
-each interval. About five minutes on one core.
+each interval. About four to five minutes on one core (4 min 18 s in an outside read).
 """
 
 from __future__ import annotations

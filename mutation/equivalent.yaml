@@ -60,6 +60,9 @@ clusters:
     stays at least one radius wide, so the 3 × 3 search still sees every pair (the offset strips of test_agrees_with_scipy
     exercise it).'
 growth:
+- plus: 'if k_t > 1 else float(f"{k_t:.2g}")'
+  why: the two roundings agree at k_t = 1 exactly (both show 1); they differ from there on, which
+    the hand cases of tests/analysis/test_growth.py check (1.2349 shows 1.23, 0.0123 shows 0.012).
 - plus: 'reason: str & None = None'
   why: an annotation; with `from __future__ import annotations` it is never evaluated.
 - plus: np.dot(x, sl + sl.mean())
