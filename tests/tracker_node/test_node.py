@@ -80,9 +80,10 @@ def test_node_publishes_and_survives_a_lost_source(tmp_path):
 
 
 def test_a_source_missing_at_start_is_waited_for_and_sets_its_own_rate(tmp_path):
-    """The camera file appears 2 s after the node starts: the node polls for it (at the fps
-    parameter's rate, the only one it knows), then tracks at the video's own 20 frames/s,
-    which /arena reports."""
+    """The camera file appears a second after the node says it is missing: the node polls for
+    it (at the fps parameter's rate, the only one it knows), then tracks at the video's own 20
+    frames/s, which /arena reports. (It waited a fixed 2 s once, and a loaded machine started
+    the node's first poll after the file was there.)"""
     from rclpy.qos import DurabilityPolicy, QoSProfile
     from std_msgs.msg import String
 
@@ -95,7 +96,9 @@ def test_a_source_missing_at_start_is_waited_for_and_sets_its_own_rate(tmp_path)
             QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
         graph.start("tracker", "tracker_node", config=tmp_path / "robot.yaml",
                     source=tmp_path / "camera.avi", fps=5.0, reconnect_max_s=0.5)
-        graph.spin(2.0)
+        assert graph.spin_until(lambda: "lost (cannot open)" in graph.log("tracker"), 30), \
+            graph.log("tracker")
+        graph.spin(1.0)  # a few polls of the missing file
         assert graph.procs["tracker"].poll() is None, graph.log("tracker")
         (tmp_path / "later.avi").rename(tmp_path / "camera.avi")
         assert graph.spin_until(lambda: arenas, 30), graph.log("tracker")

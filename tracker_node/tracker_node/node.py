@@ -85,7 +85,8 @@ class TrackerNode(Node):
         self.arena_logged = False
         self.frames = 0
         self.fps_default = fps_default
-        self._open()
+        if not self._open():  # said at once, not at the first tick (which a busy machine delays)
+            self._lost("cannot open")
         self.fps = self._source_fps()
         self.timer = self.create_timer(1.0 / self.fps, self._tick)
         #: What ``ros2 param set`` changes while it runs.
