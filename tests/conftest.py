@@ -28,8 +28,11 @@ def ros2(tmp_path_factory) -> dict[str, str]:
 #: cores, summed per file). xdist hands out whole files in collection order, so starting with the
 #: longest ones leaves no single long file for the end: 444 s → 415 s in a simulation of that
 #: run's durations. Only the order changes; a file missing from the list runs after these.
+#: test_bad_files.py (about 3 min in a loaded run of 2026-12-16: the outside reads' cases) was
+#: missing, and ran last.
 SLOWEST_FIRST = (
-    "test_ros2_launch.py", "tracker_node/test_cameras.py", "sim_node/test_engine.py",
+    "test_ros2_launch.py", "tracker_node/test_cameras.py", "test_bad_files.py",
+    "sim_node/test_engine.py",
     "bags/test_foreign_bags.py", "filament_lab/test_sweep.py", "test_ros2_cli.py",
     "analysis/test_node.py", "bags/test_replay.py", "filament_lab/test_sweep_survives.py",
     "tracker_node/test_track.py", "filament_lab/test_compare.py", "bags/test_recorder.py",
