@@ -174,7 +174,7 @@ def test_what_a_second_outside_read_found(cli, tmp_path):
                           ({"psd": {"late": {"counts": [0, 3]}}}, "psd window 'late' is damaged"),
                           ({"psd": {"late": {"counts": [0, 3], "t_from_s": 0, "t_to_s": 1,
                                              "fit": {"gamma": "a"}}}}, "has a damaged fit"),
-                          ({"n_tracers": 1e400}, "a value is not a number")):
+                          ({"n_tracers": 1e400}, "n_tracers is inf, not a whole number")):
         damaged = tmp_path / "damaged"
         shutil.rmtree(damaged, ignore_errors=True)
         damaged.mkdir()
@@ -436,3 +436,116 @@ def test_what_a_sixth_outside_read_found(cli, tmp_path):
                         (("sim", "--duration", "1", "--resume", tmp_path, "--out",
                           tmp_path / "b"), "a folder, not a checkpoint")):
         assert_one_line_error(cli(*args), f"{tmp_path}: {words}")
+
+
+def _board_png(path: Path, *, side_px: int = 40) -> Path:
+    """A flat 10 × 7 checkerboard (9 × 6 inner corners) with a white margin."""
+    import cv2
+    import numpy as np
+
+    squares = (np.indices((7, 10)).sum(axis=0) % 2).astype(np.uint8) * 255
+    board = np.kron(squares, np.ones((side_px, side_px), np.uint8))
+    cv2.imwrite(str(path), cv2.copyMakeBorder(board, 60, 60, 60, 60, cv2.BORDER_CONSTANT,
+                                              value=255))
+    return path
+
+
+def test_what_a_seventh_outside_read_found(cli, tmp_path):
+    """/arena counts and lengths no arena has; a damaged growth fit; --checkpoint without
+    .npz; --force over a folder of other things, or a folder where a file goes; track's
+    preview written before a refused output; toy bags reprocess would refuse; --set preset;
+    1_0 and full-width digits; sim --out NAME.mcap; a negative toy seed; calibration views of
+    two sizes, or one view four times, and a square no board has."""
+    import json
+
+    import cv2
+    import yaml
+    from bags.contract import Arena
+    from bags.errors import ContractError
+    from render_arena import render
+
+    good = {"system": "sim", "arena_diameter_m": 0.05, "tracer_diameter_m": 0.0005,
+            "bead_diameter_m": 0.001, "n_tracers": 10, "n_beads": 5, "contour_length_m": 0.004}
+    for change, words in (({"contour_length_m": 1e308}, "contour_length_m = 1e+308 m lies "
+                                                        "outside 1e-12…1e12 m"),
+                          ({"n_beads": 10**30}, "n_beads = 1e+30 is past any arena's"),
+                          ({"n_tracers": 10**30}, "n_tracers = 1e+30 is past any arena's")):
+        try:
+            Arena.from_dict({**good, **change})
+        except ContractError as err:  # reprocess ended in a ValueError or TypeError
+            assert words in str(err), err
+        else:
+            raise AssertionError(change)
+    report = tmp_path / "report"
+    assert cli("reprocess", REFERENCE / "glide", "--out", report, "--no-report",
+               "--quiet").returncode == 0
+    summary = json.loads((report / "summary.json").read_text())
+    for change, words in (({"growth": 1}, "growth is damaged"),  # an AttributeError
+                          ({"W_distribution_m": "x"}, "W_distribution_m is damaged"),
+                          ({"n_tracers": float("nan")}, "n_tracers is nan, not a whole number")):
+        (report / "summary.json").write_text(json.dumps({**summary, **change}))
+        assert_one_line_error(cli("figures", report, "--out", tmp_path / "fig"), words)
+    # --checkpoint foo would write foo.npz, past the check of foo.
+    (tmp_path / "foo.npz").write_bytes(b"mine")
+    assert_one_line_error(cli("sim", "--duration", "0.5", "--out", tmp_path / "b", "--checkpoint",
+                              tmp_path / "foo"), "name an .npz file")
+    assert (tmp_path / "foo.npz").read_bytes() == b"mine"
+    # --force replaces an earlier output of its kind, never a folder of other things.
+    precious = tmp_path / "precious"
+    precious.mkdir()
+    (precious / "notes.txt").write_text("mine")
+    png = _board_png(tmp_path / "board.png")
+    for args, words in (
+            (("calibrate", png, png, png, png, "--pattern", "9x6", "--square-m", "0.02",
+              "--out", precious), "is a folder and the output is a file"),
+            (("toy", "--sweeps", "5", "--out", precious), "is a folder and the output is a file"),
+            (("sim", "--duration", "0.5", "--out", precious), "holds notes.txt, not a bag's"),
+            (("reprocess", REFERENCE / "glide", "--out", precious),
+             "holds notes.txt, not an earlier output (no summary.json)"),
+            (("figures", report, "--out", precious), "not an earlier output (no figures.json)")):
+        assert_one_line_error(cli(*args, "--force"), words)
+        assert (precious / "notes.txt").read_text() == "mine"
+    # Every output of track is checked before the first is written.
+    truth = render(tmp_path / "v.avi", n_frames=2)
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(truth.config))
+    assert_one_line_error(cli("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml",
+                              "--preview", tmp_path / "ok.png", "--annotate",
+                              tmp_path / "bad.txt", "--out", tmp_path / "t"),
+                          "bad.txt: write a .mp4")
+    assert not (tmp_path / "ok.png").exists()
+    assert_one_line_error(cli("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml",
+                              "--preview", tmp_path / "same.mp4", "--annotate",
+                              tmp_path / "same.mp4", "--out", tmp_path / "t"),
+                          "must name different files")
+    # Small bad inputs, each once silent or a traceback.
+    for args, words in (
+            (("toy", "--sweeps", "5", "--out", tmp_path / "t.csv", "--bag", tmp_path / "tb",
+              "--cell-m", "1e308"), "--cell-m must be from 1e-9 to 1e3 m"),
+            (("toy", "--sweeps", "5", "--out", tmp_path / "t.csv", "--bag", tmp_path / "tb",
+              "--sweep-s", "1e-300"), "--sweep-s at least 1e-6 s"),
+            (("toy", "--sweeps", "5", "--seed", "-1", "--out", tmp_path / "t.csv"),
+             "--seed must be in 0"),
+            (("sim", "--duration", "1", "--set", "preset=robot", "--out", tmp_path / "b"),
+             "--set preset would only relabel the run; use --preset"),
+            (("sim", "--duration", "1", "--set", "seed=1_0", "--out", tmp_path / "b"),
+             "--set seed must be a whole number"),
+            (("sim", "--duration", "1", "--out", tmp_path / "b.mcap"), "a bag is a folder"),
+            (("calibrate", png, "--pattern", "\uff19x6", "--square-m", "0.02", "--out",
+              tmp_path / "c2.yaml"), "--pattern takes COLUMNSxROWS"),
+            (("calibrate", png, "--pattern", "9x6", "--square-m", "1e-300", "--out",
+              tmp_path / "c2.yaml"), "--square-m must be a positive length in metres, from "
+                                     "1e-5 to 10"),  # cv2.error
+            (("calibrate", png, png, png, png, "--pattern", "9x6", "--square-m", "0.02",
+              "--out", tmp_path / "c2.yaml"), "fewer than 4 different views")):
+        assert_one_line_error(cli(*args), words)
+    for name in ("t.csv", "tb", "b", "b.mcap", "c2.yaml"):
+        assert not (tmp_path / name).exists(), name
+    (tmp_path / "s.yaml").write_text(json.dumps({"duration": 1, "out": str(tmp_path / "o"),
+                                                 "set": {"preset": "robot"}}))
+    assert_one_line_error(cli("sweep", tmp_path / "s.yaml", "--dry-run"),
+                          "set: preset would only relabel the runs")
+    small = tmp_path / "small.png"
+    cv2.imwrite(str(small), cv2.resize(cv2.imread(str(png)), None, fx=0.5, fy=0.5))
+    assert_one_line_error(cli("calibrate", png, small, "--pattern", "9x6", "--square-m", "0.02",
+                              "--out", tmp_path / "c2.yaml"),
+                          "calibrate one camera at one resolution")

@@ -66,7 +66,7 @@ def reprocess(
     out = Path(out)
     frames = BagFrames(bag)
     keep = (Path(bag),)  # --force never eats the bag
-    refuse_existing(out, force=force, keep=keep)
+    refuse_existing(out, force=force, keep=keep, kind="folder", marker="summary.json")
     bar = tqdm(total=frames.total_bytes, unit="B", unit_scale=True, delay=2.0, leave=False,
                disable=not progress, desc="reprocess", file=sys.stderr)
     frames.on_bytes = bar.update
@@ -106,7 +106,7 @@ def reprocess(
             from .report import write_report
 
             write_report(staging, ts, summary, pipeline.details())
-        prepare_output(out, force=force, keep=keep)
+        prepare_output(out, force=force, keep=keep, kind="folder", marker="summary.json")
         staging.rename(out)
     except BaseException:
         shutil.rmtree(staging, ignore_errors=True)

@@ -14,6 +14,8 @@ import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
+from bags.values import whole
+
 
 @dataclass(frozen=True)
 class RunSummary:
@@ -107,10 +109,17 @@ class RunSummary:
             known["saturated"] = known["saturated"] == "True"
         kinds = {f.name: f.type for f in dataclasses.fields(cls)}
         for name, value in known.items():
-            if kinds[name] in ("int",):
-                known[name] = int(float(value))
-            elif kinds[name] in ("float | None",):
-                known[name] = float(value)
+            try:
+                if kinds[name] in ("int",):
+                    number = whole(float(value))
+                    if number is None:
+                        raise ValueError
+                    known[name] = number
+                elif kinds[name] in ("float | None",):
+                    known[name] = float(value)
+            except (TypeError, ValueError, OverflowError):
+                what = "a whole number" if kinds[name] == "int" else "a number"
+                raise ValueError(f"{name} is {value!r}, not {what}") from None
         return cls(**known)
 
     def to_dict(self) -> dict[str, Any]:

@@ -98,6 +98,9 @@ class Arena:
             value = data[key]
             if not is_whole(value) or value < least:
                 raise ContractError(f"/arena {key} must be an integer >= {least}, got {value!r}")
+            if value > MAX_COUNTS[key]:  # arrays of that size do not exist: a mistyped number
+                raise ContractError(f"/arena {key} = {value:g} is past any arena's (at most "
+                                    f"{MAX_COUNTS[key]:,})")
             values[key] = whole(value)
         values["contour_length_m"] = _number(data, "contour_length_m")
         if values["contour_length_m"] < 0 or (
@@ -106,6 +109,9 @@ class Arena:
             raise ContractError(
                 f"/arena contour_length_m must be positive, got {data['contour_length_m']!r}"
             )
+        if values["contour_length_m"] and not 1e-12 <= values["contour_length_m"] <= 1e12:
+            raise ContractError(f"/arena contour_length_m = {values['contour_length_m']:g} m "
+                                "lies outside 1e-12…1e12 m")
         extra = {key: value for key, value in data.items() if key not in _REQUIRED}
         return cls(**values, extra=extra)
 
@@ -132,6 +138,11 @@ class Arena:
     def arena_radius_m(self) -> float:
         """Arena radius D/2 (m)."""
         return self.arena_diameter_m / 2
+
+
+#: The most beads and tracers an /arena may declare: a chain of bots or a simulated polymer
+#: has tens to thousands of beads, an arena thousands of tracers.
+MAX_COUNTS = {"n_beads": 100_000, "n_tracers": 10_000_000}
 
 
 def _number(data: dict[str, Any], key: str) -> float:

@@ -13,10 +13,15 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 from typing import Any
 
 #: Floats hold every whole number up to 2⁵³; past it ``6e2``-style input is not exact.
 FLOAT_EXACT = 2**53
+#: A number as typed: ASCII digits, a sign, a point, an exponent (Python would also read
+#: ``1_0`` as 10, full-width digits, and ``nan``/``inf``, which a finite check refuses anyway).
+_PLAIN = re.compile(r"[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?|[+-]?(nan|inf|infinity)",
+                    re.IGNORECASE)
 
 
 def whole(value: Any) -> int | None:
@@ -53,7 +58,7 @@ def parse_whole(text: str) -> int:
         ValueError: Anything else, with a message that quotes ``text``.
     """
     text = text.strip()
-    if text.isascii():
+    if _PLAIN.fullmatch(text):
         try:
             return int(text)
         except ValueError:
@@ -64,6 +69,9 @@ def parse_whole(text: str) -> int:
             value = None
         if value is not None:
             return value
+        if math.isfinite(float(text)) and float(text).is_integer():
+            raise ValueError(f"{text} is too large (past 2^53, where a number written with "
+                             "a point or an exponent stops being exact)")
     raise ValueError(f"must be a whole number (such as 600 or 6e2), got {text!r}")
 
 
@@ -74,7 +82,7 @@ def parse_real(text: str) -> float:
         ValueError: Anything else (NaN and infinity too), with a message that quotes ``text``.
     """
     text = text.strip()
-    if text.isascii():
+    if _PLAIN.fullmatch(text):
         try:
             value = float(text)
         except ValueError:

@@ -73,10 +73,22 @@ def offered_qos(profile: Any) -> Qos:
     )
 
 
-def refuse_existing(path: Path, *, force: bool, keep: tuple[Path, ...] = ()) -> None:
+def refuse_existing(path: Path, *, force: bool, keep: tuple[Path, ...] = (),
+                    kind: str = "any", marker: str = "") -> None:
     """Raise before any work when ``path`` exists and ``force`` is false (nothing is touched),
     or when ``--force`` would delete more than an output: the current folder or one above it,
-    the file system's root or the home folder, or anything in ``keep`` (a command's inputs).
+    the file system's root or the home folder, anything in ``keep`` (a command's inputs), or
+    something other than the output's ``kind``.
+
+    Args:
+        path: The output.
+        force: Whether ``--force`` was given.
+        keep: The command's inputs.
+        kind: ``"file"`` (an existing folder is not replaced), ``"bag"`` (only a folder of
+            ``.mcap`` files and ``metadata.yaml``, or an empty one, is replaced) or
+            ``"folder"`` (only one holding ``marker``, the file the command writes there, or
+            an empty one); ``"any"`` checks none of these.
+        marker: For ``kind="folder"``: the file that marks an earlier output of the command.
 
     Raises:
         OutputExistsError: ``path`` exists and ``force`` is false, or may not be replaced.
@@ -96,16 +108,43 @@ def refuse_existing(path: Path, *, force: bool, keep: tuple[Path, ...] = ()) -> 
         if kept == target or target in kept.parents:
             raise OutputExistsError(f"{path} holds the input {kept}: not replaced even with "
                                     "--force; choose another output")
+    _refuse_other_kind(path, target, kind=kind, marker=marker)
 
 
-def prepare_output(path: Path, *, force: bool, keep: tuple[Path, ...] = ()) -> None:
+def _refuse_other_kind(path: Path, target: Path, *, kind: str, marker: str) -> None:
+    """--force replaces an earlier output of the same kind, never a folder of other things."""
+    if kind == "file" and target.is_dir():
+        raise OutputExistsError(f"{path} is a folder and the output is a file: not replaced "
+                                "even with --force; name the file to write")
+    if kind not in ("bag", "folder"):
+        return
+    what = "bag" if kind == "bag" else "output folder"
+    if not target.is_dir():
+        raise OutputExistsError(f"{path} is a file, not a {what}: not replaced even with "
+                                "--force")
+    names = sorted(entry.name for entry in target.iterdir())
+    if kind == "bag":
+        other = [n for n in names if not (n.endswith(".mcap") or n == "metadata.yaml")]
+    else:
+        other = [] if marker in names else names
+    if other:
+        shown = ", ".join(other[:3]) + (", …" if len(other) > 3 else "")
+        raise OutputExistsError(f"{path} holds {shown}, not "
+                                + ("a bag's files" if kind == "bag" else f"an earlier output "
+                                   f"(no {marker})")
+                                + ": not replaced even with --force")
+
+
+def prepare_output(path: Path, *, force: bool, keep: tuple[Path, ...] = (),
+                   kind: str = "any", marker: str = "") -> None:
     """Refuse an existing output unless ``force``; with ``force`` remove it (never the current
-    folder or above, nor an input in ``keep``: :func:`refuse_existing`). Creates parents.
+    folder or above, an input in ``keep``, nor something other than ``kind``:
+    :func:`refuse_existing`). Creates parents.
 
     Raises:
         OutputExistsError: ``path`` exists and ``force`` is false, or may not be replaced.
     """
-    refuse_existing(path, force=force, keep=keep)
+    refuse_existing(path, force=force, keep=keep, kind=kind, marker=marker)
     path.parent.mkdir(parents=True, exist_ok=True)
     if path.exists() or path.is_symlink():
         if path.is_dir() and not path.is_symlink():
@@ -133,7 +172,7 @@ class TopicWriter:
     def __init__(self, path: Path | str, *, force: bool = False, compress: bool = True,
                  flush_every_s: float = 1.0) -> None:
         self.path = Path(path)
-        prepare_output(self.path, force=force)
+        prepare_output(self.path, force=force, kind="bag")
         self.flush_every_s = float(flush_every_s)
         self._writer = Writer(self.path, version=9, storage_plugin=StoragePlugin.MCAP)
         if compress:

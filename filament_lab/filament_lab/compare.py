@@ -116,7 +116,7 @@ def compare(bag: Path, out: Path, *, force: bool = False, max_duration: float = 
     from analysis.reprocess import reprocess
 
     keep = (Path(bag),)  # --force never eats the bag
-    refuse_existing(out, force=force, keep=keep)
+    refuse_existing(out, force=force, keep=keep, kind="folder", marker="compare.json")
     work = Path(tempfile.mkdtemp(prefix="compare-"))
     try:
         measured = reprocess(bag, work / "measured", progress=False)
@@ -141,7 +141,7 @@ def compare(bag: Path, out: Path, *, force: bool = False, max_duration: float = 
         warnings += [f"κ calibration: {note}" for note in notes]
         params = params.with_updates({"record_every": max(duration / 300, params.dt * 100)})
         simulated_summary = _measure(params, duration, work / "simulated")
-        prepare_output(out, force=force, keep=keep)
+        prepare_output(out, force=force, keep=keep, kind="folder", marker="compare.json")
         out.mkdir(parents=True)
         shutil.copytree(work / "measured", out / "measured")
         shutil.copytree(work / "simulated" / "report", out / "simulated")

@@ -97,6 +97,7 @@ def _report_run(folder: Path, *, name: str, source: str, params: dict[str, str])
     if not isinstance(summary, dict):
         raise FiguresError(f"{folder}/summary.json: not a reprocess summary (a JSON mapping)")
     _check_psd(summary.get("psd"), f"{folder}/summary.json")
+    _check_nested(summary, f"{folder}/summary.json")
     series = folder / "timeseries_thin.csv"  # a committed sweep's (sweep_run.thin_timeseries)
     if not series.is_file():
         series = folder / "timeseries.csv"
@@ -113,7 +114,7 @@ def _record(values: dict[str, Any], where: str) -> RunSummary:
     try:
         record = RunSummary.from_dict(values)
     except (ValueError, TypeError, OverflowError) as err:
-        raise FiguresError(f"{where}: a value is not a number ({err})") from None
+        raise FiguresError(f"{where}: {err}") from None
     for name, value in record.to_dict().items():
         if isinstance(value, float) and not math.isfinite(value):
             raise FiguresError(f"{where}: {name} is {value}, not a finite number")
@@ -125,6 +126,21 @@ def _record(values: dict[str, Any], where: str) -> RunSummary:
     if not record.n_frames >= 1:  # what reprocess and the sweeps always write
         raise FiguresError(f"{where}: not a run's summary (n_frames is missing or 0)")
     return record
+
+
+def _check_nested(summary: dict[str, Any], where: str) -> None:
+    """The parts of a summary beyond its scalars that the figures read: the growth fit (null
+    or a mapping of numbers and nulls) and the W windows (null or lists of numbers)."""
+    growth = summary.get("growth")
+    if growth is not None and not (isinstance(growth, dict) and all(
+            growth.get(k) is None or is_real(growth.get(k)) for k in ("s_L", "k_eff"))):
+        raise FiguresError(f"{where}: growth is damaged (null, or a mapping with the numbers "
+                           "s_L and k_eff)")
+    for key in ("W_distribution_m", "W_window_end_s"):
+        value = summary.get(key)
+        if value is not None and not (isinstance(value, list)
+                                      and all(is_real(v) for v in value)):
+            raise FiguresError(f"{where}: {key} is damaged (null, or a list of numbers)")
 
 
 def _check_psd(psd: Any, where: str) -> None:
@@ -397,8 +413,16 @@ def draw(runs: list[Run], out: Path, *, chosen: str | None = None,
         "W_exponent_ci95": model["exponent_ci95"], "n_runs": model["n"]}
 
     # The live forecast's error against the elapsed t/t*, leave-one-out (forecast_error.py)
-    held = [h for r in data if r.summary and r.timeseries
-            for h in [held_out_run(r.name, r.summary, r.timeseries)] if h is not None]
+    held = []
+    for r in data:
+        if r.summary and r.timeseries:
+            try:
+                h = held_out_run(r.name, r.summary, r.timeseries)
+            except (ValueError, KeyError, TypeError):
+                raise FiguresError(f"{r.timeseries}: not a timeseries.csv as reprocess writes "
+                                   "it (a t and a mean_cluster_size column of numbers)") from None
+            if h is not None:
+                held.append(h)
     scored = score(held)
     result["forecast_error"] = summarise(scored) if scored else None
     if scored:
@@ -539,7 +563,7 @@ def figures(paths: list[Path], out: Path, *, force: bool = False,
     from bags.writer import prepare_output, refuse_existing
 
     keep = tuple(paths)
-    refuse_existing(out, force=force, keep=keep)
+    refuse_existing(out, force=force, keep=keep, kind="folder", marker="figures.json")
     resolved = [p.resolve() for p in paths]
     if len(set(resolved)) < len(resolved):
         raise FiguresError("an input is named twice: its runs would count twice in the fits")
@@ -549,7 +573,7 @@ def figures(paths: list[Path], out: Path, *, force: bool = False,
         staging = work / "out"
         staging.mkdir()
         result = draw(runs, staging, chosen=run, inputs=[str(p) for p in paths])
-        prepare_output(out, force=force, keep=keep)
+        prepare_output(out, force=force, keep=keep, kind="folder", marker="figures.json")
         shutil.copytree(staging, out)
     finally:
         shutil.rmtree(work, ignore_errors=True)

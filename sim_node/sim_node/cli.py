@@ -40,7 +40,8 @@ def register_sim(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--force", action="store_true", help="replace an existing --out")
     parser.add_argument("--checkpoint", type=Path,
                         help="checkpoint file (.npz), written every --checkpoint-every steps "
-                             "and at the end")
+                             "and at the end; an existing one needs --force, unless it is the "
+                             "--resume file, which the run then continues in place")
     parser.add_argument("--checkpoint-every", type=whole_arg, default=1_000_000,
                         help="steps between checkpoints (default 1e6)")
     parser.add_argument("--resume", type=Path,
@@ -64,7 +65,10 @@ def _sim(args: argparse.Namespace) -> int:
         raise FilamentLabError(f"--duration must be a positive number of τ̃, got {args.duration}")
     if args.checkpoint_every < 1:
         raise FilamentLabError("--checkpoint-every must be at least 1")
-    refuse_existing(args.out, force=args.force,
+    if args.out.suffix == ".mcap":
+        raise FilamentLabError(f"--out {args.out}: a bag is a folder (its .mcap goes inside); "
+                               "drop the .mcap")
+    refuse_existing(args.out, force=args.force, kind="bag",
                     keep=(args.resume,) if args.resume is not None else ())
     if args.checkpoint is not None:
         _check_checkpoint_path(args.checkpoint, resume=args.resume, force=args.force)
@@ -106,6 +110,8 @@ def _check_checkpoint_path(path: Path, *, resume: Path | None, force: bool) -> N
     Raises:
         FilamentLabError: The folder is missing, the path is a folder, or the file exists.
     """
+    if path.suffix != ".npz":  # numpy would write NAME.npz beside the name that was checked
+        raise FilamentLabError(f"--checkpoint {path}: name an .npz file (runs/long.npz)")
     if not path.parent.is_dir():
         raise FilamentLabError(f"--checkpoint {path}: the folder {path.parent} does not exist")
     if path.is_dir():
@@ -171,20 +177,27 @@ def _toy(args: argparse.Namespace) -> int:
     for name in ("cell_m", "sweep_s"):
         if not (getattr(args, name) > 0 and math.isfinite(getattr(args, name))):
             raise FilamentLabError(f"--{name.replace('_', '-')} must be a positive number")
+    # The bag's arena (L cells) within the contract's 1e-12…1e12 m, a sweep a whole number of
+    # the stamps' nanoseconds at least.
+    if args.bag is not None and not (1e-9 <= args.cell_m <= 1e3 and args.sweep_s >= 1e-6):
+        raise FilamentLabError(f"--cell-m must be from 1e-9 to 1e3 m and --sweep-s at least "
+                               f"1e-6 s for --bag, got {args.cell_m:g} m and {args.sweep_s:g} s")
+    if not 0 <= args.seed < 2**63:
+        raise FilamentLabError(f"--seed must be in 0 … 2^63 − 1, got {args.seed}")
     if args.bag is not None and args.sweeps * args.sweep_s > 1e9:  # int64 nanosecond stamps
         raise FilamentLabError(f"--sweeps × --sweep-s = {args.sweeps * args.sweep_s:g} s does not "
                                "fit a bag's nanosecond stamps (at most 1e9 s)")
     if args.record_every < 1:
         raise FilamentLabError("--record-every must be at least 1")
-    for path in (args.out, args.bag):
-        if path is not None:
-            refuse_existing(path, force=args.force)
+    refuse_existing(args.out, force=args.force, kind="file")
+    if args.bag is not None:
+        refuse_existing(args.bag, force=args.force, kind="bag")
     try:
         result = run_sweeping(L=args.L, n_tracers=args.nt, w=args.w, n_sweeps=args.sweeps,
                               seed=args.seed, record_every=args.record_every if args.bag else 0)
     except ValueError as err:
         raise FilamentLabError(str(err)) from None
-    prepare_output(args.out, force=args.force)
+    prepare_output(args.out, force=args.force, kind="file")
     write_csv(args.out, result)
     if args.bag is not None:
         write_toy_bag(args.bag, result, L=args.L, w=args.w, seed=args.seed, cell_m=args.cell_m,

@@ -182,6 +182,9 @@ def coerce_updates(updates: dict[str, Any], base: SimParams, *,
     names = {f.name: type(getattr(base, f.name)) for f in dataclasses.fields(base)}
     out: dict[str, Any] = {}
     for key, value in updates.items():
+        if key == "preset":
+            raise ParameterError(f"{where}preset would only relabel the runs; it is the sweep "
+                                 "file's own key (preset: NAME)")
         if key not in names:
             near = difflib.get_close_matches(str(key), list(names), n=1)
             raise ParameterError(f"{where}unknown parameter {key!r}"
@@ -223,6 +226,8 @@ def parse_set(items: list[str], base: SimParams) -> dict[str, Any]:
             raise ParameterError(f"unknown --set key {key!r}; known: {', '.join(sorted(names))}")
         if key in out:
             raise ParameterError(f"--set {key} is given twice")
+        if key == "preset":
+            raise ParameterError("--set preset would only relabel the run; use --preset")
         out[key] = _convert(key, text.strip(), type(getattr(base, key)))
     return out
 

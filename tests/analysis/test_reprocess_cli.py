@@ -22,9 +22,14 @@ def test_existing_out_needs_force(cli, tmp_path):
     (out / "keep.txt").write_text("mine")
     assert_one_line_error(cli("reprocess", REFERENCE / "glide", "--out", out), "--force")
     assert (out / "keep.txt").read_text() == "mine"
+    # --force replaces an earlier output (a summary.json in it), never a folder of other things
+    assert_one_line_error(cli("reprocess", REFERENCE / "glide", "--out", out, "--force"),
+                          "not an earlier output (no summary.json)")
+    assert (out / "keep.txt").read_text() == "mine"
+    (out / "summary.json").write_text("{}")
     proc = cli("reprocess", REFERENCE / "glide", "--out", out, "--force", "--no-report")
     assert proc.returncode == 0, proc.stderr
-    assert not (out / "keep.txt").exists() and (out / "summary.json").exists()
+    assert not (out / "keep.txt").exists() and (out / "summary.json").stat().st_size > 2
 
 
 @pytest.mark.parametrize("drop", ["/chain", "/tracers", "/arena"])

@@ -38,8 +38,8 @@ def test_whole_numbers_typed(text, value):
     assert parse_whole(text) == value and type(parse_whole(text)) is int
 
 
-@pytest.mark.parametrize("text", ["2.5", "1e300", "nan", "inf", "", "x", "１０", "٣", "0x10",
-                                  "True", "1e-3"])
+@pytest.mark.parametrize("text", ["2.5", "nan", "inf", "", "x", "１０", "٣", "0x10",
+                                  "True", "1e-3", "1_0"])
 def test_not_whole_numbers_typed(text):
     with pytest.raises(ValueError, match="must be a whole number"):
         parse_whole(text)
@@ -48,12 +48,18 @@ def test_not_whole_numbers_typed(text):
 
 
 @pytest.mark.parametrize("text,value", [("0.5", 0.5), ("1e-3", 1e-3), ("-2", -2.0),
-                                        ("1_000", 1000.0)])
+                                        (".5", 0.5), ("5.", 5.0), ("+1E3", 1000.0)])
 def test_real_numbers_typed(text, value):
     assert parse_real(text) == value
 
 
-@pytest.mark.parametrize("text", ["nan", "inf", "-inf", "1e400", "", "x", "０.５"])
+@pytest.mark.parametrize("text", ["nan", "inf", "-inf", "1e400", "", "x", "０.５", "1_000",
+                                  "0x1p3", "1e", "."])
 def test_not_real_numbers_typed(text):
     with pytest.raises(ValueError, match="must be a finite number"):
         parse_real(text)
+
+
+def test_a_whole_number_past_float_precision_says_so():
+    with pytest.raises(ValueError, match="1e300 is too large"):
+        parse_whole("1e300")

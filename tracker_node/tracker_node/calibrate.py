@@ -47,6 +47,11 @@ def _views(paths: list[Path], every: int) -> list[np.ndarray]:
             if image is None:
                 raise CalibrationError(f"{path}: not an image")
             images.append(image)
+        if images and images[-1].shape != images[0].shape:  # one camera, one resolution
+            h, w = images[0].shape[:2]
+            raise CalibrationError(f"{path}: its frames are {images[-1].shape[1]}×"
+                                   f"{images[-1].shape[0]} px where the first view's are {w}×{h}:"
+                                   " calibrate one camera at one resolution")
     return images
 
 
@@ -85,21 +90,28 @@ def calibrate(paths: list[Path], *, pattern: tuple[int, int], square_m: float,
     if len(image_points) < 4:
         raise CalibrationError(f"the board was found in {len(image_points)} views; need at "
                                "least 4 (check --pattern: inner corners, columns x rows)")
+    if len({c.tobytes() for c in image_points}) < 4:  # one image given four times
+        raise CalibrationError("the board was found in fewer than 4 different views (the same "
+                               "image given again adds nothing); need at least 4")
     rms, matrix, dist, _, _ = cv2.calibrateCamera(object_points, image_points, size, None, None)
     result = {"camera_matrix": matrix.tolist(), "dist_coeffs": dist.ravel().tolist(),
               "image_width": int(size[0]), "image_height": int(size[1]), "rms_px": float(rms),
               "views": len(image_points)}
     if floor is not None:
-        result.update(_floor(floor, board[:, :2], pattern, matrix, dist))
+        result.update(_floor(floor, board[:, :2], pattern, matrix, dist, size))
     return result
 
 
 def _floor(path: Path, board_m: np.ndarray, pattern: tuple[int, int], matrix: np.ndarray,
-           dist: np.ndarray) -> dict:
+           dist: np.ndarray, size: tuple[int, int]) -> dict:
     """The homography floor (m) → undistorted image (px) from the board lying on the floor."""
     images = _views([path], 1)
     if len(images) != 1:
         raise CalibrationError(f"{path}: --floor takes one image of the board on the floor")
+    if images[0].shape[1::-1] != tuple(size):
+        raise CalibrationError(f"{path}: the floor image is {images[0].shape[1]}×"
+                               f"{images[0].shape[0]} px and the views {size[0]}×{size[1]}: "
+                               "take it with the same camera at the same resolution")
     corners = _corners(cv2.cvtColor(images[0], cv2.COLOR_BGR2GRAY), pattern)
     if corners is None:
         raise CalibrationError(f"{path}: the board was not found on the floor image")

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from pathlib import Path
 
-from bags.values import real_arg, whole_arg
+from bags.values import parse_whole, real_arg, whole_arg
 
 
 def register_track(subparsers: argparse._SubParsersAction) -> None:
@@ -52,7 +51,7 @@ def _track(args: argparse.Namespace) -> int:
     from bags.errors import BagError, FilamentLabError, not_a_file
 
     from .config import load_config
-    from .video import preview, track
+    from .video import check_track_outputs, preview, track
 
     if not args.video.is_file():
         raise BagError(not_a_file(args.video, "video file"))
@@ -67,6 +66,8 @@ def _track(args: argparse.Namespace) -> int:
     if args.frame and args.preview is None:
         raise FilamentLabError("--frame goes with --preview")
     config = load_config(args.config)
+    check_track_outputs(args.video, config, args.out, annotate=args.annotate,
+                        preview=args.preview, force=args.force, keep=(args.config,))
     if args.preview is not None:
         shown = preview(args.video, config, args.preview, frame_index=args.frame,
                         force=args.force)
@@ -157,7 +158,7 @@ def _calibrate(args: argparse.Namespace) -> int:
     from .calibrate import calibrate
 
     try:
-        columns, rows = (int(v) for v in args.pattern.lower().split("x"))
+        columns, rows = (parse_whole(v) for v in args.pattern.lower().split("x"))
     except ValueError:
         raise FilamentLabError(f"--pattern takes COLUMNSxROWS, got {args.pattern!r}") from None
     # OpenCV's chessboard finder needs at least 3 inner corners a side; a printed board has
@@ -165,14 +166,17 @@ def _calibrate(args: argparse.Namespace) -> int:
     if not (3 <= columns <= 1000 and 3 <= rows <= 1000):
         raise FilamentLabError(f"--pattern counts inner corners, from 3x3 to 1000x1000, got "
                                f"{args.pattern!r}")
-    if not (args.square_m > 0 and math.isfinite(args.square_m)) or args.every < 1:
-        raise FilamentLabError("--square-m must be a positive length in metres and --every at "
-                               "least 1")
-    refuse_existing(args.out, force=args.force,  # --force never eats a view
+    # A board's square is millimetres to decimetres; OpenCV's solver fails far outside that.
+    if not 1e-5 <= args.square_m <= 10:
+        raise FilamentLabError(f"--square-m must be a positive length in metres, from 1e-5 to "
+                               f"10, got {args.square_m:g}")
+    if args.every < 1:
+        raise FilamentLabError(f"--every must be at least 1, got {args.every}")
+    refuse_existing(args.out, force=args.force, kind="file",  # --force never eats a view
                     keep=(*args.views, *((args.floor,) if args.floor else ())))
     result = calibrate(args.views, pattern=(columns, rows), square_m=args.square_m,
                        every=args.every, floor=args.floor)
-    prepare_output(args.out, force=args.force)
+    prepare_output(args.out, force=args.force, kind="file")
     args.out.write_text(yaml.safe_dump(result, sort_keys=False))
     floor = (f"; floor homography {result['floor_rms_px']:.3f} px"
              if "floor_rms_px" in result else "")

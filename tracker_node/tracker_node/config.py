@@ -91,7 +91,8 @@ class TrackConfig:
             # unit), and pixel arithmetic overflows.
             _number(data[key], key, source, low=1e-6, high=1e3)
         if "contour_length_m" in data:
-            _number(data["contour_length_m"], "contour_length_m", source, low=0.0, low_open=True)
+            _number(data["contour_length_m"], "contour_length_m", source, low=1e-6,
+                    high=1e3)
         if not (is_whole(data["n_beads"]) and 2 <= data["n_beads"] <= MAX_BEADS):
             raise TrackConfigError(f"{source}: n_beads must be an integer from 2 to "
                                    f"{MAX_BEADS}, got {data['n_beads']!r}")

@@ -161,7 +161,8 @@ def suggest_hsv(frame_bgr: np.ndarray, calibration: Calibration, *, k: int = 6,
             "tracer_hsv": _bounds(pixels[label_of == tracers])}
 
 
-def check_output(path: Path, video: Path, suffixes: tuple[str, ...], *, force: bool) -> None:
+def check_output(path: Path, video: Path, suffixes: tuple[str, ...], *, force: bool,
+                 keep: tuple[Path, ...] = ()) -> None:
     """Refuse an output that is the input video, a folder, of a type OpenCV cannot write, or
     that exists without ``force``.
 
@@ -177,7 +178,7 @@ def check_output(path: Path, video: Path, suffixes: tuple[str, ...], *, force: b
         raise FilamentLabError(f"{path}: is the video being tracked")
     if path.is_dir():
         raise FilamentLabError(f"{path}: is a folder")
-    refuse_existing(path, force=force)
+    refuse_existing(path, force=force, keep=(video, *keep), kind="file")
 
 
 class Annotator:

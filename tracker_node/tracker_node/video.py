@@ -251,6 +251,38 @@ class HeadFirst:
         return self.flip
 
 
+#: What an annotated video and a preview image may be written as.
+ANNOTATE_SUFFIXES = (".mp4", ".avi", ".mkv", ".mov")
+PREVIEW_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff")
+
+
+def check_track_outputs(video: Path, config: TrackConfig, out: Path | None, *,
+                        annotate: Path | None = None, preview: Path | None = None,
+                        force: bool = False, keep: tuple[Path, ...] = ()) -> None:
+    """Every output of a ``track`` command checked before any is written (a refused one
+    leaves nothing behind): the bag, the annotated video and the preview image.
+
+    Raises:
+        FilamentLabError: An output exists without ``force``, is (or holds) an input, has the
+            wrong suffix, or two outputs are one file.
+    """
+    from bags.errors import FilamentLabError
+
+    from .preview import check_output
+
+    named = [p for p in (out, annotate, preview) if p is not None]
+    if len({p.resolve() for p in named}) < len(named):
+        raise FilamentLabError("--out, --annotate and --preview must name different files")
+    if out is not None:
+        refuse_existing(out, force=force, kind="bag", keep=(
+            video, *keep, *((Path(config.calibration),) if config.calibration else ())))
+    inputs = (*keep, *((Path(config.calibration),) if config.calibration else ()))
+    if annotate is not None:
+        check_output(annotate, video, ANNOTATE_SUFFIXES, force=force, keep=inputs)
+    if preview is not None:
+        check_output(preview, video, PREVIEW_SUFFIXES, force=force, keep=inputs)
+
+
 def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
           progress: bool = True, annotate: Path | None = None,
           keep: tuple[Path, ...] = ()) -> dict:
@@ -266,8 +298,7 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
     """
     from tqdm import tqdm
 
-    refuse_existing(out, force=force, keep=(
-        video, *keep, *((Path(config.calibration),) if config.calibration else ())))
+    check_track_outputs(video, config, out, annotate=annotate, force=force, keep=keep)
     capture, fps, count = frames_of(video)
     fps = fps or config.fps
     if not fps > 0:
@@ -291,9 +322,8 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
     tracker = FrameTracker(config, calibration, first.shape[:2])
     annotator = None
     if annotate is not None:
-        from .preview import Annotator, check_output, overlay
+        from .preview import Annotator, overlay
 
-        check_output(annotate, video, (".mp4", ".avi", ".mkv", ".mov"), force=force)
         annotator = Annotator(annotate, fps, first.shape[:2])
     bar = tqdm(total=count or None, unit="frame", disable=not progress, file=sys.stderr,
                desc="track", delay=2.0)
@@ -465,7 +495,7 @@ def preview(video: Path, config: TrackConfig, out: Path, *, frame_index: int = 0
     frame's tracer count and whether a midline was seen."""
     from .preview import check_output, overlay
 
-    check_output(out, video, (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff"), force=force)
+    check_output(out, video, PREVIEW_SUFFIXES, force=force)
     head = HeadFirst(config.bead_diameter_m)
     shown = None
     frames = _tracked_frames(video, config)
