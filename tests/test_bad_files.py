@@ -69,7 +69,7 @@ def test_a_bag_cut_before_its_arena_is_reported_as_truncated(cli, tmp_path):
     (tmp_path / "cut" / "cut.mcap").write_bytes(BAG.read_bytes()[:60])
     assert_one_line_error(cli("reprocess", tmp_path / "cut" / "cut.mcap", "--out",
                               tmp_path / "o"),
-                          "truncated or damaged before /arena (read 60 of 60 bytes)")
+                          "truncated or damaged before /arena (it ends after 60 bytes)")
 
 
 def _checkpoint(tmp_path: Path) -> Path:
@@ -549,3 +549,28 @@ def test_what_a_seventh_outside_read_found(cli, tmp_path):
     assert_one_line_error(cli("calibrate", png, small, "--pattern", "9x6", "--square-m", "0.02",
                               "--out", tmp_path / "c2.yaml"),
                           "calibrate one camera at one resolution")
+
+
+def test_what_the_seventh_read_found_in_messages(cli, tmp_path):
+    """Messages that named Python's internals or misled: a NUL in YAML (ReaderError), an
+    output that holds the input (first told to pass --force, which was then refused),
+    --checkpoint-every without --checkpoint (ignored), a compare too short to simulate; and
+    reprocess's folder created with mkdtemp's 0700 instead of the umask's mode."""
+    import os
+    import shutil
+
+    (tmp_path / "s.yaml").write_bytes(b"duration: 1\x00\nout: o\n")
+    assert_one_line_error(cli("sweep", tmp_path / "s.yaml", "--dry-run"),
+                          "not valid YAML (the control character U+0000 at character 11)")
+    bag = tmp_path / "glide"
+    shutil.copytree(REFERENCE / "glide", bag)
+    assert_one_line_error(cli("reprocess", bag, "--out", bag), "holds the input")  # no --force
+    assert_one_line_error(cli("sim", "--duration", "1", "--checkpoint-every", "100", "--out",
+                              tmp_path / "b"), "--checkpoint-every goes with --checkpoint")
+    assert_one_line_error(cli("compare", bag, "--out", tmp_path / "c", "--max-duration", "1e-300"),
+                          "--max-duration must be at least 10 τ̃")
+    assert cli("reprocess", bag, "--out", tmp_path / "r", "--no-report",
+               "--quiet").returncode == 0
+    umask = os.umask(0)
+    os.umask(umask)
+    assert (tmp_path / "r").stat().st_mode & 0o777 == 0o777 & ~umask

@@ -30,6 +30,13 @@ from .frames import Frame, FrameAssembler
 _MCAP_MAGIC = b"\x89MCAP"
 
 
+def torn(err: BaseException) -> str:
+    """What a read that failed past an MCAP file's start says about the file, in words."""
+    from mcap.exceptions import EndOfFile
+
+    return "it ends mid-record" if isinstance(err, EndOfFile) else "a record does not decode"
+
+
 def bag_files(path: Path | str) -> list[Path]:
     """The MCAP files of a bag: the file itself, or those of a rosbag2 directory in order.
 
@@ -136,11 +143,9 @@ class BagFrames:
                         elif isinstance(record, Channel):
                             topics[record.id] = record.topic
                 except Exception as err:  # noqa: BLE001 - any failure past this point is a torn file
-                    self.warning = (
-                        f"{file.name} is truncated or damaged ({type(err).__name__}); "
-                        f"read {self.bytes_read / 1e6:.1f} of {self.total_bytes / 1e6:.1f} MB, "
-                        f"{self.n_frames} frames"
-                    )
+                    self.warning = (f"{file.name} is truncated or damaged ({torn(err)}: a "
+                                    f"crash or a cut copy); the {self.n_frames} frames before "
+                                    "it were read")
                     return
 
     def __iter__(self) -> Iterator[Frame]:
@@ -186,8 +191,8 @@ class BagFrames:
         if self.warning is not None and (self.arena is None or not all(self._seen.values())):
             # Cut before what is missing: say so, not that the bag never had it.
             missing = "/arena" if self.arena is None else "a whole frame"
-            raise BagError(f"{name}: the bag is truncated or damaged before {missing} (read "
-                           f"{self.bytes_read} of {self.total_bytes} bytes)")
+            raise BagError(f"{name}: the bag is truncated or damaged before {missing} (it "
+                           f"ends after {self.total_bytes} bytes)")
         if self.arena is None:
             raise ContractError(f"{name}: the bag has no /arena message")
         for topic, count in self._seen.items():

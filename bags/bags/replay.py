@@ -33,7 +33,7 @@ from rosgraph_msgs.msg import Clock
 
 from . import cdr, rosnode
 from .contract import CHAIN_TOPIC, CLOCK_TOPIC, TRACERS_TOPIC
-from .reader import bag_files
+from .reader import bag_files, torn
 
 _FRAME_TOPICS = (CHAIN_TOPIC, TRACERS_TOPIC)
 #: The timer's period (s): how late after its time a message may go out.
@@ -90,7 +90,8 @@ class ReplayNode(Node):
                 try:
                     yield from StreamReader(raw, record_size_limit=None).records
                 except Exception as err:  # noqa: BLE001 - a torn file ends the replay, not the node
-                    self.warning = f"{file.name} is truncated or damaged ({type(err).__name__})"
+                    self.warning = (f"{file.name} is truncated or damaged ({torn(err)}): the "
+                                    "replay ends there")
                     return
 
     def _publisher(self, channel: Channel, schemas: dict[int, str]) -> Any:

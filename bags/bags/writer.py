@@ -95,9 +95,7 @@ def refuse_existing(path: Path, *, force: bool, keep: tuple[Path, ...] = (),
     """
     if not (path.exists() or path.is_symlink()):
         return
-    if not force:
-        raise OutputExistsError(f"{path} exists; pass --force to overwrite it")
-    target = path.resolve()
+    target = path.resolve()  # what --force could never replace is said first, with or without it
     here = Path.cwd().resolve()
     if target == here or target in here.parents or target == Path.home().resolve() \
             or target == Path(target.anchor):
@@ -109,6 +107,8 @@ def refuse_existing(path: Path, *, force: bool, keep: tuple[Path, ...] = (),
             raise OutputExistsError(f"{path} holds the input {kept}: not replaced even with "
                                     "--force; choose another output")
     _refuse_other_kind(path, target, kind=kind, marker=marker)
+    if not force:
+        raise OutputExistsError(f"{path} exists; pass --force to overwrite it")
 
 
 def _refuse_other_kind(path: Path, target: Path, *, kind: str, marker: str) -> None:

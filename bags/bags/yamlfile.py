@@ -72,6 +72,7 @@ def load_yaml(path: Path, *, error: type[FilamentLabError], what: str) -> Any:
     from ruamel.yaml import YAMLError
     from ruamel.yaml.constructor import DuplicateKeyError
     from ruamel.yaml.error import MarkedYAMLError
+    from ruamel.yaml.reader import ReaderError
 
     if not path.is_file():
         raise error(not_a_file(path, what))
@@ -91,5 +92,10 @@ def load_yaml(path: Path, *, error: type[FilamentLabError], what: str) -> Any:
         where = f"line {mark.line + 1}: " if mark is not None else ""
         problem = " ".join(str(err.problem or err.__class__.__name__).split())
         raise error(f"{path}: not valid YAML ({where}{problem})") from None
+    except ReaderError as err:  # a NUL or another control character
+        code = err.character if isinstance(err.character, int) else ord(str(err.character)[:1]
+                                                                         or "\0")
+        raise error(f"{path}: not valid YAML (the control character U+{code:04X} at character "
+                    f"{err.position})") from None
     except YAMLError as err:
         raise error(f"{path}: not valid YAML ({err.__class__.__name__})") from None

@@ -106,8 +106,9 @@ def register_compare(subparsers: argparse._SubParsersAction) -> None:
 def _compare(args: argparse.Namespace) -> int:
     from .compare import compare
 
-    if not args.max_duration > 0:
-        raise FilamentLabError("--max-duration must be positive")
+    if not args.max_duration >= 10:  # compare's shortest simulation (compare.py)
+        raise FilamentLabError(f"--max-duration must be at least 10 τ̃, the shortest run "
+                               f"compare simulates, got {args.max_duration:g}")
     result = compare(args.bag, args.out, force=args.force, max_duration=args.max_duration,
                      seed=args.seed)
     import sys

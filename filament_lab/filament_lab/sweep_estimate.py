@@ -93,6 +93,8 @@ def dry_run(config: dict[str, Any], *, workers: int) -> list[str]:
             hi += need_hi / params.dt / speeds[size] * LONG_RUN_FACTOR
             state = f"cut off at {start:g} τ̃" if start else "to run"
             span = f"{need_lo:g} τ̃" + (f" to {need_hi:g} τ̃" if need_hi > need_lo else "")
+            if start:
+                span += " left" if need_hi else " left (its end is written when it resumes)"
         else:
             p = {**SWEEPING_KEYS, **run["overrides"]}
             if size not in speeds:

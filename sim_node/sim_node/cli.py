@@ -42,7 +42,7 @@ def register_sim(subparsers: argparse._SubParsersAction) -> None:
                         help="checkpoint file (.npz), written every --checkpoint-every steps "
                              "and at the end; an existing one needs --force, unless it is the "
                              "--resume file, which the run then continues in place")
-    parser.add_argument("--checkpoint-every", type=whole_arg, default=1_000_000,
+    parser.add_argument("--checkpoint-every", type=whole_arg,
                         help="steps between checkpoints (default 1e6)")
     parser.add_argument("--resume", type=Path,
                         help="continue bit-identically from a checkpoint (parameters come "
@@ -63,6 +63,10 @@ def _sim(args: argparse.Namespace) -> int:
 
     if not (args.duration > 0 and math.isfinite(args.duration)):
         raise FilamentLabError(f"--duration must be a positive number of τ̃, got {args.duration}")
+    if args.checkpoint_every is not None and args.checkpoint is None:
+        raise FilamentLabError("--checkpoint-every goes with --checkpoint FILE.npz")
+    if args.checkpoint_every is None:
+        args.checkpoint_every = 1_000_000
     if args.checkpoint_every < 1:
         raise FilamentLabError("--checkpoint-every must be at least 1")
     if args.out.suffix == ".mcap":

@@ -178,6 +178,10 @@ def _calibrate(args: argparse.Namespace) -> int:
                        every=args.every, floor=args.floor)
     prepare_output(args.out, force=args.force, kind="file")
     args.out.write_text(yaml.safe_dump(result, sort_keys=False))
+    if result["rms_px"] > 1.0:  # corners found to a tenth of a pixel give a few tenths here
+        print(f"filament-lab calibrate: warning: the reprojection error {result['rms_px']:.2f} "
+              "px is large for a checkerboard (well under 1 px when the views are sharp and "
+              "cover the frame); check the views before tracking with it", file=sys.stderr)
     floor = (f"; floor homography {result['floor_rms_px']:.3f} px"
              if "floor_rms_px" in result else "")
     print(f"{result['views']} views, reprojection error {result['rms_px']:.3f} px{floor} "

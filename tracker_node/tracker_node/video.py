@@ -381,9 +381,14 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
 def _undistorter(config: TrackConfig, shape: tuple[int, int]):  # noqa: ANN202
     if not config.calibration:
         return lambda frame: frame
-    from .calibrate import Undistorter, load_calibration
+    from .calibrate import CalibrationError, Undistorter, load_calibration
 
-    return Undistorter(load_calibration(Path(config.calibration)), shape)
+    try:
+        return Undistorter(load_calibration(Path(config.calibration)), shape)
+    except CalibrationError as err:
+        if str(err).startswith(config.calibration):
+            raise
+        raise CalibrationError(f"{config.calibration}: {err}") from None
 
 
 def arena_of(config: TrackConfig, calibration: Calibration, held: list[Tracked], *,
