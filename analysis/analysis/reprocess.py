@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import io
 import json
+import math
 import os
 import re
 import shutil
@@ -19,7 +20,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from bags.contract import Arena
 from bags.errors import ContractError
+from bags.frames import Frame
 from bags.reader import BagFrames
 from bags.writer import prepare_output, refuse_existing
 from tqdm import tqdm
@@ -73,6 +76,7 @@ def reprocess(
     frames.on_bytes = bar.update
     curve = MasterCurve.load() if master_curve is True else master_curve or None
     pipeline: Pipeline | None = None
+    seen = _Seen()
     try:
         for frame in frames:
             if pipeline is None:
@@ -80,6 +84,7 @@ def reprocess(
                 pipeline = Pipeline(frames.arena, link_factor=link_factor,
                                     master_curve=curve)
             pipeline.push(frame)
+            seen.push(frame)
     finally:
         bar.close()
     if pipeline is None:
@@ -93,6 +98,7 @@ def reprocess(
         step = summary["duration_s"] / max(summary["n_frames"] - 1, 1)
         warnings.append(f"frames every {step:.3g} s do not resolve the filament's ballistic "
                         "motion: t* is biased high (record at least three times as often)")
+    warnings += seen.against(pipeline.arena)
     summary.update(bag=str(bag), arena=pipeline.arena.to_dict(), warnings=warnings)
     for text in warnings if warn else ():
         print(f"filament-lab reprocess: warning: {text}", file=sys.stderr)
@@ -125,3 +131,48 @@ def write_timeseries(path: Path, ts: dict[str, np.ndarray]) -> None:
     np.savetxt(text, table, fmt="%.9g", delimiter=",", header=",".join(TIMESERIES_COLUMNS),
                comments="")
     path.write_text(_NAN.sub("", text.getvalue()))
+
+
+class _Seen:
+    """What the frames hold, set against what /arena declares: a bag whose /arena describes
+    another experiment (or another unit) is analysed all the same, with a warning."""
+
+    def __init__(self) -> None:
+        self.tracers = [math.inf, 0]  # fewest and most per frame
+        self.bead_counts: set[int] = set()
+        self.farthest_m = 0.0
+        self.unplaced = 0  # positions that are not finite numbers
+
+    def push(self, frame: Frame) -> None:
+        n = len(frame.tracers)
+        self.tracers = [min(self.tracers[0], n), max(self.tracers[1], n)]
+        self.bead_counts.add(len(frame.beads))
+        xy = np.concatenate([frame.tracers, frame.beads])
+        finite = np.isfinite(xy).all(axis=1)
+        self.unplaced += int((~finite).sum())
+        if finite.any():
+            self.farthest_m = max(self.farthest_m, float(np.hypot(*xy[finite].T).max()))
+
+    def against(self, arena: Arena) -> list[str]:
+        """One warning per disagreement."""
+        out = []
+        low, high = self.tracers
+        if arena.n_tracers and (high < arena.n_tracers / 2 or low > arena.n_tracers):
+            out.append(f"/arena declares n_tracers {arena.n_tracers}, but the frames hold "
+                       f"{low:.0f} to {high} tracers")
+        if arena.n_beads not in self.bead_counts:
+            counts = sorted(self.bead_counts)
+            out.append(f"/arena declares n_beads {arena.n_beads}, but /chain holds "
+                       f"{', '.join(map(str, counts[:3]))}{' …' if len(counts) > 3 else ''} "
+                       "poses a frame")
+        reach = arena.arena_radius_m + max(arena.tracer_diameter_m, arena.bead_diameter_m)
+        if arena.system == "toy":  # the sweeping model's square box of side D: its corners
+            reach *= math.sqrt(2)
+        if self.farthest_m > 1.1 * reach:
+            out.append(f"positions lie up to {self.farthest_m:.3g} m from the arena's centre, "
+                       f"past its radius {arena.arena_radius_m:.3g} m (another unit, or "
+                       "another origin than the arena's centre?)")
+        if self.unplaced:
+            out.append(f"{self.unplaced} positions are not finite numbers (left out)")
+        return out
+

@@ -94,3 +94,31 @@ def test_master_curve_none_forecasts_from_the_series_alone(cli, tmp_path):
     assert summary["saturated"] and summary["forecast"]["source"] == "⟨s⟩(t)"
     assert summary["forecast"]["curve_s_L"] is None
     assert summary["s_L_forecast"] == summary["forecast"]["s_L"] > 0
+
+
+def test_an_arena_that_does_not_describe_the_frames_is_warned_about(cli, tmp_path):
+    """/arena declares 1 000 tracers and 3 beads in a 1 m arena; the frames hold 11 tracers,
+    10 beads, one tracer 5 m out and one NaN (an outside read: reprocess said nothing)."""
+    import numpy as np
+    from bags.contract import Arena
+    from bags.writer import BagWriter
+
+    arena = Arena(system="robot", arena_diameter_m=1.0, tracer_diameter_m=0.02, n_tracers=1000,
+                  bead_diameter_m=0.03, n_beads=3, contour_length_m=0.3)
+    rng = np.random.default_rng(0)
+    with BagWriter(tmp_path / "bag", arena=arena) as bag:
+        for k in range(20):
+            tracers = rng.uniform(-0.3, 0.3, (11, 2))
+            tracers[0] = (5.0, 0.0) if k == 3 else tracers[0]
+            tracers[1] = (np.nan, 0.0) if k == 4 else tracers[1]
+            beads = np.column_stack([np.linspace(-0.15, 0.15, 10) + 0.01 * k, np.zeros(10)])
+            bag.write_frame(k * 100_000_000, tracers_m=tracers, beads_m=beads)
+    proc = cli("reprocess", tmp_path / "bag", "--out", tmp_path / "r", "--no-report")
+    assert proc.returncode == 0, proc.stderr
+    warnings = json.loads((tmp_path / "r" / "summary.json").read_text())["warnings"]
+    assert "/arena declares n_tracers 1000, but the frames hold 11 to 11 tracers" in warnings
+    assert "/arena declares n_beads 3, but /chain holds 10 poses a frame" in warnings
+    assert any(w.startswith("positions lie up to 5 m from the arena's centre") for w in warnings)
+    assert "1 positions are not finite numbers (left out)" in warnings, warnings
+    proc = cli("reprocess", REFERENCE / "glide", "--out", tmp_path / "g", "--no-report")
+    assert json.loads((tmp_path / "g" / "summary.json").read_text())["warnings"] == []
