@@ -574,3 +574,12 @@ def test_what_the_seventh_read_found_in_messages(cli, tmp_path):
     umask = os.umask(0)
     os.umask(umask)
     assert (tmp_path / "r").stat().st_mode & 0o777 == 0o777 & ~umask
+    # figures refuses a run given twice under two names: a bag and its own reprocess output,
+    # a sweep and one of its runs' reports.
+    assert_one_line_error(cli("figures", bag, tmp_path / "r", "--out", tmp_path / "f"),
+                          "is the reprocess output of the bag")
+    fig3 = ROOT / "sweeps" / "fig3"
+    run = next(p for p in sorted(fig3.iterdir()) if (p / "report" / "summary.json").is_file())
+    assert_one_line_error(cli("figures", fig3, run / "report", "--out", tmp_path / "f"),
+                          f"is a run of the sweep {fig3}")
+    assert not (tmp_path / "f").exists()

@@ -128,6 +128,20 @@ def _record(values: dict[str, Any], where: str) -> RunSummary:
     return record
 
 
+def _is_sweep(path: Path) -> bool:
+    """Whether ``path`` is a sweep folder (it has a sweep.csv)."""
+    return (path / "sweep.csv").is_file()
+
+
+def _bag_of(summary_json: Path) -> Path | None:
+    """The bag a reprocess summary was computed from, resolved (None if unreadable)."""
+    try:
+        bag = json.loads(summary_json.read_text()).get("bag")
+        return Path(bag).resolve() if isinstance(bag, str) and bag else None
+    except (OSError, ValueError, AttributeError):
+        return None
+
+
 def _check_nested(summary: dict[str, Any], where: str) -> None:
     """The parts of a summary beyond its scalars that the figures read: the growth fit (null
     or a mapping of numbers and nulls) and the W windows (null or lists of numbers)."""
@@ -567,6 +581,13 @@ def figures(paths: list[Path], out: Path, *, force: bool = False,
     resolved = [p.resolve() for p in paths]
     if len(set(resolved)) < len(resolved):
         raise FiguresError("an input is named twice: its runs would count twice in the fits")
+    for path, inside in ((p, q) for p in resolved for q in resolved if p != q):
+        if _is_sweep(inside) and inside in path.parents:
+            raise FiguresError(f"{path} is a run of the sweep {inside}, which is an input too: "
+                               "its run would count twice in the fits")
+        if (path / "summary.json").is_file() and _bag_of(path / "summary.json") == inside:
+            raise FiguresError(f"{path} is the reprocess output of the bag {inside}, which is "
+                               "an input too: the run would count twice in the fits")
     work = Path(tempfile.mkdtemp(prefix="figures-"))
     try:
         runs = load_runs(paths, work=work)

@@ -189,8 +189,9 @@ def run_sweeping(*, L: int, n_tracers: int, w: int, n_sweeps: int, seed: int = 0
         raise ValueError(f"L must be at most {MAX_L} cells, got {L}")
     if not 1 <= n_tracers <= L * L:
         raise ValueError(f"n_tracers must be in 1..L² = {L * L}, got {n_tracers}")
-    if n_sweeps < 0 or record_every < 0:
-        raise ValueError("n_sweeps and record_every must be non-negative")
+    for name, value in (("n_sweeps", n_sweeps), ("record_every", record_every)):
+        if value < 0:
+            raise ValueError(f"{name} must be non-negative, got {value}")
     if n_sweeps > MAX_SWEEPS:
         raise ValueError(f"n_sweeps must be at most {MAX_SWEEPS:,}, got {n_sweeps:,}")
     n_records = n_sweeps // record_every + 1 if record_every else 0

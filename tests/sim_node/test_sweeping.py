@@ -79,8 +79,8 @@ def test_long_time_size_grows_like_w_squared():
     (dict(L=9, w=4), "need L >= 3 and 1 <= w with 2w + 1 < L, got L=9, w=4"),
     (dict(n_tracers=0), "n_tracers must be in 1..L² = 10000, got 0"),
     (dict(n_tracers=10001), "n_tracers must be in 1..L² = 10000, got 10001"),
-    (dict(n_sweeps=-1), "n_sweeps and record_every must be non-negative"),
-    (dict(record_every=-1), "n_sweeps and record_every must be non-negative"),
+    (dict(n_sweeps=-1), "n_sweeps must be non-negative, got -1"),
+    (dict(record_every=-1), "record_every must be non-negative, got -1"),
 ])
 def test_bad_parameters(kwargs, message):
     args = dict(L=100, n_tracers=10, w=2, n_sweeps=1) | kwargs

@@ -80,11 +80,11 @@ def _track(args: argparse.Namespace) -> int:
                    annotate=args.annotate, keep=(args.config,))
     for note in (report["footprint_note"], report["skipped_note"]):
         if note:
-            print(f"warning: {note}", file=sys.stderr)
+            print(f"filament-lab track: warning: {note}", file=sys.stderr)
     low, median, high = report["tracers_per_frame"]
     if high == 0:
-        print("warning: no tracer was found in any frame (check tracer_hsv; a run without "
-              "tracers is still tracked)", file=sys.stderr)
+        print("filament-lab track: warning: no tracer was found in any frame (check "
+              "tracer_hsv; a run without tracers is still tracked)", file=sys.stderr)
     if not args.quiet:
         against = (f" against n_tracers {report['n_tracers']} (error {low - report['n_tracers']:+d}"
                    f" … {high - report['n_tracers']:+d})" if report["n_tracers"] else "")
