@@ -81,15 +81,13 @@ def test_the_committed_figures_are_reproduced(tmp_path, monkeypatch):
     monkeypatch.chdir(ROOT)
     result = figures([Path(p) for p in inputs], tmp_path / "out")
     expected = json.loads((committed / "figures.json").read_text())
-    # The forecast's scores come from least-squares fits (LAPACK): equal to rounding.
-    scores, expected_scores = result.pop("forecast_error"), expected.pop("forecast_error")
-    assert len(scores) == len(expected_scores) >= 8
-    for row, expected_row in zip(scores, expected_scores):
-        assert row.keys() == expected_row.keys()
-        for key, value in expected_row.items():
-            assert row[key] == (pytest.approx(value, rel=1e-9, abs=1e-12)
-                                if isinstance(value, float) else value), key
-    assert result == expected
+    # Fits (LAPACK) on another CPU round differently (~1e-14), and the forecast's scores come
+    # from curve_fit's iterations, which stop at a relative change of 1.5e-8: another CPU's
+    # rounding moves those by ~1e-9. Everything else, names, counts and nulls, is equal.
+    forecast, expected_forecast = result.pop("forecast_error"), expected.pop("forecast_error")
+    assert len(forecast) == len(expected_forecast) >= 8
+    _assert_close(forecast, expected_forecast, rel=1e-6, at="forecast_error")
+    _assert_close(result, expected, rel=1e-9, at="figures.json")
     for name in (*PNGS, "table_s2.csv", "table_s2.md", "forecast_error.csv"):
         assert (committed / name).is_file(), name
     for name in ("table_s2.md", "forecast_error.md"):
@@ -98,6 +96,23 @@ def test_the_committed_figures_are_reproduced(tmp_path, monkeypatch):
                              for folder in (tmp_path / "out", committed))
     assert curve.pop("exponent_ci95") == pytest.approx(expected_curve.pop("exponent_ci95"))
     assert curve == pytest.approx(expected_curve)
+
+
+def _assert_close(found, expected, *, rel: float, at: str) -> None:
+    """Equal structure and non-float values; floats to ``rel``."""
+    if isinstance(expected, dict):
+        assert isinstance(found, dict) and found.keys() == expected.keys(), at
+        for key in expected:
+            _assert_close(found[key], expected[key], rel=rel, at=f"{at}.{key}")
+    elif isinstance(expected, list):
+        assert isinstance(found, list) and len(found) == len(expected), at
+        for i, (a, b) in enumerate(zip(found, expected)):
+            _assert_close(a, b, rel=rel, at=f"{at}[{i}]")
+    elif isinstance(expected, float) and not isinstance(found, bool):
+        assert isinstance(found, (int, float)), at
+        assert found == pytest.approx(expected, rel=rel, abs=1e-12), at
+    else:
+        assert found == expected and type(found) is type(expected), at
 
 
 def test_a_bag_is_reprocessed_on_the_way(tmp_path, reference):

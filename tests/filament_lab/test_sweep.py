@@ -222,8 +222,12 @@ def test_dry_run_hours_add_up_from_its_own_speeds(tmp_path):
     assert found, lines[-1]
     assert float(found[1]) == pytest.approx(core_h, rel=0.05)
     assert float(found[2]) == pytest.approx(core_h / (2 * PARALLEL_EFFICIENCY), rel=0.05)
-    one = re.search(r"; ([\d.]+) h on 1 worker ", dry_run(config, workers=1)[-1])
-    assert one and float(one[1]) == pytest.approx(float(found[1]), rel=0.3)  # its own speed
+    # One worker: its hours are its own core-hours (a second speed sample, so compared with
+    # what that sample printed, not with the first one's: a loaded machine halves either).
+    lines = dry_run(config, workers=1)
+    one = re.search(r"estimate: ([\d.]+) core-hours .*; ([\d.]+) h on 1 worker ", lines[-1])
+    assert one, lines[-1]
+    assert float(one[2]) == pytest.approx(float(one[1]), rel=0.05)
 
 
 def test_the_sweeping_model_sweeps_with_the_same_table(cli, tmp_path):
