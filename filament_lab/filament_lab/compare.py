@@ -141,24 +141,26 @@ def compare(bag: Path, out: Path, *, force: bool = False, max_duration: float = 
         warnings += [f"κ calibration: {note}" for note in notes]
         params = params.with_updates({"record_every": max(duration / 300, params.dt * 100)})
         simulated_summary = _measure(params, duration, work / "simulated")
+        result = {
+            "bag": str(bag), "matched": params.to_dict(), "kappa_calibration": history,
+            "duration_tau": duration, "warnings": warnings,
+            "measured": RunSummary.from_dict(measured).to_dict(),
+            "simulated": RunSummary.from_dict(simulated_summary).to_dict(),
+        }
+        # Everything is put together beside the work and copied last, so a crash leaves no
+        # half-made out (one without compare.json, which --force would refuse to replace).
+        staging = work / "out"
+        staging.mkdir()
+        shutil.copytree(work / "measured", staging / "measured")
+        shutil.copytree(work / "simulated" / "report", staging / "simulated")
+        shutil.copytree(work / "simulated" / "bag", staging / "simulated_bag")
+        (staging / "compare.json").write_text(json.dumps(result, indent=2) + "\n")
+        _overlay(staging)
         prepare_output(out, force=force, keep=keep, kind="folder", marker="compare.json")
-        out.mkdir(parents=True)
-        shutil.copytree(work / "measured", out / "measured")
-        shutil.copytree(work / "simulated" / "report", out / "simulated")
-        shutil.copytree(work / "simulated" / "bag", out / "simulated_bag")
+        shutil.copytree(staging, out)
     finally:
         shutil.rmtree(work, ignore_errors=True)
-    result = {
-        "bag": str(bag), "matched": params.to_dict(), "kappa_calibration": history,
-        "duration_tau": duration, "warnings": warnings,
-        "measured": RunSummary.from_dict(measured).to_dict(),
-        "simulated": RunSummary.from_dict(simulated_summary).to_dict(),
-    }
-    (out / "compare.json").write_text(json.dumps(result, indent=2) + "\n")
-    _overlay(out)
     return result
-
-
 
 
 def _series(folder: Path) -> dict[str, np.ndarray]:

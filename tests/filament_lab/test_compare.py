@@ -43,11 +43,12 @@ def test_unmatchable_bag_is_one_line(cli, tmp_path, reference):
     assert not (tmp_path / "cmp").exists()
 
 
-def test_a_bag_of_the_tables_system_gets_its_kappa_from_the_table(cli, tmp_path):
+def test_a_bag_of_the_tables_system_gets_its_kappa_from_the_table(cli, tmp_path, monkeypatch):
     """A bag of the paper's system (N = 18, κ = 10): compare reads κ off the calibration table
     (no calibration runs), within 30 %; ℓ_p/ℓ_c ∝ κ^0.85 there, so 300 τ̃ of bag pins κ that
     well. (Where ℓ_p/ℓ_c hardly depends on κ, κ ≤ 3 at N = 37, no method can.) The matched
-    run, cut by --max-duration, says so in a warning, and the overlay has P(s)."""
+    run, cut by --max-duration, says so in a warning, and the overlay has P(s). A crash in
+    the last step (the overlay) of a --force run leaves the earlier output whole."""
     proc = cli("sim", "--preset", "paper", "--set", "kappa=10", "--set", "n_beads=18",
                "--set", "record_every=1",
                "--duration", "300", "--out", tmp_path / "bag", "--quiet")
@@ -61,3 +62,15 @@ def test_a_bag_of_the_tables_system_gets_its_kappa_from_the_table(cli, tmp_path)
     assert len(warning) == 1 and f"filament-lab compare: warning: {warning[0]}" in proc.stderr
     late = json.loads((tmp_path / "cmp" / "simulated" / "summary.json").read_text())["psd"]["late"]
     assert sum(late["counts"]) > 0
+
+    from filament_lab import compare as module
+
+    def crash(out):
+        raise RuntimeError("the overlay crashed")
+
+    monkeypatch.setattr(module, "_overlay", crash)
+    before = (tmp_path / "cmp" / "compare.json").read_text()
+    with pytest.raises(RuntimeError, match="the overlay crashed"):
+        module.compare(tmp_path / "bag", tmp_path / "cmp", force=True, max_duration=30)
+    assert (tmp_path / "cmp" / "compare.json").read_text() == before
+    assert (tmp_path / "cmp" / "compare.png").is_file()
