@@ -161,9 +161,18 @@ def numeric_gradient(energy: Any, pos: np.ndarray, h: float = 1e-6) -> np.ndarra
     return grad
 
 
-def assert_a_drawn_figure(path: Path) -> None:
+#: matplotlib's default colour cycle (tab10) as RGB, written out here rather than asked of the
+#: library that drew the figure.
+CYCLE_RGB = {"C0": (31, 119, 180), "C1": (255, 127, 14), "C2": (44, 160, 44),
+             "C3": (214, 39, 40), "C4": (148, 103, 189)}
+
+
+def assert_a_drawn_figure(path: Path, *, data: tuple[str, ...] = (),
+                          spanning: float = 0.0) -> None:
     """Decoded by OpenCV (not the library that drew it): a figure of at least 400 × 300 px with
-    axes and curves, not a blank canvas."""
+    axes and curves, not a blank canvas. Each colour in ``data`` (``"C0"``…``"C4"``) must be
+    drawn, in at least 40 pixels within 40 levels of it, across at least ``spanning`` of the
+    figure's width (a legend's sample spans about a twentieth)."""
     import cv2
     import numpy as np
 
@@ -174,3 +183,9 @@ def assert_a_drawn_figure(path: Path) -> None:
     ink = (image.min(axis=2) < 200).mean()
     assert 0.002 < ink < 0.6, (path.name, ink)  # a "no tracers" panel has only its text
     assert len(np.unique(image.reshape(-1, 3), axis=0)) > 20, path.name
+    for name in data:
+        bgr = np.array(CYCLE_RGB[name][::-1], dtype=int)
+        _, xs = np.nonzero((np.abs(image.astype(int) - bgr) <= 40).all(axis=2))
+        assert len(xs) >= 40, (path.name, name, "not drawn", len(xs))
+        span = (xs.max() - xs.min()) / width
+        assert span >= spanning, (path.name, name, f"spans {span:.2f} of the width")

@@ -3,6 +3,7 @@ nothing written."""
 
 from pathlib import Path
 
+import pytest
 from support import REFERENCE, ROOT, assert_one_line_error
 
 BAG = REFERENCE / "glide" / "glide.mcap"
@@ -28,6 +29,32 @@ def test_a_text_file_as_checkpoint_is_refused_without_pickle(cli, tmp_path):
     assert_one_line_error(proc, "not a filament-lab checkpoint (not an .npz archive)")
     assert "pickle" not in proc.stderr and not (tmp_path / "b").exists()
 
+
+
+class _Planted:
+    """Unpickled, it would write a file: what a hostile checkpoint could do."""
+
+    def __init__(self, path):
+        self.path = path
+
+    def __reduce__(self):
+        return (Path.write_text, (Path(self.path), "ran"))
+
+
+def test_a_checkpoint_of_pickled_objects_is_refused_unloaded(tmp_path):
+    """An .npz whose arrays are pickled objects (numpy writes them so by default): refused
+    as such, and nothing in it runs."""
+    import numpy as np
+    from bags.errors import FilamentLabError
+    from sim_node.run import Simulation
+
+    planted = np.empty(1, dtype=object)
+    planted[0] = _Planted(tmp_path / "ran.txt")
+    np.savez(tmp_path / "c.npz", pos=planted, ref_b=planted, ref_t=planted, step=0, rng="{}",
+             params="{}")
+    with pytest.raises(FilamentLabError, match="holds pickled Python objects"):
+        Simulation.resume(tmp_path / "c.npz")
+    assert not (tmp_path / "ran.txt").exists()
 
 def test_a_checkpoint_in_a_missing_folder_is_refused_before_the_run(cli, tmp_path):
     proc = cli("sim", "--duration", "2", "--out", tmp_path / "b", "--checkpoint",

@@ -67,11 +67,12 @@ def _reprocess(args: argparse.Namespace) -> int:
               f"W = {_f(summary['W_m'])} m -> {args.out}")
         growth = summary["growth"]
         if growth.get("s_L") is not None and not growth["saturated"]:
-            print(f"warning: s_L is null: {growth['reason']} (fitted s_L = "
-                  f"{growth['s_L']:.3g} ± {growth['s_L_err']:.2g} is at best a lower bound)",
-                  file=sys.stderr)
+            print(f"filament-lab reprocess: warning: s_L is null: {growth['reason']} (fitted "
+                  f"s_L = {growth['s_L']:.3g} ± {growth['s_L_err']:.2g} is at best a lower "
+                  "bound)", file=sys.stderr)
         elif not growth["saturated"] and summary["n_tracers"]:
-            print(f"warning: s_L is null: {growth['reason']}", file=sys.stderr)
+            print(f"filament-lab reprocess: warning: s_L is null: {growth['reason']}",
+                  file=sys.stderr)
         forecast = summary["forecast"]
         if not summary["saturated"] and forecast["s_L"] is not None:
             high = "open" if forecast["high"] is None else f"{forecast['high']:.3g}"

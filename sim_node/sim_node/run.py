@@ -316,7 +316,11 @@ class Simulation:
                 missing = [key for key in keys if key not in data.files]
                 if missing:
                     raise refuse(f"no {', '.join(missing)}")
-                arrays = {key: data[key] for key in keys}
+                try:
+                    arrays = {key: data[key] for key in keys}
+                except ValueError:  # numpy refuses object arrays without pickle
+                    raise refuse("it holds pickled Python objects, which a checkpoint never "
+                                 "does; not loaded") from None
         except ValueError:  # not .npy/.npz: numpy would suggest allow_pickle, which is unsafe
             raise refuse("not an .npz archive") from None
         except (OSError, EOFError, zipfile.BadZipFile, zlib.error) as err:  # cut or corrupted

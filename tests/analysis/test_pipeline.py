@@ -61,19 +61,24 @@ def test_mean_radius_references_by_hand():
     assert summary["r_centralised_m"] == pytest.approx(1.0 * np.sqrt(4) / 3)
 
 
-def _smoluchowski_frames(n_tot, tau_s, t0_s, times_s, d=1.0):
-    """Frames whose clusters of sizes 1…4 number Smoluchowski's s_n(t) (rounded), laid out as
-    straight rows of touching tracers far apart; the rest of the mass in one cluster of 5."""
+def _smoluchowski_rows(n_tot, tau_s, t0_s, t):
+    """The cluster sizes at ``t``: Smoluchowski's s_n(t) clusters of each size 1…4 (rounded),
+    the rest of the mass in clusters of 5."""
     from analysis.growth import smoluchowski
 
+    rows = []
+    for n in range(1, 5):
+        rows += [n] * int(round(smoluchowski(t, n, n_tot, tau_s, t0_s)))
+    rows += [5] * ((n_tot - sum(rows)) // 5)
+    return rows + [1] * (n_tot - sum(rows))
+
+
+def _smoluchowski_frames(n_tot, tau_s, t0_s, times_s, d=1.0):
+    """Frames of :func:`_smoluchowski_rows`, laid out as straight rows of touching tracers far
+    apart."""
     frames = []
     for t in times_s:
-        rows = []
-        for n in range(1, 5):
-            rows += [n] * int(round(smoluchowski(t, n, n_tot, tau_s, t0_s)))
-        rows += [5] * ((n_tot - sum(rows)) // 5)
-        spare = n_tot - sum(rows)
-        rows += [1] * spare
+        rows = _smoluchowski_rows(n_tot, tau_s, t0_s, t)
         points = []
         for c, size in enumerate(rows):
             anchor = np.array([(c % 30) * 8.0, (c // 30) * 3.0])
@@ -89,13 +94,18 @@ def test_smoluchowski_fit_of_the_summary_recovers_the_kernel():
     arena = Arena(system="sim", arena_diameter_m=300.0, tracer_diameter_m=1.0, n_tracers=400,
                   bead_diameter_m=1.0, n_beads=2, contour_length_m=1.0)
     p = Pipeline(arena)
-    for frame in _smoluchowski_frames(400, 3.0, 0.4, np.arange(0, 40.0, 0.25)):
+    times = np.arange(0, 40.0, 0.25)
+    for frame in _smoluchowski_frames(400, 3.0, 0.4, times):
         p.push(frame)
     fit = p.summary()["smoluchowski"]
     assert fit is not None
     assert fit["tau_s"] == pytest.approx(3.0, rel=0.05)
     assert fit["k_per_s"] == pytest.approx(2 / (fit["tau_s"] * fit["n_tot"]), rel=1e-9)
-    assert fit["t_max_s"] < 40.0  # early times only
+    # Early times only: up to the first frame where ⟨s⟩ − 1 reaches half of s_L, ⟨s⟩ counted
+    # here from the sizes laid out (400 over the number of clusters).
+    half = 0.5 * p.summary()["growth"]["s_L"]
+    first = next(t for t in times if 400 / len(_smoluchowski_rows(400, 3.0, 0.4, t)) - 1 >= half)
+    assert 2.0 < first < 20.0 and fit["t_max_s"] == first
 
 
 def _psd_pipeline():

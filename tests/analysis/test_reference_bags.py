@@ -44,10 +44,32 @@ def test_outputs_follow_the_design(reprocessed):
         assert DESIGN_KEYS <= set(summary)
         assert DESIGN_COLUMNS <= set(rows[0])
         assert rows[0]["t"] == "0"
+        drawn = _what_each_figure_draws(summary, rows)
         for png in ("cluster_size_distribution", "mean_cluster_size", "mean_radius",
                     "sweep_width", "tangent_correlation", "smoluchowski"):
-            assert_a_drawn_figure(target / f"{png}.png")
+            assert_a_drawn_figure(target / f"{png}.png", **drawn.get(png, {}))
         assert "summary.json" in (target / "report.html").read_text()
+
+
+def _what_each_figure_draws(summary: dict, rows: list[dict]) -> dict[str, dict]:
+    """The data each report figure must show, from the summary and the time series: ⟨s⟩ and
+    ⟨r⟩ (C0) across the time axis, the tangent correlation's points (C0), the last P(s)
+    window with counts (start C0, 15 t* C1, late C3), the W histogram (C2), Smoluchowski's
+    s_1…s_4 (C1…C4)."""
+    drawn: dict[str, dict] = {}
+    if any(r["mean_cluster_size"] for r in rows):
+        drawn["mean_cluster_size"] = drawn["mean_radius"] = {"data": ("C0",), "spanning": 0.6}
+    windows = [name for name, w in summary["psd"].items() if w and sum(w["counts"])]
+    colours = dict(zip(summary["psd"], ("C0", "C1", "C3")))
+    if windows:  # drawn in order, so the last window's points lie on top of equal ones
+        drawn["cluster_size_distribution"] = {"data": (colours[windows[-1]],)}
+    if summary["n_beads"] > 2:
+        drawn["tangent_correlation"] = {"data": ("C0",), "spanning": 0.3}
+    if summary["W_m"] is not None:
+        drawn["sweep_width"] = {"data": ("C2",)}
+    if summary["smoluchowski"] is not None:
+        drawn["smoluchowski"] = {"data": ("C1", "C2", "C3", "C4")}
+    return drawn
 
 
 def test_glide(reprocessed):

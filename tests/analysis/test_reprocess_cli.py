@@ -122,3 +122,7 @@ def test_an_arena_that_does_not_describe_the_frames_is_warned_about(cli, tmp_pat
     assert "1 positions are not finite numbers (left out)" in warnings, warnings
     proc = cli("reprocess", REFERENCE / "glide", "--out", tmp_path / "g", "--no-report")
     assert json.loads((tmp_path / "g" / "summary.json").read_text())["warnings"] == []
+    # Every line on stderr says whose it is, the null s_L's too (it had no prefix).
+    lines = proc.stderr.splitlines()
+    assert any("warning: s_L is null" in line for line in lines), lines
+    assert all(line.startswith("filament-lab reprocess: warning: ") for line in lines), lines

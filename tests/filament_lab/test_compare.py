@@ -32,7 +32,7 @@ def test_matches_geometry_and_lp_over_lc(cli, tmp_path):
     for name in ("measured/summary.json", "simulated/summary.json",
                  "simulated_bag/metadata.yaml"):
         assert (tmp_path / "cmp" / name).exists()
-    assert_a_drawn_figure(tmp_path / "cmp" / "compare.png")
+    assert_a_drawn_figure(tmp_path / "cmp" / "compare.png", data=("C0", "C3"), spanning=0.5)
 
 
 def test_unmatchable_bag_is_one_line(cli, tmp_path, reference):

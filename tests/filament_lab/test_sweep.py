@@ -135,6 +135,15 @@ def test_sweep_on_a_separately_started_scheduler(cli, tmp_path):
         assert proc.returncode == 0, proc.stderr
         rows = list(csv.DictReader((tmp_path / "out" / "sweep.csv").open()))
         assert sorted(r["name"] for r in rows) == ["kappa=0.5_seed=0", "kappa=5.0_seed=0"]
+        # The scheduler's own log: both runs were computed there (a sweep that reached the
+        # scheduler and then ran on a private cluster left it empty).
+        from distributed import Client
+
+        with Client(address, timeout="10s") as client:
+            computed = client.run_on_scheduler(lambda dask_scheduler: sorted(
+                str(entry[0]).rsplit("-", 1)[0] for entry in dask_scheduler.transition_log
+                if entry[2] == "memory"))
+        assert computed == ["run-kappa=0.5_seed=0", "run-kappa=5.0_seed=0"], computed
     finally:
         for p in reversed(procs):
             p.terminate()

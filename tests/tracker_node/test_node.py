@@ -109,6 +109,69 @@ def test_a_source_missing_at_start_is_waited_for_and_sets_its_own_rate(tmp_path)
     assert code == 0 and "Traceback" not in log, log
 
 
+#: A camera that does not say its frame rate (CAP_PROP_FPS 0, as V4L2 devices may): OpenCV's
+#: FFmpeg backend says 25 for every file without one, so the node is started with
+#: VideoCapture's answer replaced.
+NO_RATE = """
+import sys
+
+import cv2
+
+
+class NoRate:
+    def __init__(self, *args):
+        self.capture = OpenCV(*args)
+
+    def get(self, prop):
+        return 0.0 if prop == cv2.CAP_PROP_FPS else self.capture.get(prop)
+
+    def __getattr__(self, name):
+        return getattr(self.capture, name)
+
+
+OpenCV, cv2.VideoCapture = cv2.VideoCapture, NoRate
+from tracker_node.node import main
+
+sys.exit(main())
+"""
+
+
+def test_a_source_without_a_rate_is_tracked_at_the_fps_parameter(tmp_path):
+    """A 20 frames/s video whose rate the capture does not say, at fps:=12.5: /arena says
+    12.5 and the node ticks every 80 ms."""
+    import sys
+
+    from geometry_msgs.msg import PoseArray
+    from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data
+    from std_msgs.msg import String
+
+    truth = render(tmp_path / "camera.avi", n_frames=20)
+    (tmp_path / "robot.yaml").write_text(yaml.safe_dump(truth.config))
+    got: dict[str, list] = {"arena": [], "stamps": []}
+    with Graph(tmp_path) as graph:
+        listener = graph.listener()
+        listener.create_subscription(
+            String, "/arena", lambda m: got["arena"].append(m.data),
+            QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        listener.create_subscription(
+            PoseArray, "/chain",
+            lambda m: got["stamps"].append(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9),
+            qos_profile_sensor_data)
+        graph.start_command("tracker", [sys.executable, "-c", NO_RATE, "--ros-args",
+                                        "-p", f"config:={tmp_path / 'robot.yaml'}",
+                                        "-p", f"source:={tmp_path / 'camera.avi'}",
+                                        "-p", "fps:=12.5"])
+        assert graph.spin_until(lambda: got["arena"] and len(got["stamps"]) >= 8, 30), \
+            graph.log("tracker")
+        code = graph.stop("tracker")
+    assert json.loads(got["arena"][0])["fps"] == 12.5
+    # Stamped at each tick of a 80 ms timer: a loaded machine only lengthens the steps, the
+    # 30 frames/s default would shorten them to 33 ms.
+    steps = np.diff(got["stamps"])
+    assert np.median(steps) > 0.07, steps
+    assert code == 0 and "Traceback" not in graph.log("tracker"), graph.log("tracker")
+
+
 def test_annotate_false_publishes_no_image(tmp_path):
     from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data
     from sensor_msgs.msg import Image
