@@ -610,3 +610,27 @@ def test_what_the_seventh_read_found_in_messages(cli, tmp_path):
     assert_one_line_error(cli("figures", fig3, run / "report", "--out", tmp_path / "f"),
                           f"is a run of the sweep {fig3}")
     assert not (tmp_path / "f").exists()
+
+
+def test_what_an_eighth_outside_read_found(cli, tmp_path):
+    """sweep --force emptied a folder of other things (the error itself said to pass --force);
+    figures counted a report and its copy as two runs."""
+    import shutil
+
+    victim = tmp_path / "victim"
+    (victim / "sub").mkdir(parents=True)
+    (victim / "important.txt").write_text("data\n")
+    (victim / "sub" / "x.csv").write_text("x\n")
+    (tmp_path / "v.yaml").write_text(f"model: sweeping\nduration: 20\nout: {victim}\n"
+                                     "grid:\n  w: [2]\n")
+    for force in ((), ("--force",)):
+        proc = cli("sweep", tmp_path / "v.yaml", "--quiet", *force)
+        assert_one_line_error(proc, "not replaced even with --force")
+        assert sorted(p.name for p in victim.rglob("*")) == ["important.txt", "sub", "x.csv"]
+    report = tmp_path / "report"
+    assert cli("reprocess", REFERENCE / "glide", "--out", report, "--no-report",
+               "--quiet").returncode == 0
+    shutil.copytree(report, tmp_path / "copy")
+    proc = cli("figures", report, tmp_path / "copy", "--out", tmp_path / "fig")
+    assert_one_line_error(proc, "are reports of the same bag")
+    assert not (tmp_path / "fig").exists()

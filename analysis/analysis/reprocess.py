@@ -98,7 +98,7 @@ def reprocess(
         step = summary["duration_s"] / max(summary["n_frames"] - 1, 1)
         warnings.append(f"frames every {step:.3g} s do not resolve the filament's ballistic "
                         "motion: t* is biased high (record at least three times as often)")
-    warnings += seen.against(pipeline.arena)
+    warnings += frames.pairing_warnings() + seen.against(pipeline.arena)
     summary.update(bag=str(bag), arena=pipeline.arena.to_dict(), warnings=warnings)
     for text in warnings if warn else ():
         print(f"filament-lab reprocess: warning: {text}", file=sys.stderr)
@@ -142,8 +142,13 @@ class _Seen:
         self.bead_counts: set[int] = set()
         self.farthest_m = 0.0
         self.unplaced = 0  # positions that are not finite numbers
+        self.last_stamp_ns: int | None = None
+        self.not_after = 0  # frames stamped at or before the frame before them
 
     def push(self, frame: Frame) -> None:
+        if self.last_stamp_ns is not None and frame.stamp_ns <= self.last_stamp_ns:
+            self.not_after += 1
+        self.last_stamp_ns = frame.stamp_ns
         n = len(frame.tracers)
         self.tracers = [min(self.tracers[0], n), max(self.tracers[1], n)]
         self.bead_counts.add(len(frame.beads))
@@ -174,5 +179,9 @@ class _Seen:
                        "another origin than the arena's centre?)")
         if self.unplaced:
             out.append(f"{self.unplaced} positions are not finite numbers (left out)")
+        if self.not_after:
+            out.append(f"{self.not_after} frames are stamped at or before the frame before "
+                       "them (a bag not in time order, or frames recorded twice): t and the "
+                       "fits in time are not to be trusted")
         return out
 

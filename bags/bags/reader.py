@@ -121,6 +121,7 @@ class BagFrames:
         self.foreign_frame_ids: set[str] = set()
         self.on_bytes = on_bytes
         self._seen = {CHAIN_TOPIC: 0, TRACERS_TOPIC: 0}
+        self._assembler: FrameAssembler | None = None
 
     def _count(self, n: int) -> None:
         self.bytes_read += n
@@ -149,7 +150,7 @@ class BagFrames:
                     return
 
     def __iter__(self) -> Iterator[Frame]:
-        assembler = FrameAssembler()
+        assembler = self._assembler = FrameAssembler()
         held: list[Frame] = []
         for topic, data in self.messages():
             if topic == ARENA_TOPIC:
@@ -181,6 +182,23 @@ class BagFrames:
     def _release(self, frames: list[Frame]) -> Iterator[Frame]:
         for frame in frames:
             yield self._counted(frame)
+
+    def pairing_warnings(self) -> list[str]:
+        """What went wrong in pairing /chain with /tracers, once the frames have been read:
+        frames completed with the other topic's message of another stamp, and messages that
+        made no frame of their own (one warning each, none for a clean bag)."""
+        out = []
+        stale = self._assembler.completed_with_stale if self._assembler is not None else 0
+        if stale:
+            out.append(f"{stale} of {self.n_frames} frames paired a /chain with a /tracers "
+                       "message of another stamp (a dropped message, a bag not written in "
+                       "time order, or the two topics stamped apart): those frames mix two "
+                       "instants")
+        chain, tracers = self._seen[CHAIN_TOPIC], self._seen[TRACERS_TOPIC]
+        if self.n_frames < max(chain, tracers):
+            out.append(f"{chain} /chain and {tracers} /tracers messages made only "
+                       f"{self.n_frames} frames: messages that share a stamp were left out")
+        return out
 
     def _counted(self, frame: Frame) -> Frame:
         self.n_frames += 1

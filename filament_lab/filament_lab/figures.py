@@ -588,6 +588,14 @@ def figures(paths: list[Path], out: Path, *, force: bool = False,
         if (path / "summary.json").is_file() and _bag_of(path / "summary.json") == inside:
             raise FiguresError(f"{path} is the reprocess output of the bag {inside}, which is "
                                "an input too: the run would count twice in the fits")
+    reports: dict[Path, Path] = {}
+    for path in resolved:  # a report copied under another name is the same run
+        bag = _bag_of(path / "summary.json") if (path / "summary.json").is_file() else None
+        if bag is not None and bag in reports:
+            raise FiguresError(f"{reports[bag]} and {path} are reports of the same bag {bag}: "
+                               "its run would count twice in the fits")
+        if bag is not None:
+            reports[bag] = path
     work = Path(tempfile.mkdtemp(prefix="figures-"))
     try:
         runs = load_runs(paths, work=work)

@@ -238,8 +238,8 @@ def _changed_base(out: Path, config: dict[str, Any]) -> list[str]:
     except FileNotFoundError:
         if out.is_dir() and not any(out.iterdir()):
             return []
-        raise OutputExistsError(f"{out} exists and is not a sweep's folder (no sweep.json); "
-                                "pass --force to replace it") from None
+        raise OutputExistsError(f"{out} exists and is not a sweep's folder (no sweep.json): "
+                                "not replaced even with --force; choose another out") from None
     except (OSError, ValueError, KeyError, TypeError):
         raise OutputExistsError(f"{out}/sweep.json is unreadable; pass --force to start the "
                                 "sweep over") from None
@@ -291,7 +291,7 @@ def _ignore_sigint() -> None:
 def check_out(config: dict[str, Any], *, force: bool, keep: tuple[Path, ...] = ()) -> None:
     """Refuse, before anything runs, an ``out`` that holds another sweep (unless ``force``),
     or whose deletion by ``force`` would take more than a sweep (the current folder, the
-    sweep file in ``keep``).
+    sweep file in ``keep``, a folder without ``sweep.json``).
 
     Raises:
         OutputExistsError: As above.
@@ -305,7 +305,7 @@ def check_out(config: dict[str, Any], *, force: bool, keep: tuple[Path, ...] = (
         raise OutputExistsError(f"out {out} is a file, not a sweep folder: not replaced even "
                                 "with --force; choose another out")
     if force:
-        refuse_existing(out, force=True, keep=keep)
+        refuse_existing(out, force=True, keep=keep, kind="folder", marker="sweep.json")
         return
     changed = _changed_base(out, config)
     if changed:
@@ -375,7 +375,8 @@ def run_sweep(config: dict[str, Any], *, scheduler: str | None = None, force: bo
         if scheduler is None:
             client.run(_ignore_sigint)
         if force:
-            prepare_output(out, force=True, keep=keep)  # checked by check_out above
+            prepare_output(out, force=True, keep=keep, kind="folder",  # as check_out did
+                           marker="sweep.json")
         out.mkdir(parents=True, exist_ok=True)
         path = write_tables(config, runs, done)
         futures = {client.submit(run_point, run, str(out / run["name"]), pure=False,

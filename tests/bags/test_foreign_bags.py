@@ -15,7 +15,13 @@ from pathlib import Path
 
 import pytest
 from ros_graph import Graph, publish_frames
-from support import LIVE_SCALARS, assert_live_scalars_equal, read_with_rosbags, reprocessed
+from support import (
+    LIVE_SCALARS,
+    REFERENCE,
+    assert_live_scalars_equal,
+    read_with_rosbags,
+    reprocessed,
+)
 
 pytest.importorskip("rclpy")
 
@@ -74,14 +80,15 @@ def _messages(src: Path):
             yield connection, stamp, raw, reader.deserialize(raw, connection.msgtype)
 
 
-def write_with_mcap_ros2(src: Path, dst: Path) -> Path:
-    """``src`` rewritten by mcap-ros2-support's Writer into the bare file ``dst``."""
+def write_with_mcap_ros2(src: Path, dst: Path, order=list) -> Path:
+    """``src`` rewritten by mcap-ros2-support's Writer into the bare file ``dst``, its
+    messages in the order ``order`` gives the list of them (as read, by default)."""
     from mcap_ros2.writer import Writer
 
     with dst.open("wb") as f:
         writer = Writer(f)
         schemas = {}
-        for connection, stamp, _, msg in _messages(src):
+        for connection, stamp, _, msg in order(list(_messages(src))):
             if connection.msgtype not in schemas:
                 schemas[connection.msgtype] = writer.register_msgdef(
                     connection.msgtype.replace("/msg/", "/"), MSGDEFS[connection.msgtype])
@@ -200,3 +207,30 @@ def test_replay_offers_the_contract_qos_when_the_bag_records_none(tmp_path, refe
         assert graph.stop("replay") == 0, graph.log("replay")
     assert arena.durability == DurabilityPolicy.TRANSIENT_LOCAL
     assert arena.reliability == chain.reliability == ReliabilityPolicy.RELIABLE
+
+
+def test_a_bag_not_written_in_time_order_is_warned_about(cli, tmp_path):
+    """mcap-ros2-support's Writer, fed the growth bag's messages topic by topic (every /chain,
+    then every /tracers: log times and stamps as recorded) or every message twice: the frames
+    are read in file order, and reprocess says how they went wrong (it said nothing and gave
+    t* 48 s for 8 s). The bag as recorded gets none of these warnings."""
+    import json
+
+    def topic_by_topic(messages):
+        return sorted(messages, key=lambda m: (m[0].topic != "/arena", m[0].topic))
+
+    def twice(messages):
+        return [m for m in messages for _ in range(2 if m[0].topic != "/arena" else 1)]
+
+    found = {}
+    for name, order in (("as_recorded", list), ("topic_by_topic", topic_by_topic),
+                        ("twice", twice)):
+        bag = write_with_mcap_ros2(REFERENCE / "growth.mcap", tmp_path / f"{name}.mcap", order)
+        proc = cli("reprocess", bag, "--out", tmp_path / name, "--no-report", "--quiet")
+        assert proc.returncode == 0, proc.stderr
+        found[name] = json.loads((tmp_path / name / "summary.json").read_text())["warnings"]
+    assert not any("stamp" in w for w in found["as_recorded"]), found["as_recorded"]
+    assert any(w.startswith("232 of 240 frames paired a /chain with a /tracers message of "
+                            "another stamp") for w in found["topic_by_topic"]), found
+    assert any(w.startswith("240 frames are stamped at or before the frame before them")
+               for w in found["twice"]), found["twice"]
