@@ -29,6 +29,21 @@ TOPIC_TYPES: dict[str, str] = {
     CLOCK_TOPIC: CLOCK,
 }
 
+
+
+def channel_problem(topic: str, schema_name: str, encoding: str) -> str | None:
+    """Why a bag's channel cannot carry ``topic`` (another encoding than CDR, or a contract
+    topic of another type than the contract's); None when it can. ``schema_name`` may be
+    written with or without ``/msg/`` (mcap-ros2-support writes ``geometry_msgs/PoseArray``)."""
+    if encoding != "cdr":
+        return (f"{topic} is encoded as {encoding or 'nothing'!s}, not CDR (a ROS 2 bag's "
+                "encoding)")
+    want = TOPIC_TYPES.get(topic)
+    if want is not None and schema_name.replace("/msg/", "/") != want.replace("/msg/", "/"):
+        return f"{topic} holds {schema_name or 'a type without a name'}, not {want}"
+    return None
+
+
 FRAME_ID = "arena"
 SYSTEMS = ("sim", "robot", "worm", "toy")
 

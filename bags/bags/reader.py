@@ -13,7 +13,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import IO, cast
 
-from mcap.stream_reader import Channel, Message, StreamReader
+from mcap.stream_reader import Channel, Message, Schema, StreamReader
 
 from . import cdr
 from .contract import (
@@ -23,8 +23,9 @@ from .contract import (
     STRING,
     TRACERS_TOPIC,
     Arena,
+    channel_problem,
 )
-from .errors import BagError, ContractError
+from .errors import BagError, ContractError, FilamentLabError
 from .frames import Frame, FrameAssembler
 
 _MCAP_MAGIC = b"\x89MCAP"
@@ -133,6 +134,7 @@ class BagFrames:
         for file in self.files:
             with file.open("rb") as raw:
                 topics: dict[int, str] = {}
+                schemas: dict[int, str] = {}
                 counting = cast(IO[bytes], _CountingStream(raw, self._count))
                 reader = StreamReader(counting, record_size_limit=None)
                 try:
@@ -141,8 +143,18 @@ class BagFrames:
                             topic = topics.get(record.channel_id)
                             if topic is not None:
                                 yield topic, record.data
+                        elif isinstance(record, Schema):
+                            schemas[record.id] = record.name
                         elif isinstance(record, Channel):
                             topics[record.id] = record.topic
+                            if record.topic in (ARENA_TOPIC, CHAIN_TOPIC, TRACERS_TOPIC):
+                                problem = channel_problem(
+                                    record.topic, schemas.get(record.schema_id, ""),
+                                    record.message_encoding)
+                                if problem:
+                                    raise ContractError(f"{file.name}: {problem}")
+                except FilamentLabError:
+                    raise
                 except Exception as err:  # noqa: BLE001 - any failure past this point is a torn file
                     self.warning = (f"{file.name} is truncated or damaged ({torn(err)}: a "
                                     f"crash or a cut copy); the {self.n_frames} frames before "

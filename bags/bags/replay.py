@@ -32,7 +32,7 @@ from rosbags.rosbag2.metadata import parse_qos
 from rosgraph_msgs.msg import Clock
 
 from . import cdr, rosnode
-from .contract import CHAIN_TOPIC, CLOCK_TOPIC, TRACERS_TOPIC
+from .contract import CHAIN_TOPIC, CLOCK_TOPIC, TRACERS_TOPIC, channel_problem
 from .reader import bag_files, torn
 
 _FRAME_TOPICS = (CHAIN_TOPIC, TRACERS_TOPIC)
@@ -100,6 +100,11 @@ class ReplayNode(Node):
         if channel.topic in self.publishers_by_topic:
             return self.publishers_by_topic[channel.topic]
         msgtype = schemas.get(channel.schema_id, "")
+        problem = channel_problem(channel.topic, msgtype, channel.message_encoding)
+        if problem:  # its bytes would go out as CDR of the contract's type
+            self.get_logger().warning(f"not replaying {channel.topic}: {problem}")
+            self.publishers_by_topic[channel.topic] = None
+            return None
         try:
             cls = rosnode.message_class(msgtype)
             offered = parse_qos(channel.metadata.get("offered_qos_profiles") or "[]")

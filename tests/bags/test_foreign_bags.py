@@ -19,6 +19,7 @@ from support import (
     LIVE_SCALARS,
     REFERENCE,
     assert_live_scalars_equal,
+    assert_one_line_error,
     read_with_rosbags,
     reprocessed,
 )
@@ -234,3 +235,51 @@ def test_a_bag_not_written_in_time_order_is_warned_about(cli, tmp_path):
                             "another stamp") for w in found["topic_by_topic"]), found
     assert any(w.startswith("240 frames are stamped at or before the frame before them")
                for w in found["twice"]), found["twice"]
+
+
+def test_a_contract_topic_of_another_type_or_encoding_is_named(cli, tmp_path):
+    """A /chain written as std_msgs/String by mcap-ros2-support, and one written as JSON by
+    mcap's own Writer (as Foxglove tools do): reprocess names the topic and what it holds (it
+    said 'malformed PoseArray payload: unpack_from requires a buffer…'); replay leaves it out
+    with a warning and plays the rest."""
+    import json
+    import os
+    import subprocess
+
+    from mcap.writer import Writer as McapWriter
+    from mcap_ros2.writer import Writer
+    from ros_graph import _domain, executable
+
+    arena = json.dumps({"system": "robot", "arena_diameter_m": 1.0, "tracer_diameter_m": 0.02,
+                        "n_tracers": 1, "bead_diameter_m": 0.03, "n_beads": 2,
+                        "contour_length_m": 0.03})
+    string = "string data\n"
+    with (tmp_path / "typed.mcap").open("wb") as f:
+        writer = Writer(f)
+        schema = writer.register_msgdef("std_msgs/String", string)
+        for topic in ("/arena", "/chain", "/tracers"):
+            writer.write_message(topic, schema, {"data": arena}, log_time=0, publish_time=0)
+        writer.finish()
+    with (tmp_path / "json.mcap").open("wb") as f:
+        writer = McapWriter(f)
+        writer.start(profile="", library="test")
+        schema_id = writer.register_schema(name="geometry_msgs/msg/PoseArray",
+                                           encoding="jsonschema", data=b"{}")
+        channel = writer.register_channel(topic="/chain", message_encoding="json",
+                                          schema_id=schema_id)
+        writer.add_message(channel_id=channel, log_time=0, publish_time=0,
+                           data=json.dumps({"poses": []}).encode())
+        writer.finish()
+    for name, words in (("typed", "/chain holds std_msgs/String, not "
+                                  "geometry_msgs/msg/PoseArray"),
+                        ("json", "/chain is encoded as json, not CDR")):
+        proc = cli("reprocess", tmp_path / f"{name}.mcap", "--out", tmp_path / name)
+        assert_one_line_error(proc, words)
+    env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST", ROS_HOME=str(tmp_path),
+               ROS_DOMAIN_ID=str(_domain()))
+    proc = subprocess.run([executable("replay"), "--ros-args", "-p",
+                           f"bag:={tmp_path / 'typed.mcap'}"], capture_output=True, text=True,
+                          env=env, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert "not replaying /chain: /chain holds std_msgs/String" in proc.stderr, proc.stderr
+    assert "published 1 messages" in proc.stderr + proc.stdout  # /arena alone
