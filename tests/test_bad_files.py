@@ -634,3 +634,23 @@ def test_what_an_eighth_outside_read_found(cli, tmp_path):
     proc = cli("figures", report, tmp_path / "copy", "--out", tmp_path / "fig")
     assert_one_line_error(proc, "are reports of the same bag")
     assert not (tmp_path / "fig").exists()
+    # An empty path was the current folder, named '.': "--master-curve .: not a file".
+    for args in (("reprocess", REFERENCE / "glide", "--out", tmp_path / "r", "--master-curve",
+                  ""), ("sim", "--duration", "1", "--out", "")):
+        assert_one_line_error(cli(*args), "must name a file or folder, not an empty text")
+    assert "--preview" not in cli("calibrate", "--help").stdout  # options it does not have
+
+
+def test_a_checkpoint_whose_parameters_are_not_a_mapping_is_refused_in_words(tmp_path):
+    import numpy as np
+    from bags.errors import FilamentLabError
+    from sim_node.presets import preset
+    from sim_node.run import Simulation
+
+    c = tmp_path / "c.npz"
+    Simulation(preset("worm")).checkpoint(c)
+    with np.load(c) as data:
+        arrays = dict(data)
+    np.savez(c, **{**arrays, "params": np.array("[1, 2]")})
+    with pytest.raises(FilamentLabError, match=r"\(its parameters are a list, not a mapping\)$"):
+        Simulation.resume(c)

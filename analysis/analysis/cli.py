@@ -4,13 +4,11 @@ group."""
 from __future__ import annotations
 
 import argparse
-import math
 import sys
-from pathlib import Path
 
-from bags.values import real_arg
+from bags.values import path_arg, real_arg
 
-from .defaults import DEFAULT_LINK_FACTOR
+from .defaults import DEFAULT_LINK_FACTOR, MAX_LINK_FACTOR
 
 
 def register_reprocess(subparsers: argparse._SubParsersAction) -> None:
@@ -27,13 +25,13 @@ def register_reprocess(subparsers: argparse._SubParsersAction) -> None:
             "it goes, with a warning."
         ),
     )
-    parser.add_argument("bag", type=Path, help="bag directory or .mcap file")
-    parser.add_argument("--out", type=Path, required=True, help="output directory")
+    parser.add_argument("bag", type=path_arg, help="bag directory or .mcap file")
+    parser.add_argument("--out", type=path_arg, required=True, help="output directory")
     parser.add_argument("--force", action="store_true", help="replace an existing --out")
     parser.add_argument("--link-factor", type=real_arg, default=DEFAULT_LINK_FACTOR,
                         help="tracers closer than this many tracer diameters are linked "
                              "(default %(default)s)")
-    parser.add_argument("--master-curve", type=Path, metavar="JSON",
+    parser.add_argument("--master-curve", type=path_arg, metavar="JSON",
                         help="master curve ⟨s⟩_L(W/D) for the forecast of s_L = ⟨s⟩_L − 1 (the "
                              "master_curve.json of `filament-lab figures`; `none`: the ⟨s⟩(t) "
                              "fit alone; default: the one packaged from the committed sweep, "
@@ -49,8 +47,9 @@ def _reprocess(args: argparse.Namespace) -> int:
     from .forecast import MasterCurve
     from .reprocess import reprocess
 
-    if not (args.link_factor > 0 and math.isfinite(args.link_factor)):
-        raise FilamentLabError(f"--link-factor must be a positive number, got {args.link_factor}")
+    if not 0 < args.link_factor <= MAX_LINK_FACTOR:
+        raise FilamentLabError(f"--link-factor must be a positive number at most "
+                               f"{MAX_LINK_FACTOR:g} (tracer diameters), got {args.link_factor:g}")
     curve: MasterCurve | bool | None = True
     if str(args.master_curve) == "none":
         curve = None

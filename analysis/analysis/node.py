@@ -52,6 +52,7 @@ from std_msgs.msg import ColorRGBA, Float64, Float64MultiArray, String
 from visualization_msgs.msg import Marker, MarkerArray
 
 from .clusters import DEFAULT_LINK_FACTOR
+from .defaults import MAX_LINK_FACTOR
 from .forecast import MasterCurve, SizeForecast
 from .live_view import FoxgloveView, tracer_colours
 from .pipeline import TIMESERIES_COLUMNS, Pipeline, growth_record
@@ -103,8 +104,9 @@ class AnalysisNode(Node):
                 Path(curve_path) if curve_path else None)
         except ValueError as exc:
             raise ValueError(f"parameter master_curve: {exc}") from None
-        if not self.link_factor > 0:
-            raise ValueError(f"parameter link_factor must be positive, got {self.link_factor}")
+        if not 0 < self.link_factor <= MAX_LINK_FACTOR:
+            raise ValueError(f"parameter link_factor must be positive and at most "
+                             f"{MAX_LINK_FACTOR:g} (tracer diameters), got {self.link_factor}")
         if not refresh > 0:
             raise ValueError(f"parameter refresh_period_s must be positive, got {refresh}")
         if markers < 0:

@@ -152,7 +152,7 @@ def run(name: str, factory: Callable[[], Node], args: list[str] | None = None) -
     except Exception as err:
         if os.environ.get("FILAMENT_LAB_DEBUG"):
             raise
-        print(f"{name}: error: {type(err).__name__}: {err}", file=sys.stderr)
+        print(f"{name}: error: {_in_words(err)}", file=sys.stderr)
         status = 2
     finally:
         stop.ignore_further()
@@ -331,3 +331,24 @@ def as_number(name: str, value: Any) -> float:
     if not is_real(value):
         raise ValueError(f"parameter {name} must be a finite number, got {value!r}")
     return float(value)
+
+
+#: rclpy's parameter types in a user's words.
+_TYPE_WORDS = {"BOOL": "true or false", "INTEGER": "a whole number", "DOUBLE": "a number",
+               "STRING": "text", "BOOL_ARRAY": "a list of true/false",
+               "INTEGER_ARRAY": "a list of whole numbers", "DOUBLE_ARRAY": "a list of numbers",
+               "STRING_ARRAY": "a list of texts"}
+
+
+def _in_words(err: Exception) -> str:
+    """An unexpected error as one line: rclpy's parameter of the wrong type said as this
+    project says it (``parameter loop must be true or false, got 2``), others with their
+    class."""
+    import re
+
+    found = re.match(r"Trying to set parameter '(.+?)' to '(.*?)' of type '\w+', expecting type "
+                     r"'(?:Type\.)?(\w+)'", str(err))
+    if type(err).__name__ == "InvalidParameterTypeException" and found:
+        name, value, want = found.groups()
+        return f"parameter {name} must be {_TYPE_WORDS.get(want, want.lower())}, got {value}"
+    return f"{type(err).__name__}: {err}"

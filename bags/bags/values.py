@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import math
 import re
+from pathlib import Path
 from typing import Any
 
 #: Floats hold every whole number up to 2⁵³; past it ``6e2``-style input is not exact.
@@ -106,3 +107,11 @@ def real_arg(text: str) -> float:
         return parse_real(text)
     except ValueError as err:
         raise argparse.ArgumentTypeError(str(err)) from None
+
+
+def path_arg(text: str) -> Path:
+    """argparse ``type=`` for paths: an empty text is refused (``Path("")`` is the current
+    folder, and a message would name it ``.``)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("must name a file or folder, not an empty text")
+    return Path(text)

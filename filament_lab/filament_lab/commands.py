@@ -9,7 +9,7 @@ from importlib.util import find_spec
 from pathlib import Path
 
 from bags.errors import FilamentLabError
-from bags.values import real_arg, whole_arg
+from bags.values import path_arg, real_arg, whole_arg
 
 
 def _doc(module: str) -> str | None:
@@ -29,7 +29,7 @@ def register_sweep(subparsers: argparse._SubParsersAction) -> None:
         "sweep", help="parameter sweep on Dask (one task per run; the same command continues it)",
         description=_doc("filament_lab.sweep"),
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("config", type=Path, help="sweep YAML file (format above)")
+    parser.add_argument("config", type=path_arg, help="sweep YAML file (format above)")
     parser.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://host:8786 "
                         "(default: a LocalCluster with one worker per core)")
     parser.add_argument("--dry-run", action="store_true",
@@ -91,8 +91,8 @@ def register_compare(subparsers: argparse._SubParsersAction) -> None:
         "compare", help="reprocess a bag, simulate at matched ℓ_p/ℓ_c, ℓ_c/D and N_t, overlay",
         description=_doc("filament_lab.compare"),
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("bag", type=Path, help="bag directory or .mcap file")
-    parser.add_argument("--out", type=Path, required=True,
+    parser.add_argument("bag", type=path_arg, help="bag directory or .mcap file")
+    parser.add_argument("--out", type=path_arg, required=True,
                         help="output directory: measured/, simulated/, simulated_bag/, "
                              "compare.json, compare.png")
     parser.add_argument("--max-duration", type=real_arg, default=500.0,
@@ -128,9 +128,9 @@ def register_figures(subparsers: argparse._SubParsersAction) -> None:
                         "reports and bags",
         description=_doc("filament_lab.figures"),
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("inputs", type=Path, nargs="+", metavar="DIR",
+    parser.add_argument("inputs", type=path_arg, nargs="+", metavar="DIR",
                         help="sweep folders, reprocess output folders or bags")
-    parser.add_argument("--out", type=Path, required=True,
+    parser.add_argument("--out", type=path_arg, required=True,
                         help="output folder: the PNGs, table_s2.csv/.md, figures.json")
     parser.add_argument("--run", help="the run whose P(s) windows are drawn (its name; "
                         "default the run with the most frames)")

@@ -203,6 +203,7 @@ def _overlay(out: Path) -> None:
     axes[2].set(xlabel="s / ℓ_c", ylabel="tangent correlation (fit)")
     axes[3].set(xlabel="cluster size s", ylabel="P(s), last fifth of the run")
     for ax in (axes[0], axes[2], axes[3]):
-        ax.legend(fontsize=8)
+        if ax.get_legend_handles_labels()[0]:  # a bag without tracers or ℓ_p has none
+            ax.legend(fontsize=8)
     fig.savefig(out / "compare.png", dpi=110)
     plt.close(fig)

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from bags.errors import FilamentLabError, not_a_file
-from bags.values import real_arg, whole_arg
+from bags.values import path_arg, real_arg, whole_arg
 
 if TYPE_CHECKING:
     from .sweeping import SweepResult
@@ -36,15 +36,15 @@ def register_sim(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="override a parameter (repeatable)")
     parser.add_argument("--duration", type=real_arg, required=True, help="simulated time T in τ̃")
-    parser.add_argument("--out", type=Path, required=True, help="bag directory to write")
+    parser.add_argument("--out", type=path_arg, required=True, help="bag directory to write")
     parser.add_argument("--force", action="store_true", help="replace an existing --out")
-    parser.add_argument("--checkpoint", type=Path,
+    parser.add_argument("--checkpoint", type=path_arg,
                         help="checkpoint file (.npz), written every --checkpoint-every steps "
                              "and at the end; an existing one needs --force, unless it is the "
                              "--resume file, which the run then continues in place")
     parser.add_argument("--checkpoint-every", type=whole_arg,
                         help="steps between checkpoints (default 1e6)")
-    parser.add_argument("--resume", type=Path,
+    parser.add_argument("--resume", type=path_arg,
                         help="continue bit-identically from a checkpoint (parameters come "
                              "from it; --out is a new bag starting at the resumed time)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -160,8 +160,8 @@ def register_toy(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--sweeps", type=whole_arg, default=400,
                         help="number of sweeps (default 400)")
     parser.add_argument("--seed", type=whole_arg, default=0, help="random seed (default 0)")
-    parser.add_argument("--out", type=Path, required=True, help="CSV file to write")
-    parser.add_argument("--bag", type=Path, help="also write a rosbag2 MCAP directory")
+    parser.add_argument("--out", type=path_arg, required=True, help="CSV file to write")
+    parser.add_argument("--bag", type=path_arg, help="also write a rosbag2 MCAP directory")
     parser.add_argument("--cell-m", type=real_arg, default=0.01,
                         help="cell size in metres for --bag (default 0.01)")
     parser.add_argument("--sweep-s", type=real_arg, default=1.0,

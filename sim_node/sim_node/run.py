@@ -326,7 +326,10 @@ class Simulation:
         except (OSError, EOFError, zipfile.BadZipFile, zlib.error) as err:  # cut or corrupted
             raise refuse(f"unreadable, perhaps cut short: {err}") from None
         try:
-            params = SimParams(**json.loads(str(arrays["params"])))
+            stored = json.loads(str(arrays["params"]))
+            if not isinstance(stored, dict):
+                raise TypeError(f"its parameters are a {type(stored).__name__}, not a mapping")
+            params = SimParams(**stored)
         except (ValueError, KeyError, TypeError, IndexError) as err:
             raise refuse(err) from None
         sim = cls(params)

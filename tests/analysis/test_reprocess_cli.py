@@ -75,6 +75,12 @@ def test_truncated_bag_warns_once_and_succeeds(cli, tmp_path):
 def test_bad_link_factor(cli, tmp_path):
     assert_one_line_error(cli("reprocess", REFERENCE / "glide", "--out", tmp_path / "o",
                         "--link-factor", "-1"), "link-factor")
+    # A link of a million tracer diameters made every tracer one cluster, silently.
+    assert_one_line_error(cli("reprocess", REFERENCE / "glide", "--out", tmp_path / "o",
+                              "--link-factor", "1e6"),
+                          "--link-factor must be a positive number at most 10 (tracer "
+                          "diameters), got 1e+06")
+    assert not (tmp_path / "o").exists()
 
 
 def test_bad_master_curve(cli, tmp_path):

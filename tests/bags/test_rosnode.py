@@ -39,6 +39,7 @@ def test_an_undeclared_parameter_is_refused(tmp_path, exe, needed, typo, nearest
     ("sim_node", ["seed:=-1"], "parameter seed must be at least 0, got -1"),
     ("sim_node", ["real_time_factor:=inf"], "parameter real_time_factor must be a finite number"),
     ("analysis_node", ["link_factor:=-1.0"], "parameter link_factor must be positive"),
+    ("analysis_node", ["link_factor:=1e6"], "at most 10 (tracer diameters), got 1000000.0"),
     ("analysis_node", ["queue_depth:=0"], "parameter queue_depth must be at least 1, got 0"),
     ("analysis_node", ["foxglove_port:=70000"], "foxglove_port must be a TCP port (0–65535)"),
     ("analysis_node", ["marker_period_s:=-1.0"], "marker_period_s must be 0 (off) or positive"),
@@ -48,6 +49,9 @@ def test_an_undeclared_parameter_is_refused(tmp_path, exe, needed, typo, nearest
     ("recorder", ["output:=BAG", "depth:=-1"], "parameter depth must be at least 1, got -1"),
     ("replay", [f"bag:={REFERENCE / 'glide'}", "wait_for_subscribers:=-1"],
      "wait_for_subscribers must be at least 0"),
+    # rclpy refuses it (InvalidParameterTypeException: … expecting type 'BOOL': loop).
+    ("replay", [f"bag:={REFERENCE / 'glide'}", "loop:=2"],
+     "replay: error: parameter loop must be true or false, got 2"),
 ])
 def test_a_bad_value_is_refused_at_start(tmp_path, exe, args, words):
     argv = [executable(exe), "--ros-args"]

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
-from bags.values import parse_whole, real_arg, whole_arg
+from bags.values import parse_whole, path_arg, real_arg, whole_arg
 
 
 def register_track(subparsers: argparse._SubParsersAction) -> None:
@@ -25,11 +24,11 @@ def register_track(subparsers: argparse._SubParsersAction) -> None:
             "are in the arena: each frame's counts are rounded to it where the blobs allow)."
         ),
     )
-    parser.add_argument("video", type=Path, help="video file (anything OpenCV decodes)")
-    parser.add_argument("--config", type=Path, required=True, help="tracking YAML")
-    parser.add_argument("--out", type=Path, help="bag directory to write (not needed with "
+    parser.add_argument("video", type=path_arg, help="video file (anything OpenCV decodes)")
+    parser.add_argument("--config", type=path_arg, required=True, help="tracking YAML")
+    parser.add_argument("--out", type=path_arg, help="bag directory to write (not needed with "
                         "--preview or --suggest-hsv alone)")
-    parser.add_argument("--preview", type=Path, metavar="OUT.png",
+    parser.add_argument("--preview", type=path_arg, metavar="OUT.png",
                         help="write one frame with the masks (filament magenta, tracers green), "
                         "the arena circle, tracers numbered by cluster and the midline with its "
                         "head, then stop (unless --out is given)")
@@ -39,7 +38,7 @@ def register_track(subparsers: argparse._SubParsersAction) -> None:
                         help="propose chain_hsv and tracer_hsv from the first frame by colour "
                         "clustering inside the arena, printed as YAML (the configuration needs "
                         "only arena_diameter_m for this)")
-    parser.add_argument("--annotate", type=Path, metavar="OUT.mp4",
+    parser.add_argument("--annotate", type=path_arg, metavar="OUT.mp4",
                         help="also write every tracked frame with the overlay of --preview")
     parser.add_argument("--force", action="store_true",
                         help="replace an existing --out, --preview or --annotate")
@@ -135,18 +134,17 @@ def register_calibrate(subparsers: argparse._SubParsersAction) -> None:
             "rectify) frames before tracking."
         ),
     )
-    parser.add_argument("views", type=Path, nargs="+", help="images and/or videos of the board")
+    parser.add_argument("views", type=path_arg, nargs="+", help="images and/or videos of the board")
     parser.add_argument("--pattern", required=True,
                         help="inner corners as COLUMNSxROWS, e.g. 9x6")
     parser.add_argument("--square-m", type=real_arg, required=True, help="square side in metres")
     parser.add_argument("--every", type=whole_arg, default=10, help="use every Nth video frame")
-    parser.add_argument("--floor", type=Path, default=None,
+    parser.add_argument("--floor", type=path_arg, default=None,
                         help="one image of the same board lying flat on the arena floor: adds "
                         "floor_homography, so that a tilted camera's frames are rectified into "
                         "a top view before tracking")
-    parser.add_argument("--out", type=Path, required=True, help="calibration YAML to write")
-    parser.add_argument("--force", action="store_true",
-                        help="replace an existing --out, --preview or --annotate")
+    parser.add_argument("--out", type=path_arg, required=True, help="calibration YAML to write")
+    parser.add_argument("--force", action="store_true", help="replace an existing --out")
     parser.set_defaults(func=_calibrate)
 
 
