@@ -509,7 +509,9 @@ def test_what_a_seventh_outside_read_found(cli, tmp_path):
     summary = json.loads((report / "summary.json").read_text())
     for change, words in (({"growth": 1}, "growth is damaged"),  # an AttributeError
                           ({"W_distribution_m": "x"}, "W_distribution_m is damaged"),
-                          ({"n_tracers": float("nan")}, "n_tracers is nan, not a whole number")):
+                          ({"n_tracers": float("nan")}, "n_tracers is nan, not a whole number"),
+                          ({"n_tracers": 10**40}, "n_tracers is 10000000000000000000…, not a "
+                                                  "whole number up to 2^53")):
         (report / "summary.json").write_text(json.dumps({**summary, **change}))
         assert_one_line_error(cli("figures", report, "--out", tmp_path / "fig"), words)
     # --checkpoint foo would write foo.npz, past the check of foo.
@@ -639,6 +641,19 @@ def test_what_an_eighth_outside_read_found(cli, tmp_path):
                   ""), ("sim", "--duration", "1", "--out", "")):
         assert_one_line_error(cli(*args), "must name a file or folder, not an empty text")
     assert "--preview" not in cli("calibrate", "--help").stdout  # options it does not have
+    assert_one_line_error(cli("track", tmp_path / "frame_%03d.png", "--config", tmp_path / "v.yaml",
+                              "--out", tmp_path / "t"), "an image sequence is not read")
+    # --force replaced any file: a report's summary.json with the toy's CSV, a tracking
+    # configuration with a calibration.
+    before = (report / "summary.json").read_text()
+    (tmp_path / "view.png").write_bytes(b"")
+    for args in (("toy", "--sweeps", "5", "--out", report / "summary.json"),
+                 ("calibrate", tmp_path / "view.png", "--pattern", "9x6", "--square-m", "0.025",
+                  "--out", report / "summary.json")):
+        assert_one_line_error(cli(*args, "--force"), "is not an earlier output of this command")
+    assert (report / "summary.json").read_text() == before
+    assert cli("toy", "--sweeps", "5", "--out", tmp_path / "t.csv").returncode == 0
+    assert cli("toy", "--sweeps", "5", "--out", tmp_path / "t.csv", "--force").returncode == 0
 
 
 def test_a_checkpoint_whose_parameters_are_not_a_mapping_is_refused_in_words(tmp_path):
@@ -654,3 +669,28 @@ def test_a_checkpoint_whose_parameters_are_not_a_mapping_is_refused_in_words(tmp
     np.savez(c, **{**arrays, "params": np.array("[1, 2]")})
     with pytest.raises(FilamentLabError, match=r"\(its parameters are a list, not a mapping\)$"):
         Simulation.resume(c)
+
+
+def test_an_output_in_a_folder_that_cannot_be_written_is_refused_first(tmp_path, capsys,
+                                                                        monkeypatch):
+    """toy with its bag in a read-only folder wrote its CSV, then failed on the bag (and the
+    CSV blocked a rerun); sim failed on the checkpoint after recording, naming numpy's
+    temporary file. Now both say so before writing anything. (As root, a folder's mode does
+    not stop a write, so the read-only folder is os.access's answer here.)"""
+    import os
+
+    from filament_lab.cli import main
+
+    locked = tmp_path / "ro"
+    locked.mkdir()
+    real = os.access
+    monkeypatch.setattr(os, "access", lambda p, mode, **kw: Path(p) != locked
+                        and real(p, mode, **kw))
+    for argv in (["toy", "--sweeps", "5", "--out", str(tmp_path / "t.csv"), "--bag",
+                  str(locked / "bag")],
+                 ["sim", "--duration", "1", "--out", str(tmp_path / "b"), "--checkpoint",
+                  str(locked / "c.npz")]):
+        assert main(argv) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and f"cannot write in {locked} (a read-only disk" in err[0], err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ro"]

@@ -308,3 +308,62 @@ def test_sweeping_model_parameters(L, n_tracers, w, n_sweeps, record_every):
     for cells in res.positions:
         assert len({tuple(c) for c in cells}) == n_tracers
         assert ((cells >= 0) & (cells < L)).all()
+
+
+@pytest.fixture(scope="module")
+def glide_summary(tmp_path_factory):
+    from analysis.reprocess import reprocess
+
+    out = tmp_path_factory.mktemp("glide") / "report"
+    reprocess(REFERENCE / "glide", out, progress=False, report=False)
+    return json.loads((out / "summary.json").read_text())
+
+
+@settings(max_examples=40, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(changes=st.dictionaries(st.sampled_from(
+    ["n_tracers", "n_frames", "s_L", "lp_over_lc", "W_over_D", "t_star", "growth", "psd",
+     "W_distribution_m", "arena_diameter_m", "saturated", "system", "n_beads", "bag"]),
+    values, min_size=1, max_size=4))
+def test_damaged_summaries_given_to_figures(tmp_path_factory, glide_summary, changes):
+    """`figures` on a reprocess output whose summary.json is damaged anywhere: figures drawn, or
+    one error of the project's own type."""
+    from filament_lab.figures import figures
+
+    folder = tmp_path_factory.mktemp("fig")
+    (folder / "report").mkdir()
+    (folder / "report" / "summary.json").write_text(json.dumps({**glide_summary, **changes}))
+    try:
+        figures([folder / "report"], folder / "out")
+    except FilamentLabError as err:
+        assert "\n" not in str(err).strip()
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+@FAST
+@given(option=st.sampled_from(["calibrate --pattern", "calibrate --square-m", "calibrate --every",
+                               "compare --max-duration", "compare --seed", "figures --run",
+                               "reprocess --link-factor"]),
+       value=st.one_of(st.text(max_size=12), st.just("1e400"), st.just("-0"), st.just("nan"),
+                       st.floats(allow_nan=True).map(repr), st.integers().map(str)))
+def test_option_values_of_every_command(tmp_path_factory, capsys, option, value):
+    """Any text as the value of an option of calibrate, compare, figures and reprocess, on
+    inputs that do not exist (the commands' work is too slow to draw; a good value meets the
+    missing input): exit 2 and one stderr line, never a traceback."""
+    from filament_lab.cli import main
+
+    folder = tmp_path_factory.mktemp("opt")
+    command, flag = option.split()
+    required = {"calibrate": [str(folder / "view.png"), "--pattern", "9x6", "--square-m",
+                              "0.025", "--out", str(folder / "c.yaml")],
+                "compare": [str(folder / "bag"), "--out", str(folder / "o")],
+                "figures": [str(folder / "in"), "--out", str(folder / "o")],
+                "reprocess": [str(folder / "bag"), "--out", str(folder / "o")]}[command]
+    try:
+        code = main([command, *required, f"{flag}={value}"])
+    except SystemExit as exit_:  # argparse
+        code = exit_.code
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and err[0].startswith("filament-lab "), (code, err)
+    assert not (folder / "o").exists() and not (folder / "c.yaml").exists()

@@ -38,8 +38,14 @@ def _rasterise(grid: np.ndarray, beads: np.ndarray, x0: float, y0: float, pixel:
         bx, by = (beads[seg + 1, 0], beads[seg + 1, 1]) if m > 1 else (ax, ay)
         ex, ey = bx - ax, by - ay
         length = np.sqrt(ex * ex + ey * ey)
-        j0 = max(int(np.ceil((min(ay, by) - radius - y0) / pixel - 0.5)), 0)
-        j1 = min(int(np.floor((max(ay, by) + radius - y0) / pixel - 0.5)), ny - 1)
+        # Rows as floats, clamped to the grid before int(): a float past int64 (a corrupted
+        # 1e154 m) converts to anything, and made this loop run for ever.
+        row_lo = (min(ay, by) - radius - y0) / pixel - 0.5
+        row_hi = (max(ay, by) + radius - y0) / pixel - 0.5
+        if not (row_hi >= 0.0 and row_lo <= ny - 1.0):  # off the grid, or not a number
+            continue
+        j0 = int(np.ceil(max(row_lo, 0.0)))
+        j1 = int(np.floor(min(row_hi, ny - 1.0)))
         for j in range(j0, j1 + 1):
             py = y0 + (j + 0.5) * pixel
             lo, hi = np.inf, -np.inf
@@ -67,8 +73,12 @@ def _rasterise(grid: np.ndarray, beads: np.ndarray, x0: float, y0: float, pixel:
                     lo, hi = min(lo, ax + r_lo), max(hi, ax + r_hi)
             if lo > hi:
                 continue
-            i0 = max(int(np.ceil((lo - x0) / pixel - 0.5)), 0)
-            i1 = min(int(np.floor((hi - x0) / pixel - 0.5)), nx - 1)
+            col_lo = (lo - x0) / pixel - 0.5
+            col_hi = (hi - x0) / pixel - 0.5
+            if not (col_hi >= 0.0 and col_lo <= nx - 1.0):
+                continue
+            i0 = int(np.ceil(max(col_lo, 0.0)))
+            i1 = int(np.floor(min(col_hi, nx - 1.0)))
             if i0 > i1:
                 continue
             grid[j, i0 : i1 + 1] = 1

@@ -117,9 +117,14 @@ class RunSummary:
                     known[name] = number
                 elif kinds[name] in ("float | None",):
                     known[name] = float(value)
+                elif (kinds[name] in ("str",) and not isinstance(value, str)) or (
+                        kinds[name] in ("bool",) and not isinstance(value, bool)):
+                    raise TypeError
             except (TypeError, ValueError, OverflowError):
-                what = "a whole number" if kinds[name] == "int" else "a number"
-                raise ValueError(f"{name} is {value!r}, not {what}") from None
+                what = {"int": "a whole number up to 2^53", "str": "a text",
+                        "bool": "true or false"}.get(str(kinds[name]), "a number")
+                shown = repr(value) if len(repr(value)) <= 24 else f"{repr(value)[:20]}…"
+                raise ValueError(f"{name} is {shown}, not {what}") from None
         return cls(**known)
 
     def to_dict(self) -> dict[str, Any]:

@@ -19,6 +19,26 @@ class OutputExistsError(FilamentLabError):
     """An output path exists and ``--force`` was not given."""
 
 
+class NotWritableError(FilamentLabError):
+    """An output's folder cannot be written (a read-only disk, another user's folder)."""
+
+
+def check_writable(path: object) -> None:
+    """Refuse, before any work, an output whose nearest existing folder cannot be written.
+
+    Raises:
+        NotWritableError: The folder is read-only or not the user's.
+    """
+    import os
+    from pathlib import Path
+
+    here = Path(str(path)).absolute()
+    folder = next((p for p in here.parents if p.exists()), None)
+    if folder is not None and not os.access(folder, os.W_OK | os.X_OK):
+        raise NotWritableError(f"{path}: cannot write in {folder} (a read-only disk, or a "
+                               "folder not yours)")
+
+
 def not_a_file(path: object, what: str) -> str:
     """The message for a ``path`` that should be an existing file and is not: a folder given
     where a file is wanted reads differently from a name that does not exist."""

@@ -26,7 +26,7 @@ from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
 
 from . import cdr
 from .contract import ARENA_TOPIC, CHAIN_TOPIC, CLOCK_TOPIC, TOPIC_TYPES, TRACERS_TOPIC, Arena
-from .errors import OutputExistsError
+from .errors import OutputExistsError, check_writable
 
 #: rosbag2's "infinite" and zero durations in offered QoS profiles.
 QOS_NEVER = QosTime(sec=0x7FFFFFFF, nsec=0xFFFFFFFF)
@@ -84,7 +84,8 @@ def refuse_existing(path: Path, *, force: bool, keep: tuple[Path, ...] = (),
         path: The output.
         force: Whether ``--force`` was given.
         keep: The command's inputs.
-        kind: ``"file"`` (an existing folder is not replaced), ``"bag"`` (only a folder of
+        kind: ``"file"`` (an existing folder is not replaced, nor, with ``marker``, a file
+            whose first 4 kB lack it), ``"bag"`` (only a folder of
             ``.mcap`` files and ``metadata.yaml``, or an empty one, is replaced) or
             ``"folder"`` (only one holding ``marker``, the file the command writes there, or
             an empty one); ``"any"`` checks none of these.
@@ -93,6 +94,7 @@ def refuse_existing(path: Path, *, force: bool, keep: tuple[Path, ...] = (),
     Raises:
         OutputExistsError: ``path`` exists and ``force`` is false, or may not be replaced.
     """
+    check_writable(path)
     if not (path.exists() or path.is_symlink()):
         return
     target = path.resolve()  # what --force could never replace is said first, with or without it
@@ -116,6 +118,12 @@ def _refuse_other_kind(path: Path, target: Path, *, kind: str, marker: str) -> N
     if kind == "file" and target.is_dir():
         raise OutputExistsError(f"{path} is a folder and the output is a file: not replaced "
                                 "even with --force; name the file to write")
+    if kind == "file" and marker and target.is_file():
+        with target.open("rb") as stream:
+            head = stream.read(4096)
+        if marker.encode() not in head:
+            raise OutputExistsError(f"{path} is not an earlier output of this command (no "
+                                    f"{marker} in it): not replaced even with --force")
     if kind not in ("bag", "folder"):
         return
     what = "bag" if kind == "bag" else "output folder"

@@ -67,8 +67,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"filament-lab {args.command}: error: {where}{err.strerror or err}",
               file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print(f"filament-lab {args.command}: interrupted", file=sys.stderr)
+    except KeyboardInterrupt as err:  # a command may say what it kept
+        kept = f"; {err}" if str(err) else ""
+        print(f"filament-lab {args.command}: interrupted{kept}", file=sys.stderr)
         return 130
 
 

@@ -110,6 +110,11 @@ def calibrate_kappa(params: SimParams, target_lp_over_lc: float | None, work: Pa
     return (params.with_updates({"kappa": best["kappa"]}) if best else chosen), history
 
 
+#: The matched run's ℓ_p/ℓ_c within this factor of the bag's is a match: one seed of 40 τ̃
+#: scatters by about a third (tests/filament_lab/test_compare.py).
+MATCH_TOLERANCE = 1.5
+
+
 def compare(bag: Path, out: Path, *, force: bool = False, max_duration: float = 500.0,
             seed: int = 0) -> dict[str, Any]:
     """Reprocess ``bag``, simulate the matched system and write the overlay into ``out``."""
@@ -139,8 +144,14 @@ def compare(bag: Path, out: Path, *, force: bool = False, max_duration: float = 
                         f"{crossings:.2g} t*; --max-duration {np.ceil(wanted):.0f} matches all")
         notes = [h["note"] for h in history if h.get("note")]
         warnings += [f"κ calibration: {note}" for note in notes]
-        params = params.with_updates({"record_every": max(duration / 300, params.dt * 100)})
+        every = max(round(duration / 300 / params.dt), 100)  # a whole number of steps
+        params = params.with_updates({"record_every": every * params.dt})
         simulated_summary = _measure(params, duration, work / "simulated")
+        bag_lp, sim_lp = measured["lp_over_lc"], simulated_summary["lp_over_lc"]
+        if bag_lp and sim_lp and not 1 / MATCH_TOLERANCE <= sim_lp / bag_lp <= MATCH_TOLERANCE:
+            warnings.append(f"the matched run's ℓ_p/ℓ_c {sim_lp:.3g} is {sim_lp / bag_lp:.2g}× "
+                            f"the bag's {bag_lp:.3g}: no match (a bag of {measured['n_frames']} "
+                            "frame(s) may be too short to measure ℓ_p/ℓ_c)")
         result = {
             "bag": str(bag), "matched": params.to_dict(), "kappa_calibration": history,
             "duration_tau": duration, "warnings": warnings,

@@ -7,7 +7,7 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from bags.errors import FilamentLabError, not_a_file
+from bags.errors import FilamentLabError, check_writable, not_a_file
 from bags.values import path_arg, real_arg, whole_arg
 
 if TYPE_CHECKING:
@@ -85,7 +85,12 @@ def _sim(args: argparse.Namespace) -> int:
         sim = Simulation.resume(args.resume)
     else:
         base = preset(args.preset or "paper")
-        sim = Simulation(base.with_updates(parse_set(args.set, base)))
+        updates = parse_set(args.set, base)
+        sim = Simulation(base.with_updates(updates))
+        if "record_every" in updates and sim.params.record_every != updates["record_every"]:
+            print(f"filament-lab sim: warning: record_every {updates['record_every']:g} τ̃ is "
+                  f"not a whole number of steps dt = {sim.params.dt:g} τ̃: frames come every "
+                  f"{sim.params.record_every:.6g} τ̃ (as /arena says)", file=sys.stderr)
     steps = steps_in(args.duration, sim.params.dt, name="--duration")
     bar = tqdm(total=steps, unit="step", unit_scale=True, disable=args.quiet, file=sys.stderr,
                desc=f"sim {sim.params.preset}", smoothing=0.1)
@@ -99,6 +104,14 @@ def _sim(args: argparse.Namespace) -> int:
             bar.close()
             raise SimulationError(f"{err}; {args.out} keeps the {bag.n_frames} frame(s) "
                                   "recorded before it") from None
+        except KeyboardInterrupt:  # Ctrl-C: what was kept, and how to go on
+            bar.leave = False
+            bar.close()
+            kept = (f"{args.out} keeps the {bag.n_frames} frame(s) recorded, to t = "
+                    f"{sim.time:.4g} τ̃")
+            if args.checkpoint is not None:
+                kept += f"; --resume {args.checkpoint} continues the run"
+            raise KeyboardInterrupt(kept) from None
         finally:
             bar.close()
     if not args.quiet:
@@ -118,6 +131,7 @@ def _check_checkpoint_path(path: Path, *, resume: Path | None, force: bool) -> N
         raise FilamentLabError(f"--checkpoint {path}: name an .npz file (runs/long.npz)")
     if not path.parent.is_dir():
         raise FilamentLabError(f"--checkpoint {path}: the folder {path.parent} does not exist")
+    check_writable(path)
     if path.is_dir():
         raise FilamentLabError(f"--checkpoint {path} is a folder; name the checkpoint file "
                                "(runs/long.npz)")
@@ -193,7 +207,7 @@ def _toy(args: argparse.Namespace) -> int:
                                "fit a bag's nanosecond stamps (at most 1e9 s)")
     if args.record_every < 1:
         raise FilamentLabError("--record-every must be at least 1")
-    refuse_existing(args.out, force=args.force, kind="file")
+    refuse_existing(args.out, force=args.force, kind="file", marker=CSV_HEADER)
     if args.bag is not None:
         refuse_existing(args.bag, force=args.force, kind="bag")
     try:
@@ -201,7 +215,7 @@ def _toy(args: argparse.Namespace) -> int:
                               seed=args.seed, record_every=args.record_every if args.bag else 0)
     except ValueError as err:
         raise FilamentLabError(str(err)) from None
-    prepare_output(args.out, force=args.force, kind="file")
+    prepare_output(args.out, force=args.force, kind="file", marker=CSV_HEADER)
     write_csv(args.out, result)
     if args.bag is not None:
         write_toy_bag(args.bag, result, L=args.L, w=args.w, seed=args.seed, cell_m=args.cell_m,
@@ -217,9 +231,13 @@ def _toy(args: argparse.Namespace) -> int:
     return 0
 
 
+#: The toy CSV's header (the design's columns): what marks an earlier output --force replaces.
+CSV_HEADER = "sweep,mean_cluster_size,n_clusters"
+
+
 def write_csv(path: Path, result: SweepResult) -> None:
     """Write the design's CSV: sweep, mean_cluster_size, n_clusters (row 0 before any sweep)."""
     with Path(path).open("w") as stream:
-        stream.write("sweep,mean_cluster_size,n_clusters\n")
+        stream.write(CSV_HEADER + "\n")
         for sweep, (mean, count) in enumerate(zip(result.mean_cluster_size, result.n_clusters)):
             stream.write(f"{sweep},{mean:.9g},{int(count)}\n")

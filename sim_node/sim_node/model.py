@@ -35,7 +35,8 @@ class SimParams:
         arena_diameter: Arena diameter D (σ).
         n_reinjectors: Triangular re-injectors around the wall.
         seed: Random seed of the initial state and of the noise.
-        record_every: Time between recorded frames (τ̃).
+        record_every: Time between recorded frames (τ̃); a whole number of steps dt (another
+            value is rounded to the nearest, and /arena says the rounded one).
         length_unit_m: σ in metres.
         time_unit_s: τ̃ in seconds.
         dt: Time step (τ̃).
@@ -109,6 +110,9 @@ class SimParams:
                                  f"of diameter {self.arena_diameter} σ")
         if self.record_every < self.dt:
             raise ParameterError("record_every must be at least one time step dt")
+        steps = self.record_every / self.dt  # frames come every whole number of steps
+        if abs(steps - round(steps)) > 1e-6 * steps:  # said as recorded (/arena, the bag)
+            self.record_every = round(steps) * self.dt
         if not isinstance(self.topology_args, dict):
             raise ParameterError("topology_args must be a mapping")
         # The tracers must fit: at most half the arena's area covered (random placement

@@ -66,6 +66,22 @@ def test_the_raster_is_bounded_for_a_huge_arena():
     assert sw.pixel_m == pytest.approx(2 * 1000.01 / 4096)
 
 
+
+def test_a_bead_past_any_number_of_pixels_is_clipped_not_looped_over():
+    """A corrupted bag put one bead at y = 2.7e154 m (the fuzz corpus): the raster's row index
+    overflowed int64 and reprocess ran for ever. Far, infinite and NaN ends now return at
+    once; the rest of the chain is drawn as without them, and the NaN end adds nothing."""
+    inner = np.array([[0.2, 0.0], [0.1, 0.0]])
+    alone = SweepWidth(0.01, 10.0, 0.5)
+    alone.push(inner)
+    for far in ([8e-305, 2.7e154], [0.2, np.inf], [np.nan, 0.3], [-1e300, -1e300]):
+        sw = SweepWidth(0.01, 10.0, 0.5)
+        sw.push(np.array([far, *inner]))
+        assert (sw.footprint() >= alone.footprint()).all(), far
+        if np.isnan(far).any():
+            assert (sw.footprint() == alone.footprint()).all()
+
+
 # --- the raster itself, against a brute-force one ------------------------------------------
 
 def _brute_raster(beads, x0, y0, pixel, radius, shape):

@@ -29,6 +29,7 @@ def test_matches_geometry_and_lp_over_lc(cli, tmp_path):
     # against 0.55 between two seeds, above), so the run itself is held to 35 % and the
     # calibration, which averages, to 15 %.
     assert result["simulated"]["lp_over_lc"] == pytest.approx(target, rel=0.35)
+    assert not any("no match" in w for w in result["warnings"]), result["warnings"]
     for name in ("measured/summary.json", "simulated/summary.json",
                  "simulated_bag/metadata.yaml"):
         assert (tmp_path / "cmp" / name).exists()

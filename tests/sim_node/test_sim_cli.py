@@ -137,7 +137,7 @@ def test_a_guard_stops_the_run_and_keeps_the_bag(cli, tmp_path):
     import re
 
     proc = cli("sim", "--set", "dt=0.000126", "--set", "n_tracers=100", "--set",
-               "record_every=0.005", "--duration", "1", "--out", tmp_path / "bag", "--quiet")
+               "record_every=0.00504", "--duration", "1", "--out", tmp_path / "bag", "--quiet")
     assert proc.returncode == 2
     assert_one_line_error(proc, "blown-up overlap")
     fault = re.search(r"step (\d+) \(t = ([\d.]+) τ̃", proc.stderr)
@@ -152,3 +152,51 @@ def test_a_guard_stops_the_run_and_keeps_the_bag(cli, tmp_path):
     assert f"keeps the {due} frame(s) recorded before it" in proc.stderr  # and the bar is gone
     assert [f.stamp_ns for f in frames] == [round(k * frame_steps * 0.000126e9)
                                             for k in range(due)]
+
+
+def test_ctrl_c_says_what_was_kept_and_how_to_go_on(tmp_path):
+    """Ctrl-C mid-run: exit 130 and one line naming the frames the bag keeps and the
+    checkpoint that continues it (it said only "interrupted"); the bag holds those frames, and
+    the checkpoint resumes at the time the line gives."""
+    import os
+    import re
+    import signal
+    import subprocess
+    import time
+
+    from support import CLI
+
+    bag, checkpoint = tmp_path / "b", tmp_path / "c.npz"
+    proc = subprocess.Popen([str(CLI), "sim", "--preset", "worm", "--duration", "100000",
+                             "--out", str(bag), "--checkpoint", str(checkpoint)],
+                            stderr=subprocess.PIPE, text=True,
+                            env=dict(os.environ, PYTHONWARNINGS="ignore"))
+    deadline = time.monotonic() + 120
+    while not list(bag.glob("*.mcap")) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    time.sleep(2.0)  # some frames
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    line = err.strip().splitlines()[-1]
+    found = re.fullmatch(rf"filament-lab sim: interrupted; {re.escape(str(bag))} keeps the "
+                         r"(\d+) frame\(s\) recorded, to t = ([\d.e+]+) τ̃; --resume "
+                         rf"{re.escape(str(checkpoint))} continues the run", line)
+    assert found, line
+    assert sum(1 for _ in BagFrames(bag)) == int(found[1]) >= 2
+    assert Simulation.resume(checkpoint).time == pytest.approx(float(found[2]), rel=1e-3)
+
+
+def test_a_record_interval_between_steps_is_rounded_and_said(cli, tmp_path):
+    """record_every between two whole numbers of steps (0.00015 τ̃ at dt 1e-4: frames came
+    every step while /arena said 0.00015, an outside read). Now it is rounded to the nearest
+    (0.00026 → 3 steps), /arena and the frames agree, and a warning says so."""
+    proc = cli("sim", "--set", "record_every=0.00026", "--set", "n_tracers=10", "--duration",
+               "0.003", "--out", tmp_path / "b", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    assert "record_every 0.00026 τ̃ is not a whole number of steps dt = 0.0001 τ̃: frames " \
+           "come every 0.0003 τ̃ (as /arena says)" in proc.stderr, proc.stderr
+    frames = BagFrames(tmp_path / "b")
+    stamps = [f.stamp_ns for f in frames]
+    assert frames.arena.extra["record_every"] == pytest.approx(0.0003)
+    assert len(stamps) == 11 and len(set(np.diff(stamps))) == 1

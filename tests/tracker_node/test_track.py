@@ -210,3 +210,25 @@ if __name__ == "__main__":  # PYTHONPATH=tests .venv/bin/python tests/tracker_no
             work = Path(tmp)
             result = measure(name, *_track(name, work), work / f"{name}.avi")
             print(name, {k: round(v, 4) for k, v in result.items()})
+
+
+@pytest.mark.parametrize("change,words", [
+    ({"bead_diameter_m": 1e-6}, "not the configured bead_diameter_m 0.001 mm"),
+    ({"contour_length_m": 0.001}, "not the configured contour_length_m 0.001 m"),
+    ({}, None),
+])
+def test_a_filament_far_from_its_configured_size_is_warned_about(cli, tmp_path, change, words):
+    """45 mm bots configured as 1 µm beads (t* 1 s for 10 s, W and ℓ_p/ℓ_c off, silently), a
+    chain of 0.35 m configured as 1 mm long: one warning each; the true sizes, none. The
+    rendered width and length are the renderer's, not the tracker's."""
+    truth = render(tmp_path / "v.avi", n_frames=6)
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump({**truth.config, **change}))
+    proc = cli("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml", "--out",
+               tmp_path / "b", "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    notes = [line for line in proc.stderr.splitlines() if "check the configuration's units" in line]
+    if words is None:
+        assert notes == [], proc.stderr
+    else:
+        assert len(notes) == 1 and words in notes[0], proc.stderr
+        assert notes[0].startswith("filament-lab track: warning: ")

@@ -24,7 +24,9 @@ def register_track(subparsers: argparse._SubParsersAction) -> None:
             "are in the arena: each frame's counts are rounded to it where the blobs allow)."
         ),
     )
-    parser.add_argument("video", type=path_arg, help="video file (anything OpenCV decodes)")
+    parser.add_argument("video", type=path_arg,
+                        help="video file (any container and codec OpenCV's FFmpeg decodes; not an "
+                             "image sequence: join one with ffmpeg -i frame_%%03d.png out.mp4)")
     parser.add_argument("--config", type=path_arg, required=True, help="tracking YAML")
     parser.add_argument("--out", type=path_arg, help="bag directory to write (not needed with "
                         "--preview or --suggest-hsv alone)")
@@ -53,7 +55,9 @@ def _track(args: argparse.Namespace) -> int:
     from .video import check_track_outputs, preview, track
 
     if not args.video.is_file():
-        raise BagError(not_a_file(args.video, "video file"))
+        hint = ("; an image sequence is not read: join it into a video first (ffmpeg -i "
+                f"{args.video.name} out.mp4)") if "%" in args.video.name else ""
+        raise BagError(not_a_file(args.video, "video file") + hint)
     if args.suggest_hsv:
         _suggest(args)
         if args.out is None and args.preview is None:
@@ -77,7 +81,7 @@ def _track(args: argparse.Namespace) -> int:
             return 0
     report = track(args.video, config, args.out, force=args.force, progress=not args.quiet,
                    annotate=args.annotate, keep=(args.config,))
-    for note in (report["footprint_note"], report["skipped_note"]):
+    for note in (report["footprint_note"], report["body_note"], report["skipped_note"]):
         if note:
             print(f"filament-lab track: warning: {note}", file=sys.stderr)
     low, median, high = report["tracers_per_frame"]
@@ -170,11 +174,11 @@ def _calibrate(args: argparse.Namespace) -> int:
                                f"10, got {args.square_m:g}")
     if args.every < 1:
         raise FilamentLabError(f"--every must be at least 1, got {args.every}")
-    refuse_existing(args.out, force=args.force, kind="file",  # --force never eats a view
-                    keep=(*args.views, *((args.floor,) if args.floor else ())))
+    refuse_existing(args.out, force=args.force, kind="file", marker="camera_matrix",
+                    keep=(*args.views, *((args.floor,) if args.floor else ())))  # nor a view
     result = calibrate(args.views, pattern=(columns, rows), square_m=args.square_m,
                        every=args.every, floor=args.floor)
-    prepare_output(args.out, force=args.force, kind="file")
+    prepare_output(args.out, force=args.force, kind="file", marker="camera_matrix")
     args.out.write_text(yaml.safe_dump(result, sort_keys=False))
     if result["rms_px"] > 1.0:  # corners found to a tenth of a pixel give a few tenths here
         print(f"filament-lab calibrate: warning: the reprojection error {result['rms_px']:.2f} "

@@ -82,6 +82,7 @@ class TrackerNode(Node):
         self.retry_at = 0.0
         self.lost_logged = False
         self.footprint_logged = False
+        self.body_logged = False
         self.arena_logged = False
         self.frames = 0
         self.fps_default = fps_default
@@ -185,6 +186,9 @@ class TrackerNode(Node):
         if self.tracker is not None and self.tracker.footprint_note and not self.footprint_logged:
             self.get_logger().warning(self.tracker.footprint_note)
             self.footprint_logged = True
+        if self.tracker is not None and self.tracker.body_note and not self.body_logged:
+            self.get_logger().warning(self.tracker.body_note)
+            self.body_logged = True
 
 
 def _annotated(frame: np.ndarray, tracers_px: np.ndarray, line_px: np.ndarray | None,

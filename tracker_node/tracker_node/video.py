@@ -74,6 +74,10 @@ class FrameTracker:
         self._advance_px = 0.0
         self._chain: np.ndarray | None = None
         self.width_px = width_px
+        #: One line when the filament seen is far from the configured bead_diameter_m or
+        #: contour_length_m (set at the first frame with a midline).
+        self.body_note: str | None = None
+        self._body_checked = False
 
     def detect(self, frame_bgr: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
         """Tracer centres and the oriented midline, both in pixels (midline None if unseen)."""
@@ -101,6 +105,8 @@ class FrameTracker:
                                  advance_px=advance_px)
         if line is not None:
             line = line + self._offset
+            if not self._body_checked and not touching:
+                self._check_body(chain, line)
         if line is not None and self._previous is not None:
             same = np.abs(line - self._previous).sum()
             flipped = np.abs(line[::-1] - self._previous).sum()
@@ -116,6 +122,29 @@ class FrameTracker:
             self._previous = line
         return tracers, line
 
+
+    def _check_body(self, chain: np.ndarray, line: np.ndarray) -> None:
+        """The filament's width (its mask's area over its midline's length) and length against
+        the configuration: a factor of three off in width, or two in length, is said once (a
+        bead_diameter_m or contour_length_m in the wrong unit gives wrong t*, W and ℓ_p/ℓ_c).
+        A robot chain's gaps make the width read low, hence the wide bands."""
+        self._body_checked = True
+        length_px = float(np.hypot(*np.diff(line, axis=0).T).sum())
+        if length_px <= 0:
+            return
+        m_per_px = self.calibration.metres_per_px
+        seen_width_px = float(np.count_nonzero(chain)) / length_px
+        notes = []
+        if not 1 / 3 < seen_width_px / self.width_px < 3:
+            notes.append(f"the filament is about {seen_width_px * m_per_px * 1e3:.3g} mm wide "
+                         f"({seen_width_px:.1f} px), not the configured bead_diameter_m "
+                         f"{self.config.bead_diameter_m * 1e3:.3g} mm")
+        configured = self.config.extra.get("contour_length_m")
+        if configured and not 0.5 < length_px * m_per_px / configured < 2:
+            notes.append(f"its midline is {length_px * m_per_px:.3g} m long, not the configured "
+                         f"contour_length_m {configured:g} m")
+        if notes:
+            self.body_note = "; ".join(notes) + " (check the configuration's units)"
 
     def _chain_mask(self, hsv: np.ndarray) -> np.ndarray:
         """The filament's mask over the arena's square, thresholded only near where the
@@ -370,6 +399,7 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
     return {"frames": seen, "written": written, "without_filament": stale,
             "metres_per_px": calibration.metres_per_px,
             "tracer_area_px": tracker.tracer_area_px, "footprint_note": tracker.footprint_note,
+            "body_note": tracker.body_note,
             "tracers_per_frame": [int(np.min(counts)), float(np.median(counts)),
                                   int(np.max(counts))],
             "n_tracers": config.n_tracers,
@@ -521,4 +551,4 @@ def preview(video: Path, config: TrackConfig, out: Path, *, frame_index: int = 0
     if not cv2.imwrite(str(out), shown):
         raise BagError(f"{out}: cannot write the preview here")
     return {"tracers": len(tracers_px), "midline": line_px is not None,
-            "footprint_note": tracker.footprint_note}
+            "footprint_note": tracker.footprint_note, "body_note": tracker.body_note}
