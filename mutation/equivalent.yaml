@@ -187,11 +187,24 @@ sweeping:
 - plus: n_sweeps // record_every + 1 if record_every else 1
   why: with nothing recorded, records keeps one spare row either way (max(n_records, 1)) and none is returned.
 footprint:
-- plus: pixel - 1.5)), 0)
+- plus: row_lo = (min(ay, by) - radius - y0) / pixel - 1.5
   why: the scan starts one row lower, on a row whose centre lies below the capsule (below min y − r);
     that row has no interval and nothing is set.
-- plus: pixel + 0.5)), ny - 1)
+- plus: row_hi = (max(ay, by) + radius - y0) / pixel + 0.5
   why: as above, one row above the capsule.
+- plus: if not (row_hi > 0.0 and
+  why: differs only for a capsule whose top is exactly on the first row's centre (a tie).
+- plus: row_lo < ny - 1.0)
+  why: as above, for the last row.
+- plus: if not (col_hi > 0.0 and
+  why: as above, for the first column.
+- plus: col_lo < nx - 1.0)
+  why: as above, for the last column.
+- plus: row_lo <= ny + 1.0)
+  why: the skip is a shortcut: a capsule starting up to two rows above the grid gets j0 ≥ ny > j1 from
+    the clamps, and its empty loop sets nothing.
+- plus: col_lo <= nx + 1.0)
+  why: as above, for columns (i0 ≥ nx > i1).
 - plus: if h2 > 0
   why: differs only for a pixel row exactly tangent to an end disc (a tie, a centre at distance r).
 - plus: if abs(coef) <= 1e-15

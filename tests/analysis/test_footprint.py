@@ -109,6 +109,21 @@ def _chains():
     yield "vertical", np.array([[0.2, -0.6], [0.2, 0.5]])
     yield "coincident beads", np.array([[0.1, 0.1], [0.1, 0.1], [0.3, 0.05]])
     yield "off the grid", np.array([[-1.3, 0.2], [-0.7, 0.25], [-0.6, 1.4]])
+    # The grid's edges (GRIDS["metres"], 90 × 130 pixels of 0.0123 m from (-0.83, -0.61)):
+    # capsules that reach only the last row, the first row, the last column, the first column
+    # (their centre line 0.8 r beyond it), lines across all four edges, a bead 1e150 m out
+    # and a segment wholly that far (the clamp before int(): a float past int64 is anything).
+    r = 0.047
+    yield "grazing the last row", np.array([[-0.5, 0.49085 + 0.8 * r], [0.5, 0.49085 + 0.8 * r]])
+    yield "grazing the first row", np.array([[-0.5, -0.60385 - 0.8 * r],
+                                             [0.5, -0.60385 - 0.8 * r]])
+    yield "grazing the last column", np.array([[0.76285 + 0.8 * r, -0.4],
+                                               [0.76285 + 0.8 * r, 0.3]])
+    yield "grazing the first column", np.array([[-0.82385 - 0.8 * r, -0.4],
+                                                [-0.82385 - 0.8 * r, 0.3]])
+    yield "across every edge", np.array([[-3.0, -0.2], [3.0, 0.1], [0.05, 3.0], [0.1, -3.0]])
+    yield "a bead far out", np.array([[0.1, 0.1], [0.2, 1e150]])
+    yield "wholly far out", np.array([[5.0, 1e150], [6.0, 3e150], [-1e150, -1e150]])
     for k in range(6):
         steps = rng.normal(0, 0.08, (int(rng.integers(3, 30)), 2))
         yield f"random walk {k}", rng.uniform(-0.4, 0.4, 2) + np.cumsum(steps, axis=0)
