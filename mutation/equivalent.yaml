@@ -201,8 +201,8 @@ footprint:
 - plus: col_lo < nx - 1.0)
   why: as above, for the last column.
 - plus: row_lo <= ny + 1.0)
-  why: the skip is a shortcut: a capsule starting up to two rows above the grid gets j0 ≥ ny > j1 from
-    the clamps, and its empty loop sets nothing.
+  why: 'the skip is a shortcut: a capsule starting up to two rows above the grid gets j0 ≥ ny > j1 from
+    the clamps, and its empty loop sets nothing.'
 - plus: col_lo <= nx + 1.0)
   why: as above, for columns (i0 ≥ nx > i1).
 - plus: if h2 > 0
