@@ -30,7 +30,6 @@ TOPIC_TYPES: dict[str, str] = {
 }
 
 
-
 def channel_problem(topic: str, schema_name: str, encoding: str) -> str | None:
     """Why a bag's channel cannot carry ``topic`` (another encoding than CDR, or a contract
     topic of another type than the contract's); None when it can. ``schema_name`` may be

@@ -581,16 +581,18 @@ def figures(paths: list[Path], out: Path, *, force: bool = False,
     resolved = [p.resolve() for p in paths]
     if len(set(resolved)) < len(resolved):
         raise FiguresError("an input is named twice: its runs would count twice in the fits")
+    bag_of = {p: _bag_of(p / "summary.json") if (p / "summary.json").is_file() else None
+              for p in resolved}  # each report's bag, read once
     for path, inside in ((p, q) for p in resolved for q in resolved if p != q):
         if _is_sweep(inside) and inside in path.parents:
             raise FiguresError(f"{path} is a run of the sweep {inside}, which is an input too: "
                                "its run would count twice in the fits")
-        if (path / "summary.json").is_file() and _bag_of(path / "summary.json") == inside:
+        if bag_of[path] is not None and bag_of[path] == inside:
             raise FiguresError(f"{path} is the reprocess output of the bag {inside}, which is "
                                "an input too: the run would count twice in the fits")
     reports: dict[Path, Path] = {}
     for path in resolved:  # a report copied under another name is the same run
-        bag = _bag_of(path / "summary.json") if (path / "summary.json").is_file() else None
+        bag = bag_of[path]
         if bag is not None and bag in reports:
             raise FiguresError(f"{reports[bag]} and {path} are reports of the same bag {bag}: "
                                "its run would count twice in the fits")
