@@ -1,7 +1,11 @@
 """What every node shares (bags.rosnode): a parameter it does not declare is one line naming the
 nearest declared one, never a silent default."""
 
+import os
+import signal
 import subprocess
+import time
+from pathlib import Path
 
 import pytest
 import yaml
@@ -63,17 +67,31 @@ def test_a_bad_value_is_refused_at_start(tmp_path, exe, args, words):
     assert not (tmp_path / "bag").exists()
 
 
-@pytest.mark.parametrize("after_s", [0.05, 0.3, 0.7])
-def test_ctrl_c_while_a_node_is_still_importing_is_a_clean_exit(tmp_path, after_s):
-    """The handlers are installed before numpy, numba and rclpy load (bags.nodestart)."""
-    import os
-    import signal
-    import time
+def _catches_sigterm(pid: int) -> bool:
+    """Whether the process has a SIGTERM handler: Python installs none, bags.nodestart does."""
+    status = Path(f"/proc/{pid}/status").read_text()
+    caught = int(next(line.split()[1] for line in status.splitlines()
+                      if line.startswith("SigCgt:")), 16)
+    return bool(caught >> (signal.SIGTERM - 1) & 1)
 
+
+@pytest.mark.parametrize("after_s", [0.0, 0.05, 0.3, 0.7])
+def test_ctrl_c_while_a_node_is_still_importing_is_a_clean_exit(tmp_path, after_s):
+    """The handlers are installed before numpy, numba and rclpy load (bags.nodestart).
+
+    The delay counts from the handlers' installation: before it, the interpreter is still in
+    ``site``, where a Ctrl-C is fatal to any Python program (CPython's init_import_site).
+    """
     with Graph(tmp_path) as graph:
         proc = subprocess.Popen([executable("analysis_node")], env=graph.env, text=True,
                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                 start_new_session=True)
+        deadline = time.monotonic() + 30
+        while not _catches_sigterm(proc.pid):
+            assert proc.poll() is None and time.monotonic() < deadline
+            time.sleep(0.001)
+        # Read after the handler was seen, so numpy was not loaded when it was installed.
+        assert "_multiarray_umath" not in Path(f"/proc/{proc.pid}/maps").read_text()
         time.sleep(after_s)
         os.killpg(proc.pid, signal.SIGINT)
         os.killpg(proc.pid, signal.SIGINT)  # the terminal's and launch's

@@ -1,6 +1,7 @@
 """The live tracker_node: real process, real topics, a source that goes away and comes back."""
 
 import json
+import re
 import subprocess
 
 import numpy as np
@@ -64,7 +65,11 @@ def test_node_publishes_and_survives_a_lost_source(tmp_path):
         assert len(signs) >= 10 and all(signs), signs
         # The camera goes away: the node keeps running and retries (every 0.5 s, so about
         # seven times in 4 s), then comes back. The loss and the recovery are logged once each.
-        mark = len(graph.log("tracker"))
+        # The file's own end is a loss too ("no frame", then a reopen 0.5 s later): if it fell
+        # just before the rename, that open loss is the one the rename prolongs.
+        log = graph.log("tracker")
+        open_loss = log.rfind("lost (") > log.rfind("reconnected")
+        mark = log.rfind("\n", 0, log.rfind("lost (")) + 1 if open_loss else len(log)
         (tmp_path / "camera.avi").rename(tmp_path / "away.avi")
         graph.spin(4.0)
         assert graph.procs["tracker"].poll() is None
@@ -72,7 +77,9 @@ def test_node_publishes_and_survives_a_lost_source(tmp_path):
         (tmp_path / "away.avi").rename(tmp_path / "camera.avi")
         assert graph.spin_until(lambda: len(got["tracers"]) > before + 5, 20)
         away = graph.log("tracker")[mark:]
-        assert away.count("lost (") == 1 and away.count("reconnected") == 1, away
+        # (The file's end may also fall between reading the log and the rename: one more pair.)
+        events = re.findall(r"lost \(|reconnected", away)
+        assert events in (["lost (", "reconnected"], ["lost (", "reconnected"] * 2), away
         code = graph.stop("tracker")
     text = graph.log("tracker")
     assert "arena found" in text and "reconnecting" in text and "reconnected" in text, text
