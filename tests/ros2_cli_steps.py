@@ -69,14 +69,16 @@ def topic_hz(graph: Graph, topic: str, reports: int = 3, timeout: float = 40,
     lines: queue.Queue[str] = queue.Queue()
     threading.Thread(target=lambda: [lines.put(x) for x in proc.stdout], daemon=True).start()
     end = time.monotonic() + timeout
-    while len(rates) < reports and time.monotonic() < end:
-        try:
-            line = lines.get(timeout=0.5)
-        except queue.Empty:
-            continue
-        rates += [float(r) for r in re.findall(r"average rate: ([0-9.]+)", line)]
-    os.killpg(proc.pid, signal.SIGINT)
-    proc.wait(timeout=20)
+    try:
+        while len(rates) < reports and time.monotonic() < end:
+            try:
+                line = lines.get(timeout=0.5)
+            except queue.Empty:
+                continue
+            rates += [float(r) for r in re.findall(r"average rate: ([0-9.]+)", line)]
+    finally:
+        os.killpg(proc.pid, signal.SIGINT)
+        proc.wait(timeout=20)
     return rates[-1] if rates else None
 
 

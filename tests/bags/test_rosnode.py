@@ -86,6 +86,7 @@ def test_ctrl_c_while_a_node_is_still_importing_is_a_clean_exit(tmp_path, after_
         proc = subprocess.Popen([executable("analysis_node")], env=graph.env, text=True,
                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                 start_new_session=True)
+        graph.procs["analysis"] = proc  # killed by the graph if an assertion fails first
         deadline = time.monotonic() + 30
         while not _catches_sigterm(proc.pid):
             assert proc.poll() is None and time.monotonic() < deadline

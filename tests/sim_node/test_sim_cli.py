@@ -171,12 +171,16 @@ def test_ctrl_c_says_what_was_kept_and_how_to_go_on(tmp_path):
                              "--out", str(bag), "--checkpoint", str(checkpoint)],
                             stderr=subprocess.PIPE, text=True,
                             env=dict(os.environ, PYTHONWARNINGS="ignore"))
-    deadline = time.monotonic() + 120
-    while not list(bag.glob("*.mcap")) and time.monotonic() < deadline:
-        time.sleep(0.2)
-    time.sleep(2.0)  # some frames
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=60)
+    try:
+        deadline = time.monotonic() + 120
+        while not list(bag.glob("*.mcap")) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        time.sleep(2.0)  # some frames
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        proc.kill()  # a run of 100 000 τ̃ must not outlive a failed test
+        proc.wait()
     assert proc.returncode == 130, err
     line = err.strip().splitlines()[-1]
     found = re.fullmatch(rf"filament-lab sim: interrupted; {re.escape(str(bag))} keeps the "
