@@ -3,7 +3,7 @@
 from pathlib import Path
 
 import pytest
-from support import REFERENCE, run_cli
+from support import REFERENCE, run_cli, run_cli_here
 
 
 @pytest.fixture(scope="session")
@@ -14,6 +14,12 @@ def reference():
 @pytest.fixture
 def cli():
     return run_cli
+
+
+@pytest.fixture
+def cli_here():
+    """``filament-lab`` in the test's own process, for bad-input cases (support.run_cli_here)."""
+    return run_cli_here
 
 
 @pytest.fixture(scope="module")

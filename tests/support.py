@@ -23,6 +23,47 @@ def run_cli(*args: object, cwd: Path | None = None) -> subprocess.CompletedProce
                           env=env, timeout=600)
 
 
+def run_cli_here(*args: object, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    """``filament-lab``'s own ``main()`` in this process, for the bad-input cases: what
+    :func:`run_cli` returns, without the second of interpreter start and imports per call.
+
+    What the console script would do is kept: stdout and stderr captured, Python warnings
+    off (run_cli's PYTHONWARNINGS=ignore), a ``SystemExit`` (argparse) as its status, and an
+    exception ``main()`` lets through written as the interpreter writes it, a traceback and
+    exit 1, so a test that forbids tracebacks still sees one.
+    """
+    import contextlib
+    import io
+    import traceback
+    import warnings
+
+    from filament_lab.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    here = Path.cwd()
+    try:
+        if cwd is not None:
+            os.chdir(cwd)
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err), \
+                warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            try:
+                code = main([str(a) for a in args])
+            except SystemExit as exit_:
+                if exit_.code is None or isinstance(exit_.code, int):
+                    code = exit_.code or 0
+                else:
+                    print(exit_.code, file=sys.stderr)
+                    code = 1
+            except Exception:  # noqa: BLE001 - the interpreter's own last resort
+                traceback.print_exc()
+                code = 1
+    finally:
+        os.chdir(here)
+    return subprocess.CompletedProcess(["filament-lab", *map(str, args)], code,
+                                       out.getvalue(), err.getvalue())
+
+
 def scipy_cluster_labels(xy: np.ndarray, link_distance: float) -> tuple[int, np.ndarray]:
     """Reference clustering, independent of analysis.clusters: scipy's cKDTree pairs closer than
     ``link_distance`` and connected components. Returns (number of clusters, labels)."""

@@ -4,9 +4,16 @@ nothing written."""
 from pathlib import Path
 
 import pytest
-from support import REFERENCE, ROOT, assert_one_line_error
+from support import REFERENCE, ROOT, assert_one_line_error, run_cli_here
 
 BAG = REFERENCE / "glide" / "glide.mcap"
+
+
+@pytest.fixture
+def cli():
+    """``filament-lab`` in this process (about 150 calls here; the real console script's
+    one-line errors are tested in test_cli.py)."""
+    return run_cli_here
 
 
 def _binary(tmp_path: Path) -> Path:

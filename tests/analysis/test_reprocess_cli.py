@@ -7,47 +7,48 @@ from bags.reader import BagFrames
 from support import REFERENCE, assert_one_line_error, copy_bag
 
 
-def test_missing_and_not_a_bag(cli, tmp_path):
-    assert_one_line_error(cli("reprocess", tmp_path / "nope", "--out", tmp_path / "o"),
+def test_missing_and_not_a_bag(cli_here, tmp_path):
+    assert_one_line_error(cli_here("reprocess", tmp_path / "nope", "--out", tmp_path / "o"),
                           "no such file")
     (tmp_path / "x.mcap").write_text("not an mcap")
-    assert_one_line_error(cli("reprocess", tmp_path / "x.mcap", "--out", tmp_path / "o"),
+    assert_one_line_error(cli_here("reprocess", tmp_path / "x.mcap", "--out", tmp_path / "o"),
                     "not an MCAP file")
     assert not (tmp_path / "o").exists()
 
 
-def test_existing_out_needs_force(cli, tmp_path):
+def test_existing_out_needs_force(cli_here, tmp_path):
     out = tmp_path / "out"
     out.mkdir()
     (out / "keep.txt").write_text("mine")
-    assert_one_line_error(cli("reprocess", REFERENCE / "glide", "--out", out), "--force")
+    assert_one_line_error(cli_here("reprocess", REFERENCE / "glide", "--out", out), "--force")
     assert (out / "keep.txt").read_text() == "mine"
     # --force replaces an earlier output (a summary.json in it), never a folder of other things
-    assert_one_line_error(cli("reprocess", REFERENCE / "glide", "--out", out, "--force"),
+    assert_one_line_error(cli_here("reprocess", REFERENCE / "glide", "--out", out, "--force"),
                           "not an earlier output (no summary.json)")
     assert (out / "keep.txt").read_text() == "mine"
     (out / "summary.json").write_text("{}")
-    proc = cli("reprocess", REFERENCE / "glide", "--out", out, "--force", "--no-report")
+    proc = cli_here("reprocess", REFERENCE / "glide", "--out", out, "--force", "--no-report")
     assert proc.returncode == 0, proc.stderr
     assert not (out / "keep.txt").exists() and (out / "summary.json").stat().st_size > 2
 
 
 @pytest.mark.parametrize("drop", ["/chain", "/tracers", "/arena"])
-def test_bag_without_a_topic(cli, tmp_path, drop):
+def test_bag_without_a_topic(cli_here, tmp_path, drop):
     copy_bag(REFERENCE / "glide", tmp_path / "bag", drop=drop)
-    assert_one_line_error(cli("reprocess", tmp_path / "bag", "--out", tmp_path / "o"), f"no {drop}")
+    assert_one_line_error(cli_here("reprocess", tmp_path / "bag", "--out", tmp_path / "o"),
+                          f"no {drop}")
 
 
 @pytest.mark.parametrize("change, words", [
     ({"n_beads": 0}, "n_beads"), ({"tracer_diameter_m": -0.01}, "tracer_diameter_m"),
     ({"n_tracers": -3}, "n_tracers"), ({"arena_diameter_m": None}, "lacks"),
 ])
-def test_bad_arena(cli, tmp_path, change, words):
+def test_bad_arena(cli_here, tmp_path, change, words):
     data = json.loads(next(d for t, d in _arena_of(REFERENCE / "glide")))
     data.update(change)
     data = {k: v for k, v in data.items() if v is not None}
     copy_bag(REFERENCE / "glide", tmp_path / "bag", arena_json=json.dumps(data))
-    assert_one_line_error(cli("reprocess", tmp_path / "bag", "--out", tmp_path / "o"), words)
+    assert_one_line_error(cli_here("reprocess", tmp_path / "bag", "--out", tmp_path / "o"), words)
 
 
 def _arena_of(path):
@@ -72,22 +73,22 @@ def test_truncated_bag_warns_once_and_succeeds(cli, tmp_path):
     assert 20 < summary["n_frames"] < 151 and "truncated" in summary["warnings"][0]
 
 
-def test_bad_link_factor(cli, tmp_path):
-    assert_one_line_error(cli("reprocess", REFERENCE / "glide", "--out", tmp_path / "o",
+def test_bad_link_factor(cli_here, tmp_path):
+    assert_one_line_error(cli_here("reprocess", REFERENCE / "glide", "--out", tmp_path / "o",
                         "--link-factor", "-1"), "link-factor")
     # A link of a million tracer diameters made every tracer one cluster, silently.
-    assert_one_line_error(cli("reprocess", REFERENCE / "glide", "--out", tmp_path / "o",
+    assert_one_line_error(cli_here("reprocess", REFERENCE / "glide", "--out", tmp_path / "o",
                               "--link-factor", "1e6"),
                           "--link-factor must be a positive number at most 10 (tracer "
                           "diameters), got 1e+06")
     assert not (tmp_path / "o").exists()
 
 
-def test_bad_master_curve(cli, tmp_path):
+def test_bad_master_curve(cli_here, tmp_path):
     binary = tmp_path / "curve.json"
     binary.write_bytes(b"\x89PNG\r\n\x1a\n\x00")
     for path, words in ((tmp_path / "none.json", "cannot be read"), (binary, "not JSON")):
-        assert_one_line_error(cli("reprocess", REFERENCE / "glide", "--out", tmp_path / "o",
+        assert_one_line_error(cli_here("reprocess", REFERENCE / "glide", "--out", tmp_path / "o",
                                   "--master-curve", path), f"--master-curve {path}: {words}")
         assert not (tmp_path / "o").exists()
 

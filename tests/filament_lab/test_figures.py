@@ -120,49 +120,50 @@ def test_a_bag_is_reprocessed_on_the_way(tmp_path, reference):
     assert [r["name"] for r in result["runs"]] == ["glide"]
 
 
-def test_bad_inputs_are_one_line(cli, tmp_path):
+def test_bad_inputs_are_one_line(cli_here, tmp_path):
     (tmp_path / "empty").mkdir()
-    proc = cli("figures", tmp_path / "empty", "--out", tmp_path / "out")
+    proc = cli_here("figures", tmp_path / "empty", "--out", tmp_path / "out")
     assert_one_line_error(proc, "not a sweep folder (sweep.csv), a report folder")
-    proc = cli("figures", tmp_path / "nothing", "--out", tmp_path / "out")
+    proc = cli_here("figures", tmp_path / "nothing", "--out", tmp_path / "out")
     assert_one_line_error(proc, "no such file or directory")
     (tmp_path / "out").mkdir()
-    proc = cli("figures", ROOT / "sweeps" / "sweeping", "--out", tmp_path / "out")
+    proc = cli_here("figures", ROOT / "sweeps" / "sweeping", "--out", tmp_path / "out")
     assert_one_line_error(proc, "exists; pass --force")
-    proc = cli("figures", ROOT / "sweeps" / "sweeping", "--out", tmp_path / "o2", "--run", "zz")
+    proc = cli_here("figures", ROOT / "sweeps" / "sweeping", "--out", tmp_path / "o2", "--run",
+                    "zz")
     assert_one_line_error(proc, "--run zz: no such run")
     assert not (tmp_path / "o2").exists()
 
 
-def test_figures_never_replace_their_inputs_and_refuse_damaged_ones(cli, tmp_path):
+def test_figures_never_replace_their_inputs_and_refuse_damaged_ones(cli_here, tmp_path):
     import shutil
 
     sweep = tmp_path / "sw"
     shutil.copytree(ROOT / "sweeps" / "sweeping", sweep)
-    proc = cli("figures", sweep, "--out", sweep, "--force")
+    proc = cli_here("figures", sweep, "--out", sweep, "--force")
     assert_one_line_error(proc, "holds the input")
     assert (sweep / "sweep.csv").exists()
-    proc = cli("figures", sweep, "--out", tmp_path, "--force")
+    proc = cli_here("figures", sweep, "--out", tmp_path, "--force")
     assert_one_line_error(proc, "holds the input")
-    proc = cli("figures", sweep, sweep, "--out", tmp_path / "f")
+    proc = cli_here("figures", sweep, sweep, "--out", tmp_path / "f")
     assert_one_line_error(proc, "named twice")
     (tmp_path / "junk").mkdir()
     (tmp_path / "junk" / "sweep.csv").write_text("a,b\n1,2\n")
-    assert_one_line_error(cli("figures", tmp_path / "junk", "--out", tmp_path / "f"),
+    assert_one_line_error(cli_here("figures", tmp_path / "junk", "--out", tmp_path / "f"),
                           "no name column")
     (tmp_path / "junk" / "sweep.csv").write_bytes(bytes(range(256)) * 4)
-    assert_one_line_error(cli("figures", tmp_path / "junk", "--out", tmp_path / "f"),
+    assert_one_line_error(cli_here("figures", tmp_path / "junk", "--out", tmp_path / "f"),
                           "not a sweep table")
     (tmp_path / "rep").mkdir()
     (tmp_path / "rep" / "summary.json").write_text("[]")
-    assert_one_line_error(cli("figures", tmp_path / "rep", "--out", tmp_path / "f"),
+    assert_one_line_error(cli_here("figures", tmp_path / "rep", "--out", tmp_path / "f"),
                           "not a reprocess summary")
     rows = (sweep / "sweep.csv").read_text().splitlines()
     header = rows[0].split(",")
     cells = rows[1].split(",")
     cells[header.index("s_L")] = "abc"
     (sweep / "sweep.csv").write_text("\n".join([rows[0], ",".join(cells), *rows[2:]]) + "\n")
-    assert_one_line_error(cli("figures", sweep, "--out", tmp_path / "f"), "not a number")
+    assert_one_line_error(cli_here("figures", sweep, "--out", tmp_path / "f"), "not a number")
     assert not (tmp_path / "f").exists()
 
 

@@ -98,11 +98,11 @@ def test_resume_continues_bit_identically(cli, tmp_path):
     (["--duration", "1e308"], "--duration 1e+308 τ̃ is over 1e308 steps"),  # an OverflowError
     (["--duration", "inf"], "argument --duration: must be a finite number"),
 ])
-def test_bad_input_is_one_line(cli, tmp_path, args, words):
+def test_bad_input_is_one_line(cli_here, tmp_path, args, words):
     """(arena_diameter 2e5 once asked for 147 GiB, time_unit_s 1e300 overflowed the stamps,
     n_reinjectors 1e9, dt 1e-300 and a duration of 1e300 τ̃ ran on without end.)"""
     duration = [] if "--duration" in args else ["--duration", "1"]
-    proc = cli("sim", *args, *duration, "--out", tmp_path / "bag", "--quiet")
+    proc = cli_here("sim", *args, *duration, "--out", tmp_path / "bag", "--quiet")
     assert_one_line_error(proc, words)
     assert not (tmp_path / "bag").exists()
 

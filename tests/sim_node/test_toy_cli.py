@@ -48,7 +48,7 @@ def test_bag_reprocesses_to_the_grid_clusters(cli, tmp_path):
     assert json.loads((tmp_path / "rep" / "summary.json").read_text())["n_frames"] == 31
 
 
-def test_bad_toy_input(cli, tmp_path):
+def test_bad_toy_input(cli_here, tmp_path):
     for args in (["--w", "0"], ["--nt", "-5"], ["--cell-m", "-1", "--bag", str(tmp_path / "b")]):
-        proc = cli("toy", *args, "--out", tmp_path / "x.csv")
+        proc = cli_here("toy", *args, "--out", tmp_path / "x.csv")
         assert_one_line_error(proc)

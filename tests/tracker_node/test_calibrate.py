@@ -161,13 +161,13 @@ def test_a_tilted_camera_and_a_distorting_lens_are_calibrated_away(tmp_path, til
     assert got["plain"]["error_d"] > 0.15, got
 
 
-def test_a_floor_image_without_the_board_is_one_line(tmp_path, cli):
+def test_a_floor_image_without_the_board_is_one_line(tmp_path, cli_here):
     from support import assert_one_line_error
 
     views = board_views(BASE, tmp_path, n=6)
     render_camera(tmp_path / "v.avi", BASE, n_frames=1)
     cv2.imwrite(str(tmp_path / "arena.png"), cv2.VideoCapture(str(tmp_path / "v.avi")).read()[1])
-    proc = cli("calibrate", *views, "--pattern", "9x6", "--square-m", 0.05, "--floor",
+    proc = cli_here("calibrate", *views, "--pattern", "9x6", "--square-m", 0.05, "--floor",
                tmp_path / "arena.png", "--out", tmp_path / "camera.yaml")
     assert_one_line_error(proc, "the board was not found on the floor image")
     assert not (tmp_path / "camera.yaml").exists()

@@ -86,16 +86,16 @@ def test_annotate_writes_every_frame(cli, tmp_path):
     assert np.abs(frames[0].astype(int) - plain.astype(int)).mean() > 1.0  # an overlay
 
 
-def test_bad_use_is_one_line(cli, tmp_path):
+def test_bad_use_is_one_line(cli_here, tmp_path):
     scene = CONDITIONS["discs"][0]
     truth = render(tmp_path / "v.avi", scene, n_frames=2)
     (tmp_path / "c.yaml").write_text(yaml.safe_dump(truth.config))
     (tmp_path / "none.yaml").write_text("system: robot\n")
-    assert_one_line_error(cli("track", tmp_path / "v.avi", "--config", tmp_path / "none.yaml",
+    assert_one_line_error(cli_here("track", tmp_path / "v.avi", "--config", tmp_path / "none.yaml",
                               "--suggest-hsv"), "needs arena_diameter_m")
-    assert_one_line_error(cli("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml"),
+    assert_one_line_error(cli_here("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml"),
                           "needs --out")
-    assert_one_line_error(cli("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml",
+    assert_one_line_error(cli_here("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml",
                               "--preview", tmp_path / "p.png", "--frame", "99"), "no frame 99")
     blank = cv2.VideoWriter(str(tmp_path / "blank.avi"), cv2.VideoWriter.fourcc(*"MJPG"), 20,
                             (320, 240))
@@ -105,7 +105,7 @@ def test_bad_use_is_one_line(cli, tmp_path):
         blank.write(frame)
     blank.release()
     (tmp_path / "a.yaml").write_text("arena_diameter_m: 1.0\n")
-    assert_one_line_error(cli("track", tmp_path / "blank.avi", "--config", tmp_path / "a.yaml",
+    assert_one_line_error(cli_here("track", tmp_path / "blank.avi", "--config", tmp_path / "a.yaml",
                               "--suggest-hsv"), "blank.avi")
     # Outputs a user can get wrong (an outside check found each as a traceback or worse).
     size = (tmp_path / "v.avi").stat().st_size
@@ -117,17 +117,17 @@ def test_bad_use_is_one_line(cli, tmp_path):
             (("--out", tmp_path / "bag2", "--annotate", tmp_path / "a.txt"), "write a .mp4"),
             (("--out", tmp_path / "bag3", "--frame", "3"), "--frame goes with --preview"),
             (("--out", "/proc/filament-lab-bag"), "/proc/filament-lab-bag")):
-        proc = cli("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml", *args)
+        proc = cli_here("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml", *args)
         assert_one_line_error(proc, words)
         assert "WARN" not in proc.stderr
     assert (tmp_path / "v.avi").stat().st_size == size
     views = board_views(scene, tmp_path, n=5)
-    assert_one_line_error(cli("calibrate", *views, "--pattern", "9x6", "--square-m", 0.05,
+    assert_one_line_error(cli_here("calibrate", *views, "--pattern", "9x6", "--square-m", 0.05,
                               "--out", "/proc/filament-lab-camera.yaml"),
                           "/proc/filament-lab-camera.yaml")
     # Tracers too close to the floor's colour to form a cluster of their own: said, not guessed.
     render(tmp_path / "pale.avi", CONDITIONS["tracers close to the floor's colour"][0],
            n_frames=1)
     (tmp_path / "b.yaml").write_text("arena_diameter_m: 1.2\n")
-    assert_one_line_error(cli("track", tmp_path / "pale.avi", "--config", tmp_path / "b.yaml",
+    assert_one_line_error(cli_here("track", tmp_path / "pale.avi", "--config", tmp_path / "b.yaml",
                               "--suggest-hsv"), "do not separate into a filament and tracers")

@@ -127,24 +127,24 @@ def test_the_tracked_bag_reprocesses(tracked, cli):
                                                                         rel=0.01)
 
 
-def test_bad_input(cli, tmp_path):
+def test_bad_input(cli_here, tmp_path):
     good = render(tmp_path / "v.avi", n_frames=2).config
     (tmp_path / "ok.yaml").write_text(yaml.safe_dump(good))
     (tmp_path / "bad.yaml").write_text(yaml.safe_dump({k: v for k, v in good.items()
                                                       if k != "chain_hsv"}))
-    assert_one_line_error(cli("track", tmp_path / "v.avi", "--config", tmp_path / "bad.yaml",
+    assert_one_line_error(cli_here("track", tmp_path / "v.avi", "--config", tmp_path / "bad.yaml",
                               "--out", tmp_path / "b"), "missing keys chain_hsv")
     (tmp_path / "junk.avi").write_text("not a video")
-    assert_one_line_error(cli("track", tmp_path / "junk.avi", "--config", tmp_path / "ok.yaml",
+    assert_one_line_error(cli_here("track", tmp_path / "junk.avi", "--config", tmp_path / "ok.yaml",
                               "--out", tmp_path / "b"), "junk.avi")
-    assert_one_line_error(cli("track", tmp_path / "none.avi", "--config", tmp_path / "ok.yaml",
+    assert_one_line_error(cli_here("track", tmp_path / "none.avi", "--config", tmp_path / "ok.yaml",
                               "--out", tmp_path / "b"), "no such video")
     blank = cv2.VideoWriter(str(tmp_path / "blank.avi"), cv2.VideoWriter_fourcc(*"MJPG"), 20,
                             (320, 240))
     for _ in range(3):
         blank.write(np.full((240, 320, 3), 200, np.uint8))
     blank.release()
-    proc = cli("track", tmp_path / "blank.avi", "--config", tmp_path / "ok.yaml", "--out",
+    proc = cli_here("track", tmp_path / "blank.avi", "--config", tmp_path / "ok.yaml", "--out",
                tmp_path / "b")
     assert_one_line_error(proc, "no arena circle")
     assert (tmp_path / "b.arena-detection.png").is_file() and not (tmp_path / "b").exists()
