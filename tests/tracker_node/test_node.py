@@ -179,13 +179,18 @@ def test_a_source_without_a_rate_is_tracked_at_the_fps_parameter(tmp_path):
     assert code == 0 and "Traceback" not in graph.log("tracker"), graph.log("tracker")
 
 
-def test_annotate_false_publishes_no_image(tmp_path):
+def test_annotate_false_publishes_no_image_and_notes_are_logged_once(tmp_path):
+    """No /tracker/image with annotate off. The configuration is off in two ways (tracers
+    said twice their size, the filament almost four times its length): each note is logged once,
+    not on each of the frames that show it."""
     from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data
     from sensor_msgs.msg import Image
     from std_msgs.msg import String
 
     truth = render(tmp_path / "camera.avi", n_frames=20)
-    (tmp_path / "robot.yaml").write_text(yaml.safe_dump(truth.config))
+    config = {**truth.config, "tracer_diameter_m": 2 * truth.config["tracer_diameter_m"],
+              "contour_length_m": 1.2}  # eight 45 mm bots: about 0.32 m
+    (tmp_path / "robot.yaml").write_text(yaml.safe_dump(config))
     got = {"image": 0, "arena": 0}
     with Graph(tmp_path) as graph:
         listener = graph.listener()
@@ -198,9 +203,12 @@ def test_annotate_false_publishes_no_image(tmp_path):
         graph.start("tracker", "tracker_node", config=tmp_path / "robot.yaml",
                     source=tmp_path / "camera.avi", annotate=False)
         assert graph.spin_until(lambda: got["arena"], 30)
-        graph.spin(1.0)
+        graph.spin(2.0)  # the file's 20 frames and more
         assert graph.stop("tracker") == 0
     assert got["image"] == 0
+    log = graph.log("tracker")
+    assert log.count("a single tracer covers") == 1, log
+    assert log.count("not the configured contour_length_m") == 1, log
 
 
 def test_missing_config_is_one_line(tmp_path):

@@ -81,8 +81,7 @@ class TrackerNode(Node):
         self.backoff = 0.5
         self.retry_at = 0.0
         self.lost_logged = False
-        self.footprint_logged = False
-        self.body_logged = False
+        self.notes_logged: set[str] = set()  # the tracker's notes already warned of, by name
         self.arena_logged = False
         self.frames = 0
         self.fps_default = fps_default
@@ -183,12 +182,12 @@ class TrackerNode(Node):
         return detected
 
     def _note_footprint(self) -> None:
-        if self.tracker is not None and self.tracker.footprint_note and not self.footprint_logged:
-            self.get_logger().warning(self.tracker.footprint_note)
-            self.footprint_logged = True
-        if self.tracker is not None and self.tracker.body_note and not self.body_logged:
-            self.get_logger().warning(self.tracker.body_note)
-            self.body_logged = True
+        """Warn once of each note the tracker has: the tracer footprint's, the filament body's."""
+        for name in ("footprint_note", "body_note"):
+            note = getattr(self.tracker, name, None)
+            if note and name not in self.notes_logged:
+                self.get_logger().warning(note)
+                self.notes_logged.add(name)
 
 
 def _annotated(frame: np.ndarray, tracers_px: np.ndarray, line_px: np.ndarray | None,
