@@ -1,10 +1,13 @@
 """Streaming reader of contract bags: rosbag2 MCAP directories and bare ``.mcap`` files.
 
-Records are streamed with mcap's :class:`~mcap.stream_reader.StreamReader` (chunks are
-decompressed one at a time, so memory does not grow with bag length) and PoseArrays decoded
-through the numpy fast path of :mod:`bags.cdr`. A bag cut short by a crash (no footer, a torn
+A file with an index (a summary with chunk indexes: every file closed by rosbag2, by this
+project's recorder or by the mcap writers) is read in log-time order through mcap's
+:class:`~mcap.reader.SeekingReader`, so a bag written topic by topic, or merged from two, gives
+the frames it recorded; chunks are decompressed as their time comes, so memory follows the
+overlap of chunks in time, not the bag's length. A file without one is streamed in file order
+with :class:`~mcap.stream_reader.StreamReader`: a bag cut short by a crash (no footer, a torn
 chunk, no metadata.yaml) is read as far as it is readable and :attr:`BagFrames.warning` says how
-much that was.
+much that was. PoseArrays are decoded through the numpy fast path of :mod:`bags.cdr`.
 """
 
 from __future__ import annotations
@@ -13,6 +16,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import IO, cast
 
+from mcap.reader import SeekingReader
 from mcap.stream_reader import Channel, Message, Schema, StreamReader
 
 from . import cdr
@@ -99,6 +103,26 @@ class _CountingStream:
     def readable(self) -> bool:
         return True
 
+    def seekable(self) -> bool:
+        return True
+
+    def seek(self, offset: int, whence: int = 0) -> int:
+        return self._raw.seek(offset, whence)
+
+    def tell(self) -> int:
+        return self._raw.tell()
+
+
+def _indexed(stream: IO[bytes]) -> SeekingReader | None:
+    """A seeking reader of the file if its summary indexes its chunks (None: a torn,
+    unchunked or damaged file, which is streamed instead)."""
+    reader = SeekingReader(stream, record_size_limit=None)
+    try:
+        summary = reader.get_summary()  # kept by the reader for iter_messages
+    except Exception:  # noqa: BLE001 - no readable footer or summary: stream the file
+        return None
+    return reader if summary is not None and summary.chunk_indexes else None
+
 
 class BagFrames:
     """Iterate the :class:`~bags.frames.Frame` objects of a contract bag, in stamp order.
@@ -125,34 +149,24 @@ class BagFrames:
         self._assembler: FrameAssembler | None = None
 
     def _count(self, n: int) -> None:
+        n = min(n, self.total_bytes - self.bytes_read)  # a summary is read twice
         self.bytes_read += n
-        if self.on_bytes is not None:
+        if self.on_bytes is not None and n:
             self.on_bytes(n)
 
     def messages(self) -> Iterator[tuple[str, bytes]]:
-        """Yield ``(topic, data)`` for every message of every file, stopping at a torn end."""
+        """Yield ``(topic, data)`` for every message of every file: in log-time order where a
+        file has an index, else in file order, stopping at a torn end."""
         for file in self.files:
             with file.open("rb") as raw:
-                topics: dict[int, str] = {}
-                schemas: dict[int, str] = {}
                 counting = cast(IO[bytes], _CountingStream(raw, self._count))
-                reader = StreamReader(counting, record_size_limit=None)
+                indexed = _indexed(counting)
+                counting.seek(0)
                 try:
-                    for record in reader.records:
-                        if isinstance(record, Message):
-                            topic = topics.get(record.channel_id)
-                            if topic is not None:
-                                yield topic, record.data
-                        elif isinstance(record, Schema):
-                            schemas[record.id] = record.name
-                        elif isinstance(record, Channel):
-                            topics[record.id] = record.topic
-                            if record.topic in (ARENA_TOPIC, CHAIN_TOPIC, TRACERS_TOPIC):
-                                problem = channel_problem(
-                                    record.topic, schemas.get(record.schema_id, ""),
-                                    record.message_encoding)
-                                if problem:
-                                    raise ContractError(f"{file.name}: {problem}")
+                    if indexed is None:
+                        yield from self._streamed(file, counting)
+                    else:
+                        yield from self._ordered(file, indexed)
                 except FilamentLabError:
                     raise
                 except Exception as err:  # noqa: BLE001 - any failure past this point is a torn file
@@ -160,6 +174,38 @@ class BagFrames:
                                     f"crash or a cut copy); the {self.n_frames} frames before "
                                     "it were read")
                     return
+
+    @staticmethod
+    def _check_channel(file: Path, topic: str, schema: str, encoding: str) -> None:
+        if topic in (ARENA_TOPIC, CHAIN_TOPIC, TRACERS_TOPIC):
+            problem = channel_problem(topic, schema, encoding)
+            if problem:
+                raise ContractError(f"{file.name}: {problem}")
+
+    def _streamed(self, file: Path, stream: IO[bytes]) -> Iterator[tuple[str, bytes]]:
+        topics: dict[int, str] = {}
+        schemas: dict[int, str] = {}
+        for record in StreamReader(stream, record_size_limit=None).records:
+            if isinstance(record, Message):
+                topic = topics.get(record.channel_id)
+                if topic is not None:
+                    yield topic, record.data
+            elif isinstance(record, Schema):
+                schemas[record.id] = record.name
+            elif isinstance(record, Channel):
+                topics[record.id] = record.topic
+                self._check_channel(file, record.topic, schemas.get(record.schema_id, ""),
+                                    record.message_encoding)
+
+    def _ordered(self, file: Path, reader: SeekingReader) -> Iterator[tuple[str, bytes]]:
+        summary = reader.get_summary()
+        assert summary is not None  # _indexed returns only readers with one
+        for channel in summary.channels.values():
+            schema = summary.schemas.get(channel.schema_id)
+            self._check_channel(file, channel.topic, schema.name if schema else "",
+                                channel.message_encoding)
+        for _, channel, message in reader.iter_messages(log_time_order=True):
+            yield channel.topic, message.data
 
     def __iter__(self) -> Iterator[Frame]:
         assembler = self._assembler = FrameAssembler()

@@ -81,13 +81,13 @@ def _messages(src: Path):
             yield connection, stamp, raw, reader.deserialize(raw, connection.msgtype)
 
 
-def write_with_mcap_ros2(src: Path, dst: Path, order=list) -> Path:
+def write_with_mcap_ros2(src: Path, dst: Path, order=list, chunk_size: int = 1024**2) -> Path:
     """``src`` rewritten by mcap-ros2-support's Writer into the bare file ``dst``, its
     messages in the order ``order`` gives the list of them (as read, by default)."""
     from mcap_ros2.writer import Writer
 
     with dst.open("wb") as f:
-        writer = Writer(f)
+        writer = Writer(f, chunk_size=chunk_size)
         schemas = {}
         for connection, stamp, _, msg in order(list(_messages(src))):
             if connection.msgtype not in schemas:
@@ -210,12 +210,14 @@ def test_replay_offers_the_contract_qos_when_the_bag_records_none(tmp_path, refe
     assert arena.reliability == chain.reliability == ReliabilityPolicy.RELIABLE
 
 
-def test_a_bag_not_written_in_time_order_is_warned_about(cli, tmp_path):
+def test_a_bag_not_written_in_time_order_is_read_in_time_order_or_warned_about(cli, tmp_path):
     """mcap-ros2-support's Writer, fed the growth bag's messages topic by topic (every /chain,
-    then every /tracers: log times and stamps as recorded) or every message twice: the frames
-    are read in file order, and reprocess says how they went wrong (it said nothing and gave
-    t* 48 s for 8 s). The bag as recorded gets none of these warnings."""
+    then every /tracers: log times and stamps as recorded). Closed, the file has an index, and
+    it is read in log-time order: the same summary as the bag as recorded (in file order it
+    gave t* 48 s for 8 s, silently). Torn, it has none and is read in file order, and reprocess
+    says how the frames went wrong; so it does for every message written twice."""
     import json
+    import re
 
     def topic_by_topic(messages):
         return sorted(messages, key=lambda m: (m[0].topic != "/arena", m[0].topic))
@@ -225,16 +227,24 @@ def test_a_bag_not_written_in_time_order_is_warned_about(cli, tmp_path):
 
     found = {}
     for name, order in (("as_recorded", list), ("topic_by_topic", topic_by_topic),
-                        ("twice", twice)):
-        bag = write_with_mcap_ros2(REFERENCE / "growth.mcap", tmp_path / f"{name}.mcap", order)
+                        ("torn", topic_by_topic), ("twice", twice)):
+        bag = write_with_mcap_ros2(REFERENCE / "growth.mcap", tmp_path / f"{name}.mcap", order,
+                                   chunk_size=4096)
+        if name == "torn":  # the footer, the index and the last chunk gone
+            data = bag.read_bytes()
+            bag.write_bytes(data[:int(0.9 * len(data))])
         proc = cli("reprocess", bag, "--out", tmp_path / name, "--no-report", "--quiet")
         assert proc.returncode == 0, proc.stderr
-        found[name] = json.loads((tmp_path / name / "summary.json").read_text())["warnings"]
-    assert not any("stamp" in w for w in found["as_recorded"]), found["as_recorded"]
-    assert any(w.startswith("232 of 240 frames paired a /chain with a /tracers message of "
-                            "another stamp") for w in found["topic_by_topic"]), found
+        found[name] = json.loads((tmp_path / name / "summary.json").read_text())
+    recorded, reordered = found["as_recorded"], found["topic_by_topic"]
+    assert recorded["warnings"] == reordered["warnings"] == []
+    assert {**reordered, "bag": recorded["bag"]} == recorded
+    stale = [w for w in found["torn"]["warnings"]
+             if re.match(r"\d+ of \d+ frames paired a /chain with a /tracers message of "
+                         "another stamp", w)]
+    assert len(stale) == 1 and any("truncated" in w for w in found["torn"]["warnings"]), found
     assert any(w.startswith("240 frames are stamped at or before the frame before them")
-               for w in found["twice"]), found["twice"]
+               for w in found["twice"]["warnings"]), found["twice"]
 
 
 def test_a_contract_topic_of_another_type_or_encoding_is_named(cli, tmp_path):
