@@ -124,6 +124,26 @@ def _indexed(stream: IO[bytes]) -> SeekingReader | None:
     return reader if summary is not None and summary.chunk_indexes else None
 
 
+def file_records(stream: IO[bytes]) -> Iterator[object]:
+    """The records of one MCAP file that readers use, as ``ros2 bag play`` orders them.
+
+    A file with an index yields its schemas and channels, then its messages in log-time
+    order; one without (torn, unchunked) yields every record in file order. Raises whatever
+    mcap raises at a tear or a damaged record (see :func:`torn`).
+    """
+    indexed = _indexed(stream)
+    stream.seek(0)
+    if indexed is None:
+        yield from StreamReader(stream, record_size_limit=None).records
+        return
+    summary = indexed.get_summary()
+    assert summary is not None  # _indexed returns only readers with one
+    yield from summary.schemas.values()
+    yield from summary.channels.values()
+    for _, _, message in indexed.iter_messages(log_time_order=True):
+        yield message
+
+
 class BagFrames:
     """Iterate the :class:`~bags.frames.Frame` objects of a contract bag, in stamp order.
 
@@ -155,18 +175,29 @@ class BagFrames:
             self.on_bytes(n)
 
     def messages(self) -> Iterator[tuple[str, bytes]]:
-        """Yield ``(topic, data)`` for every message of every file: in log-time order where a
-        file has an index, else in file order, stopping at a torn end."""
+        """Yield ``(topic, data)`` for every message of every file (in log-time order where a
+        file has an index, :func:`file_records`), stopping at a torn end."""
         for file in self.files:
             with file.open("rb") as raw:
+                topics: dict[int, str] = {}
+                schemas: dict[int, str] = {}
                 counting = cast(IO[bytes], _CountingStream(raw, self._count))
-                indexed = _indexed(counting)
-                counting.seek(0)
                 try:
-                    if indexed is None:
-                        yield from self._streamed(file, counting)
-                    else:
-                        yield from self._ordered(file, indexed)
+                    for record in file_records(counting):
+                        if isinstance(record, Message):
+                            topic = topics.get(record.channel_id)
+                            if topic is not None:
+                                yield topic, record.data
+                        elif isinstance(record, Schema):
+                            schemas[record.id] = record.name
+                        elif isinstance(record, Channel):
+                            topics[record.id] = record.topic
+                            if record.topic in (ARENA_TOPIC, CHAIN_TOPIC, TRACERS_TOPIC):
+                                problem = channel_problem(
+                                    record.topic, schemas.get(record.schema_id, ""),
+                                    record.message_encoding)
+                                if problem:
+                                    raise ContractError(f"{file.name}: {problem}")
                 except FilamentLabError:
                     raise
                 except Exception as err:  # noqa: BLE001 - any failure past this point is a torn file
@@ -174,38 +205,6 @@ class BagFrames:
                                     f"crash or a cut copy); the {self.n_frames} frames before "
                                     "it were read")
                     return
-
-    @staticmethod
-    def _check_channel(file: Path, topic: str, schema: str, encoding: str) -> None:
-        if topic in (ARENA_TOPIC, CHAIN_TOPIC, TRACERS_TOPIC):
-            problem = channel_problem(topic, schema, encoding)
-            if problem:
-                raise ContractError(f"{file.name}: {problem}")
-
-    def _streamed(self, file: Path, stream: IO[bytes]) -> Iterator[tuple[str, bytes]]:
-        topics: dict[int, str] = {}
-        schemas: dict[int, str] = {}
-        for record in StreamReader(stream, record_size_limit=None).records:
-            if isinstance(record, Message):
-                topic = topics.get(record.channel_id)
-                if topic is not None:
-                    yield topic, record.data
-            elif isinstance(record, Schema):
-                schemas[record.id] = record.name
-            elif isinstance(record, Channel):
-                topics[record.id] = record.topic
-                self._check_channel(file, record.topic, schemas.get(record.schema_id, ""),
-                                    record.message_encoding)
-
-    def _ordered(self, file: Path, reader: SeekingReader) -> Iterator[tuple[str, bytes]]:
-        summary = reader.get_summary()
-        assert summary is not None  # _indexed returns only readers with one
-        for channel in summary.channels.values():
-            schema = summary.schemas.get(channel.schema_id)
-            self._check_channel(file, channel.topic, schema.name if schema else "",
-                                channel.message_encoding)
-        for _, channel, message in reader.iter_messages(log_time_order=True):
-            yield channel.topic, message.data
 
     def __iter__(self) -> Iterator[Frame]:
         assembler = self._assembler = FrameAssembler()

@@ -1,8 +1,10 @@
 """ROS 2 node ``replay``: publish a bag with its original timing, and /clock.
 
-The project's own ``ros2 bag play``. Records are streamed (one chunk in memory at a time, so
-a long bag replays in flat memory) from the rosbag2 directory or ``.mcap`` file, including a
-bag torn by a crash (it stops at the tear with one warning). Each message is published as the
+The project's own ``ros2 bag play``. Messages go out in log-time order, as ``ros2 bag play``
+sends them, where a file has an index (a bag written topic by topic plays as recorded); a
+bag torn by a crash has none and plays in file order, up to the tear (with one warning).
+Chunks are read as their time comes, so a long bag replays in flat memory
+(:func:`bags.reader.file_records`). Each message is published as the
 raw CDR it was recorded as, on a publisher with the QoS it was offered with (transient-local
 stays latched; everything else is published reliable, which every subscriber matches).
 /clock carries the bag time of each message just before it; a recorded /clock is not
@@ -26,14 +28,14 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from mcap.stream_reader import Channel, Message, Schema, StreamReader
+from mcap.stream_reader import Channel, Message, Schema
 from rclpy.node import Node
 from rosbags.rosbag2.metadata import parse_qos
 from rosgraph_msgs.msg import Clock
 
 from . import cdr, rosnode
 from .contract import CHAIN_TOPIC, CLOCK_TOPIC, TRACERS_TOPIC, channel_problem
-from .reader import bag_files, torn
+from .reader import bag_files, file_records, torn
 
 _FRAME_TOPICS = (CHAIN_TOPIC, TRACERS_TOPIC)
 #: The timer's period (s): how late after its time a message may go out.
@@ -88,7 +90,7 @@ class ReplayNode(Node):
         for file in self.files:
             with file.open("rb") as raw:
                 try:
-                    yield from StreamReader(raw, record_size_limit=None).records
+                    yield from file_records(raw)
                 except Exception as err:  # noqa: BLE001 - a torn file ends the replay, not the node
                     self.warning = (f"{file.name} is truncated or damaged ({torn(err)}): the "
                                     "replay ends there")

@@ -118,9 +118,19 @@ def write_with_rosbags_without_qos(src: Path, dst: Path) -> Path:
 WRITERS = {"mcap_ros2": write_with_mcap_ros2, "rosbags_no_qos": write_with_rosbags_without_qos}
 
 
+def topic_by_topic(messages: list) -> list:
+    """/arena, then every /chain, then every /tracers (each keeps its log time and stamp)."""
+    return sorted(messages, key=lambda m: (m[0].topic != "/arena", m[0].topic))
+
+
 def _foreign(kind: str, reference: Path, tmp_path: Path) -> Path:
-    dst = tmp_path / ("foreign.mcap" if kind == "mcap_ros2" else "foreign")
-    return WRITERS[kind](reference / "growth.mcap", dst)
+    """The growth bag rewritten by another writer: by mcap-ros2-support topic by topic in
+    4 kB chunks (read in log-time order through the index, as ``ros2 bag play`` reads it),
+    by rosbags in time order without offered QoS."""
+    if kind == "mcap_ros2":
+        return write_with_mcap_ros2(reference / "growth.mcap", tmp_path / "foreign.mcap",
+                                    topic_by_topic, chunk_size=4096)
+    return WRITERS[kind](reference / "growth.mcap", tmp_path / "foreign")
 
 
 @pytest.mark.parametrize("kind", WRITERS)
@@ -135,23 +145,45 @@ def test_reprocess_of_a_foreign_bag_equals_the_original(tmp_path, reference, kin
 @pytest.mark.parametrize("kind", WRITERS)
 def test_replay_of_a_foreign_bag_through_analysis_equals_reprocess(tmp_path, reference, kind):
     """No offered QoS in the bag: replay gives /arena the contract's (latched), so the
-    analysis gets it and every frame is analysed."""
+    analysis gets it and every frame is analysed; a bag written topic by topic plays in
+    time order. Both give what the bag as recorded gives offline."""
+    from geometry_msgs.msg import PoseArray
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+
     bag = _foreign(kind, reference, tmp_path)
     recorded = tmp_path / "analysis_bag"
     wanted = [f"/analysis/{n}" for n in LIVE_SCALARS]
+    arrivals: list[tuple[str, int]] = []  # (topic, stamp in ns) as the listener gets them
     with Graph(tmp_path) as graph:
+        for topic in ("/chain", "/tracers"):
+            graph.listener().create_subscription(
+                PoseArray, topic,
+                lambda m, t=topic: arrivals.append(
+                    (t, m.header.stamp.sec * 10**9 + m.header.stamp.nanosec)),
+                QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE))
         graph.start("recorder", "recorder", output=recorded, discovery_period_s=0.2,
                     topics=wanted)
         graph.start("analysis", "analysis_node", reliable=True, queue_depth=1000)
         assert graph.wait_for_subscribers(wanted), graph.log("recorder")
-        graph.start("replay", "replay", bag=bag, rate=8.0, wait_for_subscribers=1)
+        graph.start("replay", "replay", bag=bag, rate=8.0,
+                    wait_for_subscribers=2)  # the analysis and the listener
         assert graph.wait("replay", timeout=60) == 0, graph.log("replay")
         time.sleep(1.5)
         assert graph.stop("analysis") == 0, graph.log("analysis")
         assert graph.stop("recorder") == 0, graph.log("recorder")
     assert "no /arena" not in graph.log("analysis"), graph.log("analysis")
+    # The two topics go out together: at no arrival is one topic's newest stamp more than
+    # 5 s of bag time (50 of its 240 frames) ahead of the other's. Played in file order,
+    # every /chain came first, 23.9 s ahead.
+    newest = {"/chain": -1, "/tracers": -1}
+    lead = 0
+    for topic, stamp in arrivals:
+        newest[topic] = max(newest[topic], stamp)
+        if min(newest.values()) >= 0:
+            lead = max(lead, abs(newest["/chain"] - newest["/tracers"]))
+    assert len(arrivals) == 480 and lead < 5e9, (len(arrivals), lead / 1e9)
     _, _, messages = read_with_rosbags(recorded)
-    rows, _ = reprocessed(bag, tmp_path / "offline")
+    rows, _ = reprocessed(reference / "growth.mcap", tmp_path / "offline")
     assert_live_scalars_equal(messages, rows)
 
 
@@ -218,9 +250,6 @@ def test_a_bag_not_written_in_time_order_is_read_in_time_order_or_warned_about(c
     says how the frames went wrong; so it does for every message written twice."""
     import json
     import re
-
-    def topic_by_topic(messages):
-        return sorted(messages, key=lambda m: (m[0].topic != "/arena", m[0].topic))
 
     def twice(messages):
         return [m for m in messages for _ in range(2 if m[0].topic != "/arena" else 1)]
