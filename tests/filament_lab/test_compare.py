@@ -66,6 +66,24 @@ def test_a_bag_of_the_tables_system_gets_its_kappa_from_the_table(cli, tmp_path,
 
     from filament_lab import compare as module
 
+    # A matched run whose ℓ_p/ℓ_c comes out 3× the bag's (as a bag too short to measure
+    # ℓ_p/ℓ_c gives): said in a warning, not passed off as a match.
+    measure = module._measure
+
+    def off(params, duration, work):
+        got = measure(params, duration, work)
+        if work.name == "simulated" and got["lp_over_lc"]:
+            got = {**got, "lp_over_lc": 3 * result["measured"]["lp_over_lc"]}
+        return got
+
+    monkeypatch.setattr(module, "_measure", off)
+    mismatched = module.compare(tmp_path / "bag", tmp_path / "cmp3", max_duration=10)
+    assert [w for w in mismatched["warnings"] if "no match" in w] == [
+        f"the matched run's ℓ_p/ℓ_c {3 * result['measured']['lp_over_lc']:.3g} is 3× the "
+        f"bag's {result['measured']['lp_over_lc']:.3g}: no match (a bag of "
+        f"{result['measured']['n_frames']} frame(s) may be too short to measure ℓ_p/ℓ_c)"]
+    monkeypatch.setattr(module, "_measure", measure)
+
     def crash(out):
         raise RuntimeError("the overlay crashed")
 
