@@ -159,6 +159,7 @@ class ReplayNode(Node):
                     if record.log_time < self.start_ns:
                         if pub.qos_profile.durability == rosnode.LATCHED.durability:
                             pub.publish(record.data)
+                            self.n_published += 1
                         continue
                     if channel_topics[record.channel_id] in _FRAME_TOPICS:
                         # Every frame publisher so far: the ones a bag declares up front are

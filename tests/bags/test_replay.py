@@ -61,6 +61,8 @@ def test_rate_offset_clock_and_loop(tmp_path, reference):
         node = graph.listener()
         node.create_subscription(PoseArray, "/chain", lambda d: got["chain"].append(
             (time.monotonic(), cdr.pose_array_xy(d)[0])), reliable, raw=True)
+        # wait_for_subscribers counts /chain's and /tracers' (it waited its 10 s without).
+        node.create_subscription(PoseArray, "/tracers", lambda _d: None, reliable, raw=True)
         node.create_subscription(Clock, "/clock", lambda m: got["clock"].append(
             m.clock.sec * 10**9 + m.clock.nanosec), reliable)
         node.create_subscription(String, "/arena", lambda m: got["arena"].append(m.data),
@@ -69,6 +71,9 @@ def test_rate_offset_clock_and_loop(tmp_path, reference):
         graph.start("replay", "replay", bag=reference / "glide", rate=4.0, start_offset=8.0,
                     wait_for_subscribers=1)
         assert graph.wait("replay", timeout=60) == 0, graph.log("replay")
+        # The latched /arena from before the offset counts: 80 /chain, 80 /tracers, 1 /arena.
+        log = graph.log("replay")
+        assert "replay: published 161 messages" in log and "fewer than" not in log, log
         graph.spin(0.5)
         stamps = [s for _, s in got["chain"]]
         assert stamps == [k * 100_000_000 for k in range(80, 160)]
