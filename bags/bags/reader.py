@@ -18,6 +18,7 @@ from typing import IO, cast
 
 from mcap.reader import SeekingReader
 from mcap.stream_reader import Channel, Message, Schema, StreamReader
+from mcap.summary import Summary
 
 from . import cdr
 from .contract import (
@@ -33,12 +34,17 @@ from .errors import BagError, ContractError, FilamentLabError
 from .frames import Frame, FrameAssembler
 
 _MCAP_MAGIC = b"\x89MCAP"
+_CHUNK_OPCODE = 0x06
+_FOOTER_RECORD = 1 + 8 + 8 + 8 + 4  # opcode, length, summary_start, summary_offset_start, crc
+_END_MAGIC_SIZE = 8  # b"\x89MCAP0\r\n" after the footer
 
 
 def torn(err: BaseException) -> str:
     """What a read that failed past an MCAP file's start says about the file, in words."""
     from mcap.exceptions import EndOfFile
 
+    if isinstance(err, DamagedFile):
+        return str(err)
     return "it ends mid-record" if isinstance(err, EndOfFile) else "a record does not decode"
 
 
@@ -113,23 +119,69 @@ class _CountingStream:
         return self._raw.tell()
 
 
+class DamagedFile(Exception):
+    """A closed file that gave fewer messages than its own statistics count."""
+
+
 def _indexed(stream: IO[bytes]) -> SeekingReader | None:
-    """A seeking reader of the file if its summary indexes its chunks (None: a torn,
-    unchunked or damaged file, which is streamed instead)."""
+    """A seeking reader of the file if its summary is whole and indexes every chunk that
+    is really there; None (the file is streamed in file order instead) for a torn or
+    unchunked file, or one whose summary does not describe it."""
     reader = SeekingReader(stream, record_size_limit=None)
     try:
         summary = reader.get_summary()  # kept by the reader for iter_messages
+        whole = summary is not None and bool(summary.chunk_indexes) \
+            and _summary_crc_holds(stream) and _chunks_are_indexed(stream, summary)
     except Exception:  # noqa: BLE001 - no readable footer or summary: stream the file
         return None
-    return reader if summary is not None and summary.chunk_indexes else None
+    return reader if whole else None
+
+
+def _summary_crc_holds(stream: IO[bytes]) -> bool:
+    """The footer's CRC of the summary section, where the writer computed one (0: none)."""
+    import zlib
+
+    stream.seek(-(_FOOTER_RECORD + _END_MAGIC_SIZE), 2)
+    footer = stream.read(_FOOTER_RECORD)
+    summary_start = int.from_bytes(footer[9:17], "little")
+    crc = int.from_bytes(footer[25:29], "little")
+    if crc == 0:
+        return True
+    end = stream.tell() - 4  # up to and with summary_offset_start
+    stream.seek(summary_start)
+    return zlib.crc32(stream.read(end - summary_start)) == crc
+
+
+def _chunks_are_indexed(stream: IO[bytes], summary: Summary) -> bool:
+    """Every chunk index points at a chunk record of its own length and times, one after
+    the other, and names only channels the summary holds (a summary written without its
+    schemas and channels, or damaged, is not used)."""
+    end = 0
+    for index in sorted(summary.chunk_indexes, key=lambda i: i.chunk_start_offset):
+        if index.chunk_start_offset < end:
+            return False
+        stream.seek(index.chunk_start_offset)
+        head = stream.read(25)  # opcode, record length, message start and end times
+        if len(head) < 25 or head[0] != _CHUNK_OPCODE \
+                or int.from_bytes(head[1:9], "little") + 9 != index.chunk_length \
+                or int.from_bytes(head[9:17], "little") != index.message_start_time \
+                or int.from_bytes(head[17:25], "little") != index.message_end_time:
+            return False
+        end = index.chunk_start_offset + index.chunk_length
+        if not set(index.message_index_offsets) <= set(summary.channels):
+            return False
+    return all(c.schema_id == 0 or c.schema_id in summary.schemas
+               for c in summary.channels.values())
 
 
 def file_records(stream: IO[bytes]) -> Iterator[object]:
     """The records of one MCAP file that readers use, as ``ros2 bag play`` orders them.
 
-    A file with an index yields its schemas and channels, then its messages in log-time
-    order; one without (torn, unchunked) yields every record in file order. Raises whatever
-    mcap raises at a tear or a damaged record (see :func:`torn`).
+    A file with a whole index yields its schemas and channels, then its messages in
+    log-time order; one without (torn, unchunked, a summary that does not describe the
+    file) yields every record in file order. Raises whatever mcap raises at a tear or a
+    damaged record (see :func:`torn`), and :class:`DamagedFile` after the last message of
+    an indexed file that gave fewer than its statistics count.
     """
     indexed = _indexed(stream)
     stream.seek(0)
@@ -140,8 +192,14 @@ def file_records(stream: IO[bytes]) -> Iterator[object]:
     assert summary is not None  # _indexed returns only readers with one
     yield from summary.schemas.values()
     yield from summary.channels.values()
+    count = 0
     for _, _, message in indexed.iter_messages(log_time_order=True):
+        count += 1
         yield message
+    counted = summary.statistics.message_count if summary.statistics else count
+    if count < counted:
+        raise DamagedFile(f"{count} of the {counted} messages its statistics count could be "
+                          "read: a record inside a chunk does not decode")
 
 
 class BagFrames:
@@ -167,6 +225,7 @@ class BagFrames:
         self.on_bytes = on_bytes
         self._seen = {CHAIN_TOPIC: 0, TRACERS_TOPIC: 0}
         self._assembler: FrameAssembler | None = None
+        self._damage: tuple[str, BaseException] | None = None
 
     def _count(self, n: int) -> None:
         n = min(n, self.total_bytes - self.bytes_read)  # a summary is read twice
@@ -201,10 +260,17 @@ class BagFrames:
                 except FilamentLabError:
                     raise
                 except Exception as err:  # noqa: BLE001 - any failure past this point is a torn file
-                    self.warning = (f"{file.name} is truncated or damaged ({torn(err)}: a "
-                                    f"crash or a cut copy); the {self.n_frames} frames before "
-                                    "it were read")
+                    self._damage = (file.name, err)
+                    self.warning = self._damage_warning()
                     return
+
+    def _damage_warning(self) -> str:
+        assert self._damage is not None
+        name, err = self._damage
+        if isinstance(err, DamagedFile):
+            return f"{name} is damaged ({err}); {self.n_frames} frames were read"
+        return (f"{name} is truncated or damaged ({torn(err)}: a crash or a cut copy); the "
+                f"{self.n_frames} frames before it were read")
 
     def __iter__(self) -> Iterator[Frame]:
         assembler = self._assembler = FrameAssembler()
@@ -235,6 +301,8 @@ class BagFrames:
                 yield self._counted(frame)
         self._check_complete()
         yield from self._release(held)
+        if self._damage is not None:  # the frames the tear completed are counted too
+            self.warning = self._damage_warning()
 
     def _release(self, frames: list[Frame]) -> Iterator[Frame]:
         for frame in frames:
