@@ -4,8 +4,9 @@ A file with an index (a summary with chunk indexes: every file closed by rosbag2
 project's recorder or by the mcap writers) is read in log-time order through mcap's
 :class:`~mcap.reader.SeekingReader`, so a bag written topic by topic, or merged from two, gives
 the frames it recorded; chunks are decompressed as their time comes, so memory follows the
-overlap of chunks in time, not the bag's length. A file without one is streamed in file order
-with :class:`~mcap.stream_reader.StreamReader`: a bag cut short by a crash (no footer, a torn
+overlap of chunks in time, not the bag's length. A file without one, or whose index does not
+describe it (:func:`_indexed`), is streamed in file order with
+:class:`~mcap.stream_reader.StreamReader`: a bag cut short by a crash (no footer, a torn
 chunk, no metadata.yaml) is read as far as it is readable and :attr:`BagFrames.warning` says how
 much that was. PoseArrays are decoded through the numpy fast path of :mod:`bags.cdr`.
 """
@@ -228,7 +229,7 @@ class BagFrames:
         self._damage: tuple[str, BaseException] | None = None
 
     def _count(self, n: int) -> None:
-        n = min(n, self.total_bytes - self.bytes_read)  # a summary is read twice
+        n = min(n, self.total_bytes - self.bytes_read)  # the index is read besides the chunks
         self.bytes_read += n
         if self.on_bytes is not None and n:
             self.on_bytes(n)
