@@ -83,10 +83,8 @@ def test_ctrl_c_while_a_node_is_still_importing_is_a_clean_exit(tmp_path, after_
     ``site``, where a Ctrl-C is fatal to any Python program (CPython's init_import_site).
     """
     with Graph(tmp_path) as graph:
-        proc = subprocess.Popen([executable("analysis_node")], env=graph.env, text=True,
-                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                start_new_session=True)
-        graph.procs["analysis"] = proc  # killed by the graph if an assertion fails first
+        # The graph's own process: killed by it if an assertion fails first.
+        proc = graph.start_command("analysis", [executable("analysis_node")])
         deadline = time.monotonic() + 30
         while not _catches_sigterm(proc.pid):
             assert proc.poll() is None and time.monotonic() < deadline
@@ -96,5 +94,6 @@ def test_ctrl_c_while_a_node_is_still_importing_is_a_clean_exit(tmp_path, after_
         time.sleep(after_s)
         os.killpg(proc.pid, signal.SIGINT)
         os.killpg(proc.pid, signal.SIGINT)  # the terminal's and launch's
-        out = proc.communicate(timeout=60)[0]
-    assert proc.returncode == 0 and "Traceback" not in out, out
+        code = proc.wait(timeout=60)
+    out = graph.log("analysis")
+    assert code == 0 and "Traceback" not in out, out

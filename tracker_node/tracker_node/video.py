@@ -122,7 +122,6 @@ class FrameTracker:
             self._previous = line
         return tracers, line
 
-
     def _check_body(self, chain: np.ndarray, line: np.ndarray) -> None:
         """The filament's width (its mask's area over its midline's length) and length against
         the configuration: a factor of three off in width, or two in length, is said once (a
