@@ -65,7 +65,16 @@ def test_signals_close_the_bag(tmp_path, sig):
         assert topics["/chain"] == topics["/tracers"] == ["geometry_msgs/msg/PoseArray"]
         assert topics["/arena"] == ["std_msgs/msg/String"]
         assert topics["/clock"] == ["rosgraph_msgs/msg/Clock"]
-        graph.spin(3.0)
+        # Frames flowing, however long the sim's start took (a fixed 3 s once saw one frame on
+        # a loaded clean-clone run): the recorder, subscribed first, has them too.
+        from geometry_msgs.msg import PoseArray
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+        seen = []
+        node.create_subscription(PoseArray, "/chain", seen.append,
+                                 QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE),
+                                 raw=True)
+        assert graph.spin_until(lambda: len(seen) >= 10, 60), graph.log("sim")
         assert graph.stop("recorder", sig) == 0, graph.log("recorder")
         graph.stop("sim")
     types, _, msgs = read_with_rosbags(bag)  # needs the footer, index and metadata.yaml
