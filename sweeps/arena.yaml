@@ -1,4 +1,4 @@
-# Does the arena size set τ/t*? The paper does not state D; at D = 50 σ the short filaments give
+# Does the arena size set τ/t*? The paper's arena is D = 50 σ (.tex line 93); there the short filaments give
 # τ/t* = 66–120 against the paper's ≈ 35 (sweeps/fig3). The same filaments (N = 9, 18 at κ = 3)
 # in smaller arenas, D = 30 σ and 40 σ, N_t = 600 as in the paper; D = 50 σ is sweeps/fig3.
 # Each run goes on until ⟨s⟩(t) has saturated with s_L to 10 %, or to 30 000 τ̃.

@@ -25,7 +25,7 @@ def main() -> int:
     curve = json.loads(SOURCE.read_text(encoding="utf-8"))
     TARGET.parent.mkdir(exist_ok=True)
     shutil.copyfile(SOURCE, TARGET)
-    print(f"⟨s⟩_L = {curve['prefactor']:.4g} (W/D)^{curve['exponent']:.3g} from "
+    print(f"⟨s̃⟩_L = s_L / N_t = {curve['prefactor']:.4g} (W/D)^{curve['exponent']:.3g} from "
           f"{curve['n_runs']} runs -> {TARGET}")
     return 0
 

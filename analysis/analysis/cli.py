@@ -36,6 +36,11 @@ def register_reprocess(subparsers: argparse._SubParsersAction) -> None:
                              "master_curve.json of `filament-lab figures`; `none`: the ⟨s⟩(t) "
                              "fit alone; default: the one packaged from the committed sweep, "
                              "the simulator at D = 50 σ, N_t = 600)")
+    parser.add_argument("--W-window", default="contour", metavar="WINDOW",
+                        help="what closes a sweep-width window W: contour (the centre of mass "
+                             "has travelled ℓ_c: the paper's Methods, the default), crossing (it "
+                             "has travelled D: the crossing time), or a time in s (an interval "
+                             "t*, SI Fig. S10)")
     parser.add_argument("--no-report", action="store_true", help="skip the figures")
     parser.add_argument("--quiet", action="store_true", help="no progress bar or summary line")
     parser.set_defaults(func=_reprocess)
@@ -50,6 +55,7 @@ def _reprocess(args: argparse.Namespace) -> int:
     if not 0 < args.link_factor <= MAX_LINK_FACTOR:
         raise FilamentLabError(f"--link-factor must be a positive number at most "
                                f"{MAX_LINK_FACTOR:g} (tracer diameters), got {args.link_factor:g}")
+    window = _W_window(args.W_window)
     curve: MasterCurve | bool | None = True
     if str(args.master_curve) == "none":
         curve = None
@@ -59,7 +65,8 @@ def _reprocess(args: argparse.Namespace) -> int:
         except ValueError as exc:
             raise FilamentLabError(f"--master-curve {exc}") from None
     summary = reprocess(args.bag, args.out, force=args.force, link_factor=args.link_factor,
-                        progress=not args.quiet, report=not args.no_report, master_curve=curve)
+                        progress=not args.quiet, report=not args.no_report, master_curve=curve,
+                        W_window=window)
     if not args.quiet:
         print(f"{summary['n_frames']} frames, ⟨s⟩_L − 1 = s_L = {_f(summary['s_L'])}, "
               f"t* = {_f(summary['t_star'])} s, ℓ_p/ℓ_c = {_f(summary['lp_over_lc'])}, "
@@ -84,3 +91,20 @@ def _reprocess(args: argparse.Namespace) -> int:
 
 def _f(value: float | None) -> str:
     return "null" if value is None else f"{value:.4g}"
+
+
+def _W_window(text: str) -> str | float:
+    """``--W-window``: contour, crossing or a positive time in seconds."""
+    from bags.errors import FilamentLabError
+    from bags.values import parse_real
+
+    if text in ("contour", "crossing"):
+        return text
+    try:
+        seconds = parse_real(text)
+    except ValueError:
+        seconds = None
+    if seconds is None or not seconds > 0:
+        raise FilamentLabError(f"--W-window must be contour, crossing or a time in s greater "
+                               f"than 0, got {text!r}")
+    return seconds

@@ -103,20 +103,29 @@ def inscribed_diameter(mask: np.ndarray, pixel_m: float) -> float:
 
 
 class SweepWidth:
-    """Footprint widths W over windows of one contour length of centre-of-mass travel.
+    """Footprint widths W over windows of one contour length of centre-of-mass travel (or of a
+    fixed time).
+
+    The paper closes a window three ways: when the filament has traversed its contour length
+    (.tex lines 250 and 937: the default), over the time the filament takes to cross the arena
+    (line 165: pass the arena diameter as the travel) and over an interval t* (line 947: pass
+    ``window_s``).
 
     Args:
         bead_diameter_m: Filament width (m).
-        contour_length_m: ℓ_c (m): the travel that closes a window.
+        contour_length_m: ℓ_c (m): the centre-of-mass travel that closes a window.
         extent_m: Half-size of the square grid around the arena centre (m); positions beyond
             it are clipped out of the footprint.
         pixel_m: Raster pixel (m); the width over 16 by default.
         max_windows: Keep only the latest this many widths (a rolling median for live use);
             None keeps all.
+        window_s: Close windows after this much time (s) instead of after a travel; the frames'
+            times are then passed to :meth:`push`.
     """
 
     def __init__(self, bead_diameter_m: float, contour_length_m: float, extent_m: float, *,
-                 pixel_m: float | None = None, max_windows: int | None = None) -> None:
+                 pixel_m: float | None = None, max_windows: int | None = None,
+                 window_s: float | None = None) -> None:
         self.bead_diameter_m = float(bead_diameter_m)
         self.contour_length_m = float(contour_length_m)
         self.extent_m = float(extent_m)
@@ -130,6 +139,8 @@ class SweepWidth:
         self._bbox = np.array([n, -1, n, -1], dtype=np.int64)
         self._travel = 0.0
         self._last_com: np.ndarray | None = None
+        self.window_s = window_s
+        self._opened_s: float | None = None
         self.max_windows = max_windows
         self.widths_m: deque[float] = deque(maxlen=max_windows)
         self.n_windows = 0
@@ -138,12 +149,28 @@ class SweepWidth:
         return (
             f"SweepWidth(bead_diameter_m={self.bead_diameter_m!r}, "
             f"contour_length_m={self.contour_length_m!r}, extent_m={self.extent_m!r}, "
-            f"pixel_m={self.pixel_m!r}, max_windows={self.max_windows!r})"
+            f"pixel_m={self.pixel_m!r}, max_windows={self.max_windows!r}, "
+            f"window_s={self.window_s!r})"
         )
 
-    def push(self, beads_m: np.ndarray, com_m: np.ndarray | None = None) -> None:
-        """Add one frame's chain, shape (N, 2), m (``com_m``: its centre of mass, if known)."""
+    def push(self, beads_m: np.ndarray, com_m: np.ndarray | None = None,
+             t_s: float | None = None) -> None:
+        """Add one frame's chain, shape (N, 2), m (``com_m``: its centre of mass, if known;
+        ``t_s``: its time (s), needed with ``window_s``)."""
         if len(beads_m) == 0:
+            return
+        if self.window_s is not None:
+            if t_s is None:
+                raise ValueError("a SweepWidth with window_s needs each frame's time")
+            if self._opened_s is None:
+                self._opened_s = t_s
+            _rasterise(self._grid, beads_m, self._origin, self._origin, self.pixel_m,
+                       self.bead_diameter_m / 2, self._bbox)
+            if t_s - self._opened_s >= self.window_s:
+                self._close_window()
+                self._opened_s = t_s
+                _rasterise(self._grid, beads_m, self._origin, self._origin, self.pixel_m,
+                           self.bead_diameter_m / 2, self._bbox)
             return
         com = beads_m.mean(axis=0) if com_m is None else com_m
         if self._last_com is not None:

@@ -2,9 +2,11 @@
 
 Two sources of information about s_L = ⟨s⟩_L − 1 exist early in a run:
 
-- the **master curve** ⟨s⟩_L = a (W/D)^b (the paper's Fig. 4) fitted on finished runs of the
-  committed sweep, read at the sweep width W measured so far. Its interval is the regression's
-  prediction interval for a new run: the uncertainty of the line plus the runs' scatter about it;
+- the **master curve** ⟨s̃⟩_L = s_L / N_t = a (W/D)^b, the paper's Fig. 4 in its own quantity
+  (the normalised size of .tex line 153, plotted against W/D in Fig. 4, lines 167–172), fitted
+  on finished runs of the committed sweep, read at the sweep width W measured so far. Its
+  interval is the regression's prediction interval for a new run: the uncertainty of the line
+  plus the runs' scatter about it;
 - the **⟨s⟩(t) series so far**, through the saturating-exponential fit of
   :func:`analysis.growth.fit_growth`, once that fit passes the saturation criterion of
   docs/analysis.md. Before, the fit is no evidence: early series are S-shaped or still
@@ -17,10 +19,9 @@ Two sources of information about s_L = ⟨s⟩_L − 1 exist early in a run:
   already reached, the mean of ⟨s⟩ − 1 over the last tenth of the elapsed time. A forecast
   (or the low end of its interval) below it is raised to it.
 
-Curve and fit are combined as independent Gaussian estimates of ln⟨s⟩_L (inverse-variance
-weights): early, the curve alone; once the series has saturated, mostly the series. N_t other
-than the curve's is handled by the paper's collapse ((⟨s⟩_L − 1)/N_t does not depend on N_t,
-SI Fig. S5).
+Curve and fit are combined as independent Gaussian estimates of ln s_L (inverse-variance
+weights): early, the curve alone; once the series has saturated, mostly the series. N_t enters
+through the paper's collapse: s_L = N_t ⟨s̃⟩_L (⟨s̃⟩_L does not depend on N_t, SI Fig. S5).
 The curve knows nothing of systems other than the ones it was fitted on (the packaged one: the
 simulator at D = 50 σ, N_t = 600), and says so with a warning when W/D lies outside its range.
 
@@ -41,10 +42,12 @@ import numpy as np
 from bags.values import is_real
 from scipy import special
 
-from .growth import GrowthFit, fit_growth
+from .growth import GrowthFit, fit_growth, observed_level
 
 #: The master curve of the committed sweep (``filament-lab figures``' ``master_curve.json``).
 PACKAGED = "master_curve.json"
+#: The quantity a master-curve file fits (its ``quantity`` key): ⟨s̃⟩_L = s_L / N_t.
+QUANTITY = "s_norm_L"
 #: Two-sided level of every interval here.
 LEVEL = 0.95
 _Z = 1.959963984540054
@@ -61,17 +64,19 @@ _RANGES = {"exponent": (-20.0, 20.0), "exponent_err": (0.0, 10.0),
 
 @dataclass(frozen=True)
 class MasterCurve:
-    """ln⟨s⟩_L = c + b (ln(W/D) − x̄), fitted by least squares on finished runs.
+    """ln⟨s̃⟩_L = c + b (ln(W/D) − x̄), ⟨s̃⟩_L = s_L / N_t, fitted by least squares on runs.
 
-    Centred so that c and b are uncorrelated. ⟨s⟩_L = prefactor · (W/D)^exponent.
+    Centred so that c and b are uncorrelated. ⟨s̃⟩_L = prefactor · (W/D)^exponent. The file
+    names its quantity (``"quantity": "s_norm_L"``): a curve of another quantity (the ln(s_L + 1)
+    of releases before this one) is refused rather than read with the wrong meaning.
 
     Attributes:
         exponent: b, dimensionless.
         exponent_err: Its standard error.
         log_centre: x̄, the mean of ln(W/D) over the runs.
-        log_size_at_centre: c, the fitted ln⟨s⟩_L at x̄.
+        log_size_at_centre: c, the fitted ln⟨s̃⟩_L at x̄.
         log_size_at_centre_err: Its standard error.
-        residual_sd: Standard deviation of the runs' ln⟨s⟩_L about the line (n − 2 degrees of
+        residual_sd: Standard deviation of the runs' ln⟨s̃⟩_L about the line (n − 2 degrees of
             freedom).
         n_runs: Runs fitted.
         n_tracers: N_t of those runs (their median if they differ).
@@ -91,13 +96,13 @@ class MasterCurve:
     W_over_D_max: float
 
     @classmethod
-    def fit(cls, W_over_D: np.ndarray, size_L: np.ndarray, *,
+    def fit(cls, W_over_D: np.ndarray, s_norm_L: np.ndarray, *,
             n_tracers: np.ndarray | int) -> MasterCurve | None:
         """Fit the curve to finished runs.
 
         Args:
             W_over_D: W/D of each run, shape (n,).
-            size_L: Its ⟨s⟩_L = 1 + s_L, shape (n,).
+            s_norm_L: Its ⟨s̃⟩_L = s_L / N_t, shape (n,).
             n_tracers: N_t of each run, shape (n,), or one for all.
 
         Returns:
@@ -105,7 +110,7 @@ class MasterCurve:
             single W/D.
         """
         x = np.asarray(W_over_D, dtype=np.float64)
-        y = np.asarray(size_L, dtype=np.float64)
+        y = np.asarray(s_norm_L, dtype=np.float64)
         counts = np.broadcast_to(np.asarray(n_tracers, dtype=np.float64), x.shape)
         keep = (x > 0) & (y > 0) & np.isfinite(x) & np.isfinite(y)
         x, y, counts = x[keep], y[keep], counts[keep]
@@ -130,7 +135,7 @@ class MasterCurve:
 
     @property
     def prefactor(self) -> float:
-        """a in ⟨s⟩_L = a (W/D)^b."""
+        """a in ⟨s̃⟩_L = a (W/D)^b."""
         return math.exp(self.log_size_at_centre - self.exponent * self.log_centre)
 
     @property
@@ -140,7 +145,7 @@ class MasterCurve:
         return self.exponent - half, self.exponent + half
 
     def log_size(self, W_over_D: float) -> tuple[float, float]:
-        """ln⟨s⟩_L predicted for a new run at this W/D and its standard deviation.
+        """ln⟨s̃⟩_L predicted for a new run at this W/D and its standard deviation.
 
         The deviation is the prediction's (line and scatter), scaled by t/z so that ±1.96 of it
         is the 95 % Student interval with n − 2 degrees of freedom.
@@ -153,9 +158,10 @@ class MasterCurve:
 
     def to_dict(self) -> dict[str, Any]:
         """Every field, plus the prefactor and the exponent's interval (JSON-ready)."""
-        return {**asdict(self), "prefactor": self.prefactor,
+        return {**asdict(self), "quantity": QUANTITY, "prefactor": self.prefactor,
                 "exponent_ci95": list(self.exponent_ci95),
-                "reading": "ln⟨s⟩_L = log_size_at_centre + exponent·(ln(W/D) − log_centre)"}
+                "reading": "ln(s_L / N_t) = log_size_at_centre + exponent·(ln(W/D) − "
+                           "log_centre)"}
 
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> MasterCurve:
@@ -167,6 +173,10 @@ class MasterCurve:
                 names the field).
         """
         parsed: dict[str, Any] = {}
+        if values.get("quantity") != QUANTITY:
+            raise ValueError(f"not a master curve of ⟨s̃⟩_L = s_L / N_t (\"quantity\": "
+                             f"\"{QUANTITY}\" is missing; a curve of ln(s_L + 1) from an older "
+                             "release? refit it with filament-lab figures)")
         for name, (low, high) in _RANGES.items():
             value = values.get(name)
             if value is None:
@@ -271,13 +281,12 @@ class SizeForecast:
         if self.curve is not None and W_over_D is not None and W_over_D > 0 and n_tracers > 0:
             try:
                 mean, sd = self.curve.log_size(W_over_D)
-                # The collapse: s_L scales with N_t at fixed W/D.
-                s_l = math.expm1(mean) * n_tracers / self.curve.n_tracers
+                # The collapse: s_L = N_t ⟨s̃⟩_L at fixed W/D.
+                log_s_l = mean + math.log(n_tracers)
             except OverflowError:
-                s_l, sd = math.inf, math.inf
-            if math.isfinite(s_l) and math.isfinite(sd) and math.log1p(max(s_l, 0.0)) + 10 * sd \
-                    < 700:
-                self._prior = (math.log1p(max(s_l, 0.0)), sd)
+                log_s_l, sd = math.inf, math.inf
+            if math.isfinite(log_s_l) and math.isfinite(sd) and log_s_l + 10 * sd < 700:
+                self._prior = (log_s_l, sd)
             else:
                 self._warnings.append(f"the master curve gives no finite s_L at W/D = "
                                       f"{W_over_D:.3g}")
@@ -299,10 +308,10 @@ class SizeForecast:
             if fit and fit.saturated and fit.s_L > 0 and math.isfinite(fit.s_L_err):
                 self._rho = _lag_one(s - fit(t - t[0]))
                 inflation = math.sqrt((1 + self._rho) / (1 - self._rho))
-                self._series = (math.log1p(fit.s_L),
-                                fit.s_L_err * inflation / (1 + fit.s_L))
+                self._series = (math.log(fit.s_L), fit.s_L_err * inflation / fit.s_L)
             elif len(t):
-                self._floor = float(np.mean(s[t >= t[-1] - 0.1 * (t[-1] - t[0])])) - 1
+                level = observed_level(t, s)
+                self._floor = math.nan if level is None else level
         estimates = [e for e in (self._prior, self._series) if e is not None and e[1] >= 0]
         exact = [e for e in estimates if e[1] == 0]
         if exact:
@@ -319,15 +328,15 @@ class SizeForecast:
 
     @property
     def _lifted(self) -> float:
-        """ln(1 + floor), or −inf without a floor."""
-        return math.log1p(self._floor) if self._floor > -1 else -math.inf
+        """ln(floor), or −inf without a positive floor."""
+        return math.log(self._floor) if self._floor > 0 else -math.inf
 
     @property
     def s_L(self) -> float | None:
         """The forecast of s_L = ⟨s⟩_L − 1 (dimensionless); None when nothing is known."""
         if not math.isfinite(self._mean):
             return None
-        return math.expm1(max(self._mean, self._lifted))
+        return math.exp(max(self._mean, self._lifted))
 
     @property
     def interval(self) -> tuple[float, float | None] | None:
@@ -337,8 +346,8 @@ class SizeForecast:
         if not math.isfinite(self._mean):
             return None
         low, high = self._mean - _Z * self._sd, self._mean + _Z * self._sd
-        return (math.expm1(max(low, self._lifted)),
-                math.expm1(high) if high > self._lifted else None)
+        return (math.exp(max(low, self._lifted)),
+                math.exp(high) if high > self._lifted else None)
 
     @property
     def source(self) -> str | None:
@@ -362,7 +371,7 @@ class SizeForecast:
     @property
     def curve_s_L(self) -> float | None:
         """The master curve's s_L at this W/D and N_t alone; None without W or a curve."""
-        return math.expm1(self._prior[0]) if self._prior else None
+        return math.exp(self._prior[0]) if self._prior else None
 
     @property
     def series_s_L(self) -> float | None:

@@ -126,40 +126,23 @@ def _late_rise(t: np.ndarray, s: np.ndarray) -> tuple[float, float]:
     return slope * span, float(se * span)
 
 
-def fit_growth(t_s: np.ndarray, mean_size: np.ndarray) -> GrowthFit | None:
-    """Least-squares fit of the saturating exponential to a ⟨s⟩(t) time series.
-
-    For a given k_eff the model is linear in s_0 and the rise, so the fit is a one-dimensional
-    bounded minimisation over log k_eff (scipy's ``minimize_scalar``, "variable projection"):
-    the same optimum as a three-parameter least squares, in a few ms for thousands of points,
-    and it cannot run away. Standard errors come from the Jacobian at the optimum, as in
-    ``curve_fit``. The fit is then judged (docs/analysis.md): it is ``saturated`` only when
-    k_eff·T ≥ 3, s_L_err ≤ s_L/4, k_eff_err ≤ k_eff/4, and the last third of the series rises
-    by at most a tenth of the fitted rise (beyond two standard errors).
-
-    Args:
-        t_s: Times (s), shape (n,).
-        mean_size: ⟨s⟩ at those times, shape (n,); NaN entries are skipped.
-
-    Returns:
-        The fit, or None when there is nothing to fit: fewer than five points, times out of
-        order or all equal, a flat series, a series that falls, or a best k_eff at the edge of
-        the searched range (10⁻⁴ to 10⁴ per run length).
-    """
-    t = np.asarray(t_s, dtype=np.float64)
-    s = np.asarray(mean_size, dtype=np.float64)
-    keep = np.isfinite(t) & np.isfinite(s)
-    t, s = t[keep], s[keep]
-    if not _in_time_order(t) or np.ptp(s) == 0:
-        return None
-    t = t - t[0]
+def _relaxation(t: np.ndarray, y: np.ndarray, start: float | None
+                ) -> tuple[float, float, float, np.ndarray, float] | None:
+    """y(t) = y_0 + Δ (1 − e^(−k t)) by variable projection: for a given k the model is linear
+    in y_0 and Δ (or in Δ alone when ``start`` fixes y_0), so the fit is a bounded
+    one-dimensional minimisation over log k. Returns y_0, Δ, k, the parameters' covariance
+    (y_0, Δ, k; y_0's row and column zero when fixed) and the residual sum of squares; None at
+    the edge of the searched k range (10⁻⁴ to 10⁴ per run length) or for a singular Jacobian."""
     span = float(t[-1])
 
     def linear(k: float) -> tuple[np.ndarray, np.ndarray]:
         u = -np.expm1(-k * t)
-        design = np.column_stack([np.ones_like(t), u])
-        coef, *_ = np.linalg.lstsq(design, s, rcond=None)
-        return coef, s - design @ coef
+        if start is None:
+            design = np.column_stack([np.ones_like(t), u])
+            coef, *_ = np.linalg.lstsq(design, y, rcond=None)
+            return coef, y - design @ coef
+        rise = float(np.dot(u, y - start) / np.dot(u, u)) if np.dot(u, u) > 0 else 0.0
+        return np.array([start, rise]), y - start - rise * u
 
     def residual(log_k: float) -> float:
         _, r = linear(np.exp(log_k))
@@ -173,25 +156,126 @@ def fit_growth(t_s: np.ndarray, mean_size: np.ndarray) -> GrowthFit | None:
     found = minimize_scalar(residual, bounds=(grid[best - 1], grid[best + 1]), method="bounded",
                             options={"xatol": 1e-10})
     k = float(np.exp(found.x))
-    (s_0, rise), _ = linear(k)
-    if not rise > 0:
-        return None
+    (y_0, rise), _ = linear(k)
     decay = np.exp(-k * t)
-    jac = np.column_stack([np.ones_like(t), 1.0 - decay, rise * t * decay])
-    dof = max(len(t) - 3, 1)
+    columns = [1.0 - decay, rise * t * decay]
+    if start is None:
+        columns.insert(0, np.ones_like(t))
+    jac = np.column_stack(columns)
+    dof = max(len(t) - jac.shape[1], 1)
     try:
         cov = np.linalg.inv(jac.T @ jac) * (found.fun / dof)
     except np.linalg.LinAlgError:
         return None
+    if start is not None:
+        cov = np.pad(cov, ((1, 0), (1, 0)))
+    return float(y_0), float(rise), k, cov, float(found.fun)
+
+
+def fit_growth(t_s: np.ndarray, mean_size: np.ndarray, *,
+               start: float | None = None) -> GrowthFit | None:
+    """Least-squares fit of the saturating exponential to a ⟨s⟩(t) time series.
+
+    For a given k_eff the model is linear in s_0 and the rise, so the fit is a one-dimensional
+    bounded minimisation over log k_eff (scipy's ``minimize_scalar``, "variable projection"):
+    the same optimum as a three-parameter least squares, in a few ms for thousands of points,
+    and it cannot run away. Standard errors come from the Jacobian at the optimum, as in
+    ``curve_fit``. The fit is then judged (docs/analysis.md): it is ``saturated`` only when
+    k_eff·T ≥ 3, s_L_err ≤ s_L/4, k_eff_err ≤ k_eff/4, and the last third of the series rises
+    by at most a tenth of the fitted rise (beyond two standard errors).
+
+    Args:
+        t_s: Times (s), shape (n,).
+        mean_size: ⟨s⟩ at those times, shape (n,); NaN entries are skipped.
+        start: None fits s_0 (the default); 1.0 forces Eq. 1 through ⟨s(0)⟩ = 1, the paper's
+            literal form (.tex line 142).
+
+    Returns:
+        The fit, or None when there is nothing to fit: fewer than five points, times out of
+        order or all equal, a flat series, a series that falls, or a best k_eff at the edge of
+        the searched range (10⁻⁴ to 10⁴ per run length).
+    """
+    t = np.asarray(t_s, dtype=np.float64)
+    s = np.asarray(mean_size, dtype=np.float64)
+    keep = np.isfinite(t) & np.isfinite(s)
+    t, s = t[keep], s[keep]
+    if not _in_time_order(t) or np.ptp(s) == 0:
+        return None
+    t = t - t[0]
+    found = _relaxation(t, s, start)
+    if found is None:
+        return None
+    s_0, rise, k, cov, _ = found
+    if not rise > 0:
+        return None
     s_l = float(s_0 + rise - 1.0)
     s_l_err = float(np.sqrt(abs(cov[0, 0] + cov[1, 1] + 2 * cov[0, 1])))
     k_err = float(np.sqrt(abs(cov[2, 2])))
-    k_t = k * span
+    k_t = k * float(t[-1])
     late, late_err = _late_rise(t, s)
     reason = _verdict(k_t, s_l, s_l_err, late, late_err, rise, k_eff=k, k_eff_err=k_err)
     return GrowthFit(s_L=s_l, s_L_err=s_l_err, k_eff=k, k_eff_err=k_err, s_0=float(s_0),
                      k_T=float(k_t), late_rise=float(late / rise), saturated=reason is None,
                      reason=reason)
+
+
+@dataclass(frozen=True)
+class DecayFit:
+    """Fit of the number of clusters N_c(t) = N_∞ + (N_0 − N_∞) e^(−k t).
+
+    Attributes:
+        n_start: N_0, the fitted count at the first frame.
+        n_end: N_∞, the fitted long-time count.
+        k: The rate (1/s); τ = 1/k.
+        k_err: Its standard error (1/s).
+        k_T: k times the run's span: the relaxation times the run covers.
+    """
+
+    n_start: float
+    n_end: float
+    k: float
+    k_err: float
+    k_T: float
+
+    @property
+    def tau_s(self) -> float:
+        """τ = 1/k (s): the time N_c takes for 63 % of its drop."""
+        return 1.0 / self.k
+
+
+def fit_cluster_decay(t_s: np.ndarray, n_clusters: np.ndarray) -> DecayFit | None:
+    """Least-squares fit of N_c(t) = N_∞ + (N_0 − N_∞) e^(−k t): the relaxation of the number
+    of clusters, the τ reading that ⟨s⟩ = N_t / N_c turns into an S-shaped rise.
+
+    Returns:
+        The fit, or None with fewer than five points, a count that does not fall, or a best k
+        at the edge of the searched range.
+    """
+    t = np.asarray(t_s, dtype=np.float64)
+    n = np.asarray(n_clusters, dtype=np.float64)
+    keep = np.isfinite(t) & np.isfinite(n)
+    t, n = t[keep], n[keep]
+    if not _in_time_order(t) or np.ptp(n) == 0:
+        return None
+    t = t - t[0]
+    found = _relaxation(t, n, None)
+    if found is None or not found[1] < 0:
+        return None
+    n_0, drop, k, cov, _ = found
+    return DecayFit(n_start=n_0, n_end=n_0 + drop, k=k, k_err=float(np.sqrt(abs(cov[2, 2]))),
+                    k_T=k * float(t[-1]))
+
+
+def observed_level(t_s: np.ndarray, mean_size: np.ndarray) -> float | None:
+    """⟨s⟩ − 1 averaged over the last tenth of the run: the level a run has reached, the only
+    honest "≥" for a run that has not saturated (no extrapolation); None without two frames."""
+    t = np.asarray(t_s, dtype=np.float64)
+    s = np.asarray(mean_size, dtype=np.float64)
+    keep = np.isfinite(t) & np.isfinite(s)
+    t, s = t[keep], s[keep]
+    if len(t) < 2 or not t[-1] > t[0]:
+        return None
+    return float(np.mean(s[t >= t[-1] - 0.1 * (t[-1] - t[0])]) - 1.0)
 
 
 def smoluchowski(t: np.ndarray, n: int, n_tot: float, tau: float, t0: float = 0.0) -> np.ndarray:

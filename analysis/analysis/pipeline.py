@@ -27,8 +27,22 @@ from .conformation import TangentCorrelation
 from .distribution import fit_power_law_cutoff
 from .footprint import SweepWidth
 from .forecast import MasterCurve, SizeForecast
-from .growth import GrowthFit, fit_growth, fit_smoluchowski, plateau
-from .spatial import CentreOfMassSpeed, centralised_radius_m, mean_radius, uniform_radius_m
+from .growth import (
+    GrowthFit,
+    fit_cluster_decay,
+    fit_growth,
+    fit_smoluchowski,
+    observed_level,
+    plateau,
+)
+from .spatial import (
+    CentreOfMassSpeed,
+    ContourSpeed,
+    centralised_radius_m,
+    mean_radius,
+    passage_times,
+    uniform_radius_m,
+)
 from .summary import RunSummary
 
 TIMESERIES_COLUMNS = (
@@ -44,6 +58,7 @@ TIMESERIES_COLUMNS = (
     "n_s4",
     "com_x_m",
     "com_y_m",
+    "weight_mean_size",
 )
 PSD_WINDOWS = ("start", "15 t*", "late")
 BLOCK_FRAMES = 8
@@ -73,11 +88,15 @@ class Pipeline:
         max_rows: Thin the stored time series to at most this many rows; None keeps all.
         master_curve: The master curve for the forecast of s_L (:mod:`analysis.forecast`);
             None: the forecast comes from the ⟨s⟩(t) series alone.
+        W_window: What closes a sweep-width window (:class:`~analysis.footprint.SweepWidth`):
+            ``contour`` (the centre of mass has travelled ℓ_c, the default), ``crossing`` (it
+            has travelled D), or a time in seconds (an interval t*).
     """
 
     def __init__(self, arena: Arena, *, link_factor: float = DEFAULT_LINK_FACTOR,
                  window_frames: int | None = None, max_W_windows: int | None = None,
-                 max_rows: int | None = None, master_curve: MasterCurve | None = None) -> None:
+                 max_rows: int | None = None, master_curve: MasterCurve | None = None,
+                 W_window: str | float = "contour") -> None:
         self.arena = arena
         self.link_factor = link_factor
         self.window_frames = window_frames
@@ -85,12 +104,21 @@ class Pipeline:
         self.max_rows = max_rows
         self._clusters = Clusters(arena.tracer_diameter_m, link_factor=link_factor)
         self._tangents = TangentCorrelation(arena.n_beads, window_frames=window_frames)
-        self._sweep = SweepWidth(arena.bead_diameter_m, arena.contour_length_m,
+        if not (W_window in ("contour", "crossing")
+                or (isinstance(W_window, (int, float)) and W_window > 0)):
+            raise ValueError(f"W_window must be contour, crossing or a time in s, got "
+                             f"{W_window!r}")
+        self.W_window = W_window
+        travel = arena.arena_diameter_m if W_window == "crossing" else arena.contour_length_m
+        self._sweep = SweepWidth(arena.bead_diameter_m, travel,
                                  arena.arena_radius_m + arena.contour_length_m,
-                                 max_windows=max_W_windows)
+                                 max_windows=max_W_windows,
+                                 window_s=None if isinstance(W_window, str) else float(W_window))
         self._W_end_s: deque[float] = deque(maxlen=max_W_windows)
         self.master_curve = master_curve
         self._speed = CentreOfMassSpeed()
+        self._contour = ContourSpeed()
+        self._passages: tuple[int, np.ndarray] | None = None
         self._rows: list[tuple[float, ...]] = []
         self._stride = 1
         self._blocks: list[tuple[float, float, np.ndarray]] = []
@@ -132,8 +160,32 @@ class Pipeline:
 
     @property
     def t_star_s(self) -> float | None:
-        """t* = D / v̄ over the whole stream, s; None if the filament has not moved."""
-        return self._speed.t_star_s(self.arena.arena_diameter_m)
+        """t* over the whole stream (s) under :attr:`t_star_reading`; None if the filament has
+        not moved."""
+        readings = self.t_star_readings()
+        return readings[self.t_star_reading]
+
+    @property
+    def t_star_reading(self) -> str:
+        """``passage`` (the paper's reading) when the centre of mass has crossed the arena at
+        least twice, else ``ballistic``."""
+        return "passage" if len(self._transits()) >= 2 else "ballistic"
+
+    def _transits(self) -> np.ndarray:
+        if self._passages is None or self._passages[0] != self.n_frames:
+            ts = self.timeseries()
+            self._passages = (self.n_frames, passage_times(
+                ts["t"], np.column_stack([ts["com_x_m"], ts["com_y_m"]])))
+        return self._passages[1]
+
+    def t_star_readings(self) -> dict[str, float | None]:
+        """t* (s) under each reading (:mod:`analysis.spatial`): ``passage``, ``ballistic``,
+        ``contour``; None where a reading has no value."""
+        transits = self._transits()
+        diameter = self.arena.arena_diameter_m
+        return {"passage": float(np.median(transits)) if len(transits) >= 2 else None,
+                "ballistic": self._speed.t_star_s(diameter),
+                "contour": self._contour.t_star_s(diameter)}
 
     def growth(self) -> GrowthFit | None:
         """The ⟨s⟩(t) fit over the stored (possibly thinned) time series, saturated or not
@@ -176,10 +228,11 @@ class Pipeline:
             com = beads.mean(axis=0)
             self._tangents.push(beads)
             closed = self._sweep.n_windows
-            self._sweep.push(beads, com)
+            self._sweep.push(beads, com, t)
             if self._sweep.n_windows > closed:
                 self._W_end_s.append(t)
             self._speed.push(t, beads, com)
+            self._contour.push(t, beads)
         else:
             com = (math.nan, math.nan)
         if self.window_frames is None:
@@ -197,6 +250,8 @@ class Pipeline:
             *map(float, small[1:]),
             float(com[0]),
             float(com[1]),
+            float(np.dot(np.arange(len(counts)) ** 2, counts)) / len(tracers)
+            if len(tracers) else math.nan,
         )
         if self.n_frames % self._stride == 0:
             self._rows.append(row)
@@ -300,8 +355,10 @@ class Pipeline:
         summary = {
             **self._record(growth, ts, forecast).to_dict(),
             "link_factor": self.link_factor,
+            "W_window": self.W_window,
             "forecast": forecast.to_dict(),
             "growth": growth_record(growth, has_tracers=bool(arena.n_tracers)),
+            "passage_times_s": [float(v) for v in self._transits()],
             "com_speed_m_s": self._speed.speed_m_s,
             "com_path_speed_m_s": self._speed.path_speed_m_s,
             "t_star_resolved": self._speed.resolved,
@@ -340,6 +397,8 @@ class Pipeline:
         scaled = dimensionless(arena, lp_m=lp, W_m=w, growth=growth, t_star_s=t_star)
         saturated = plateau(growth)
         radius = ts["mean_radius_m"]
+        readings = self.t_star_readings()
+
         interval = forecast.interval
         return RunSummary(**_json_ready({
             "system": arena.system,
@@ -357,7 +416,13 @@ class Pipeline:
             "tau_s": saturated.tau_s if saturated else None,
             "saturated": saturated is not None,
             "t_star": t_star,
+            "t_star_reading": self.t_star_reading,
+            "t_star_passage": readings["passage"],
+            "n_passages": len(self._transits()),
+            "t_star_ballistic": readings["ballistic"],
+            "t_star_contour": readings["contour"],
             "tau_over_t_star": scaled["tau_over_t_star"],
+            **(tau_readings(ts) if arena.n_tracers and len(ts["t"]) else {}),
             "lp_m": lp,
             "lp_over_lc": scaled["lp_over_lc"],
             "W_m": w,
@@ -393,6 +458,22 @@ def dimensionless(arena: Arena, *, lp_m: float | None, W_m: float | None,
         "lp_over_lc": lp_m / lc if lp_m is not None and lc > 0 else None,
         "W_over_D": W_m / arena.arena_diameter_m if W_m is not None else None,
     }
+
+
+def tau_readings(ts: dict[str, np.ndarray]) -> dict[str, float | None]:
+    """τ (s) under each reading of the growth (docs/analysis.md), saturated or not, and the
+    level reached: Eq. 1 with its start fitted and forced through ⟨s(0)⟩ = 1, the relaxation of
+    the number of clusters, Eq. 1 on the weight-average size. Columns of :data:`TIMESERIES_COLUMNS`
+    (``weight_mean_size`` may be missing from older files)."""
+    t, size = ts["t"], ts["mean_cluster_size"]
+    free, forced = fit_growth(t, size), fit_growth(t, size, start=1.0)
+    decay = fit_cluster_decay(t, ts["n_clusters"])
+    weight = fit_growth(t, ts["weight_mean_size"]) if "weight_mean_size" in ts else None
+    return {"tau_free_s": free.tau_s if free else None,
+            "tau_forced_s": forced.tau_s if forced else None,
+            "tau_n_clusters_s": decay.tau_s if decay else None,
+            "tau_weight_s": weight.tau_s if weight else None,
+            "s_L_observed": observed_level(t, size)}
 
 
 def growth_record(fit: GrowthFit | None, *, has_tracers: bool = True) -> dict[str, Any]:

@@ -44,6 +44,7 @@ def reprocess(
     report: bool = True,
     warn: bool = True,
     master_curve: MasterCurve | None | bool = True,
+    W_window: str | float = "contour",
 ) -> dict[str, Any]:
     """Compute every metric of a bag and write them to ``out``.
 
@@ -58,6 +59,9 @@ def reprocess(
             way).
         master_curve: The master curve for the forecast of s_L; True: the packaged one (the
             committed sweep); None: the forecast from the ⟨s⟩(t) series alone.
+        W_window: What closes a sweep-width window: ``contour`` (ℓ_c of centre-of-mass travel,
+            the default), ``crossing`` (D of travel) or a time in seconds
+            (:class:`~analysis.pipeline.Pipeline`).
 
     Returns:
         The summary written to ``summary.json``.
@@ -82,7 +86,7 @@ def reprocess(
             if pipeline is None:
                 assert frames.arena is not None  # frames come only once /arena has
                 pipeline = Pipeline(frames.arena, link_factor=link_factor,
-                                    master_curve=curve)
+                                    master_curve=curve, W_window=W_window)
             pipeline.push(frame)
             seen.push(frame)
     finally:
@@ -93,7 +97,13 @@ def reprocess(
     warnings = [w for w in (frames.warning,) if w]
     if frames.foreign_frame_ids:
         warnings.append(f"messages in frame(s) {sorted(frames.foreign_frame_ids)}, not 'arena'")
-    if summary["t_star"] is not None and not summary["t_star_resolved"] \
+    if summary["t_star_reading"] == "ballistic" and summary["t_star"] is not None \
+            and summary["system"] != "toy":
+        warnings.append(f"the centre of mass crossed the arena {summary['n_passages']} time(s), "
+                        "fewer than the two the paper's t* (one passage) needs: t* is D over "
+                        "its ballistic speed instead (t_star_reading)")
+    if summary["t_star_reading"] == "ballistic" and summary["t_star"] is not None \
+            and not summary["t_star_resolved"] \
             and summary["system"] != "toy":  # the sweeping model's band jumps: no ballistics
         step = summary["duration_s"] / max(summary["n_frames"] - 1, 1)
         warnings.append(f"frames every {step:.3g} s do not resolve the filament's ballistic "

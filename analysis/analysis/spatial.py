@@ -1,8 +1,18 @@
-"""Where tracers sit and how fast the filament crosses: ⟨r⟩ and t*.
+"""Where tracers sit and how fast the filament crosses: ⟨r⟩ and t*, under three readings.
 
 ⟨r⟩ is the mean tracer distance from the arena centre, compared with the uniform value 2R/3
-and the fully centralised value d_p √N_t / 3 (main text). t* = D / v̄ with v̄ the mean
-centre-of-mass speed of the filament.
+and the fully centralised value d_p √N_t / 3 (main text, .tex line 155).
+
+t* is "the characteristic time of one full passage of the filament's center-of-mass across the
+arena" (.tex lines 71, 149: one value per system, ≈ 70 τ̃ for the simulations). Three readings:
+
+- **passage** (the default, the paper's words): the centre of mass's transits measured directly
+  (:func:`passage_times`): the time from leaving the outer band r ≥ 0.9 r_max to reaching it
+  again after passing within r_max/2 of the centre, r_max the largest distance the centre of
+  mass reached; t* is the median transit;
+- **ballistic**: D / v̄, v̄ the centre of mass's ballistic speed (below);
+- **contour**: D / v_∥, v_∥ the mean bead speed along the contour, toward the head
+  (:class:`ContourSpeed`): the speed the active force drives, f_p/γ for a straight chain.
 
 v̄ is the ballistic speed of the centre of mass, from its mean squared displacement,
 MSD(Δ) = 4 D_cm Δ + v̄² Δ² fitted over the lags up to where the MSD is most ballistic (its
@@ -131,5 +141,94 @@ class CentreOfMassSpeed:
 
     def t_star_s(self, arena_diameter_m: float) -> float | None:
         """t* = D / v̄ (s); None if the filament never moved."""
+        v = self.speed_m_s
+        return arena_diameter_m / v if v else None
+
+
+#: The outer band of a wall visit and the inner disc a passage crosses, as fractions of the
+#: largest distance from the centre the centre of mass reached.
+OUTER_BAND = 0.9
+INNER_DISC = 0.5
+
+
+def passage_times(t_s: np.ndarray, com_m: np.ndarray) -> np.ndarray:
+    """The centre of mass's wall-to-wall transits across the arena (s), shape (n_passages,).
+
+    A wall visit is a stretch with r ≥ ``OUTER_BAND`` · r_max; visits not separated by a pass
+    within ``INNER_DISC`` · r_max of the centre are one visit (a slide along the wall). A transit
+    is the time from the end of one visit to the start of the next. The arena centre is the
+    origin of ``com_m``, shape (n, 2), m; NaN rows are skipped.
+    """
+    t = np.asarray(t_s, dtype=np.float64)
+    xy = np.asarray(com_m, dtype=np.float64).reshape(-1, 2)
+    keep = np.isfinite(t) & np.isfinite(xy).all(axis=1)
+    t, r = t[keep], np.hypot(xy[keep, 0], xy[keep, 1])
+    if len(t) < 3 or not r.max() > 0:
+        return np.zeros(0)
+    zone = np.where(r >= OUTER_BAND * r.max(), 1, np.where(r <= INNER_DISC * r.max(), -1, 0))
+    marks = np.nonzero(zone)[0]  # frames in the band (1) or in the disc (−1)
+    z = zone[marks]
+    turn = np.nonzero(z[1:] != z[:-1])[0]  # marks[turn] is the last frame before a change
+    leave = turn[z[turn] == 1]  # the last band frame before the disc
+    arrive = turn[z[turn] == -1] + 1  # the first band frame after the disc
+    arrive = arrive[arrive > leave[0]] if len(leave) else arrive[:0]
+    n = len(arrive)  # band and disc alternate, so each arrival follows one departure
+    return t[marks[arrive]] - t[marks[leave[:n]]]
+
+
+def passage_t_star_s(t_s: np.ndarray, com_m: np.ndarray) -> float | None:
+    """t* under the paper's reading: the median wall-to-wall transit of the centre of mass
+    (s); None with fewer than two transits."""
+    transits = passage_times(t_s, com_m)
+    return float(np.median(transits)) if len(transits) >= 2 else None
+
+
+class ContourSpeed:
+    """Mean bead speed along the contour, toward the head (m/s), over a stream of chains.
+
+    Each pair of consecutive frames gives every bead's displacement projected on its tangent
+    at the first frame (central differences, one-sided at the ends; the chain is head first,
+    as on ``/chain``), divided by the time between them. Thermal jitter averages out of the
+    signed projection; a straight chain gliding at v gives exactly v.
+    """
+
+    def __init__(self) -> None:
+        self._last: tuple[float, np.ndarray] | None = None
+        self._along_m = 0.0
+        self._bead_time_s = 0.0
+
+    def __repr__(self) -> str:
+        return "ContourSpeed()"
+
+    def push(self, t_s: float, beads_m: np.ndarray) -> None:
+        """Add the chain, shape (N, 2), m, head first, at time ``t_s`` (s)."""
+        beads = np.asarray(beads_m, dtype=np.float64).reshape(-1, 2)
+        if len(beads) < 2:
+            self._last = None
+            return
+        if self._last is not None and self._last[1].shape == beads.shape \
+                and t_s > self._last[0]:
+            t0, before = self._last
+            ahead = np.empty_like(before)  # toward the head: bead i−1 from bead i+1
+            ahead[1:-1] = before[:-2] - before[2:]
+            ahead[0] = before[0] - before[1]
+            ahead[-1] = before[-2] - before[-1]
+            norm = np.hypot(ahead[:, 0], ahead[:, 1])
+            ok = norm > 0
+            step = np.sum((beads - before)[ok] * ahead[ok], axis=1) / norm[ok]
+            self._along_m += float(step.sum())
+            self._bead_time_s += float(ok.sum()) * (t_s - t0)
+        self._last = (float(t_s), beads)
+
+    @property
+    def speed_m_s(self) -> float | None:
+        """v_∥ (m/s); None before two frames or for a chain that never moved forward."""
+        if not self._bead_time_s > 0:
+            return None
+        v = self._along_m / self._bead_time_s
+        return v if v > 0 else None
+
+    def t_star_s(self, arena_diameter_m: float) -> float | None:
+        """t* = D / v_∥ (s); None without a forward speed."""
         v = self.speed_m_s
         return arena_diameter_m / v if v else None

@@ -37,8 +37,24 @@ class RunSummary:
         tau_s: τ = 1/k_eff (s).
         saturated: Whether ⟨s⟩(t) reached its plateau (docs/analysis.md); s_L, k_eff and the
             scaled forms are None otherwise.
-        t_star: t* = D / mean centre-of-mass speed (s); one sweep for the sweeping model.
+        t_star: t* (s) under ``t_star_reading``; one sweep for the sweeping model.
+        t_star_reading: Which reading ``t_star`` is: ``passage`` (the paper's, .tex lines 71 and
+            149: the median wall-to-wall transit of the centre of mass,
+            :func:`analysis.spatial.passage_t_star_s`), or ``ballistic`` where the run shows
+            fewer than two transits (then named so, never silently); ``one sweep`` for the
+            sweeping model.
+        t_star_passage: t* as the median transit (s); None with fewer than two transits.
+        n_passages: Transits behind ``t_star_passage``.
+        t_star_ballistic: D over the centre of mass's ballistic MSD speed (s).
+        t_star_contour: D over the mean bead speed along the contour (s).
         tau_over_t_star: τ / t*.
+        tau_forced_s: τ of Eq. 1 forced through ⟨s(0)⟩ = 1 (s), saturated or not.
+        tau_free_s: τ of Eq. 1 with its start fitted (s), saturated or not (``tau_s`` is this
+            one when saturated).
+        tau_n_clusters_s: τ of the number of clusters' relaxation N_c(t) (s).
+        tau_weight_s: τ of Eq. 1 fitted to the weight-average size Σ s² n_s / N_t (s).
+        s_L_observed: The level reached: ⟨s⟩ − 1 averaged over the last tenth of the run (an
+            observation, where s_L is a fit).
         lp_m: Persistence length ℓ_p (m).
         lp_over_lc: ℓ_p / ℓ_c.
         W_m: Sweep width W (m).
@@ -67,7 +83,17 @@ class RunSummary:
     tau_s: float | None = None
     saturated: bool = False
     t_star: float | None = None
+    t_star_reading: str = "passage"
+    t_star_passage: float | None = None
+    n_passages: int = 0
+    t_star_ballistic: float | None = None
+    t_star_contour: float | None = None
     tau_over_t_star: float | None = None
+    tau_forced_s: float | None = None
+    tau_free_s: float | None = None
+    tau_n_clusters_s: float | None = None
+    tau_weight_s: float | None = None
+    s_L_observed: float | None = None
     lp_m: float | None = None
     lp_over_lc: float | None = None
     W_m: float | None = None
@@ -80,8 +106,8 @@ class RunSummary:
 
     #: The columns a sweep's table takes, in this order.
     TABLE = ("system", "s_L", "s_L_err", "s_norm_L", "k_eff", "saturated", "t_star",
-             "tau_over_t_star", "lp_m", "lp_over_lc", "W_m", "W_over_D", "lc_over_D",
-             "n_frames")
+             "t_star_reading", "tau_over_t_star", "lp_m", "lp_over_lc", "W_m", "W_over_D",
+             "lc_over_D", "n_frames")
 
     @property
     def lc_over_D(self) -> float | None:
@@ -103,6 +129,13 @@ class RunSummary:
         for name in cls.names():
             if name in values and values[name] not in ("", None):
                 known[name] = values[name]
+        if "t_star" in known and "t_star_reading" not in values and \
+                values.get("system") != "toy":
+            # Written before t* had readings: its t* is D over the ballistic speed.
+            known["t_star_reading"] = "ballistic"
+            known.setdefault("t_star_ballistic", known["t_star"])
+        if values.get("system") == "toy" and "t_star_reading" not in known:
+            known["t_star_reading"] = "one sweep"
         if "saturated" not in known and isinstance(values.get("growth"), dict):
             known["saturated"] = bool(values["growth"].get("saturated"))
         if isinstance(known.get("saturated"), str):

@@ -134,6 +134,19 @@ def register_figures(subparsers: argparse._SubParsersAction) -> None:
                         help="output folder: the PNGs, table_s2.csv/.md, figures.json")
     parser.add_argument("--run", help="the run whose P(s) windows are drawn (its name; "
                         "default the run with the most frames)")
+    parser.add_argument("--include-unsaturated", action="store_true",
+                        help="also draw runs whose ⟨s⟩(t) has not saturated and that stopped "
+                             "before their sweep's max_duration (a calibration sweep's short "
+                             "runs), as open markers at the level they reached; they never "
+                             "enter a fit")
+    parser.add_argument("--kinematics", type=path_arg, nargs="+", metavar="DIR",
+                        help="sweep folders of finely sampled reruns of the same points and "
+                             "seeds (sweeps/kinematics): their t* readings stand in where a "
+                             "run's summary lacks them")
+    parser.add_argument("--readings", type=path_arg, metavar="DIR",
+                        help="the runs read under the paper's other windows of W and link "
+                             "rules (sweeps/readings, written by sweeps/make_readings.py): the "
+                             "master curve under each window, Table S2 under each link rule")
     parser.add_argument("--force", action="store_true", help="replace an existing --out")
     parser.set_defaults(func=_figures)
 
@@ -141,12 +154,15 @@ def register_figures(subparsers: argparse._SubParsersAction) -> None:
 def _figures(args: argparse.Namespace) -> int:
     from .figures import figures
 
-    result = figures(args.inputs, args.out, force=args.force, run=args.run)
+    result = figures(args.inputs, args.out, force=args.force, run=args.run,
+                     include_unsaturated=args.include_unsaturated, kinematics=args.kinematics,
+                     readings=args.readings)
     master = result.get("master_curve")
     line = f"{len(result['runs'])} runs -> {args.out}"
     if master:
-        lo, hi = master["W_exponent_ci95"]
-        line += (f"; master curve ⟨s⟩_L ∝ (W/D)^{master['W_exponent']:.2f} "
-                 f"(95 %: {lo:.2f}…{hi:.2f}, {master['n_runs']} runs)")
+        lo, hi = master["W_exponent_ci95_bootstrap"] or master["W_exponent_ci95"]
+        line += (f"; master curve ⟨s̃⟩_L ∝ (W/D)^{master['W_exponent']:.2f} "
+                 f"(95 %: {lo:.2f}…{hi:.2f}, {master['n_runs']} runs at "
+                 f"{master['n_points']} points)")
     print(line)
     return 0

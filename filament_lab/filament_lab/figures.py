@@ -1,4 +1,4 @@
-"""``filament-lab figures``: the paper's figures from sweeps, reprocessed reports and bags.
+"""``filament-lab figures``: the paper's results from sweeps, reprocessed reports and bags.
 
 Inputs, any mix:
 - a sweep folder (``sweep.csv`` inside): every finished run, each read from its
@@ -6,30 +6,37 @@ Inputs, any mix:
 - a report folder (``summary.json`` inside, from ``filament-lab reprocess``);
 - a bag (rosbag2 directory or ``.mcap``), reprocessed on the way.
 
-Outputs in ``--out``:
-- ``fig3_s_norm_vs_lp.png``: ⟨s̃⟩_L = (⟨s⟩_L − 1)/N_t against ℓ_p/ℓ_c, by N and by system;
-- ``tau_over_t_star.png``: τ/t* against ℓ_p/ℓ_c and ℓ_c/D, with the paper's τ/t* ≈ 35;
-- ``fig4_master_curve.png``: ⟨s⟩_L against W/D, the fitted power law with its exponent and
-  95 % interval, the W² line, and the sweeping-model points;
-- ``collapse_n_tracers.png``: ⟨s⟩_L and (⟨s⟩_L − 1)/N_t against ℓ_p/ℓ_c, by N_t (SI Fig. S5);
-- ``mean_radius.png``: ⟨r⟩(t)/R against t/t* for the shortest and the longest filament;
-- ``psd_windows.png``: P(s) in the paper's three windows for one run (``--run``);
-- ``table_s2.csv`` and ``table_s2.md``: the P(s) exponents per window and system (the counts of
-  each system's runs pooled);
-- ``figures.json``: every fitted number with its uncertainty, and the runs used;
-- ``master_curve.json``: the master curve as :class:`analysis.forecast.MasterCurve` reads it,
-  for the live forecast of s_L (``sweeps/make_master_curve.py`` packages the committed one);
-- ``forecast_error.png``, ``.csv`` and ``.md`` (and ``forecast_runs.csv``): the forecast's error
-  against each run's final s_L as a function of the elapsed t/t*, leave-one-out over the
-  saturated runs whose summaries keep the sweep-width windows' end times.
+Runs of one set of parameters are the seeds of one point (:mod:`filament_lab.results`): a
+point is drawn as the mean over its seeds with their standard deviation, and every interval
+comes from the scatter between runs. Fits take only saturated runs. Unsaturated runs count
+(as the level they reached, in the orderings and the list of open points) when they ran to
+their sweep's ``max_duration``; shorter unsaturated runs (a calibration sweep's) are left out
+unless ``--include-unsaturated``.
 
-Only saturated runs (s_L known) enter the fits; runs whose ⟨s⟩(t) has not saturated are drawn
-as open markers at their fitted lower bound.
+Outputs in ``--out`` (numbers from :mod:`filament_lab.measure`):
+- ``fig3_s_norm_vs_lp.png``: ⟨s̃⟩_L = s_L / N_t against ℓ_p/ℓ_c, one colour per N;
+- ``tau_over_t_star.png``: τ/t* (t* the paper's passage) against ℓ_p/ℓ_c and ℓ_c/D under four
+  readings of τ, with the paper's ≈ 35;
+- ``fig4_master_curve.png``: ⟨s̃⟩_L against W/D, the fitted power law with its bootstrap
+  interval, W², and the sweeping model;
+- ``collapse_n_tracers.png``: s_L and ⟨s̃⟩_L against ℓ_p/ℓ_c, one colour per N_t (SI Fig. S5);
+- ``mean_radius.png``: ⟨r⟩(t)/R of every saturated run, with the measured uniform start, the
+  paper's 2/3 and full centralisation;
+- ``psd_windows.png``: P(s) in the paper's three windows for one run (``--run``);
+- ``table_s2.csv`` and ``table_s2.md``: the P(s) exponents per window, system and link factor;
+- ``figures.json``: every number with its interval and the runs it rests on;
+- ``claims.md``: the paper's claims, with their line numbers, beside the measured values and a
+  stated verdict rule (:mod:`filament_lab.claims`);
+- ``master_curve.json``: the master curve ⟨s̃⟩_L(W/D) as :class:`analysis.forecast.MasterCurve`
+  reads it, for the live forecast (``sweeps/make_master_curve.py`` packages the committed one);
+- ``forecast_error.png``, ``.csv`` and ``.md`` (and ``forecast_runs.csv``): the forecast's error
+  against each run's final s_L as a function of the elapsed t/t*, leave-one-point-out.
 """
 
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import math
 import shutil
@@ -47,10 +54,6 @@ from bags.values import is_real, is_whole
 from .forecast_error import held_out_run, score, summarise
 from .forecast_error import write as write_forecast_error
 
-MARKERS = {"sim": "o", "robot": "s", "worm": "^", "toy": "D"}
-SYSTEM_NAMES = {"sim": "simulation", "robot": "robots", "worm": "worms", "toy": "sweeping model"}
-PAPER_TAU_OVER_T_STAR = 35.0
-WINDOWS = ("start", "15 t*", "late")
 WINDOW_LABELS = {"start": "0 t*", "15 t*": "≈ 15 t*", "late": "late (last fifth)"}
 
 
@@ -70,6 +73,8 @@ class Run:
             rows).
         timeseries: Its timeseries.csv, or None.
         params: Its grid values (sweep rows: kappa, n_beads, …), else empty.
+        long_enough: Not saturated, but run to its sweep's ``max_duration``: its level reached
+            is the honest lower bound of its plateau.
     """
 
     name: str
@@ -78,6 +83,7 @@ class Run:
     summary: dict[str, Any] | None
     timeseries: Path | None
     params: dict[str, str]
+    long_enough: bool = False
 
     @property
     def s_L_lower(self) -> float | None:
@@ -185,6 +191,26 @@ def _check_psd(psd: Any, where: str) -> None:
                                "inv_s_star must be numbers)")
 
 
+def _number(text: Any) -> float | None:
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return None
+
+
+def _sweep_config(path: Path) -> tuple[set[str] | None, float | None]:
+    """A sweep folder's grid keys plus ``seed`` (what tells its runs apart) and its
+    ``until_plateau.max_duration`` (τ̃), from sweep.json; None where it does not say."""
+    try:
+        config = json.loads((path / "sweep.json").read_text())["config"]
+        grid = {*config["grid"], "seed"}
+    except (OSError, ValueError, KeyError, TypeError):
+        return None, None
+    cap = (config.get("until_plateau") or {}).get("max_duration") \
+        if isinstance(config.get("until_plateau"), dict) else None
+    return grid, float(cap) if cap is not None and is_real(cap) else None
+
+
 def load_runs(paths: list[Path], *, work: Path) -> list[Run]:
     """Every run of the inputs (sweep folders, report folders, bags).
 
@@ -203,16 +229,20 @@ def load_runs(paths: list[Path], *, work: Path) -> list[Run]:
                 raise FiguresError(f"{path}/sweep.csv: not a sweep table ({err})") from None
             if rows and "name" not in rows[0]:
                 raise FiguresError(f"{path}/sweep.csv: not a sweep table (no name column)")
+            grid, cap = _sweep_config(path)
             for line, row in enumerate(rows, start=2):
                 if not row.get("name") or None in row or None in row.values():
                     raise FiguresError(f"{path}/sweep.csv, line {line}: not a row of the sweep "
                                        "table (a name and one value per column)")
                 report = path / row["name"] / "report"
                 params = {key: value for key, value in row.items() if key not in
-                          RunSummary.names()}
+                          RunSummary.names() and (grid is None or key in grid)}
+                ran = _number(row.get("duration_tau"))
+                long_enough = cap is not None and ran is not None and ran >= cap
                 if (report / "summary.json").is_file():
-                    runs.append(_report_run(report, name=row["name"], source=str(path),
-                                            params=params))
+                    runs.append(dataclasses.replace(
+                        _report_run(report, name=row["name"], source=str(path), params=params),
+                        long_enough=long_enough))
                 else:
                     series = path / row["name"] / "timeseries.csv"
                     runs.append(Run(name=row["name"], source=str(path),
@@ -237,201 +267,159 @@ def load_runs(paths: list[Path], *, work: Path) -> list[Run]:
     return runs
 
 
-def power_law(x: np.ndarray, y: np.ndarray) -> dict[str, Any] | None:
-    """Least-squares fit of y = a x^b in log-log: b, its standard error and 95 % interval,
-    a; None with fewer than three points."""
-    from scipy import stats
+def _write_table_s2(table: dict[str, Any], out: Path) -> None:
+    """``table_s2.csv`` and ``.md``: per system and link factor, the mean over runs of each
+    run's exponent −γ with the runs' standard deviation, and the pooled counts' fit."""
+    from .measure import S2_WINDOWS
 
-    keep = (x > 0) & (y > 0) & np.isfinite(x) & np.isfinite(y)
-    x, y = x[keep], y[keep]
-    if len(x) < 3 or np.ptp(np.log(x)) == 0:
-        return None
-    fit = stats.linregress(np.log(x), np.log(y))
-    half = stats.t.ppf(0.975, len(x) - 2) * fit.stderr
-    return {"exponent": float(fit.slope), "exponent_err": float(fit.stderr),
-            "exponent_ci95": [float(fit.slope - half), float(fit.slope + half)],
-            "prefactor": float(np.exp(fit.intercept)),
-            "prefactor_log_err": float(fit.intercept_stderr), "n": int(len(x)),
-            "r2": float(fit.rvalue**2)}
-
-
-def table_s2(runs: list[Run]) -> dict[str, dict[str, dict[str, Any] | None]]:
-    """P(s) ∝ s^(−γ) e^(−s/s*) fitted per window to each system's pooled counts."""
-    from analysis.distribution import fit_power_law_cutoff
-
-    table: dict[str, dict[str, dict[str, Any] | None]] = {}
-    for system in sorted({r.record.system for r in runs if r.summary}):
-        table[system] = {}
-        for window in WINDOWS:
-            pooled = np.zeros(1)
-            used = 0
-            for run in runs:
-                entry = ((run.summary or {}).get("psd") or {}).get(window)
-                if run.record.system != system or not entry or not entry.get("counts"):
-                    continue
-                counts = np.asarray(entry["counts"], dtype=np.float64)
-                size = max(len(pooled), len(counts))
-                pooled = np.pad(pooled, (0, size - len(pooled))) + np.pad(
-                    counts, (0, size - len(counts)))
-                used += 1
-            fit = fit_power_law_cutoff(pooled) if used else None
-            table[system][window] = None if fit is None else {
-                "exponent": -fit.gamma, "exponent_err": fit.gamma_err,
-                "inv_s_star": fit.inv_s_star, "n_runs": used}
-    return table
-
-
-def _write_table_s2(table: dict[str, dict[str, dict[str, Any] | None]], out: Path) -> None:
-    systems = list(table)
+    labels = {"start": "0 t*", "15 t*": "≈ 15 t*", "late": "late (last fifth)"}
     with (out / "table_s2.csv").open("w", newline="") as stream:
         writer = csv.writer(stream, lineterminator="\n")
-        writer.writerow(["window", *(f"{s}_exponent" for s in systems),
-                         *(f"{s}_exponent_err" for s in systems)])
-        for window in WINDOWS:
-            cells = [table[s][window] for s in systems]
-            writer.writerow([WINDOW_LABELS[window],
-                             *("" if c is None else f"{c['exponent']:.3g}" for c in cells),
-                             *("" if c is None else f"{c['exponent_err']:.2g}" for c in cells)])
-    lines = ["| window | " + " | ".join(SYSTEM_NAMES.get(s, s) for s in systems) + " |",
-             "|---|" + "---|" * len(systems)]
-    for window in WINDOWS:
-        cells = [table[s][window] for s in systems]
-        lines.append(f"| {WINDOW_LABELS[window]} | " + " | ".join(
-            "—" if c is None else f"{c['exponent']:.2f} ± {c['exponent_err']:.2f}"
-            for c in cells) + " |")
-    (out / "table_s2.md").write_text(
-        "P(s) ∝ s^(−γ) e^(−s/s*): the exponent −γ per window, each system's runs pooled\n\n"
-        + "\n".join(lines) + "\n")
+        writer.writerow(["group", "window", "n_runs", "mean_exponent", "sd_exponent",
+                         "pooled_exponent"])
+        for group, entry in table.items():
+            for window in S2_WINDOWS:
+                cell = entry[window]
+                per, pooled = cell["per_run"], cell["pooled"]
+                writer.writerow([group, labels[window], per["n"], _g(per["mean"]),
+                                 _g(per["sd"]), _g(pooled and pooled["exponent"])])
+    lines = ["P(s) ∝ s^(−γ) e^(−s/s*): the exponent −γ per window (.tex lines 1023–1030), the "
+             "mean over runs ± the runs' standard deviation (runs), and [the fit to the runs' "
+             "pooled counts]", "",
+             "| group | " + " | ".join(labels[w] for w in S2_WINDOWS) + " |",
+             "|---|" + "---|" * len(S2_WINDOWS)]
+    for group, entry in table.items():
+        cells = []
+        for window in S2_WINDOWS:
+            per, pooled = entry[window]["per_run"], entry[window]["pooled"]
+            text = "—" if per["mean"] is None else (
+                f"{per['mean']:.2f}" + (f" ± {per['sd']:.2f}" if per["sd"] is not None else "")
+                + f" ({per['n']})")
+            if pooled:
+                text += f" [{pooled['exponent']:.2f}]"
+            cells.append(text)
+        lines.append(f"| {group} | " + " | ".join(cells) + " |")
+    (out / "table_s2.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
-def _series(path: Path) -> dict[str, np.ndarray]:
-    with path.open() as stream:
-        rows = list(csv.DictReader(stream))
-    return {k: np.array([float(r[k]) if r[k] else np.nan for r in rows]) for k in rows[0]}
+def _g(value: Any) -> str:
+    return "" if value is None else f"{value:.4g}"
 
 
-def _colour_by(values: list[Any]) -> dict[Any, str]:
-    return {v: f"C{i % 10}" for i, v in enumerate(sorted(set(values)))}
+@dataclass(frozen=True)
+class Reading:
+    """One run read under another rule (``sweeps/make_readings.py``): its scalars and P(s)."""
+
+    name: str
+    sweep: str
+    reading: str
+    record: RunSummary
+    summary: dict[str, Any]
+
+
+def load_readings(folder: Path) -> list[Reading]:
+    """Every ``SWEEP/RUN/READING.json`` under ``folder``.
+
+    Raises:
+        FiguresError: ``folder`` holds none, or one is not a reading.
+    """
+    found = []
+    for path in sorted(folder.glob("*/*/*.json")):
+        try:
+            values = json.loads(path.read_text())
+            record = RunSummary.from_dict(values)
+        except (OSError, ValueError, TypeError) as err:
+            raise FiguresError(f"{path}: not a reading of make_readings.py ({err})") from None
+        _check_psd(values.get("psd"), str(path))
+        found.append(Reading(name=path.parent.name, sweep=path.parent.parent.name,
+                             reading=path.stem, record=record, summary=values))
+    if not found:
+        raise FiguresError(f"--readings {folder}: no SWEEP/RUN/READING.json inside")
+    return found
 
 
 def draw(runs: list[Run], out: Path, *, chosen: str | None = None,
-         inputs: list[str] | None = None) -> dict[str, Any]:
-    """Write every figure, Table S2 and figures.json into ``out``; returns figures.json."""
-    import matplotlib
+         inputs: list[str] | None = None, include_unsaturated: bool = False,
+         kinematics: list[Run] | None = None,
+         readings: list[Reading] | None = None) -> dict[str, Any]:
+    """Write every figure, Table S2, figures.json and claims.md into ``out``; returns
+    figures.json.
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    Args:
+        runs: The runs of the inputs.
+        out: The output folder (exists).
+        chosen: The run whose P(s) windows are drawn.
+        inputs: The inputs' names, for figures.json.
+        include_unsaturated: Also draw runs that have not saturated (open markers at the level
+            reached); they never enter a fit.
+        kinematics: Finely sampled reruns (``--kinematics``) whose t* readings stand in for
+            the runs' own where a summary lacks them (same N, κ, N_t and seed).
+        readings: Runs read under the paper's other windows of W and link rules
+            (``--readings``, ``sweeps/make_readings.py``).
+    """
+    from . import claims, figure_plots, measure
+    from .results import group_points
 
+    used = [r for r in runs if r.record.saturated or r.long_enough or include_unsaturated]
+    points = group_points(used)
+    companions = measure.companions_of(kinematics or [])
     result: dict[str, Any] = {
         "inputs": inputs or [],
-        "runs": [{"name": r.name, "source": r.source, **r.record.row()} for r in runs]}
-    by_n = _colour_by([r.record.n_beads for r in runs])
+        "include_unsaturated": include_unsaturated,
+        "runs": [{"name": r.name, "source": r.source, **r.record.row()} for r in runs],
+        "left_out": sorted(r.name for r in runs if r not in used)}
+    curve = measure.master_curve(points)
+    fit = curve.get("fit")
+    result["master_curve"] = None if fit is None else {
+        "quantity": "s_norm_L", "reading": curve["reading"],
+        "W_exponent": fit["exponent"], "W_exponent_err": fit["exponent_err"],
+        "W_exponent_ci95": fit["exponent_ci95"],
+        "W_exponent_ci95_bootstrap": fit["exponent_ci95_bootstrap"],
+        "prefactor": fit["prefactor"], "n_runs": fit["n"], "n_points": fit["n_points"],
+        "r2": fit["r2"], "W_over_D_range": curve["W_over_D_range"],
+        "s_L": curve["fit_s_L"], "lower_half": curve.get("fit_lower_half"),
+        "upper_half": curve.get("fit_upper_half"), "split_W_over_D": curve.get("split_W_over_D")}
+    model = measure.sweeping_model(points)
+    main = model.get("W=2w+1")
+    result["sweeping_model"] = None if not main else {
+        "quantity": "s_norm_L", "W_convention": "2w+1", "W_exponent": main["exponent"],
+        "W_exponent_err": main["exponent_err"], "W_exponent_ci95": main["exponent_ci95"],
+        "W_exponent_ci95_bootstrap": main["exponent_ci95_bootstrap"], "n_runs": main["n"],
+        "conventions": {k: v for k, v in model.items() if k.startswith("W=")}}
+    result["fig3"] = measure.fig3(points)
+    result["orderings"] = measure.orderings(points)
+    result["t_star"] = measure.t_star(points, companions)
+    result["tau_over_t_star"] = measure.tau_over_t_star(points, companions)
+    result["mean_radius"] = measure.mean_radius(points)
+    result["collapse"] = measure.collapse(points)
+    result["unsaturated"] = measure.unsaturated(points)
+    readings = readings or []
+    w_readings: dict[str, dict[str, Any]] = {}
+    for reading in readings:
+        if reading.sweep in {Path(r.source).name for r in kinematics or []}:
+            w_readings.setdefault(reading.name, {})[reading.reading] = reading.summary
+    result["master_curve_by_W_window"] = measure.master_curve_by_window(
+        points, w_readings, {r.name: r for r in kinematics or []})
+    table = measure.table_s2(points, [*(kinematics or []),
+                                      *(r for r in readings if r.reading.startswith("link_"))])
+    result["table_s2"] = table
+    _write_table_s2(table, out)
 
-    def scatter(ax: Any, run: Run, x: float | None, y: float | None, colour: str,
-                label: str | None) -> bool:
-        if x is None or y is None or not (x > 0 and y > 0):
-            return False
-        marker = MARKERS.get(run.record.system, "D")
-        face = colour if run.record.saturated else "none"
-        ax.scatter([x], [y], marker=marker, edgecolors=colour, facecolors=face,
-                   s=36, label=label, linewidths=1.2)
-        return True
-
-    # Fig. 3
-    fig, ax = plt.subplots(figsize=(5.6, 4.2), layout="constrained")
-    seen: set[tuple] = set()
-    for run in runs:
-        if run.record.system == "toy":
-            continue
-        lower = run.s_L_lower
-        y = lower / run.record.n_tracers if lower and run.record.n_tracers else None
-        key = (run.record.system, run.record.n_beads)
-        label = f"{SYSTEM_NAMES.get(key[0], key[0])}, N = {key[1]}" if key not in seen else None
-        if scatter(ax, run, run.record.lp_over_lc, y, by_n[run.record.n_beads], label):
-            seen.add(key)
-    ax.set(xscale="log", yscale="log", xlabel="ℓ_p / ℓ_c",
-           ylabel="⟨s̃⟩_L = (⟨s⟩_L − 1) / N_t",
-           title="Fig. 3: flexible filaments collect more (open: not saturated)")
-    _legend(ax)
-    fig.savefig(out / "fig3_s_norm_vs_lp.png", dpi=120)
-    plt.close(fig)
-    fit3 = power_law(*_arrays(runs, "lp_over_lc", "s_norm_L"))
-    result["fig3"] = {"s_norm_L_vs_lp_over_lc": fit3}
-
-    # τ / t*
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4), layout="constrained")
-    taus = []
-    for run in runs:
-        if run.record.system == "toy":
-            continue
-        colour = by_n[run.record.n_beads]
-        scatter(axes[0], run, run.record.lp_over_lc, run.record.tau_over_t_star, colour, None)
-        scatter(axes[1], run, run.record.lc_over_D, run.record.tau_over_t_star, colour, None)
-        if run.record.tau_over_t_star is not None:
-            taus.append((run.record.system, run.record.tau_over_t_star))
-    for ax, xlabel in zip(axes, ("ℓ_p / ℓ_c", "ℓ_c / D")):
-        ax.axhline(PAPER_TAU_OVER_T_STAR, color="0.5", ls="--", lw=1, label="paper: τ/t* ≈ 35")
-        ax.set(xscale="log", yscale="log", xlabel=xlabel, ylabel="τ / t*")
-        _legend(ax)
-    fig.savefig(out / "tau_over_t_star.png", dpi=120)
-    plt.close(fig)
-    result["tau_over_t_star"] = {
-        system: {"mean": float(np.mean(v)), "sd": float(np.std(v, ddof=1)) if len(v) > 1
-                 else None, "n": len(v)}
-        for system in sorted({s for s, _ in taus}) for v in [[t for s, t in taus if s == system]]}
-
-    # Fig. 4: the master curve
-    fig, ax = plt.subplots(figsize=(5.6, 4.2), layout="constrained")
-    seen_systems: set[str] = set()
-    for run in runs:
-        lower = run.s_L_lower
-        y = 1.0 + lower if lower is not None else None
-        system = run.record.system
-        colour = "k" if system == "toy" else by_n[run.record.n_beads]
-        label = SYSTEM_NAMES.get(system, system) if system not in seen_systems else None
-        if scatter(ax, run, run.record.W_over_D, y, colour, label):
-            seen_systems.add(system)
-    data = [r for r in runs if r.record.system != "toy"]
-    toy = [r for r in runs if r.record.system == "toy"]
-    w_over_d, size_l = _arrays(data, "W_over_D", "s_L", offset=1.0)
-    master = power_law(w_over_d, size_l)
-    model = power_law(*_arrays(toy, "W_over_D", "s_L", offset=1.0))
-    xs = np.array([r.record.W_over_D for r in runs if r.record.W_over_D])
-    if master is not None and len(xs):
-        grid = np.geomspace(xs.min(), xs.max(), 50)
-        lo, hi = master["exponent_ci95"]
-        ax.plot(grid, master["prefactor"] * grid ** master["exponent"], "C3-", lw=1,
-                label=f"fit: ⟨s⟩_L ∝ (W/D)^{master['exponent']:.2f} (95 %: {lo:.2f}…{hi:.2f})")
-        # The W² line through the data's geometric centre.
-        mid, ref = np.exp(np.mean(np.log(w_over_d))), np.exp(np.mean(np.log(size_l)))
-        ax.plot(grid, ref * (grid / mid) ** 2, "k--", lw=1, label="W² (scaling argument)")
-    ax.set(xscale="log", yscale="log", xlabel="W / D", ylabel="⟨s⟩_L",
-           title="Fig. 4: the master curve")
-    _legend(ax)
-    fig.savefig(out / "fig4_master_curve.png", dpi=120)
-    plt.close(fig)
-    fitted = _saturated_with(data, "W_over_D", "s_L")  # the runs behind w_over_d, size_l
-    curve = MasterCurve.fit(w_over_d, size_l,
-                            n_tracers=np.array([r.record.n_tracers for r in fitted], float))
-    if curve is not None:
+    data = [r for r in used if r.record.system != "toy"]
+    fitted = [r for r in data if r.record.saturated and r.record.W_over_D and r.record.s_norm_L]
+    master = MasterCurve.fit(np.array([r.record.W_over_D for r in fitted], float),
+                             np.array([r.record.s_norm_L for r in fitted], float),
+                             n_tracers=np.array([r.record.n_tracers for r in fitted], float))
+    if master is not None:
         (out / "master_curve.json").write_text(
-            json.dumps(_finite(curve.to_dict()), indent=1, ensure_ascii=False) + "\n",
+            json.dumps(measure.finite(master.to_dict()), indent=1, ensure_ascii=False) + "\n",
             encoding="utf-8")
-    result["master_curve"] = None if master is None else {
-        "W_exponent": master["exponent"], "W_exponent_err": master["exponent_err"],
-        "W_exponent_ci95": master["exponent_ci95"], "prefactor": master["prefactor"],
-        "n_runs": master["n"], "r2": master["r2"],
-        "reading": "⟨s⟩_L = prefactor · (W/D)^W_exponent, saturated non-model runs"}
-    result["sweeping_model"] = None if model is None else {
-        "W_exponent": model["exponent"], "W_exponent_err": model["exponent_err"],
-        "W_exponent_ci95": model["exponent_ci95"], "n_runs": model["n"]}
-
-    # The live forecast's error against the elapsed t/t*, leave-one-out (forecast_error.py)
+    point_of = {id(r): p.label for p in points for r in p.runs}
     held = []
     for r in data:
         if r.summary and r.timeseries:
             try:
-                h = held_out_run(r.name, r.summary, r.timeseries)
+                h = held_out_run(r.name, r.summary, r.timeseries, point=point_of[id(r)])
             except (ValueError, KeyError, TypeError):
                 raise FiguresError(f"{r.timeseries}: not a timeseries.csv as reprocess writes "
                                    "it (a t and a mean_cluster_size column of numbers)") from None
@@ -442,138 +430,32 @@ def draw(runs: list[Run], out: Path, *, chosen: str | None = None,
     if scored:
         write_forecast_error(scored, result["forecast_error"], out)
 
-    # SI Fig. S5: the N_t collapse
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4), layout="constrained")
-    by_nt = _colour_by([r.record.n_tracers for r in data])
-    seen_nt: set[int] = set()
-    for run in data:
-        lower = run.s_L_lower
-        if lower is None:
-            continue
-        colour = by_nt[run.record.n_tracers]
-        label = f"N_t = {run.record.n_tracers}" if run.record.n_tracers not in seen_nt else None
-        if scatter(axes[0], run, run.record.lp_over_lc, 1 + lower, colour, label):
-            seen_nt.add(run.record.n_tracers)
-        scatter(axes[1], run, run.record.lp_over_lc, lower / max(run.record.n_tracers, 1),
-                colour, None)
-    axes[0].set(xscale="log", yscale="log", xlabel="ℓ_p / ℓ_c", ylabel="⟨s⟩_L")
-    axes[1].set(xscale="log", yscale="log", xlabel="ℓ_p / ℓ_c",
-                ylabel="(⟨s⟩_L − 1) / N_t")
-    _legend(axes[0])
-    fig.savefig(out / "collapse_n_tracers.png", dpi=120)
-    plt.close(fig)
-
-    # ⟨r⟩(t)/R for the shortest and the longest filament
-    fig, ax = plt.subplots(figsize=(5.6, 4.2), layout="constrained")
-    with_series = [r for r in data if r.timeseries is not None and r.record.t_star]
-    picked = []
-    if with_series:
-        lengths = sorted({r.record.n_beads for r in with_series})
-        for n in dict.fromkeys((lengths[0], lengths[-1])):
-            mine = [r for r in with_series if r.record.n_beads == n]
-            picked.append(max(mine, key=lambda r: r.record.n_frames))
-    for each in picked:
-        assert each.timeseries is not None and each.record.t_star
-        ts = _series(each.timeseries)
-        radius = (each.record.arena_diameter_m or 1.0) / 2
-        ax.plot(ts["t"] / each.record.t_star, ts["mean_radius_m"] / radius, lw=0.8,
-                color=by_n[each.record.n_beads],
-                label=f"N = {each.record.n_beads}, ℓ_p/ℓ_c = {each.record.lp_over_lc or 0:.2f}")
-    ax.axhline(2 / 3, color="0.5", ls="--", lw=1, label="uniform: 2/3")
-    ax.set(xlabel="t / t*", ylabel="⟨r⟩ / R", title="centralisation")
-    _legend(ax)
-    fig.savefig(out / "mean_radius.png", dpi=120)
-    plt.close(fig)
-    result["mean_radius"] = [{"name": r.name, "n_beads": r.record.n_beads,
-                              "r_start_over_R": _ratio(r.record.mean_radius_start_m, r),
-                              "r_end_over_R": _ratio(r.record.mean_radius_end_m, r)}
-                             for r in picked]
-
-    # P(s) in three windows for one run
-    with_psd = [r for r in runs if r.summary and r.summary.get("psd")]
-    shown: Run | None = next((r for r in with_psd if r.name == chosen), None) if chosen \
-        else None
+    figure_plots.draw_fig3(points, out, include_unsaturated=include_unsaturated)
+    figure_plots.draw_tau_over_t_star(points, result["tau_over_t_star"], out)
+    figure_plots.draw_master_curve(points, curve, model, out)
+    figure_plots.draw_collapse(points, out)
+    figure_plots.draw_mean_radius(points, result["mean_radius"], out)
+    with_psd = [r for r in used if r.summary and r.summary.get("psd")]
+    shown = next((r for r in with_psd if r.name == chosen), None) if chosen else None
     if chosen and shown is None:
         raise FiguresError(f"--run {chosen}: no such run with P(s) among the inputs")
     if shown is None and with_psd:
         shown = max(with_psd, key=lambda r: r.record.n_frames)
-    fig, ax = plt.subplots(figsize=(5.6, 4.2), layout="constrained")
-    windows: dict[str, Any] = {}
-    if shown is not None:
-        t_star = shown.record.t_star or 1.0
-        for k, window in enumerate(WINDOWS):
-            entry = (shown.summary or {}).get("psd", {}).get(window)
-            if not entry or not entry.get("counts"):
-                windows[window] = None
-                continue
-            counts = np.asarray(entry["counts"], dtype=np.float64)
-            size = np.nonzero(counts)[0]
-            size = size[size > 0]
-            pdf = counts[size] / counts[1:].sum()
-            span = f"{entry['t_from_s'] / t_star:.3g}–{entry['t_to_s'] / t_star:.3g} t*"
-            ax.loglog(size, pdf, "o", ms=3, color=f"C{k}", label=f"{window} ({span})")
-            fit = entry.get("fit")
-            if fit:
-                s = np.arange(1, size.max() + 1, dtype=np.float64)
-                shape = np.exp(-fit["gamma"] * np.log(s) - fit["inv_s_star"] * s)
-                scale = pdf.sum() / shape[size - 1].sum()  # the fit's own normalisation
-                ax.loglog(s, scale * shape, "-", color=f"C{k}", lw=0.8)
-            windows[window] = {"t_from_over_t_star": entry["t_from_s"] / t_star,
-                               "t_to_over_t_star": entry["t_to_s"] / t_star,
-                               "fit": fit}
-        ax.set_title(f"P(s): {shown.name}", fontsize=9)
-    ax.set(xlabel="cluster size s", ylabel="P(s)")
-    _legend(ax)
-    fig.savefig(out / "psd_windows.png", dpi=120)
-    plt.close(fig)
-    result["psd_windows"] = {"run": shown.name if shown else None, "windows": windows}
-
-    table = table_s2(runs)
-    _write_table_s2(table, out)
-    result["table_s2"] = table
-    result = json.loads(json.dumps(_finite(result)))
+    result["psd_windows"] = {"run": shown.name if shown else None,
+                             "windows": figure_plots.draw_psd_windows(shown, out)}
+    result = json.loads(json.dumps(measure.finite(result)))
     (out / "figures.json").write_text(json.dumps(result, indent=2) + "\n")
+    claims.write(result, out / "claims.md")
     return result
 
 
-def _legend(ax: Any) -> None:
-    if ax.get_legend_handles_labels()[0]:
-        ax.legend(fontsize=7)
-
-
-def _ratio(value: float | None, run: Run) -> float | None:
-    if value is None or not run.record.arena_diameter_m:
-        return None
-    return value / (run.record.arena_diameter_m / 2)
-
-
-def _saturated_with(runs: list[Run], *names: str) -> list[Run]:
-    """The saturated runs whose record has every one of these fields."""
-    return [r for r in runs if r.record.saturated
-            and all(getattr(r.record, name) is not None for name in names)]
-
-
-def _arrays(runs: list[Run], x: str, y: str, *, offset: float = 0.0) -> tuple[np.ndarray, ...]:
-    """x and y of the saturated runs that have both (y + ``offset``)."""
-    picked = _saturated_with(runs, x, y)
-    return (np.array([getattr(r.record, x) for r in picked], dtype=np.float64),
-            np.array([getattr(r.record, y) + offset for r in picked], dtype=np.float64))
-
-
-def _finite(value: Any) -> Any:
-    if isinstance(value, dict):
-        return {k: _finite(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_finite(v) for v in value]
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 def figures(paths: list[Path], out: Path, *, force: bool = False,
-            run: str | None = None) -> dict[str, Any]:
+            run: str | None = None, include_unsaturated: bool = False,
+            kinematics: list[Path] | None = None,
+            readings: Path | None = None) -> dict[str, Any]:
     """Read the inputs and draw everything into ``out`` (refused if it exists, unless
-    ``force``); returns figures.json."""
+    ``force``); returns figures.json. ``kinematics``: sweep folders of finely sampled reruns
+    whose t* readings stand in where a run's summary lacks them (:func:`draw`)."""
     from bags.writer import prepare_output, refuse_existing
 
     keep = tuple(paths)
@@ -601,9 +483,16 @@ def figures(paths: list[Path], out: Path, *, force: bool = False,
     work = Path(tempfile.mkdtemp(prefix="figures-"))
     try:
         runs = load_runs(paths, work=work)
+        fine = load_runs(list(kinematics), work=work) if kinematics else []
+        read = load_readings(readings) if readings is not None else []
         staging = work / "out"
         staging.mkdir()
-        result = draw(runs, staging, chosen=run, inputs=[str(p) for p in paths])
+        result = draw(runs, staging, chosen=run, inputs=[str(p) for p in paths],
+                      include_unsaturated=include_unsaturated, kinematics=fine, readings=read)
+        if kinematics or readings is not None:
+            result["kinematics"] = [str(p) for p in kinematics or []]
+            result["readings"] = None if readings is None else str(readings)
+            (staging / "figures.json").write_text(json.dumps(result, indent=2) + "\n")
         prepare_output(out, force=force, keep=keep, kind="folder", marker="figures.json")
         shutil.copytree(staging, out)
     finally:

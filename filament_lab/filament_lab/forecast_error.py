@@ -1,13 +1,15 @@
 """How good the live forecast of s_L is, as a function of the elapsed t/t*: leave-one-out.
 
-Each saturated run in turn is held out. The master curve is fitted on the others, and the run is
+Each saturated run in turn is held out, with every other seed of its point (its siblings would
+otherwise vouch for it). The master curve is fitted on the rest, and the run is
 replayed from what its summary keeps: at each elapsed time t = x t*, W is the median of the
 latest :data:`LIVE_W_WINDOWS` sweep-width windows closed by then (analysis_node's default
 ``max_W_windows``) and the ⟨s⟩(t) series is the run's committed thinned series up to t (every
 frame at the start, geometric thinning later: ``sweep_run.thin_timeseries``). The forecast is
 :class:`analysis.forecast.SizeForecast`, the object analysis_node publishes from, and the truth
-is the run's final s_L. The curve alone, the series fit alone and the current ⟨s⟩ − 1 are
-scored beside it.
+is the run's final s_L. The curve alone, the series fit alone, the current ⟨s⟩ − 1 and a
+baseline that knows nothing of the run (the mean ⟨s̃⟩_L of the runs fitted, times its N_t) are
+scored beside it: a forecast is worth its name where it beats the baseline.
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ LIVE_W_WINDOWS = 20
 #: Elapsed times scored, in units of the run's t*.
 ELAPSED_T_STAR = (0.5, 1.0, 2.0, 3.0, 5.0, 10.0, 20.0, 35.0, 50.0, 100.0, 200.0)
 #: The scored forecasts, in the table's order.
-METHODS = ("forecast", "curve", "series", "current")
+METHODS = ("forecast", "curve", "series", "current", "baseline")
 
 
 @dataclass(frozen=True)
@@ -35,6 +37,7 @@ class HeldOut:
 
     name: str
     s_L: float
+    point: str
     W_over_D: float
     n_tracers: int
     arena_diameter_m: float
@@ -45,9 +48,11 @@ class HeldOut:
     mean_size: np.ndarray
 
 
-def held_out_run(name: str, summary: dict[str, Any], series: Path) -> HeldOut | None:
+def held_out_run(name: str, summary: dict[str, Any], series: Path, *,
+                 point: str | None = None) -> HeldOut | None:
     """The run, or None when it lacks what the replay needs (saturation, t*, the windows'
-    end times: summaries written before they were kept, or a series)."""
+    end times: summaries written before they were kept, or a series). ``point`` names the
+    parameters it shares with its other seeds (default: its own name)."""
     widths, ends = summary.get("W_distribution_m"), summary.get("W_window_end_s")
     needed = (summary.get("s_L"), summary.get("W_over_D"), summary.get("t_star"),
               summary.get("arena_diameter_m"))
@@ -58,7 +63,8 @@ def held_out_run(name: str, summary: dict[str, Any], series: Path) -> HeldOut | 
         rows = list(csv.DictReader(stream))
     t = np.array([float(r["t"]) for r in rows])
     s = np.array([float(r["mean_cluster_size"] or "nan") for r in rows])
-    return HeldOut(name=name, s_L=float(summary["s_L"]), W_over_D=float(summary["W_over_D"]),
+    return HeldOut(name=name, s_L=float(summary["s_L"]), point=point or name,
+                   W_over_D=float(summary["W_over_D"]),
                    n_tracers=int(summary["n_tracers"]),
                    arena_diameter_m=float(summary["arena_diameter_m"]),
                    t_star_s=float(summary["t_star"]), widths_m=np.asarray(widths, float),
@@ -71,26 +77,28 @@ def score(runs: list[HeldOut]) -> list[dict[str, Any]]:
     Returns:
         Rows with ``run``, ``t_over_t_star``, ``truth`` (the final s_L), for each method its
         value and ``METHOD_rel_err`` (value / truth − 1), ``low``/``high`` (the forecast's
-        95 % interval), ``covered`` and ``series_weight``. Empty with fewer than four runs
-        (the curve needs three besides the one held out).
+        95 % interval), ``covered`` and ``series_weight``. A run is left out when fewer than three
+        runs of other points remain to fit the curve.
     """
-    if len(runs) < 4:
-        return []
     rows = []
-    for i, run in enumerate(runs):
-        others = [r for j, r in enumerate(runs) if j != i]
-        curve = MasterCurve.fit(np.array([r.W_over_D for r in others]),
-                                np.array([1 + r.s_L for r in others]),
+    for run in runs:
+        others = [r for r in runs if r.point != run.point]
+        if len(others) < 3:
+            continue
+        s_norm = np.array([r.s_L / r.n_tracers for r in others])
+        curve = MasterCurve.fit(np.array([r.W_over_D for r in others]), s_norm,
                                 n_tracers=np.array([r.n_tracers for r in others]))
+        baseline = float(s_norm.mean()) * run.n_tracers
         span = run.t_s[-1] / run.t_star_s
         for x in ELAPSED_T_STAR:
             if x > span:
                 break
-            rows.append(_at(run, curve, x * run.t_star_s) | {"t_over_t_star": x})
+            rows.append(_at(run, curve, x * run.t_star_s, baseline) | {"t_over_t_star": x})
     return rows
 
 
-def _at(run: HeldOut, curve: MasterCurve | None, t_s: float) -> dict[str, Any]:
+def _at(run: HeldOut, curve: MasterCurve | None, t_s: float,
+        baseline: float) -> dict[str, Any]:
     closed = run.widths_m[run.ends_s <= t_s][-LIVE_W_WINDOWS:]
     w_over_d = float(np.median(closed)) / run.arena_diameter_m if len(closed) else None
     seen = run.t_s <= t_s
@@ -99,7 +107,8 @@ def _at(run: HeldOut, curve: MasterCurve | None, t_s: float) -> dict[str, Any]:
                                        t_s=t, mean_size=s)
     tail = s[t >= 0.9 * t_s]
     values = {"forecast": both.s_L, "curve": both.curve_s_L, "series": both.series_s_L,
-              "current": float(np.nanmean(tail)) - 1 if len(tail) else None}
+              "current": float(np.nanmean(tail)) - 1 if len(tail) else None,
+              "baseline": baseline}
     interval = both.interval
     row: dict[str, Any] = {"run": run.name, "truth": run.s_L, "W_over_D_so_far": w_over_d}
     for method, value in values.items():
@@ -148,8 +157,9 @@ def write(rows: list[dict[str, Any]], table: list[dict[str, Any]], out: Path) ->
              "many runs each method gave a number for (none before W is measured; the fit "
              "alone only where ⟨s⟩(t) fits at all).", "",
              "| t/t* | runs | forecast | master curve alone | ⟨s⟩(t) fit alone "
-             "| ⟨s⟩ − 1 now | final s_L in the 95 % interval |",
-             "|---:|---:|---|---|---|---|---:|"]
+             "| ⟨s⟩ − 1 now | baseline: the other points' mean | final s_L in the 95 % "
+             "interval |",
+             "|---:|---:|---|---|---|---|---|---:|"]
     for r in table:
         cells = [f"{r[m + '_median']:.0%} ({r[m + '_max']:.0%}) · {r[m + '_n']}"
                  if r[m + "_n"] else "–" for m in METHODS]
@@ -161,8 +171,9 @@ def write(rows: list[dict[str, Any]], table: list[dict[str, Any]], out: Path) ->
     fig, ax = plt.subplots(figsize=(5.6, 4.0), layout="constrained")
     x = np.array([r["t_over_t_star"] for r in table])
     labels = {"forecast": "forecast (curve + series)", "curve": "master curve alone",
-              "series": "⟨s⟩(t) fit alone", "current": "⟨s⟩ − 1 so far"}
-    for method, style in zip(METHODS, ("C3o-", "C0s--", "C2^--", "k.:")):
+              "series": "⟨s⟩(t) fit alone", "current": "⟨s⟩ − 1 so far",
+              "baseline": "baseline: the other points' mean ⟨s̃⟩_L"}
+    for method, style in zip(METHODS, ("C3o-", "C0s--", "C2^--", "k.:", "C7x-.")):
         y = np.array([np.nan if r[method + "_median"] is None else r[method + "_median"]
                       for r in table])
         big = method == "forecast"  # drawn open and large: it often lies on the curve's

@@ -294,7 +294,7 @@ def _run_sweeping(spec: dict[str, Any], directory: Path) -> dict[str, Any]:
         s_L=sat.s_L if sat else None, s_L_err=sat.s_L_err if sat else None,
         s_norm_L=sat.s_L / p["n_tracers"] if sat else None,
         k_eff=sat.k_eff if sat else None, k_eff_err=sat.k_eff_err if sat else None,
-        tau_s=1.0 / sat.k_eff if sat else None, t_star=1.0,
+        tau_s=1.0 / sat.k_eff if sat else None, t_star=1.0, t_star_reading="one sweep",
         tau_over_t_star=1.0 / sat.k_eff if sat else None,
         W_m=float(width), W_over_D=width / p["L"])
     return {**record.row(), "W_cells": width,

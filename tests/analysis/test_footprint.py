@@ -303,3 +303,15 @@ def test_a_filament_without_length_closes_no_window():
     for k in range(100):
         sw.push(np.array([[-0.5 + 0.01 * k, 0.0]]))
     assert sw.n_windows == 0 and sw.median_m is None
+
+
+def test_time_windows_close_after_their_interval():
+    """window_s: a window closes once that much time has passed since it opened, whatever the
+    travel; without the frames' times it is refused."""
+    sweep = SweepWidth(0.1, 1.0, 5.0, window_s=2.0)
+    chain = np.column_stack([np.linspace(0, 1, 11), np.zeros(11)])
+    for k in range(21):  # frames every 0.5 s to 10 s: windows close at 2, 4, 6, 8 and 10 s
+        sweep.push(chain, t_s=0.5 * k)
+    assert sweep.n_windows == 5
+    with pytest.raises(ValueError, match="needs each frame's time"):
+        SweepWidth(0.1, 1.0, 5.0, window_s=2.0).push(chain)

@@ -17,7 +17,8 @@ from scipy import stats
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def _curve(exponent=1.5, prefactor=200.0, n_tracers=600):
+def _curve(exponent=1.5, prefactor=0.3, n_tracers=600):
+    """⟨s̃⟩_L = prefactor (W/D)^exponent exactly at five W/D."""
     x = np.array([0.05, 0.08, 0.1, 0.15, 0.2])
     return MasterCurve.fit(x, prefactor * x**exponent, n_tracers=n_tracers)
 
@@ -25,10 +26,10 @@ def _curve(exponent=1.5, prefactor=200.0, n_tracers=600):
 def test_exact_power_law_comes_back_exactly():
     curve = _curve()
     assert curve.exponent == pytest.approx(1.5, abs=1e-12)
-    assert curve.prefactor == pytest.approx(200.0, rel=1e-12)
+    assert curve.prefactor == pytest.approx(0.3, rel=1e-12)
     assert curve.residual_sd == pytest.approx(0, abs=1e-12)
     forecast = SizeForecast(curve).compute(W_over_D=0.12, n_tracers=600)
-    expected = 200.0 * 0.12**1.5 - 1  # s_L = ⟨s⟩_L − 1
+    expected = 600 * 0.3 * 0.12**1.5  # s_L = N_t ⟨s̃⟩_L
     assert forecast.s_L == pytest.approx(expected, rel=1e-9)
     low, high = forecast.interval
     assert low == pytest.approx(expected, rel=1e-6) and high == pytest.approx(expected, rel=1e-6)
@@ -64,7 +65,7 @@ def test_prediction_interval_covers_95_percent_of_new_runs():
     for _ in range(trials):
         y = 44 * x**0.6 * np.exp(rng.normal(0, 0.05, len(x)))
         curve = MasterCurve.fit(x, y, n_tracers=600)
-        new = 44 * 0.2**0.6 * math.exp(rng.normal(0, 0.05)) - 1
+        new = 600 * 44 * 0.2**0.6 * math.exp(rng.normal(0, 0.05))
         low, high = SizeForecast(curve).compute(W_over_D=0.2, n_tracers=600).interval
         inside += low <= new <= high
     assert inside / trials == pytest.approx(0.95, abs=0.015)
@@ -77,31 +78,33 @@ def _series(s_l=10.0, k=1 / 500, t_end=3000.0, noise=0.02, seed=0):
 
 
 def test_a_saturated_series_refines_the_curve_by_inverse_variance():
-    curve = MasterCurve.fit(np.array([0.05, 0.1, 0.15, 0.2]), np.array([7.0, 9.5, 13.0, 14.0]),
-                            n_tracers=600)
+    curve = MasterCurve.fit(np.array([0.05, 0.1, 0.15, 0.2]),
+                            np.array([7.0, 9.5, 13.0, 14.0]) / 600, n_tracers=600)
     t, s = _series()
     fit = fit_growth(t, s)
     assert fit.saturated
     both = SizeForecast(curve).compute(W_over_D=0.1, n_tracers=600, t_s=t, mean_size=s)
     alone = SizeForecast(None).compute(W_over_D=0.1, n_tracers=600, t_s=t, mean_size=s)
     assert alone.s_L == pytest.approx(fit.s_L, rel=1e-12) and alone.series_weight == 1.0
-    # By hand: ln(1 + s_L) of each, weights 1/σ², the series' σ inflated by the AR(1) factor.
+    # By hand: ln s_L of each (the curve's ln⟨s̃⟩_L + ln N_t), weights 1/σ², the series' σ
+    # inflated by the AR(1) factor.
     mu_c, sd_c = curve.log_size(0.1)
+    mu_c += math.log(600)
     rho = both.residual_rho
-    sd_s = fit.s_L_err * math.sqrt((1 + rho) / (1 - rho)) / (1 + fit.s_L)
+    sd_s = fit.s_L_err * math.sqrt((1 + rho) / (1 - rho)) / fit.s_L
     w_c, w_s = sd_c**-2, sd_s**-2
-    mean = (w_c * mu_c + w_s * math.log1p(fit.s_L)) / (w_c + w_s)
-    assert both.s_L == pytest.approx(math.expm1(mean), rel=1e-12)
+    mean = (w_c * mu_c + w_s * math.log(fit.s_L)) / (w_c + w_s)
+    assert both.s_L == pytest.approx(math.exp(mean), rel=1e-12)
     assert both.series_weight == pytest.approx(w_s / (w_c + w_s), rel=1e-12)
     assert both.source == "master curve and ⟨s⟩(t)" and both.series_weight > 0.9
     low, high = both.interval
     assert high - low == pytest.approx(
-        math.expm1(mean + 1.96 / math.sqrt(w_c + w_s))
-        - math.expm1(mean - 1.96 / math.sqrt(w_c + w_s)), rel=1e-3)
+        math.exp(mean + 1.96 / math.sqrt(w_c + w_s))
+        - math.exp(mean - 1.96 / math.sqrt(w_c + w_s)), rel=1e-3)
 
 
 def test_an_unsaturated_series_is_no_evidence_but_a_floor():
-    curve = _curve(exponent=0.6, prefactor=44.0)
+    curve = _curve(exponent=0.6, prefactor=44.0 / 600)
     prior = SizeForecast(curve).compute(W_over_D=0.1, n_tracers=600).s_L
     t, s = _series(s_l=10.0, t_end=300.0)  # 0.6 relaxation times: the fit is not the plateau
     assert not fit_growth(t, s).saturated
@@ -118,7 +121,7 @@ def test_an_unsaturated_series_is_no_evidence_but_a_floor():
 
 
 def test_other_n_tracers_scale_by_the_collapse_and_say_so():
-    curve = _curve(exponent=0.6, prefactor=44.0)
+    curve = _curve(exponent=0.6, prefactor=44.0 / 600)
     full = SizeForecast(curve).compute(W_over_D=0.1, n_tracers=600).s_L
     half = SizeForecast(curve).compute(W_over_D=0.1, n_tracers=300)
     assert half.s_L == pytest.approx(full / 2, rel=1e-12)
@@ -144,8 +147,10 @@ def test_packaged_curve_is_the_committed_sweeps():
     (None, "cannot be read"),
     (b"\x89PNG\r\n\x1a\n\x00\x00", "not JSON"),
     (b"[1, 2]", "a JSON object"),
-    (b'{"exponent": 1}', "exponent_err is missing"),
-    (b'{"exponent": "1"}', "not a number"),
+    (b'{"quantity": "s_norm_L", "exponent": 1}', "exponent_err is missing"),
+    (b'{"quantity": "s_norm_L", "exponent": "1"}', "not a number"),
+    (json.dumps({k: v for k, v in _curve().to_dict().items() if k != "quantity"}).encode(),
+     "not a master curve of ⟨s̃⟩_L = s_L / N_t"),
     (json.dumps({**_curve().to_dict(), "residual_sd": float("nan")}).encode(), "not a number"),
     (json.dumps({**_curve().to_dict(), "n_runs": 2}).encode(), "n_runs = 2 lies outside"),
     (json.dumps({**_curve().to_dict(), "n_runs": 8.5}).encode(), "not a whole number"),
@@ -203,7 +208,7 @@ def test_a_curve_file_may_start_with_a_byte_order_mark_and_a_pipe_is_refused(tmp
 
 
 def test_a_run_above_the_curves_whole_interval_has_no_high_end():
-    curve = _curve(exponent=0.6, prefactor=44.0)
+    curve = _curve(exponent=0.6, prefactor=44.0 / 600)
     t, s = _series(s_l=60.0, t_end=600.0, k=1 / 800)
     forecast = SizeForecast(curve).compute(W_over_D=0.1, n_tracers=600, t_s=t, mean_size=s)
     level = np.mean(s[t >= 0.9 * t[-1]]) - 1
@@ -217,3 +222,34 @@ def test_an_extreme_w_over_d_gives_no_forecast_and_says_so():
     forecast = SizeForecast(curve).compute(W_over_D=1e200, n_tracers=600)
     assert forecast.s_L is None and forecast.interval is None
     assert any("no finite s_L" in w for w in forecast.warnings)
+
+
+def test_anticorrelated_residuals_never_shrink_the_series_error():
+    """Residuals that alternate in sign have a negative lag-one autocorrelation; ρ is clipped
+    at 0, so the series' error is the fit's own, never narrowed below it."""
+    t = np.arange(0.0, 3000.0, 1.0)
+    s = 1 + 10.0 * -np.expm1(-t / 500) + 0.05 * (-1.0) ** np.arange(len(t))
+    fit = fit_growth(t, s)
+    forecast = SizeForecast(None).compute(W_over_D=None, n_tracers=600, t_s=t, mean_size=s)
+    assert forecast.residual_rho == 0.0
+    low, high = forecast.interval
+    half = 1.959963984540054 * fit.s_L_err / fit.s_L  # in ln s_L, inflation 1
+    assert math.log(high / low) == pytest.approx(2 * half, rel=1e-9)
+
+
+def test_the_floor_warns_only_when_the_level_is_above_the_whole_interval():
+    """A curve with scatter (a wide interval) and a run whose level reached lies above the
+    curve's central value but inside its interval: the forecast is raised to the level, with
+    no warning; above the interval's high end it warns."""
+    x = np.array([0.05, 0.08, 0.1, 0.15, 0.2])
+    y = 0.05 * x**0.6 * np.exp(np.array([0.3, -0.3, 0.25, -0.25, 0.0]))
+    curve = MasterCurve.fit(x, y, n_tracers=600)
+    centre = SizeForecast(curve).compute(W_over_D=0.1, n_tracers=600)
+    low, high = centre.interval
+    t = np.arange(0.0, 200.0, 1.0)
+    for level, warned in ((0.5 * (centre.s_L + high), False), (1.5 * high, True)):
+        ramp = t / t[-1]  # still rising: nothing saturates, the level is a floor
+        s = 1 + level * ramp / ramp[t >= 0.9 * t[-1]].mean()
+        f = SizeForecast(curve).compute(W_over_D=0.1, n_tracers=600, t_s=t, mean_size=s)
+        assert f.floored and f.s_L == pytest.approx(level, rel=1e-12)
+        assert any("does not describe this run" in w for w in f.warnings) is warned

@@ -128,7 +128,13 @@ def test_an_arena_that_does_not_describe_the_frames_is_warned_about(cli, tmp_pat
     assert any(w.startswith("positions lie up to 5 m from the arena's centre") for w in warnings)
     assert "1 positions are not finite numbers (left out)" in warnings, warnings
     proc = cli("reprocess", REFERENCE / "glide", "--out", tmp_path / "g", "--no-report")
-    assert json.loads((tmp_path / "g" / "summary.json").read_text())["warnings"] == []
+    # The glide bag is 8 s: its centre of mass crosses the arena once, so t* is the ballistic
+    # reading, and that is the one warning.
+    glide = json.loads((tmp_path / "g" / "summary.json").read_text())
+    assert glide["t_star_reading"] == "ballistic" and glide["warnings"] == [
+        f"the centre of mass crossed the arena {glide['n_passages']} time(s), fewer than the two "
+        "the paper's t* (one passage) needs: t* is D over its ballistic speed instead "
+        "(t_star_reading)"]
     # Every line on stderr says whose it is, the null s_L's too (it had no prefix).
     lines = proc.stderr.splitlines()
     assert any("warning: s_L is null" in line for line in lines), lines

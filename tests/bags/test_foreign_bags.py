@@ -266,7 +266,8 @@ def test_a_bag_not_written_in_time_order_is_read_in_time_order_or_warned_about(c
         assert proc.returncode == 0, proc.stderr
         found[name] = json.loads((tmp_path / name / "summary.json").read_text())
     recorded, reordered = found["as_recorded"], found["topic_by_topic"]
-    assert recorded["warnings"] == reordered["warnings"] == []
+    assert recorded["warnings"] == reordered["warnings"]
+    assert all(w.startswith("the centre of mass crossed the arena") for w in recorded["warnings"])
     assert {**reordered, "bag": recorded["bag"]} == recorded
     stale = [w for w in found["torn"]["warnings"]
              if re.match(r"\d+ of \d+ frames paired a /chain with a /tracers message of "

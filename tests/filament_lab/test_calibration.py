@@ -75,3 +75,19 @@ def test_interpolation_against_a_run_the_table_does_not_hold(tmp_path):
     measured = reprocess(tmp_path / "bag", tmp_path / "r", progress=False, report=False)
     expected = Calibration.load().lp_over_lc(n_beads=18, kappa=5.5)
     assert measured["lp_over_lc"] == pytest.approx(expected, rel=0.25)
+
+
+def test_an_n_off_the_midpoint_and_rows_out_of_order(tmp_path):
+    """N = 12 lies a fifth of the way from 10 to 20: log κ and log ℓ_p/ℓ_c are weighted 0.8
+    toward N = 10 (a reversed weight would give 0.2). The rows come shuffled in κ: they are
+    sorted before the curve is made non-decreasing (unsorted, 0.15 at κ = 3 would lift κ = 1)."""
+    table = _table(tmp_path, [(10, 4, 0.4), (10, 1, 0.1), (20, 2, 0.1), (10, 3, 0.15),
+                              (20, 4, 0.2), (10, 2, 0.2), (20, 1, 0.05)])
+    assert table.curves[10][0].tolist() == [1, 2, 3, 4]
+    assert table.curves[10][1].tolist() == [0.1, 0.2, 0.2, 0.4]
+    k10 = table.kappa_for(n_beads=10, lp_over_lc=0.15).kappa  # 1.5
+    k20 = table.kappa_for(n_beads=20, lp_over_lc=0.15).kappa  # 3.0
+    choice = table.kappa_for(n_beads=12, lp_over_lc=0.15)
+    assert choice.kappa == pytest.approx(np.exp(0.8 * np.log(k10) + 0.2 * np.log(k20)))
+    assert table.lp_over_lc(n_beads=12, kappa=2) == pytest.approx(
+        np.exp(0.8 * np.log(0.2) + 0.2 * np.log(0.1)))

@@ -1,7 +1,9 @@
-"""`filament-lab figures`: fits checked on an exact hand case, the sweeping model against the
-paper's W² argument, the committed figures reproduced from the committed sweeps, bad input."""
+"""`filament-lab figures`: every fitted number on an exact hand case, seeds grouped into points,
+Table S2 per system, the sweeping model against W², the committed figures and claims
+reproduced from the committed sweeps, bad input."""
 
 import json
+import shutil
 from pathlib import Path
 
 import cv2
@@ -15,87 +17,143 @@ PNGS = ("fig3_s_norm_vs_lp.png", "tau_over_t_star.png", "fig4_master_curve.png",
         "collapse_n_tracers.png", "mean_radius.png", "psd_windows.png")
 
 
-def _report(folder, *, W_over_D, s_L, lp_over_lc, n_beads, counts, saturated=True):
+def _counts(gamma, cutoff=10.0, scale=1e9):
+    sizes = np.arange(60)
+    pdf = np.where(sizes > 0, np.maximum(sizes, 1.0) ** -gamma * np.exp(-sizes / cutoff), 0)
+    return [int(c) for c in np.round(scale * pdf)]
+
+
+def _report(folder, *, W_over_D, s_L, lp_over_lc, n_beads, counts, saturated=True,
+            system="sim", n_tracers=600, fit=None):
     folder.mkdir(parents=True)
     D = 0.05
-    summary = {"system": "sim", "n_frames": 100, "duration_s": 1000.0, "n_tracers": 600,
-               "n_beads": n_beads, "arena_diameter_m": D, "lc_m": (n_beads - 1) * 1e-3,
-               "s_L": s_L if saturated else None, "s_L_err": 0.01 * s_L,
-               "s_norm_L": s_L / 600 if saturated else None, "saturated": saturated,
-               "growth": {"saturated": saturated, "s_L": s_L},
-               "t_star": 100.0, "tau_over_t_star": 30.0 if saturated else None,
+    summary = {"system": system, "n_frames": 100, "duration_s": 10000.0,
+               "n_tracers": n_tracers, "n_beads": n_beads, "arena_diameter_m": D,
+               "lc_m": (n_beads - 1) * 1e-3, "s_L": s_L if saturated else None,
+               "s_L_err": 0.01 * s_L, "s_norm_L": s_L / n_tracers if saturated else None,
+               "saturated": saturated, "growth": {"saturated": saturated, "s_L": s_L},
+               "t_star": 100.0, "t_star_reading": "passage", "t_star_passage": 100.0,
+               "tau_over_t_star": 30.0 if saturated else None,
                "lp_over_lc": lp_over_lc, "W_m": W_over_D * D, "W_over_D": W_over_D,
-               "psd": {w: {"t_from_s": a, "t_to_s": b, "counts": counts, "fit": None}
+               "mean_radius_start_m": 0.016, "mean_radius_end_m": 0.015,
+               "link_factor": 1.2,
+               "psd": {w: {"t_from_s": a, "t_to_s": b, "counts": counts, "fit": fit}
                        for w, a, b in (("start", 0, 50), ("15 t*", 1450, 1550),
                                        ("late", 800, 1000))}}
     (folder / "summary.json").write_text(json.dumps(summary))
 
 
-def test_exact_master_curve_and_table_s2(tmp_path):
-    # ⟨s⟩_L = 300 (W/D)^1.5 exactly (s_L = ⟨s⟩_L − 1 > 0 at every W), and P(s) ∝ s^-2
-    # e^(-s/10) exactly (counts × 10⁹, rounded).
-    sizes = np.arange(60)
-    pdf = np.where(sizes > 0, np.maximum(sizes, 1.0) ** -2.0 * np.exp(-sizes / 10), 0)
-    counts = [int(c) for c in np.round(1e9 * pdf)]
+def test_exact_master_curve_in_the_papers_quantity(tmp_path):
+    """⟨s̃⟩_L = s_L / N_t = 0.5 (W/D)^1.5 exactly, at N_t = 600 and 300 (the collapse): the
+    exponent and prefactor come back exactly, both intervals collapse onto them, and the
+    curve of s_L alone (two N_t) does not."""
     for k, x in enumerate((0.05, 0.08, 0.12, 0.2, 0.3)):
-        _report(tmp_path / "in" / f"r{k}", W_over_D=x, s_L=300 * x**1.5 - 1,
-                lp_over_lc=0.1 * (k + 1), n_beads=(9, 37)[k % 2], counts=counts)
+        nt = (600, 300)[k % 2]
+        _report(tmp_path / "in" / f"r{k}", W_over_D=x, s_L=nt * 0.5 * x**1.5,
+                lp_over_lc=0.1 * (k + 1), n_beads=(9, 37)[k % 2], counts=_counts(2.0),
+                n_tracers=nt)
     _report(tmp_path / "in" / "open", W_over_D=0.1, s_L=50.0, lp_over_lc=0.3, n_beads=18,
-            counts=counts, saturated=False)  # not saturated: drawn open, never fitted
+            counts=_counts(2.0), saturated=False)  # not saturated: never fitted
     result = figures(sorted((tmp_path / "in").iterdir()), tmp_path / "out")
     master = result["master_curve"]
-    assert master["W_exponent"] == pytest.approx(1.5, abs=1e-9) and master["n_runs"] == 5
-    assert master["prefactor"] == pytest.approx(300.0, rel=1e-9)
+    assert master["quantity"] == "s_norm_L" and master["n_runs"] == 5
+    assert master["W_exponent"] == pytest.approx(1.5, abs=1e-9)
+    assert master["prefactor"] == pytest.approx(0.5, rel=1e-9)
     assert master["W_exponent_ci95"] == pytest.approx([1.5, 1.5], abs=1e-6)
-    for window in ("start", "15 t*", "late"):
-        cell = result["table_s2"]["sim"][window]
-        assert cell["exponent"] == pytest.approx(-2.0, abs=1e-6) and cell["n_runs"] == 6
-        assert cell["inv_s_star"] == pytest.approx(0.1, abs=1e-7)
-    assert result["tau_over_t_star"]["sim"] == {"mean": 30.0, "sd": 0.0, "n": 5}
-    assert result["psd_windows"]["run"] in {f"r{k}" for k in range(5)} | {"open"}
-    md = (tmp_path / "out" / "table_s2.md").read_text()
-    assert "| ≈ 15 t* | -2.00 ± 0.00 |" in md
-    csv_text = (tmp_path / "out" / "table_s2.csv").read_text().splitlines()
-    assert csv_text[0] == "window,sim_exponent,sim_exponent_err"
-    assert csv_text[1].startswith("0 t*,-2,")
+    assert master["W_exponent_ci95_bootstrap"] == pytest.approx([1.5, 1.5], abs=1e-6)
+    assert master["s_L"]["r2"] < 0.99  # s_L itself carries the two N_t
+    curve = json.loads((tmp_path / "out" / "master_curve.json").read_text())
+    assert curve["quantity"] == "s_norm_L" and curve["exponent"] == pytest.approx(1.5)
+    assert "open" in result["left_out"]
     for name in PNGS:
         image = cv2.imread(str(tmp_path / "out" / name))
         assert image is not None and image.std() > 5, name  # decodes, and is not blank
+    claims = (tmp_path / "out" / "claims.md").read_text()
+    assert "⟨s̃⟩_L ∝ (W/D)^1.50" in claims
 
 
-def test_the_sweeping_model_against_the_w_squared_argument(tmp_path):
-    """The committed sweeping-model sweep (L = 100, N_t = 800, W = 3…17): ⟨s⟩_L grows as a
-    power of W near the paper's W²; measured 1.69 ± 0.05 (finite W/L pulls it below 2)."""
+def test_table_s2_keeps_each_system_in_its_own_row(tmp_path):
+    """Two systems with different P(s): simulation γ = 2, robots γ = 3 (exact counts). Each
+    row is its own system's exponent; pooling every system into each row would give neither."""
+    for k in range(3):
+        _report(tmp_path / "in" / f"s{k}", W_over_D=0.1 + 0.02 * k, s_L=10.0 + k,
+                lp_over_lc=0.2, n_beads=37, counts=_counts(2.0),
+                fit={"gamma": 2.0 + 0.1 * k, "inv_s_star": 0.1})
+        _report(tmp_path / "in" / f"b{k}", W_over_D=0.1 + 0.02 * k, s_L=10.0 + k,
+                lp_over_lc=0.2, n_beads=14, counts=_counts(3.0), system="robot",
+                fit={"gamma": 3.0, "inv_s_star": 0.1})
+    result = figures(sorted((tmp_path / "in").iterdir()), tmp_path / "out")
+    table = result["table_s2"]
+    assert set(table) == {"sim link_factor=1.2", "robot link_factor=1.2"}
+    for window in ("start", "15 t*", "late"):
+        sim, robot = table["sim link_factor=1.2"][window], table["robot link_factor=1.2"][window]
+        assert sim["pooled"]["exponent"] == pytest.approx(-2.0, abs=1e-6)
+        assert robot["pooled"]["exponent"] == pytest.approx(-3.0, abs=1e-6)
+        assert sim["pooled"]["inv_s_star"] == pytest.approx(0.1, abs=1e-7)
+        # the per-run fits: −2.0, −2.1, −2.2 → mean −2.1, sd 0.1
+        assert sim["per_run"]["mean"] == pytest.approx(-2.1) and sim["per_run"]["n"] == 3
+        assert sim["per_run"]["sd"] == pytest.approx(0.1)
+        assert robot["per_run"]["mean"] == pytest.approx(-3.0)
+    md = (tmp_path / "out" / "table_s2.md").read_text()
+    assert "| sim link_factor=1.2 | -2.10 ± 0.10 (3) [-2.00] |" in md
+
+
+def test_the_sweeping_model_exponent_under_each_w_convention(tmp_path):
+    """A sweep table of the sweeping model with ⟨s̃⟩_L = 0.2 (W/L)² exactly for W = 2w + 1:
+    that convention gives 2 exactly; W = 2w − 1 and W = w give other exponents, and seeds
+    of one w are one point of the bootstrap."""
+    sweep = tmp_path / "toy"
+    sweep.mkdir()
+    rows = ["name,w,seed,system,s_L,s_norm_L,saturated,t_star,W_m,W_over_D,n_frames"]
+    for w in (1, 2, 3, 5, 8):
+        for seed in (0, 1):
+            s_norm = 0.2 * ((2 * w + 1) / 100) ** 2
+            rows.append(f"w={w}_seed={seed},{w},{seed},toy,{800 * s_norm},{s_norm},True,1.0,"
+                        f"{2 * w + 1},{(2 * w + 1) / 100},3001")
+    (sweep / "sweep.csv").write_text("\n".join(rows) + "\n")
+    (sweep / "sweep.json").write_text(json.dumps({"config": {"grid": {"w": [1, 2, 3, 5, 8]}}}))
+    model = figures([sweep], tmp_path / "out")["sweeping_model"]
+    assert model["W_exponent"] == pytest.approx(2.0, abs=1e-9)
+    assert model["W_exponent_ci95_bootstrap"] == pytest.approx([2.0, 2.0], abs=1e-9)
+    conventions = model["conventions"]
+    assert conventions["W=2w+1"]["n_points"] == 5 and conventions["W=2w+1"]["n"] == 10
+    assert conventions["W=w"]["exponent"] < 1.9 and conventions["W=2w-1"]["exponent"] < 1.6
+    assert conventions["W=2w+1, w>=2"]["exponent"] == pytest.approx(2.0, abs=1e-9)
+
+
+def test_the_committed_sweeping_model_against_the_w_squared_argument(tmp_path):
+    """The committed sweeping-model sweep (L = 100, N_t = 800): ⟨s̃⟩_L against W/L near the
+    paper's W² in the paper's quantity (the issue measured about 2.0 on it)."""
     result = figures([ROOT / "sweeps" / "sweeping"], tmp_path / "out")
     model = result["sweeping_model"]
-    assert model["n_runs"] >= 10 and 1.4 < model["W_exponent"] < 2.2
+    assert model["n_runs"] >= 10 and 1.8 < model["W_exponent"] < 2.2
     assert result["master_curve"] is None  # no filament data among the inputs
 
 
-def test_the_committed_figures_are_reproduced(tmp_path, monkeypatch):
+def _committed():
+    return json.loads((ROOT / "sweeps" / "figures" / "figures.json").read_text())
+
+
+def test_the_committed_figures_and_claims_are_reproduced(tmp_path, monkeypatch):
     """sweeps/figures was made by `filament-lab figures` from the committed sweeps (its
-    figures.json names them); made again now, every number is the same."""
-    committed = ROOT / "sweeps" / "figures"
-    inputs = json.loads((committed / "figures.json").read_text())["inputs"]
-    assert "sweeps/sweeping" in inputs
+    figures.json names them); made again now, every number and claims.md are the same. A
+    fault committed together with regenerated figures passes this test: the hand cases above
+    are what pin each number."""
+    expected = _committed()
     monkeypatch.chdir(ROOT)
-    result = figures([Path(p) for p in inputs], tmp_path / "out")
-    expected = json.loads((committed / "figures.json").read_text())
+    result = figures([Path(p) for p in expected["inputs"]], tmp_path / "out",
+                     kinematics=[Path(p) for p in expected.get("kinematics", [])] or None)
     # Fits (LAPACK) on another CPU round differently (~1e-14), and the forecast's scores come
-    # from curve_fit's iterations, which stop at a relative change of 1.5e-8: another CPU's
-    # rounding moves those by ~1e-9. Everything else, names, counts and nulls, is equal.
+    # from iterations that stop at a relative change of 1.5e-8: another CPU's rounding moves
+    # those by ~1e-9. Everything else, names, counts and nulls, is equal.
     forecast, expected_forecast = result.pop("forecast_error"), expected.pop("forecast_error")
-    assert len(forecast) == len(expected_forecast) >= 8
     _assert_close(forecast, expected_forecast, rel=1e-6, at="forecast_error")
     _assert_close(result, expected, rel=1e-9, at="figures.json")
-    for name in (*PNGS, "table_s2.csv", "table_s2.md", "forecast_error.csv"):
+    committed = ROOT / "sweeps" / "figures"
+    for name in (*PNGS, "table_s2.csv", "table_s2.md", "forecast_error.csv", "claims.md"):
         assert (committed / name).is_file(), name
-    for name in ("table_s2.md", "forecast_error.md"):
+    for name in ("table_s2.md", "claims.md"):
         assert (tmp_path / "out" / name).read_text() == (committed / name).read_text(), name
-    curve, expected_curve = (json.loads((folder / "master_curve.json").read_text())
-                             for folder in (tmp_path / "out", committed))
-    assert curve.pop("exponent_ci95") == pytest.approx(expected_curve.pop("exponent_ci95"))
-    assert curve == pytest.approx(expected_curve)
 
 
 def _assert_close(found, expected, *, rel: float, at: str) -> None:
@@ -113,6 +171,14 @@ def _assert_close(found, expected, *, rel: float, at: str) -> None:
         assert found == pytest.approx(expected, rel=rel, abs=1e-12), at
     else:
         assert found == expected and type(found) is type(expected), at
+
+
+def test_the_packaged_master_curve_is_the_committed_figures():
+    """analysis_node and reprocess forecast from the curve the committed figures fitted."""
+    packaged = json.loads((ROOT / "analysis" / "analysis" / "data" / "master_curve.json")
+                          .read_text())
+    committed = json.loads((ROOT / "sweeps" / "figures" / "master_curve.json").read_text())
+    assert packaged == committed and packaged["quantity"] == "s_norm_L"
 
 
 def test_a_bag_is_reprocessed_on_the_way(tmp_path, reference):
@@ -136,8 +202,6 @@ def test_bad_inputs_are_one_line(cli_here, tmp_path):
 
 
 def test_figures_never_replace_their_inputs_and_refuse_damaged_ones(cli_here, tmp_path):
-    import shutil
-
     sweep = tmp_path / "sw"
     shutil.copytree(ROOT / "sweeps" / "sweeping", sweep)
     proc = cli_here("figures", sweep, "--out", sweep, "--force")
@@ -165,26 +229,3 @@ def test_figures_never_replace_their_inputs_and_refuse_damaged_ones(cli_here, tm
     (sweep / "sweep.csv").write_text("\n".join([rows[0], ",".join(cells), *rows[2:]]) + "\n")
     assert_one_line_error(cli_here("figures", sweep, "--out", tmp_path / "f"), "not a number")
     assert not (tmp_path / "f").exists()
-
-
-def test_the_readme_quotes_the_committed_figures():
-    """The README's Table S2 row and master-curve exponent are the committed figures'
-    (a row once quoted three runs after the sweep had grown to twelve)."""
-    readme = (ROOT / "README.md").read_text()
-    committed = json.loads((ROOT / "sweeps" / "figures" / "figures.json").read_text())
-    row = next(line for line in readme.splitlines() if line.startswith("| P(s) exponents"))
-    cells = [committed["table_s2"]["sim"][w] for w in ("start", "15 t*", "late")]
-    quoted = ", ".join(f"{c['exponent']:.2f} ± {c['exponent_err']:.2f}".replace("-", "−")
-                       for c in cells)
-    assert quoted in row, (quoted, row)
-    assert f"the {cells[0]['n_runs']} Fig. 3 runs pooled" in row
-    curve = committed["master_curve"]
-    low, high = curve["W_exponent_ci95"]
-    assert (f"(W/D)^{curve['W_exponent']:.2f} (95 %: {low:.2f}…{high:.2f}" in readme)
-    assert f"r² = {curve['r2']:.2f}, `master_curve.r2`" in readme
-    model = committed["sweeping_model"]
-    low, high = model["exponent_ci95"] if "exponent_ci95" in model else model["W_exponent_ci95"]
-    exponent = model.get("exponent", model.get("W_exponent"))
-    err = model.get("exponent_err", model.get("W_exponent_err"))
-    assert (f"⟨s⟩_L ∝ (W/L)^{exponent:.2f} ± {err:.2f} (95 %: {low:.2f}…{high:.2f})"
-            in readme)

@@ -1,5 +1,6 @@
 """The forecast's leave-one-out scoring (filament_lab.forecast_error) on an exact case: runs
-that lie exactly on a power law, with saturating series, are forecast exactly by the curve."""
+that lie exactly on a power law of ⟨s̃⟩_L, with saturating series, are forecast exactly by the
+curve; a run's other seeds are held out with it; the baseline is the others' mean."""
 
 from __future__ import annotations
 
@@ -8,14 +9,15 @@ import pytest
 from filament_lab.forecast_error import ELAPSED_T_STAR, HeldOut, score, summarise
 
 
-def _run(k, w_over_d):
-    s_l = 44 * w_over_d**0.6 - 1
+def _run(k, w_over_d, point=None):
+    s_l = 600 * 0.07 * w_over_d**0.6  # ⟨s̃⟩_L = 0.07 (W/D)^0.6
     t = np.arange(0.0, 8000.0, 2.0)
     rng = np.random.default_rng(k)
     size = 1 + s_l * -np.expm1(-t / 1500) + rng.normal(0, 0.01, len(t))
     d = 0.05
     ends = np.arange(60.0, 8000.0, 30.0)  # first window closed after 60 s
-    return HeldOut(name=f"r{k}", s_L=s_l, W_over_D=w_over_d, n_tracers=600,
+    return HeldOut(name=f"r{k}", s_L=s_l, point=point or f"p{k}", W_over_D=w_over_d,
+                   n_tracers=600,
                    arena_diameter_m=d, t_star_s=100.0,
                    widths_m=np.full(len(ends), w_over_d * d), ends_s=ends, t_s=t,
                    mean_size=size)
@@ -39,6 +41,9 @@ def test_runs_on_the_curve_are_forecast_exactly_from_their_first_window():
     # the level reached early is far below the end state
     assert table[1]["current_median"] > 0.9
     assert score(runs[:3]) == []  # the curve needs three runs besides the one held out
+    # the baseline: the other four runs' mean ⟨s̃⟩_L times N_t, by hand
+    row = next(r for r in rows if r["run"] == "r0")
+    assert row["baseline"] == pytest.approx(np.mean([r.s_L for r in runs[1:]]), rel=1e-12)
 
 
 def test_each_run_is_scored_by_a_curve_fitted_without_it():
@@ -46,6 +51,21 @@ def test_each_run_is_scored_by_a_curve_fitted_without_it():
     off = _run(9, 0.12)
     off = HeldOut(**{**off.__dict__, "name": "off", "s_L": 2 * off.s_L})  # twice the curve's
     rows = [r for r in score([*runs, off]) if r["run"] == "off" and r["curve"] is not None]
-    on_curve = 44 * 0.12**0.6 - 1
+    on_curve = 600 * 0.07 * 0.12**0.6
     assert rows and all(r["curve"] == pytest.approx(on_curve, rel=1e-9) for r in rows)
     assert all(r["curve_rel_err"] == pytest.approx(-0.5, rel=1e-9) for r in rows)
+
+
+def test_a_runs_other_seeds_are_held_out_with_it():
+    """Two seeds of one point far off the curve: held out alone, each would be vouched for by
+    its sibling and the curve bent toward it; held out together, the curve is the other
+    points' exactly."""
+    runs = [_run(k, w) for k, w in enumerate((0.05, 0.08, 0.1, 0.13, 0.16))]
+    twins = []
+    for k in (20, 21):
+        twin = _run(k, 0.12, point="twin")
+        twins.append(HeldOut(**{**twin.__dict__, "s_L": 3 * twin.s_L}))
+    rows = [r for r in score([*runs, *twins]) if r["run"] in ("r20", "r21")
+            and r["curve"] is not None]
+    assert rows and all(r["curve"] == pytest.approx(600 * 0.07 * 0.12**0.6, rel=1e-9)
+                        for r in rows)
