@@ -6,8 +6,9 @@ analysis as it is now, so that their committed summaries carry every field of it
 A run is taken when it has its ``result.json`` (it finished) and its ``bag/`` (kept on the
 machine that ran it, never committed). Its ``report/summary.json`` and
 ``report/timeseries_thin.csv`` are rewritten and the row in ``result.json`` updated; the
-simulation is not rerun. Runs whose summary is already current are skipped unless ``--force``. Run ``filament-lab sweep CONFIG`` afterwards (with no run left, it only
-rewrites ``sweep.csv``) when the sweep is not running.
+simulation is not rerun. Runs whose summary is already current are skipped unless
+``--force``. Run ``filament-lab sweep CONFIG`` afterwards (with no run left, it only rewrites
+``sweep.csv``) when the sweep is not running.
 """
 
 import json

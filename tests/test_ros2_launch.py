@@ -47,13 +47,16 @@ def test_sim_launch(ros2, tmp_path):
                       ("set", "/analysis_node", "marker_period_s", "0.5"),
                       ("set", "/recorder", "flush_every_s", "2.0"),
                       ("set", "/sim_node", "use_sim_time", "true"),
-                      ("set", "/sim_node", "real_time_factor", "13.6"))
+                      ("set", "/sim_node", "real_time_factor", "13.6"),
+                      ("set", "/sim_node", "kapa", "3.0"))
         assert "Double value is: 1.0" in got[0], got
         assert "Boolean value is: True" in got[1], got
         assert f"String value is: {bag}" in got[2], got
         assert "read at start-up" in got[3], got
         assert "this node publishes /clock; it does not follow one" in got[6], got
         assert all("Set parameter successful" in g for g in (*got[4:6], got[7])), got
+        # A typo gets the nearest name (rclpy's own reason was "undeclared parameter(s): []").
+        assert "sim_node has no parameter 'kapa'; did you mean 'kappa'?" in got[8], got
         paced_rate(graph, "/chain", 6.5, 9.5, log="launch")
         code, log = interrupt(graph, "launch")
     assert_clean_launch(code, log, ["recorder", "analysis_node", "sim_node"])

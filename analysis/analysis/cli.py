@@ -4,7 +4,6 @@ group."""
 from __future__ import annotations
 
 import argparse
-import sys
 
 from bags.values import path_arg, real_arg
 
@@ -71,21 +70,11 @@ def _reprocess(args: argparse.Namespace) -> int:
         print(f"{summary['n_frames']} frames, ⟨s⟩_L − 1 = s_L = {_f(summary['s_L'])}, "
               f"t* = {_f(summary['t_star'])} s, ℓ_p/ℓ_c = {_f(summary['lp_over_lc'])}, "
               f"W = {_f(summary['W_m'])} m -> {args.out}")
-        growth = summary["growth"]
-        if growth.get("s_L") is not None and not growth["saturated"]:
-            print(f"filament-lab reprocess: warning: s_L is null: {growth['reason']} (fitted "
-                  f"s_L = {growth['s_L']:.3g} ± {growth['s_L_err']:.2g} is at best a lower "
-                  "bound)", file=sys.stderr)
-        elif not growth["saturated"] and summary["n_tracers"]:
-            print(f"filament-lab reprocess: warning: s_L is null: {growth['reason']}",
-                  file=sys.stderr)
         forecast = summary["forecast"]
         if not summary["saturated"] and forecast["s_L"] is not None:
             high = "open" if forecast["high"] is None else f"{forecast['high']:.3g}"
             print(f"forecast of the end state: s_L = ⟨s⟩_L − 1 = {forecast['s_L']:.3g} (95 %: "
                   f"{forecast['low']:.3g}…{high}, from the {forecast['source']})")
-            for text in forecast["warnings"]:
-                print(f"filament-lab reprocess: warning: forecast: {text}", file=sys.stderr)
     return 0
 
 

@@ -23,7 +23,9 @@ Curve and fit are combined as independent Gaussian estimates of ln s_L (inverse-
 weights): early, the curve alone; once the series has saturated, mostly the series. N_t enters
 through the paper's collapse: s_L = N_t ⟨s̃⟩_L (⟨s̃⟩_L does not depend on N_t, SI Fig. S5).
 The curve knows nothing of systems other than the ones it was fitted on (the packaged one: the
-simulator at D = 50 σ, N_t = 600), and says so with a warning when W/D lies outside its range.
+simulator at D = 50 σ, N_t = 600). Outside the W/D range of its runs it is not read at all
+(no extrapolation, no widened guess): the forecast then comes from the series alone, or is
+withheld, and a warning says so.
 
 The forecast's measured error against the final s_L, as a function of the elapsed t/t*, is in
 the README (``sweeps/forecast_error.py``).
@@ -279,21 +281,15 @@ class SizeForecast:
         """
         self._reset()
         if self.curve is not None and W_over_D is not None and W_over_D > 0 and n_tracers > 0:
-            try:
+            if self.curve.W_over_D_min <= W_over_D <= self.curve.W_over_D_max:
                 mean, sd = self.curve.log_size(W_over_D)
                 # The collapse: s_L = N_t ⟨s̃⟩_L at fixed W/D.
-                log_s_l = mean + math.log(n_tracers)
-            except OverflowError:
-                log_s_l, sd = math.inf, math.inf
-            if math.isfinite(log_s_l) and math.isfinite(sd) and log_s_l + 10 * sd < 700:
-                self._prior = (log_s_l, sd)
-            else:
-                self._warnings.append(f"the master curve gives no finite s_L at W/D = "
-                                      f"{W_over_D:.3g}")
-            if not self.curve.W_over_D_min <= W_over_D <= self.curve.W_over_D_max:
+                self._prior = (mean + math.log(n_tracers), sd)
+            else:  # never extrapolated: the curve says nothing outside the runs it was fitted on
                 self._warnings.append(
                     f"W/D = {W_over_D:.3g} lies outside the master curve's "
-                    f"{self.curve.W_over_D_min:.3g}…{self.curve.W_over_D_max:.3g}")
+                    f"{self.curve.W_over_D_min:.3g}…{self.curve.W_over_D_max:.3g}: the curve is "
+                    "not read there")
             if n_tracers != self.curve.n_tracers:
                 self._warnings.append(
                     f"N_t = {n_tracers} differs from the master curve's {self.curve.n_tracers}: "

@@ -109,6 +109,7 @@ def reprocess(
         warnings.append(f"frames every {step:.3g} s do not resolve the filament's ballistic "
                         "motion: t* is biased high (record at least three times as often)")
     warnings += frames.pairing_warnings() + seen.against(pipeline.arena)
+    warnings += _report_warnings(summary)
     summary.update(bag=str(bag), arena=pipeline.arena.to_dict(), warnings=warnings)
     for text in warnings if warn else ():
         print(f"filament-lab reprocess: warning: {text}", file=sys.stderr)
@@ -195,3 +196,22 @@ class _Seen:
                        "fits in time are not to be trusted")
         return out
 
+
+
+def _report_warnings(summary: dict[str, Any]) -> list[str]:
+    """What the summary leaves open, as warnings: a null s_L and why (with the level reached,
+    the honest lower bound, beside the unsaturated fit's extrapolation), and the forecast's own
+    warnings while s_L is unknown. Every warning printed is also in ``summary.json``."""
+    out = []
+    growth = summary["growth"]
+    if summary["n_tracers"] and not growth["saturated"]:
+        text = f"s_L is null: {growth['reason']}"
+        if growth.get("s_L") is not None and summary.get("s_L_observed") is not None:
+            text += (f" (the level reached, ⟨s⟩ − 1 over the last tenth, is "
+                     f"{summary['s_L_observed']:.3g}; the unsaturated fit's "
+                     f"{growth['s_L']:.3g} is an extrapolation, not a bound)")
+        out.append(text)
+    forecast = summary["forecast"]
+    if not summary["saturated"] and forecast["s_L"] is not None:
+        out += [f"forecast: {text}" for text in forecast["warnings"]]
+    return out

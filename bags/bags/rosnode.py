@@ -133,8 +133,11 @@ def run(name: str, factory: Callable[[], Node], args: list[str] | None = None) -
             if type(err).__name__ == "UnknownROSArgsError":
                 text = f"unknown --ros-args arguments {text}"
             raise ValueError(text) from None
+        refuse_other_arguments(name, args)
         node = factory()
         refuse_undeclared(node)
+        refuse_fixed_overrides(node)
+        node.add_pre_set_parameters_callback(_known_names(node))
         node.add_on_set_parameters_callback(_on_set(getattr(node, "live_parameters", {}),
                                                     getattr(node, "fixed_parameters", {})))
         executor = SingleThreadedExecutor()
@@ -180,6 +183,61 @@ def refuse_undeclared(node: Node) -> None:
         near = difflib.get_close_matches(unknown[0], declared, n=1, cutoff=0.5)
         hint = f"did you mean '{near[0]}'?" if near else "it declares " + ", ".join(declared)
         raise ValueError(f"{node.get_name()} has no parameter '{unknown[0]}'; {hint}")
+
+
+def refuse_other_arguments(name: str, args: list[str] | None) -> None:
+    """Refuse command-line arguments outside ``--ros-args`` (``sim_node --kappa 3``): rclpy
+    ignores them, so the node would run with its defaults.
+
+    Raises:
+        ValueError: One line naming them, with the form that sets a parameter.
+    """
+    from rclpy.utilities import remove_ros_args
+
+    rest = remove_ros_args(args=sys.argv if args is None else args)[1:]
+    if rest:
+        raise ValueError(f"unknown argument(s) {' '.join(rest)}: a node's parameters go after "
+                         f"--ros-args, e.g. {name} --ros-args -p kappa:=3.0")
+
+
+def refuse_fixed_overrides(node: Node) -> None:
+    """Refuse at start what ``fixed_parameters`` refuses at run time (``-p use_sim_time:=true``
+    on a node that publishes /clock): a start-up override would otherwise be taken silently.
+
+    Raises:
+        ValueError: One line with the parameter and the reason.
+    """
+    fixed = getattr(node, "fixed_parameters", {})
+    for name, reason in fixed.items():
+        given = node._parameter_overrides.get(name)  # rclpy keeps no public view of it
+        if given is not None and name == "use_sim_time" and given.value is True:
+            raise ValueError(f"use_sim_time:=true is refused: {reason}")
+
+
+def _known_names(node: Node) -> Callable[[list[Any]], list[Any]]:
+    """A pre-set-parameters callback that refuses undeclared names with the nearest declared
+    one (rclpy's own refusal reads "undeclared parameter(s): []", an emptied generator)."""
+    from rclpy.exceptions import ParameterNotDeclaredException
+
+    class Undeclared(ParameterNotDeclaredException):
+        def __init__(self, text: str) -> None:
+            Exception.__init__(self, text)
+            self.text = text
+
+        def __str__(self) -> str:
+            return self.text
+
+    def callback(params: list[Any]) -> list[Any]:
+        declared = sorted(node._parameters)
+        for param in params:
+            if param.name not in node._parameters:
+                near = difflib.get_close_matches(param.name, declared, n=1, cutoff=0.5)
+                hint = f"did you mean '{near[0]}'?" if near else "it declares " + \
+                    ", ".join(declared)
+                raise Undeclared(f"{node.get_name()} has no parameter '{param.name}'; {hint}")
+        return params
+
+    return callback
 
 
 #: Parameters rclpy itself handles at run time (the clock source).

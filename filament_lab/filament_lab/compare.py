@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 from analysis.summary import RunSummary
+from bags.errors import FilamentLabError
 from bags.writer import BagWriter, prepare_output, refuse_existing
 from sim_node.model import SimParams
 from sim_node.run import Simulation, record
@@ -124,13 +125,19 @@ def compare(bag: Path, out: Path, *, force: bool = False, max_duration: float = 
     refuse_existing(out, force=force, keep=keep, kind="folder", marker="compare.json")
     work = Path(tempfile.mkdtemp(prefix="compare-"))
     try:
-        measured = reprocess(bag, work / "measured", progress=False)
+        measured = reprocess(bag, work / "measured", progress=False, warn=False)
         params = matched_params(measured, seed=seed)
+        if measured["lp_over_lc"] is None:
+            raise FilamentLabError(
+                f"{Path(bag).name}: ℓ_p/ℓ_c cannot be measured from the bag (a filament of "
+                f"{measured['n_beads']} bead(s) over {measured['n_frames']} frame(s) gives no "
+                "decaying tangent correlation): compare has no stiffness to match, and would "
+                "otherwise run at an arbitrary κ")
         params, history = calibrate_kappa(params, measured["lp_over_lc"], work / "calibration")
         t_star_bag = measured["t_star"]
         crossings = measured["duration_s"] / t_star_bag if t_star_bag else None
         duration = max_duration
-        warnings = []
+        warnings = [f"the bag: {text}" for text in measured["warnings"]]
         if crossings:
             probe = _measure(params.with_updates({"n_tracers": 0}), CALIBRATION_TAU,
                              work / "speed")

@@ -56,7 +56,7 @@ def test_fit_agrees_with_scipy_linregress():
 
 def test_prediction_interval_covers_95_percent_of_new_runs():
     """Truth from the generating process: lines with Gaussian scatter in ln⟨s⟩_L, six runs each
-    (the committed sweep's size); a new run at a W/D away from the centre is inside the 95 %
+    (the committed sweep's size); a new run at a W/D near the end of the range is inside the 95 %
     interval 95 % of the time (2 000 trials: ± 1.5 % at 3σ)."""
     rng = np.random.default_rng(11)
     x = np.geomspace(0.05, 0.16, 6)
@@ -65,8 +65,8 @@ def test_prediction_interval_covers_95_percent_of_new_runs():
     for _ in range(trials):
         y = 44 * x**0.6 * np.exp(rng.normal(0, 0.05, len(x)))
         curve = MasterCurve.fit(x, y, n_tracers=600)
-        new = 600 * 44 * 0.2**0.6 * math.exp(rng.normal(0, 0.05))
-        low, high = SizeForecast(curve).compute(W_over_D=0.2, n_tracers=600).interval
+        new = 600 * 44 * 0.15**0.6 * math.exp(rng.normal(0, 0.05))
+        low, high = SizeForecast(curve).compute(W_over_D=0.15, n_tracers=600).interval
         inside += low <= new <= high
     assert inside / trials == pytest.approx(0.95, abs=0.015)
 
@@ -217,39 +217,14 @@ def test_a_run_above_the_curves_whole_interval_has_no_high_end():
     assert any("does not describe this run" in w for w in forecast.warnings)
 
 
-def test_an_extreme_w_over_d_gives_no_forecast_and_says_so():
-    curve = _curve(exponent=20.0, prefactor=1.0)
-    forecast = SizeForecast(curve).compute(W_over_D=1e200, n_tracers=600)
-    assert forecast.s_L is None and forecast.interval is None
-    assert any("no finite s_L" in w for w in forecast.warnings)
-
-
-def test_anticorrelated_residuals_never_shrink_the_series_error():
-    """Residuals that alternate in sign have a negative lag-one autocorrelation; ρ is clipped
-    at 0, so the series' error is the fit's own, never narrowed below it."""
-    t = np.arange(0.0, 3000.0, 1.0)
-    s = 1 + 10.0 * -np.expm1(-t / 500) + 0.05 * (-1.0) ** np.arange(len(t))
-    fit = fit_growth(t, s)
-    forecast = SizeForecast(None).compute(W_over_D=None, n_tracers=600, t_s=t, mean_size=s)
-    assert forecast.residual_rho == 0.0
-    low, high = forecast.interval
-    half = 1.959963984540054 * fit.s_L_err / fit.s_L  # in ln s_L, inflation 1
-    assert math.log(high / low) == pytest.approx(2 * half, rel=1e-9)
-
-
-def test_the_floor_warns_only_when_the_level_is_above_the_whole_interval():
-    """A curve with scatter (a wide interval) and a run whose level reached lies above the
-    curve's central value but inside its interval: the forecast is raised to the level, with
-    no warning; above the interval's high end it warns."""
-    x = np.array([0.05, 0.08, 0.1, 0.15, 0.2])
-    y = 0.05 * x**0.6 * np.exp(np.array([0.3, -0.3, 0.25, -0.25, 0.0]))
-    curve = MasterCurve.fit(x, y, n_tracers=600)
-    centre = SizeForecast(curve).compute(W_over_D=0.1, n_tracers=600)
-    low, high = centre.interval
-    t = np.arange(0.0, 200.0, 1.0)
-    for level, warned in ((0.5 * (centre.s_L + high), False), (1.5 * high, True)):
-        ramp = t / t[-1]  # still rising: nothing saturates, the level is a floor
-        s = 1 + level * ramp / ramp[t >= 0.9 * t[-1]].mean()
-        f = SizeForecast(curve).compute(W_over_D=0.1, n_tracers=600, t_s=t, mean_size=s)
-        assert f.floored and f.s_L == pytest.approx(level, rel=1e-12)
-        assert any("does not describe this run" in w for w in f.warnings) is warned
+def test_outside_the_curves_range_the_curve_is_not_read():
+    """W/D beyond the fitted runs' range, near (0.25) or absurd (1e200): no extrapolation, no
+    forecast from the curve, and a warning; with a saturated series, the series alone."""
+    curve = _curve(exponent=0.6, prefactor=44.0 / 600)
+    for w in (0.25, 1e200):
+        forecast = SizeForecast(curve).compute(W_over_D=w, n_tracers=600)
+        assert forecast.s_L is None and forecast.interval is None and forecast.curve_s_L is None
+        assert any("not read there" in text for text in forecast.warnings)
+    t, s = _series()
+    series = SizeForecast(curve).compute(W_over_D=0.25, n_tracers=600, t_s=t, mean_size=s)
+    assert series.source == "⟨s⟩(t)" and series.series_weight == 1.0

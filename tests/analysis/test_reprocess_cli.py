@@ -129,13 +129,16 @@ def test_an_arena_that_does_not_describe_the_frames_is_warned_about(cli, tmp_pat
     assert "1 positions are not finite numbers (left out)" in warnings, warnings
     proc = cli("reprocess", REFERENCE / "glide", "--out", tmp_path / "g", "--no-report")
     # The glide bag is 8 s: its centre of mass crosses the arena once, so t* is the ballistic
-    # reading, and that is the one warning.
+    # reading; and its ⟨s⟩(t) has not saturated. Those are its warnings.
     glide = json.loads((tmp_path / "g" / "summary.json").read_text())
-    assert glide["t_star_reading"] == "ballistic" and glide["warnings"] == [
+    assert glide["t_star_reading"] == "ballistic"
+    assert glide["warnings"][0] == (
         f"the centre of mass crossed the arena {glide['n_passages']} time(s), fewer than the two "
         "the paper's t* (one passage) needs: t* is D over its ballistic speed instead "
-        "(t_star_reading)"]
-    # Every line on stderr says whose it is, the null s_L's too (it had no prefix).
+        "(t_star_reading)")
+    assert glide["warnings"][1].startswith("s_L is null: ")
+    # Every line on stderr says whose it is, and every warning printed is in summary.json.
     lines = proc.stderr.splitlines()
-    assert any("warning: s_L is null" in line for line in lines), lines
-    assert all(line.startswith("filament-lab reprocess: warning: ") for line in lines), lines
+    prefix = "filament-lab reprocess: warning: "
+    assert lines and all(line.startswith(prefix) for line in lines), lines
+    assert [line.removeprefix(prefix) for line in lines] == glide["warnings"]

@@ -93,3 +93,12 @@ def test_a_bag_of_the_tables_system_gets_its_kappa_from_the_table(cli, tmp_path,
         module.compare(tmp_path / "bag", tmp_path / "cmp", force=True, max_duration=30)
     assert (tmp_path / "cmp" / "compare.json").read_text() == before
     assert (tmp_path / "cmp" / "compare.png").is_file()
+
+
+def test_a_bag_without_lp_is_refused_not_run_at_some_kappa(cli, tmp_path, reference):
+    """The glide bag's straight chain has no measurable ℓ_p/ℓ_c (null): compare used to run at
+    κ = 1 and write an empty kappa_calibration; it now refuses, in one line, and writes
+    nothing."""
+    proc = cli("compare", reference / "glide", "--out", tmp_path / "cmp")
+    assert_one_line_error(proc, "ℓ_p/ℓ_c cannot be measured from the bag")
+    assert not (tmp_path / "cmp").exists()

@@ -33,11 +33,15 @@ def test_runs_on_the_curve_are_forecast_exactly_from_their_first_window():
         if row["t_over_t_star"] == 0.5:  # 50 s: no window closed, W unknown
             assert row["W_over_D_so_far"] is None and row["curve"] is None
             continue
+        if row["run"] in ("r0", "r4"):  # outside the other runs' W/D: the curve is not read
+            assert row["curve"] is None
+            continue
         assert row["curve_rel_err"] == pytest.approx(0, abs=1e-9), row
         assert row["forecast_rel_err"] == pytest.approx(0, abs=1e-3), row
     table = summarise(rows)
     assert [line["n_runs"] for line in table] == [5] * len(table)
     assert table[-1]["curve_median"] == pytest.approx(0, abs=1e-9)
+    assert table[-1]["curve_n"] == 3
     # the level reached early is far below the end state
     assert table[1]["current_median"] > 0.9
     assert score(runs[:3]) == []  # the curve needs three runs besides the one held out

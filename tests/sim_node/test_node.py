@@ -90,3 +90,17 @@ def test_malformed_ros_args_exit_cleanly(tmp_path):
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     assert ("sim_node: error: failed to initialize rcl: Couldn't parse parameter override"
             in proc.stderr)
+
+
+@pytest.mark.parametrize("argv,words", [
+    (["--kappa", "3"], "unknown argument(s) --kappa 3: a node's parameters go after --ros-args"),
+    (["--ros-args", "-p", "use_sim_time:=true"],
+     "use_sim_time:=true is refused: this node publishes /clock"),
+])
+def test_arguments_it_would_ignore_are_refused(tmp_path, argv, words):
+    """rclpy drops arguments outside --ros-args and takes use_sim_time at start: the node ran
+    at κ = 1, or on a clock it publishes itself, with exit status 0."""
+    with Graph(tmp_path) as graph:
+        proc = subprocess.run([executable("sim_node"), *argv], env=graph.env,
+                              capture_output=True, text=True, timeout=60)
+    assert_one_line_error(proc, words)
