@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import re
 
+import pytest
 import yaml
 from ros2_cli_steps import (
     ANALYSIS_TOPICS,
@@ -152,3 +153,33 @@ def test_replay_launch_on_a_reference_bag(ros2, tmp_path):
         code, log = interrupt(graph, "launch")
     assert_clean_launch(code, log, ["recorder", "analysis_node", "replay"])
     assert_closed_bag(bag)
+
+
+@pytest.mark.parametrize("mode", ["drop", "remap"])
+def test_a_replayed_and_recorded_bag_holds_each_topic_once_per_frame(ros2, tmp_path, mode):
+    """The live reference bag holds its own /analysis/*. Replayed through replay.launch.py and
+    recorded, the new bag used to carry every /analysis topic twice per frame (the recorded
+    one and the new analysis node's); now the recorded ones are left out, or go under
+    /recorded/analysis/… with recorded_analysis:=remap, and the log says which."""
+    from collections import Counter
+
+    from rosbags.highlevel import AnyReader
+
+    bag = tmp_path / "replayed"
+    with Graph(tmp_path, env=ros2) as graph:
+        graph.start_command("launch", [
+            "ros2", "launch", "filament_lab_bringup", "replay.launch.py",
+            f"bag:={REFERENCE / 'live'}", "record:=true", f"output:={bag}",
+            f"recorded_analysis:={mode}"])
+        code = graph.wait("launch", timeout=180)
+        log = graph.log("launch")
+    assert_clean_launch(code, log, ["recorder", "analysis_node", "replay"])
+    assert "the bag's recorded /analysis/*" in log, log[-3000:]
+    with AnyReader([bag]) as reader:
+        counts = Counter(c.topic for c, _, _ in reader.messages())
+    frames = counts["/chain"]
+    assert frames == 41 and counts["/tracers"] == 41, counts
+    for topic in ("/analysis/mean_cluster_size", "/analysis/n_clusters",
+                  "/analysis/mean_radius_m", "/analysis/cluster_size_histogram"):
+        assert counts[topic] == frames, (topic, counts)
+        assert counts[f"/recorded{topic}"] == (frames if mode == "remap" else 0), counts

@@ -18,6 +18,11 @@ Parameters:
 - ``topics``: replay only these (default all).
 - ``wait_for_subscribers`` (0): before the first frame, wait until /chain and /tracers each
   have this many subscribers (at most ``wait_timeout_s``, 10 s), so that nothing is missed.
+- ``recorded_analysis`` (``auto``): what becomes of a bag's recorded ``/analysis/*``:
+  ``drop`` leaves them out, ``remap`` publishes them under ``/recorded/analysis/…``, ``keep``
+  as recorded; ``auto`` drops them when another node already publishes that topic (an
+  analysis node beside the replay, whose output they would otherwise double) and keeps them
+  otherwise. Either way the log says so once.
 """
 
 from __future__ import annotations
@@ -38,6 +43,10 @@ from .contract import CHAIN_TOPIC, CLOCK_TOPIC, TRACERS_TOPIC, channel_problem
 from .reader import bag_files, file_records, torn
 
 _FRAME_TOPICS = (CHAIN_TOPIC, TRACERS_TOPIC)
+#: The values of ``recorded_analysis``.
+RECORDED_ANALYSIS = ("auto", "drop", "remap", "keep")
+_ANALYSIS = "/analysis/"
+_REMAPPED = "/recorded"
 #: The timer's period (s): how late after its time a message may go out.
 _PERIOD_S = 0.002
 #: Longest wall time one timer call publishes before the executor gets control back (s).
@@ -56,6 +65,12 @@ class ReplayNode(Node):
         start_offset_s = rosnode.number(self, "start_offset", 0.0)
         wait_timeout_s = rosnode.number(self, "wait_timeout_s", 10.0)
         self.wanted = rosnode.topic_set(self, "topics")
+        self.declare_parameter("recorded_analysis", "auto")
+        self.recorded_analysis = str(self.get_parameter("recorded_analysis").value)
+        if self.recorded_analysis not in RECORDED_ANALYSIS:
+            raise ValueError(f"recorded_analysis must be one of {', '.join(RECORDED_ANALYSIS)}, "
+                             f"got {self.recorded_analysis!r}")
+        self._analysis_said = False
         rosnode.refuse_undeclared(self)  # a typo (`bg:=`) is named before 'bag' is missed
         bag = str(self.get_parameter("bag").value or "")
         if not bag:
@@ -114,10 +129,31 @@ class ReplayNode(Node):
             self.get_logger().warning(f"not replaying {channel.topic}: {err}")
             self.publishers_by_topic[channel.topic] = None
             return None
-        pub = self.create_publisher(cls, channel.topic,
-                                    rosnode.from_bag_qos(channel.topic, offered))
+        topic = self._analysis_topic(channel.topic)
+        if topic is None:
+            self.publishers_by_topic[channel.topic] = None
+            return None
+        pub = self.create_publisher(cls, topic, rosnode.from_bag_qos(channel.topic, offered))
         self.publishers_by_topic[channel.topic] = pub
         return pub
+
+    def _analysis_topic(self, topic: str) -> str | None:
+        """Where a recorded topic goes out (``recorded_analysis``); None: left out."""
+        if not topic.startswith(_ANALYSIS) or self.recorded_analysis == "keep":
+            return topic
+        mode = self.recorded_analysis
+        if mode == "auto":
+            mode = "drop" if self.count_publishers(topic) > 0 else "keep"
+        if mode == "keep":
+            return topic
+        if not self._analysis_said:
+            self._analysis_said = True
+            self.get_logger().info(
+                "the bag's recorded /analysis/* are left out: an analysis node publishes them "
+                "here (recorded_analysis:=remap replays them under /recorded/analysis/…)"
+                if mode == "drop" else
+                "the bag's recorded /analysis/* go out under /recorded/analysis/…")
+        return None if mode == "drop" else _REMAPPED + topic
 
     def _set_rate(self, value: object) -> None:
         rate = rosnode.as_number("rate", value)

@@ -4,7 +4,9 @@
 
 Arguments: ``bag`` (rosbag2 directory or .mcap file; required), ``rate`` (speed factor),
 ``loop`` (true/false), ``start_offset`` (s), ``record`` (false by default; true writes the
-replayed topics and /analysis/* to ``output``). The analysis subscribes reliably and follows
+replayed topics and /analysis/* to ``output``), ``recorded_analysis`` (``drop`` by default:
+the bag's own /analysis/* are left out, since the analysis node here publishes them anew;
+``remap`` replays them under /recorded/analysis/…). The analysis subscribes reliably and follows
 the replayed /clock, so its results equal ``filament-lab reprocess`` of the same bag.
 """
 
@@ -37,6 +39,9 @@ def generate_launch_description() -> LaunchDescription:
                               description="skip the first seconds of the bag"),
         DeclareLaunchArgument("record", default_value="false",
                               description="record the replay and its analysis"),
+        DeclareLaunchArgument("recorded_analysis", default_value="drop",
+                              description="the bag's own /analysis/*: drop (the analysis here "
+                                          "publishes them anew) or remap (/recorded/analysis/…)"),
         DeclareLaunchArgument(
             "output", default_value=time.strftime("runs/replay-%Y%m%d-%H%M%S"),
             description="bag directory to write when record is true (must not exist)"),
@@ -56,5 +61,6 @@ def generate_launch_description() -> LaunchDescription:
                           "rate": LaunchConfiguration("rate"),
                           "loop": LaunchConfiguration("loop"),
                           "start_offset": LaunchConfiguration("start_offset"),
+                          "recorded_analysis": LaunchConfiguration("recorded_analysis"),
                           "wait_for_subscribers": subscribers}]),
     ])
