@@ -183,3 +183,23 @@ def test_a_replayed_and_recorded_bag_holds_each_topic_once_per_frame(ros2, tmp_p
                   "/analysis/mean_radius_m", "/analysis/cluster_size_histogram"):
         assert counts[topic] == frames, (topic, counts)
         assert counts[f"/recorded{topic}"] == (frames if mode == "remap" else 0), counts
+
+
+def test_sim_launch_takes_the_sim_parameters_and_refuses_what_it_does_not_declare(ros2, tmp_path):
+    """kappa:=3.0 used to be kept by ros2 launch and ignored (the run went on at κ = 1); it is
+    now an argument sim_node gets. A typo stops the launch before any node starts, naming the
+    nearest argument."""
+    with Graph(tmp_path, env=ros2) as graph:
+        graph.start_command("launch", ["ros2", "launch", "filament_lab_bringup", "sim.launch.py",
+                                       "preset:=worm", "kappa:=3.0", "n_tracers:=50",
+                                       "record:=false", "real_time_factor:=5.0"])
+        assert wait_for_topics(graph, {"/chain"}) >= {"/chain"}, graph.log("launch")[-2000:]
+        arena = json.loads(echo_once(graph, "/arena", *LATCHED)["data"])
+        assert arena["kappa"] == 3.0 and arena["n_tracers"] == 50, arena
+        code, log = interrupt(graph, "launch")
+        graph.start_command("typo", ["ros2", "launch", "filament_lab_bringup", "sim.launch.py",
+                                     "kapa:=3.0", f"output:={tmp_path / 'never'}"])
+        code = graph.wait("typo", timeout=120)
+        log = graph.log("typo")
+    assert code != 0 and "this launch file has no argument 'kapa'; did you mean 'kappa'?" in log
+    assert "process started" not in log and not (tmp_path / "never").exists(), log[-2000:]

@@ -9,6 +9,7 @@
 
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
   <exec_depend>bags</exec_depend>
   <exec_depend>analysis</exec_depend>
   <exec_depend>sim_node</exec_depend>

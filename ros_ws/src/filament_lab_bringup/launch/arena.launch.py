@@ -12,6 +12,7 @@ Time is the wall clock (no /clock from a camera).
 
 import time
 
+from filament_lab_bringup.arguments import checked
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, Shutdown
 from launch.conditions import IfCondition
@@ -30,7 +31,7 @@ def generate_launch_description() -> LaunchDescription:
     # The analysis holds its first results until the recorder, when there is one, subscribes.
     analysis_waits = PythonExpression(["1 if '", LaunchConfiguration("record"),
                                        "'.lower() in ('true', '1') else 0"])
-    return LaunchDescription([
+    return LaunchDescription(checked([
         DeclareLaunchArgument("system", default_value="robot", description="robot or worm"),
         DeclareLaunchArgument(
             "track_config", description="tracking YAML (HSV ranges, sizes)",
@@ -55,4 +56,4 @@ def generate_launch_description() -> LaunchDescription:
              parameters=[PathJoinSubstitution([config, "tracker.yaml"]),
                          {"config": LaunchConfiguration("track_config"),
                           "source": LaunchConfiguration("source")}]),
-    ])
+    ]))

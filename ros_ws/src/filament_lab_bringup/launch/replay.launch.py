@@ -12,6 +12,7 @@ the replayed /clock, so its results equal ``filament-lab reprocess`` of the same
 
 import time
 
+from filament_lab_bringup.arguments import checked
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, Shutdown
 from launch.conditions import IfCondition
@@ -31,7 +32,7 @@ def generate_launch_description() -> LaunchDescription:
     recording = ["'", LaunchConfiguration("record"), "'.lower() in ('true', '1')"]
     subscribers = PythonExpression(["2 if ", *recording, " else 1"])
     analysis_waits = PythonExpression(["1 if ", *recording, " else 0"])
-    return LaunchDescription([
+    return LaunchDescription(checked([
         DeclareLaunchArgument("bag", description="rosbag2 directory or .mcap file"),
         DeclareLaunchArgument("rate", default_value="1.0", description="playback speed factor"),
         DeclareLaunchArgument("loop", default_value="false", description="start again at the end"),
@@ -63,4 +64,4 @@ def generate_launch_description() -> LaunchDescription:
                           "start_offset": LaunchConfiguration("start_offset"),
                           "recorded_analysis": LaunchConfiguration("recorded_analysis"),
                           "wait_for_subscribers": subscribers}]),
-    ])
+    ]))

@@ -8,13 +8,16 @@ Arguments: ``preset`` (picks config/sim_<preset>.yaml), ``params_file`` (another
 ``duration`` (τ̃, 0 = until Ctrl-C), ``real_time_factor`` (0 = as fast as possible), ``output``
 (the bag directory, never overwritten; default runs/sim-<preset>-<date>), ``record``
 (true/false), ``use_sim_time`` for the analysis and the recorder (default true: they follow
-/clock).
+/clock); and the simulator's ``kappa``, ``n_beads``, ``n_tracers``, ``seed``, ``f_p``,
+``arena_diameter`` (empty by default: the preset's). An argument the file does not declare
+stops the launch with the nearest name.
 """
 
 import time
 
+from filament_lab_bringup.arguments import checked, sim_arguments, sim_overrides
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument, Shutdown
+from launch.actions import DeclareLaunchArgument, OpaqueFunction, Shutdown
 from launch.conditions import IfCondition
 from launch.substitutions import (
     LaunchConfiguration,
@@ -34,7 +37,18 @@ def generate_launch_description() -> LaunchDescription:
     analysis_waits = PythonExpression(["1 if ", *recording, " else 0"])
     preset = LaunchConfiguration("preset")
     use_sim_time = LaunchConfiguration("use_sim_time")
-    return LaunchDescription([
+
+    def sim(context: object) -> list[Node]:
+        return [Node(package="sim_node", executable="sim_node", name="sim_node",
+                     output="screen", on_exit=Shutdown(),
+                     parameters=[LaunchConfiguration("params_file"),
+                                 {"preset": preset,
+                                  "duration": LaunchConfiguration("duration"),
+                                  "real_time_factor": LaunchConfiguration("real_time_factor"),
+                                  "wait_for_subscribers": subscribers,
+                                  **sim_overrides(context)}])]
+
+    arguments = [
         DeclareLaunchArgument("preset", default_value="paper",
                               description="sim preset: paper, robot, worm, atlas_*"),
         DeclareLaunchArgument(
@@ -50,6 +64,10 @@ def generate_launch_description() -> LaunchDescription:
         DeclareLaunchArgument("record", default_value="true", description="run the recorder"),
         DeclareLaunchArgument("use_sim_time", default_value="true",
                               description="analysis and recorder follow /clock"),
+        *sim_arguments(),
+    ]
+    return LaunchDescription(checked([
+        *arguments,
         Node(package="bags", executable="recorder", name="recorder", output="screen",
              on_exit=Shutdown(),
              condition=IfCondition(LaunchConfiguration("record")),
@@ -61,11 +79,5 @@ def generate_launch_description() -> LaunchDescription:
              parameters=[PathJoinSubstitution([config, "analysis.yaml"]),
                          {"use_sim_time": use_sim_time,
                           "wait_for_subscribers": analysis_waits}]),
-        Node(package="sim_node", executable="sim_node", name="sim_node", output="screen",
-             on_exit=Shutdown(),
-             parameters=[LaunchConfiguration("params_file"),
-                         {"preset": preset,
-                          "duration": LaunchConfiguration("duration"),
-                          "real_time_factor": LaunchConfiguration("real_time_factor"),
-                          "wait_for_subscribers": subscribers}]),
-    ])
+        OpaqueFunction(function=sim),
+    ]))

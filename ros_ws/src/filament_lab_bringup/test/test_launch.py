@@ -20,8 +20,21 @@ def test_launch_file_loads_and_names_installed_executables(path):
     from launch.launch_description_sources import get_launch_description_from_python_launch_file
     from launch_ros.actions import Node
 
+    from launch import LaunchContext
+    from launch.actions import DeclareLaunchArgument, OpaqueFunction
+
     description = get_launch_description_from_python_launch_file(str(path))
-    nodes = [e for e in description.entities if isinstance(e, Node)]
+    context = LaunchContext()
+    nodes = []
+    for entity in description.entities:  # the file's own order, as ros2 launch visits it
+        if isinstance(entity, DeclareLaunchArgument):
+            if entity.default_value is None:
+                context.launch_configurations[entity.name] = "given"
+            entity.visit(context)
+        elif isinstance(entity, Node):
+            nodes.append(entity)
+        elif isinstance(entity, OpaqueFunction):  # the argument check, sim.launch.py's sim_node
+            nodes += [n for n in entity.execute(context) or [] if isinstance(n, Node)]
     assert len(nodes) == 3
     for node in nodes:
         package, executable = node.node_package, node.node_executable
