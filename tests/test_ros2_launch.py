@@ -109,7 +109,8 @@ def test_arena_launch_on_a_video(ros2, tmp_path):
     with Graph(tmp_path, env=ros2) as graph:
         graph.start_command("launch", [
             "ros2", "launch", "filament_lab_bringup", "arena.launch.py", "system:=robot",
-            f"track_config:={config}", f"source:={tmp_path / 'arena.avi'}", f"output:={bag}"])
+            f"track_config:={config}", f"source:={tmp_path / 'arena.avi'}", f"output:={bag}",
+            "source_kind:=live"])  # the file stands for a camera: read again at its end
         wanted = {"/chain", "/tracers", "/arena", "/tracker/image"} | ANALYSIS_TOPICS
         seen = wait_for_topics(graph, wanted)
         assert wanted <= seen, (wanted - seen, graph.log("launch")[-2000:])
@@ -203,3 +204,30 @@ def test_sim_launch_takes_the_sim_parameters_and_refuses_what_it_does_not_declar
         log = graph.log("typo")
     assert code != 0 and "this launch file has no argument 'kapa'; did you mean 'kappa'?" in log
     assert "process started" not in log and not (tmp_path / "never").exists(), log[-2000:]
+
+
+def test_arena_launch_on_a_video_file_ends_with_it(ros2, tmp_path):
+    """A 60-frame video through arena.launch.py used to play for ever (1 423 frames in 84 s,
+    stamps running on, one long run in the bag). Now the tracker ends at the file's last frame,
+    the launch shuts down by itself, and the closed bag holds each frame at most once."""
+    from collections import Counter
+
+    from render_arena import render
+    from rosbags.highlevel import AnyReader
+
+    truth = render(tmp_path / "run1.avi", n_frames=60)
+    config = tmp_path / "robot.yaml"
+    config.write_text(yaml.safe_dump(truth.config))
+    bag = tmp_path / "arena-bag"
+    with Graph(tmp_path, env=ros2) as graph:
+        graph.start_command("launch", [
+            "ros2", "launch", "filament_lab_bringup", "arena.launch.py", "system:=robot",
+            f"track_config:={config}", f"source:={tmp_path / 'run1.avi'}", f"output:={bag}"])
+        code = graph.wait("launch", timeout=180)
+        log = graph.log("launch")
+    assert "ended after 60 frame(s) tracked: done" in log, log[-3000:]
+    assert_clean_launch(code, log, ["recorder", "analysis_node", "tracker_node"])
+    assert_closed_bag(bag)
+    with AnyReader([bag]) as reader:
+        stamps = Counter(ts for c, ts, _ in reader.messages() if c.topic == "/chain")
+    assert 0 < len(stamps) <= 60 and max(stamps.values()) == 1, stamps

@@ -126,6 +126,18 @@ def _late_rise(t: np.ndarray, s: np.ndarray) -> tuple[float, float]:
     return slope * span, float(se * span)
 
 
+def _series(t_s: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """The finite points of a series, its times from the first; None when there is nothing to
+    fit (fewer than five, out of order, all at one time, or flat)."""
+    t = np.asarray(t_s, dtype=np.float64)
+    v = np.asarray(y, dtype=np.float64)
+    keep = np.isfinite(t) & np.isfinite(v)
+    t, v = t[keep], v[keep]
+    if not _in_time_order(t) or np.ptp(v) == 0:
+        return None
+    return t - t[0], v
+
+
 def _relaxation(t: np.ndarray, y: np.ndarray, start: float | None
                 ) -> tuple[float, float, float, np.ndarray, float] | None:
     """y(t) = y_0 + Δ (1 − e^(−k t)) by variable projection: for a given k the model is linear
@@ -195,13 +207,10 @@ def fit_growth(t_s: np.ndarray, mean_size: np.ndarray, *,
         order or all equal, a flat series, a series that falls, or a best k_eff at the edge of
         the searched range (10⁻⁴ to 10⁴ per run length).
     """
-    t = np.asarray(t_s, dtype=np.float64)
-    s = np.asarray(mean_size, dtype=np.float64)
-    keep = np.isfinite(t) & np.isfinite(s)
-    t, s = t[keep], s[keep]
-    if not _in_time_order(t) or np.ptp(s) == 0:
+    series = _series(t_s, mean_size)
+    if series is None:
         return None
-    t = t - t[0]
+    t, s = series
     found = _relaxation(t, s, start)
     if found is None:
         return None
@@ -251,13 +260,10 @@ def fit_cluster_decay(t_s: np.ndarray, n_clusters: np.ndarray) -> DecayFit | Non
         The fit, or None with fewer than five points, a count that does not fall, or a best k
         at the edge of the searched range.
     """
-    t = np.asarray(t_s, dtype=np.float64)
-    n = np.asarray(n_clusters, dtype=np.float64)
-    keep = np.isfinite(t) & np.isfinite(n)
-    t, n = t[keep], n[keep]
-    if not _in_time_order(t) or np.ptp(n) == 0:
+    series = _series(t_s, n_clusters)
+    if series is None:
         return None
-    t = t - t[0]
+    t, n = series
     found = _relaxation(t, n, None)
     if found is None or not found[1] < 0:
         return None

@@ -82,22 +82,29 @@ def _errorbar(ax: Any, xy: tuple[Any, ...], *, colour: str, marker: str, filled:
     return True
 
 
+def _by_length(ax: Any, sim: list[Point], x: str, label: str) -> dict[str, str]:
+    """⟨s̃⟩_L of the saturated seeds of each point against ``x``, one colour per N and one
+    legend entry each (``label`` formatted with N); returns the colours."""
+    colour = _colours(sim, "n_beads")
+    labelled: set[str] = set()
+    for point in sim:
+        n = point.get("n_beads") or ""
+        if _errorbar(ax, _point_xy(point, x, "s_norm_L", saturated=True), colour=colour[n],
+                     marker="o", filled=True, label=None if n in labelled else label.format(n)):
+            labelled.add(n)
+    return colour
+
+
 def draw_fig3(points: list[Point], out: Path, *, include_unsaturated: bool) -> None:
     """⟨s̃⟩_L = s_L / N_t against ℓ_p/ℓ_c, one colour per N (Fig. 3 F)."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5.8, 4.4), layout="constrained")
     sim = [p for p in points if p.runs[0].record.system != "toy"]
-    colour = _colours(sim, "n_beads")
-    labelled: set[str] = set()
-    for point in sim:
-        n = point.get("n_beads") or ""
-        label = None if n in labelled else f"N = {n} (mean ± sd over seeds)"
-        if _errorbar(ax, _point_xy(point, "lp_over_lc", "s_norm_L", saturated=True),
-                     colour=colour[n], marker="o", filled=True, label=label):
-            labelled.add(n)
-        if include_unsaturated:
-            _errorbar(ax, _point_xy(point, "lp_over_lc", "s_norm_level", saturated=False),
-                      colour=colour[n], marker="o", filled=False, label=None)
+    colour = _by_length(ax, sim, "lp_over_lc", "N = {} (mean ± sd over seeds)")
+    for point in sim if include_unsaturated else ():
+        _errorbar(ax, _point_xy(point, "lp_over_lc", "s_norm_level", saturated=False),
+                  colour=colour[point.get("n_beads") or ""], marker="o", filled=False,
+                  label=None)
     if include_unsaturated:
         _open_marker_entry(ax)
     ax.set(xscale="log", yscale="log", xlabel="ℓ_p / ℓ_c",
@@ -151,14 +158,7 @@ def draw_master_curve(points: list[Point], curve: dict[str, Any], model: dict[st
     fig, ax = plt.subplots(figsize=(5.8, 4.4), layout="constrained")
     sim = [p for p in points if p.runs[0].record.system != "toy"]
     toy = [p for p in points if p.runs[0].record.system == "toy"]
-    colour = _colours(sim, "n_beads")
-    labelled: set[str] = set()
-    for point in sim:
-        n = point.get("n_beads") or ""
-        label = None if n in labelled else f"simulation, N = {n}"
-        if _errorbar(ax, _point_xy(point, "W_over_D", "s_norm_L", saturated=True),
-                     colour=colour[n], marker="o", filled=True, label=label):
-            labelled.add(n)
+    _by_length(ax, sim, "W_over_D", "simulation, N = {}")
     shown = False
     for point in toy:
         if _errorbar(ax, _point_xy(point, "W_over_D", "s_norm_L", saturated=True), colour="k",

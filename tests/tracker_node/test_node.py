@@ -10,11 +10,13 @@ import yaml
 from bags import cdr
 from render_arena import render
 from ros_graph import Graph, executable
+from support import assert_one_line_error
 
 pytest.importorskip("rclpy")
 
 
 def test_node_publishes_and_survives_a_lost_source(tmp_path):
+    """A video file standing in for a camera (source_kind:=live): lost and reopened."""
     from geometry_msgs.msg import PoseArray
     from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data
     from sensor_msgs.msg import Image
@@ -35,7 +37,7 @@ def test_node_publishes_and_survives_a_lost_source(tmp_path):
         listener.create_subscription(Image, "/tracker/image", lambda m: got["image"].append(m),
                                      qos_profile_sensor_data)
         graph.start("tracker", "tracker_node", config=tmp_path / "robot.yaml",
-                    source=tmp_path / "camera.avi", reconnect_max_s=0.5)
+                    source=tmp_path / "camera.avi", reconnect_max_s=0.5, source_kind="live")
         assert graph.spin_until(lambda: len(got["chain"]) >= 25 and got["image"]
                                 and got["arena"], 30), {k: len(v) for k, v in got.items()}
         arena = json.loads(got["arena"][0])
@@ -102,7 +104,8 @@ def test_a_source_missing_at_start_is_waited_for_and_sets_its_own_rate(tmp_path)
             String, "/arena", lambda m: arenas.append(m.data),
             QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
         graph.start("tracker", "tracker_node", config=tmp_path / "robot.yaml",
-                    source=tmp_path / "camera.avi", fps=5.0, reconnect_max_s=0.5)
+                    source=tmp_path / "camera.avi", fps=5.0, reconnect_max_s=0.5,
+                    source_kind="live")
         assert graph.spin_until(lambda: "lost (cannot open)" in graph.log("tracker"), 30), \
             graph.log("tracker")
         graph.spin(1.0)  # a few polls of the missing file
@@ -201,9 +204,9 @@ def test_annotate_false_publishes_no_image_and_notes_are_logged_once(tmp_path):
             String, "/arena", lambda _m: got.__setitem__("arena", 1),
             QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
         graph.start("tracker", "tracker_node", config=tmp_path / "robot.yaml",
-                    source=tmp_path / "camera.avi", annotate=False)
+                    source=tmp_path / "camera.avi", annotate=False, source_kind="live")
         assert graph.spin_until(lambda: got["arena"], 30)
-        graph.spin(2.0)  # the file's 20 frames and more
+        graph.spin(2.0)  # the file's 20 frames and more: as a camera it is read again
         assert graph.stop("tracker") == 0
     assert got["image"] == 0
     log = graph.log("tracker")
@@ -257,10 +260,40 @@ def test_live_and_offline_arena_of_the_same_video_are_equal(tmp_path):
         graph.listener().create_subscription(
             String, "/arena", lambda m: live.append(m.data),
             QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
-        graph.start("tracker", "tracker_node", config=config, source=video)
+        graph.start("tracker", "tracker_node", config=config, source=video, source_kind="live")
         assert graph.spin_until(lambda: live, 30), graph.log("tracker")
         assert graph.stop("tracker") == 0
     assert json.loads(live[0]) == offline
     # Measured, not assumed: the median polyline length of the held frames, not (N − 1)·b.
     assert offline["contour_length_m"] != pytest.approx(
         (truth.config["n_beads"] - 1) * truth.config["bead_diameter_m"], rel=1e-3)
+
+
+def test_a_video_file_is_played_once_and_a_missing_one_is_refused(tmp_path):
+    """A 30-frame video: every frame is published once, then the node ends by itself (exit 0),
+    saying how many frames it tracked; it used to start the file again, and its bag read as
+    one long run. A file name that does not exist is one line and exit status 2 at start (it
+    used to retry for ever)."""
+    from geometry_msgs.msg import PoseArray
+    from rclpy.qos import qos_profile_sensor_data
+
+    truth = render(tmp_path / "run1.avi", n_frames=30)
+    (tmp_path / "robot.yaml").write_text(yaml.safe_dump(truth.config))
+    chains: list[object] = []
+    with Graph(tmp_path) as graph:
+        graph.listener().create_subscription(PoseArray, "/chain", chains.append,
+                                             qos_profile_sensor_data, raw=True)
+        graph.start("tracker", "tracker_node", config=tmp_path / "robot.yaml",
+                    source=tmp_path / "run1.avi")
+        assert graph.wait("tracker", timeout=60) == 0, graph.log("tracker")
+        graph.spin(1.0)
+        log = graph.log("tracker")
+        missing = subprocess.run(
+            [executable("tracker_node"), "--ros-args", "-p",
+             f"config:={tmp_path / 'robot.yaml'}", "-p", f"source:={tmp_path / 'run2.avi'}"],
+            env=graph.env, capture_output=True, text=True, timeout=60)
+    assert "ended after 30 frame(s) tracked: done" in log and "reconnect" not in log, log
+    stamps = [cdr.pose_array_xy(m)[0] for m in chains]
+    # (discovery may miss the first frames on a loaded machine; none comes twice or past 30)
+    assert 1 <= len(stamps) == len(set(stamps)) <= 30, len(stamps)
+    assert_one_line_error(missing, "run2.avi' cannot be opened (no such file")

@@ -6,14 +6,20 @@ A thin adapter over :class:`tracker_node.video.FrameTracker`. Parameters:
 - ``fps``: frame rate to poll at when the source does not say (default 30); a source that
   was missing at start-up and opens later sets the rate it reports then;
 - ``annotate``: publish ``/tracker/image`` (default true; ``ros2 param set`` changes it while
-  the node runs).
+  the node runs);
+- ``source_kind``: ``file`` (a recording: played once), ``live`` (a camera or a stream), or
+  ``auto`` (the default: a camera index or a URL with ``://`` is live, anything else a file).
 
-A source that fails (a camera unplugged, a stream dropped, a file at its end) is reopened with
-exponential back-off up to ``reconnect_max_s``; the node keeps running and logs each loss and
-recovery once. Frames go through :class:`tracker_node.video.HeadHold`, as in ``filament-lab
-track``: the first ones are held until the head is known, then /arena (transient-local, built
-by the same :func:`tracker_node.video.arena_of`) and the held frames go out, head first, with
-their own stamps. A frame without the filament is not published (only its image).
+A file is played once: at its last frame the node says how many frames it tracked and ends,
+so a launch shuts down with a closed bag (it used to start the file again, and a 60-frame
+video became a bag of 1 423 frames that read as one run). A file that cannot be opened is one
+line and exit status 2 at start. A live source that fails (a camera unplugged, a stream
+dropped) is reopened with exponential back-off up to ``reconnect_max_s``; the node keeps
+running and logs each loss and recovery once. Frames go through
+:class:`tracker_node.video.HeadHold`, as in ``filament-lab track``: the first ones are held
+until the head is known, then /arena (transient-local, built by the same
+:func:`tracker_node.video.arena_of`) and the held frames go out, head first, with their own
+stamps. A frame without the filament is not published (only its image).
 /chain and /tracers are published reliable (every subscriber matches; a recorder loses nothing),
 encoded by :func:`bags.cdr.serialize_pose_array` and published as bytes; the annotated image
 is sensor data.
@@ -54,6 +60,7 @@ class TrackerNode(Node):
         self.declare_parameter("fps", 30.0, rosnode.DYNAMIC)
         self.declare_parameter("annotate", True)
         self.declare_parameter("reconnect_max_s", 8.0)
+        self.declare_parameter("source_kind", "auto")
         rosnode.refuse_undeclared(self)  # before 'config' is missed or the camera opened
         path = self.get_parameter("config").value
         if not path:
@@ -62,6 +69,12 @@ class TrackerNode(Node):
 
         self.config = load_config(Path(path))
         self.source = str(self.get_parameter("source").value)
+        kind = str(self.get_parameter("source_kind").value)
+        if kind not in ("auto", "file", "live"):
+            raise ValueError(f"parameter source_kind must be auto, file or live, got {kind!r}")
+        self.is_file = kind == "file" or (
+            kind == "auto" and not self.source.isdigit() and "://" not in self.source)
+        self.done = False
         self.annotate = bool(self.get_parameter("annotate").value)
         self.backoff_max = rosnode.as_number("reconnect_max_s",
                                              self.get_parameter("reconnect_max_s").value)
@@ -86,6 +99,10 @@ class TrackerNode(Node):
         self.frames = 0
         self.fps_default = fps_default
         if not self._open():  # said at once, not at the first tick (which a busy machine delays)
+            if self.is_file:
+                raise ValueError(f"source {self.source!r} cannot be opened (no such file, or "
+                                 "not a video OpenCV reads); a camera or stream that may come "
+                                 "later is source_kind:=live")
             self._lost("cannot open")
         self.fps = self._source_fps()
         self.timer = self.create_timer(1.0 / self.fps, self._tick)
@@ -136,6 +153,14 @@ class TrackerNode(Node):
                 self.timer.timer_period_ns = int(1e9 / fps)
         assert self.capture is not None  # opened above
         ok, frame = self.capture.read()
+        if not ok and self.is_file:
+            self.get_logger().info(f"source {self.source!r} ended after {self.frames} frame(s) "
+                                   "tracked: done")
+            self.capture.release()
+            self.capture = None
+            self.timer.cancel()
+            self.done = True
+            return
         if not ok:
             self._lost("no frame")
             return

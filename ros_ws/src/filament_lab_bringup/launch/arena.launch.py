@@ -6,8 +6,9 @@
 
 Arguments: ``system`` (robot or worm: picks config/track_<system>.yaml), ``track_config``
 (another tracking YAML), ``source`` (camera index, video file or stream URL), ``output`` (the
-bag directory, never overwritten; default runs/arena-<system>-<date>), ``record`` (true/false).
-Time is the wall clock (no /clock from a camera).
+bag directory, never overwritten; default runs/arena-<system>-<date>), ``record`` (true/false),
+``source_kind`` (auto: a video file is played once and the launch then shuts down with a closed
+bag; live: reconnect as to a camera). Time is the wall clock (no /clock from a camera).
 """
 
 import time
@@ -38,6 +39,8 @@ def generate_launch_description() -> LaunchDescription:
             default_value=[PathJoinSubstitution([config, "track_"]), system, ".yaml"]),
         DeclareLaunchArgument("source", default_value="0",
                               description="camera index, video file or stream URL"),
+        DeclareLaunchArgument("source_kind", default_value="auto",
+                              description="auto, file (played once) or live (reconnects)"),
         DeclareLaunchArgument(
             "output", default_value=time.strftime("runs/arena-%Y%m%d-%H%M%S"),
             description="bag directory to write (must not exist)"),
@@ -55,5 +58,6 @@ def generate_launch_description() -> LaunchDescription:
              output="screen", on_exit=Shutdown(),
              parameters=[PathJoinSubstitution([config, "tracker.yaml"]),
                          {"config": LaunchConfiguration("track_config"),
-                          "source": LaunchConfiguration("source")}]),
+                          "source": LaunchConfiguration("source"),
+                          "source_kind": LaunchConfiguration("source_kind")}]),
     ]))

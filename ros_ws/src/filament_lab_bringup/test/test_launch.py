@@ -17,11 +17,10 @@ def test_package_xml_declares_every_import():
 
 @pytest.mark.parametrize("path", LAUNCH, ids=lambda p: p.name)
 def test_launch_file_loads_and_names_installed_executables(path):
-    from launch.launch_description_sources import get_launch_description_from_python_launch_file
-    from launch_ros.actions import Node
-
     from launch import LaunchContext
     from launch.actions import DeclareLaunchArgument, OpaqueFunction
+    from launch.launch_description_sources import get_launch_description_from_python_launch_file
+    from launch_ros.actions import Node
 
     description = get_launch_description_from_python_launch_file(str(path))
     context = LaunchContext()
