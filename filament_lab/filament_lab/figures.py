@@ -338,6 +338,14 @@ def load_readings(folder: Path) -> list[Reading]:
     return found
 
 
+def _why_left_out(run: Run) -> str:
+    """Why ``draw`` leaves a run out (``--include-unsaturated`` takes it)."""
+    reason = ((run.summary or {}).get("growth") or {}).get("reason") or "not saturated"
+    ran = run.record.duration_s
+    return (f"⟨s⟩(t) not saturated ({reason}) and stopped before its sweep's max_duration"
+            + (f", at {ran:.4g} s" if ran else ""))
+
+
 def draw(runs: list[Run], out: Path, *, chosen: str | None = None,
          inputs: list[str] | None = None, include_unsaturated: bool = False,
          kinematics: list[Run] | None = None,
@@ -367,7 +375,8 @@ def draw(runs: list[Run], out: Path, *, chosen: str | None = None,
         "inputs": inputs or [],
         "include_unsaturated": include_unsaturated,
         "runs": [{"name": r.name, "source": r.source, **r.record.row()} for r in runs],
-        "left_out": sorted(r.name for r in runs if r not in used)}
+        "left_out": [{"name": r.name, "source": r.source, "reason": _why_left_out(r)}
+                     for r in runs if r not in used]}
     curve = measure.master_curve(points)
     fit = curve.get("fit")
     result["master_curve"] = None if fit is None else {

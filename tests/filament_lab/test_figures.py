@@ -64,7 +64,8 @@ def test_exact_master_curve_in_the_papers_quantity(tmp_path):
     assert master["s_L"]["r2"] < 0.99  # s_L itself carries the two N_t
     curve = json.loads((tmp_path / "out" / "master_curve.json").read_text())
     assert curve["quantity"] == "s_norm_L" and curve["exponent"] == pytest.approx(1.5)
-    assert "open" in result["left_out"]
+    left = {r["name"]: r["reason"] for r in result["left_out"]}
+    assert list(left) == ["open"] and "not saturated" in left["open"]
     for name in PNGS:
         image = cv2.imread(str(tmp_path / "out" / name))
         assert image is not None and image.std() > 5, name  # decodes, and is not blank
