@@ -135,10 +135,11 @@ def _tau(result: dict[str, Any]) -> tuple[str, str, str]:
         across = entry["across_points"]
         if "mean" not in across:
             continue
-        flat = across["cv"] <= 0.25 and across["spearman_lp"]["p"] >= 0.05 and \
-            across["spearman_lc"]["p"] >= 0.05
-        rows.append(f"{pair}: {across['mean']:.0f}, CV {across['cv']:.0%}"
-                    + (" (flat)" if flat else ""))
+        flat = across["cv"] <= 0.25 and all(  # an undefined ρ (one ℓ_c) shows no trend
+            (across[k]["p"] is None or across[k]["p"] >= 0.05)
+            for k in ("spearman_lp", "spearman_lc"))
+        rows.append(f"{pair}: {across['mean']:.0f}, CV {across['cv']:.0%} over "
+                    f"{across['n_points']} points" + (" (flat)" if flat else ""))
         if best is None or across["cv"] < best[1]:
             best = (pair, across["cv"], flat, across["mean"])
     if best is None:
@@ -146,7 +147,7 @@ def _tau(result: dict[str, Any]) -> tuple[str, str, str]:
     near = abs(best[3] / 35 - 1) <= 0.3
     return ("mean over points of τ/t* and the points' coefficient of variation, per τ/t* "
             "reading: " + "; ".join(rows),
-            f"{max(e['across_points']['n_points'] for e in table.values())} points",
+            "the points whose τ fit of that reading saturated",
             f"flattest reading {best[0]} (CV {best[1]:.0%}): "
             + ("nearly independent of N and κ" if best[2] else "still varies with N or κ")
             + (", and ≈ 35" if near else f", at {best[3]:.0f} rather than 35"))

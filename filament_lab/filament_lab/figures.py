@@ -198,17 +198,20 @@ def _number(text: Any) -> float | None:
         return None
 
 
-def _sweep_config(path: Path) -> tuple[set[str] | None, float | None]:
-    """A sweep folder's grid keys plus ``seed`` (what tells its runs apart) and its
-    ``until_plateau.max_duration`` (τ̃), from sweep.json; None where it does not say."""
+def _sweep_config(path: Path) -> tuple[set[str] | None, float | None, dict[str, str]]:
+    """A sweep folder's grid keys plus ``seed`` (what tells its runs apart), its
+    ``until_plateau.max_duration`` (τ̃) and its fixed ``set`` values (a parameter of every run:
+    κ of a sweep over N_t), from sweep.json; None and {} where it does not say."""
     try:
         config = json.loads((path / "sweep.json").read_text())["config"]
         grid = {*config["grid"], "seed"}
-    except (OSError, ValueError, KeyError, TypeError):
-        return None, None
+        fixed = {str(k): str(v) for k, v in (config.get("set") or {}).items()
+                 if k != "record_every"}
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return None, None, {}
     cap = (config.get("until_plateau") or {}).get("max_duration") \
         if isinstance(config.get("until_plateau"), dict) else None
-    return grid, float(cap) if cap is not None and is_real(cap) else None
+    return grid, float(cap) if cap is not None and is_real(cap) else None, fixed
 
 
 def load_runs(paths: list[Path], *, work: Path) -> list[Run]:
@@ -229,14 +232,14 @@ def load_runs(paths: list[Path], *, work: Path) -> list[Run]:
                 raise FiguresError(f"{path}/sweep.csv: not a sweep table ({err})") from None
             if rows and "name" not in rows[0]:
                 raise FiguresError(f"{path}/sweep.csv: not a sweep table (no name column)")
-            grid, cap = _sweep_config(path)
+            grid, cap, fixed = _sweep_config(path)
             for line, row in enumerate(rows, start=2):
                 if not row.get("name") or None in row or None in row.values():
                     raise FiguresError(f"{path}/sweep.csv, line {line}: not a row of the sweep "
                                        "table (a name and one value per column)")
                 report = path / row["name"] / "report"
-                params = {key: value for key, value in row.items() if key not in
-                          RunSummary.names() and (grid is None or key in grid)}
+                params = {**fixed, **{key: value for key, value in row.items() if key not in
+                                      RunSummary.names() and (grid is None or key in grid)}}
                 ran = _number(row.get("duration_tau"))
                 long_enough = cap is not None and ran is not None and ran >= cap
                 if (report / "summary.json").is_file():
