@@ -34,8 +34,9 @@ def in_graph(graph: Graph, *args: str, timeout: float = 60) -> subprocess.Comple
 
 def ros2_param(graph: Graph, verb: str, node: str, *args: str) -> str:
     """``ros2 param get|set`` (without the daemon, which would outlive the test); its output.
-    Discovery of a busy graph can miss the node, so it is asked up to four times."""
-    for _ in range(4):
+    Discovery of a busy graph can miss the node, so it is asked up to six times (a fresh CI
+    machine's four did miss the recorder once)."""
+    for _ in range(6):
         proc = in_graph(graph, "ros2", "param", verb, "--no-daemon", "--spin-time", "1.5", node,
                     *args)
         out = (proc.stdout + proc.stderr).strip()

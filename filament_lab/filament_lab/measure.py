@@ -141,8 +141,8 @@ def fig3(points: list[Point]) -> dict[str, Any]:
 
 def orderings(points: list[Point]) -> dict[str, Any]:
     """The paper's two orderings (.tex line 151), point against point on the level reached
-    over all seeds (Welch): ``flexible`` compares, at each N, each κ with the next stiffer one;
-    ``longer`` compares, at each κ, each N with the next longer one."""
+    over all seeds (Welch): ``flexible`` compares, at each N and N_t, each κ with the next
+    stiffer one; ``longer`` compares, at each κ and N_t, each N with the next longer one."""
     sim = [p for p in _sim(points) if p.get("kappa") is not None]
 
     def level(p: Point) -> np.ndarray:
@@ -150,8 +150,11 @@ def orderings(points: list[Point]) -> dict[str, Any]:
 
     out: dict[str, list[dict[str, Any]]] = {"flexible": [], "longer": []}
     for axis, fixed, varied in (("flexible", "n_beads", "kappa"), ("longer", "kappa", "n_beads")):
-        for value in sorted({p.get(fixed) for p in sim}, key=lambda v: float(v or 0)):
-            row = sorted((p for p in sim if p.get(fixed) == value),
+        held = sorted({(p.get(fixed), p.get("n_tracers")) for p in sim},
+                      key=lambda v: (float(v[0] or 0), float(v[1] or 0)))
+        for value, n_tracers in held:  # at one N_t: another N_t is another density
+            row = sorted((p for p in sim if p.get(fixed) == value
+                          and p.get("n_tracers") == n_tracers),
                          key=lambda p: float(p.get(varied) or 0))
             pairs = pairwise(row) if axis == "flexible" else ((b, a) for a, b in pairwise(row))
             for first, second in pairs:  # first should collect more than second

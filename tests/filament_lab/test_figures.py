@@ -143,7 +143,8 @@ def test_the_committed_figures_and_claims_are_reproduced(tmp_path, monkeypatch):
     expected = _committed()
     monkeypatch.chdir(ROOT)
     result = figures([Path(p) for p in expected["inputs"]], tmp_path / "out",
-                     kinematics=[Path(p) for p in expected.get("kinematics", [])] or None)
+                     kinematics=[Path(p) for p in expected.get("kinematics", [])] or None,
+                     readings=Path(expected["readings"]) if expected.get("readings") else None)
     # Fits (LAPACK) on another CPU round differently (~1e-14), and the forecast's scores come
     # from iterations that stop at a relative change of 1.5e-8: another CPU's rounding moves
     # those by ~1e-9. Everything else, names, counts and nulls, is equal.

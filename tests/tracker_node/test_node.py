@@ -170,7 +170,7 @@ def test_a_source_without_a_rate_is_tracked_at_the_fps_parameter(tmp_path):
         graph.start_command("tracker", [sys.executable, "-c", NO_RATE, "--ros-args",
                                         "-p", f"config:={tmp_path / 'robot.yaml'}",
                                         "-p", f"source:={tmp_path / 'camera.avi'}",
-                                        "-p", "fps:=12.5"])
+                                        "-p", "fps:=12.5", "-p", "source_kind:=live"])
         assert graph.spin_until(lambda: got["arena"] and len(got["stamps"]) >= 8, 30), \
             graph.log("tracker")
         code = graph.stop("tracker")
@@ -270,14 +270,14 @@ def test_live_and_offline_arena_of_the_same_video_are_equal(tmp_path):
 
 
 def test_a_video_file_is_played_once_and_a_missing_one_is_refused(tmp_path):
-    """A 30-frame video: every frame is published once, then the node ends by itself (exit 0),
+    """A 120-frame video: each frame is published at most once, then the node ends by itself (exit 0),
     saying how many frames it tracked; it used to start the file again, and its bag read as
     one long run. A file name that does not exist is one line and exit status 2 at start (it
     used to retry for ever)."""
     from geometry_msgs.msg import PoseArray
     from rclpy.qos import qos_profile_sensor_data
 
-    truth = render(tmp_path / "run1.avi", n_frames=30)
+    truth = render(tmp_path / "run1.avi", n_frames=120)  # 6 s: discovery takes seconds on CI
     (tmp_path / "robot.yaml").write_text(yaml.safe_dump(truth.config))
     chains: list[object] = []
     with Graph(tmp_path) as graph:
@@ -292,8 +292,8 @@ def test_a_video_file_is_played_once_and_a_missing_one_is_refused(tmp_path):
             [executable("tracker_node"), "--ros-args", "-p",
              f"config:={tmp_path / 'robot.yaml'}", "-p", f"source:={tmp_path / 'run2.avi'}"],
             env=graph.env, capture_output=True, text=True, timeout=60)
-    assert "ended after 30 frame(s) tracked: done" in log and "reconnect" not in log, log
+    assert "ended after 120 frame(s) tracked: done" in log and "reconnect" not in log, log
     stamps = [cdr.pose_array_xy(m)[0] for m in chains]
-    # (discovery may miss the first frames on a loaded machine; none comes twice or past 30)
-    assert 1 <= len(stamps) == len(set(stamps)) <= 30, len(stamps)
+    # (discovery may miss the first frames on a loaded machine; none comes twice or past 120)
+    assert 1 <= len(stamps) == len(set(stamps)) <= 120, len(stamps)
     assert_one_line_error(missing, "run2.avi' cannot be opened (no such file")
