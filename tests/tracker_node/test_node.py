@@ -270,10 +270,10 @@ def test_live_and_offline_arena_of_the_same_video_are_equal(tmp_path):
 
 
 def test_a_video_file_is_played_once_and_a_missing_one_is_refused(tmp_path):
-    """A 120-frame video: each frame is published at most once, then the node ends by itself (exit 0),
-    saying how many frames it tracked; it used to start the file again, and its bag read as
-    one long run. A file name that does not exist is one line and exit status 2 at start (it
-    used to retry for ever)."""
+    """A 120-frame video: each frame is published at most once, then the node ends by itself
+    (exit 0), saying how many frames it tracked; it used to start the file again, and its bag
+    read as one long run. A file name that does not exist is one line and exit status 2 at
+    start (it used to retry for ever)."""
     from geometry_msgs.msg import PoseArray
     from rclpy.qos import qos_profile_sensor_data
 
