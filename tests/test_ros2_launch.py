@@ -97,20 +97,27 @@ def test_a_node_that_fails_at_start_stops_the_launch(ros2, tmp_path):
         assert re.search(rf"\[{node}-\d+\]: process has finished cleanly", log), log[-3000:]
 
 
-def test_arena_launch_on_a_video(ros2, tmp_path):
-    """arena.launch.py with a video file as ``source``: the tracker's topics and the analysis,
-    param get/set on its three nodes, Ctrl-C leaves a closed bag."""
+def _start_arena_launch(graph: Graph, tmp_path, video: str, *extra: str):
+    """A 60-frame robot video rendered to ``tmp_path / video`` and arena.launch.py started on
+    it, recording to ``tmp_path / "arena-bag"``; the render's truth and the bag's path."""
     from render_arena import render
 
-    truth = render(tmp_path / "arena.avi", n_frames=60)
+    truth = render(tmp_path / video, n_frames=60)
     config = tmp_path / "robot.yaml"
     config.write_text(yaml.safe_dump(truth.config))
     bag = tmp_path / "arena-bag"
+    graph.start_command("launch", [
+        "ros2", "launch", "filament_lab_bringup", "arena.launch.py", "system:=robot",
+        f"track_config:={config}", f"source:={tmp_path / video}", f"output:={bag}", *extra])
+    return truth, bag
+
+
+def test_arena_launch_on_a_video(ros2, tmp_path):
+    """arena.launch.py with a video file as ``source``: the tracker's topics and the analysis,
+    param get/set on its three nodes, Ctrl-C leaves a closed bag."""
     with Graph(tmp_path, env=ros2) as graph:
-        graph.start_command("launch", [
-            "ros2", "launch", "filament_lab_bringup", "arena.launch.py", "system:=robot",
-            f"track_config:={config}", f"source:={tmp_path / 'arena.avi'}", f"output:={bag}",
-            "source_kind:=live"])  # the file stands for a camera: read again at its end
+        # the file stands for a camera: read again at its end
+        truth, bag = _start_arena_launch(graph, tmp_path, "arena.avi", "source_kind:=live")
         wanted = {"/chain", "/tracers", "/arena", "/tracker/image"} | ANALYSIS_TOPICS
         seen = wait_for_topics(graph, wanted)
         assert wanted <= seen, (wanted - seen, graph.log("launch")[-2000:])
@@ -212,17 +219,10 @@ def test_arena_launch_on_a_video_file_ends_with_it(ros2, tmp_path):
     the launch shuts down by itself, and the closed bag holds each frame at most once."""
     from collections import Counter
 
-    from render_arena import render
     from rosbags.highlevel import AnyReader
 
-    truth = render(tmp_path / "run1.avi", n_frames=60)
-    config = tmp_path / "robot.yaml"
-    config.write_text(yaml.safe_dump(truth.config))
-    bag = tmp_path / "arena-bag"
     with Graph(tmp_path, env=ros2) as graph:
-        graph.start_command("launch", [
-            "ros2", "launch", "filament_lab_bringup", "arena.launch.py", "system:=robot",
-            f"track_config:={config}", f"source:={tmp_path / 'run1.avi'}", f"output:={bag}"])
+        _, bag = _start_arena_launch(graph, tmp_path, "run1.avi")
         code = graph.wait("launch", timeout=180)
         log = graph.log("launch")
     assert "ended after 60 frame(s) tracked: done" in log, log[-3000:]

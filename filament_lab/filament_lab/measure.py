@@ -9,6 +9,7 @@ and in the entries themselves (``reading`` keys). ``claims.md`` is written from 
 from __future__ import annotations
 
 import csv
+import functools
 import math
 from collections.abc import Sequence
 from itertools import pairwise
@@ -46,10 +47,16 @@ def _sim(points: list[Point]) -> list[Point]:
 
 
 def series_of(run: Any) -> dict[str, np.ndarray] | None:
-    """The run's time series (thinned where committed) as arrays; None without one."""
-    path: Path | None = run.timeseries
-    if path is None:
+    """The run's time series (thinned where committed) as arrays; None without one. Read once
+    per file: the orderings, the τ readings and the plots all ask for it."""
+    if run.timeseries is None:
         return None
+    stat = run.timeseries.stat()  # a file rewritten in place is read again
+    return _read_series(run.timeseries, stat.st_mtime_ns, stat.st_size)
+
+
+@functools.lru_cache(maxsize=512)
+def _read_series(path: Path, _mtime_ns: int, _size: int) -> dict[str, np.ndarray] | None:
     with path.open(newline="") as stream:
         rows = list(csv.DictReader(stream))
     if not rows:
