@@ -13,6 +13,11 @@ import numba
 import numpy as np
 from scipy.optimize import minimize_scalar
 
+#: ℓ_p's goodness-of-fit rule (:attr:`TangentCorrelation.lp_withheld`): the largest rms miss of
+#: the exponential over the fitted lags, and the highest C(s) after C has reached 0.
+MAX_FIT_RMS = 0.1
+MAX_RETURN = 0.2
+
 
 @numba.njit(cache=True)
 def _accumulate(beads: np.ndarray, sums: np.ndarray, counts: np.ndarray) -> float:
@@ -127,17 +132,45 @@ class TangentCorrelation:
 
     @property
     def lp_m(self) -> float | None:
-        """Decay length ℓ_p of the correlation (m); None if it does not decay (a rigid rod)."""
+        """Decay length ℓ_p of the correlation (m); None if it does not decay (a rigid rod) or
+        is not an exponential decay (:attr:`lp_withheld`)."""
+        return self._fit()[0]
+
+    @property
+    def lp_withheld(self) -> str | None:
+        """Why ℓ_p is None although the correlation decays; None when ℓ_p is given or C(s)
+        simply does not decay.
+
+        The goodness-of-fit rule (docs/analysis.md, ℓ_p): exp(−s/ℓ_p) is fitted over the lags
+        before C first reaches 0. ℓ_p is withheld when that fit misses C by more than
+        :data:`MAX_FIT_RMS` (root mean square), or when C, after reaching 0, comes back above
+        :data:`MAX_RETURN`: a correlation that swings back up describes one coiled or
+        periodic shape held over the frames, not a decay with a length.
+        """
+        return self._fit()[1]
+
+    def _fit(self) -> tuple[float | None, str | None]:
         s, c = self.s_m, self.correlation
         if len(s) < 2:
-            return None
-        positive = np.nonzero(c <= 0)[0]
-        end = positive[0] if len(positive) else len(c)
-        s, c = s[:end], c[:end]
-        if len(s) < 2 or c[-1] >= 1.0 - 1e-9:
-            return None
-        guess = -s[-1] / np.log(c[-1])
-        return fit_decay_length(s, c, guess=guess)
+            return None, None
+        zero = np.nonzero(c <= 0)[0]
+        end = zero[0] if len(zero) else len(c)
+        fs, fc = s[:end], c[:end]
+        if len(fs) < 2 or fc[-1] >= 1.0 - 1e-9:
+            return None, None
+        lp = fit_decay_length(fs, fc, guess=-fs[-1] / np.log(fc[-1]))
+        if lp is None:
+            return None, None
+        rms = float(np.sqrt(np.mean((fc - np.exp(-fs / lp)) ** 2)))
+        if rms > MAX_FIT_RMS:
+            return None, (f"exp(−s/ℓ_p) misses the tangent correlation by {rms:.2f} rms over "
+                          f"its first {end} lags (more than {MAX_FIT_RMS})")
+        back = float(c[end:].max()) if end < len(c) else 0.0
+        if back > MAX_RETURN:
+            return None, (f"the tangent correlation crosses 0 at s = {s[end]:.3g} m and comes "
+                          f"back to {back:.2f} (above {MAX_RETURN}): a held coil or wave, "
+                          "not an exponential decay")
+        return lp, None
 
     @property
     def lp_kappa_m(self) -> float | None:

@@ -21,6 +21,8 @@ PIXELS_PER_WIDTH = 16
 
 #: Largest raster side (pixels): beyond it the pixel grows (16 MB of uint8 at most).
 MAX_PIXELS = 4096
+#: Fewest raster pixels across the filament's width for W to be given (±½ pixel: ±12 %).
+MIN_PIXELS_PER_WIDTH = 4
 
 
 @numba.njit(cache=True)
@@ -204,5 +206,20 @@ class SweepWidth:
 
     @property
     def median_m(self) -> float | None:
-        """Median W over the closed (latest ``max_windows``) windows (m); None if none closed."""
-        return float(np.median(self.widths_m)) if self.widths_m else None
+        """Median W over the closed (latest ``max_windows``) windows (m); None if none closed,
+        or if the raster cannot resolve the filament's width (:attr:`withheld`)."""
+        if self.withheld or not self.widths_m:
+            return None
+        return float(np.median(self.widths_m))
+
+    @property
+    def withheld(self) -> str | None:
+        """Why W is not given although windows may close: a raster pixel coarser than a
+        quarter of the filament's width (an arena of more than 4096/4 widths, such as an
+        ``/arena`` in the wrong unit) measures widths in whole pixels larger than W itself."""
+        per_width = self.bead_diameter_m / self.pixel_m
+        if per_width >= MIN_PIXELS_PER_WIDTH:
+            return None
+        return (f"the arena is {2 * self.extent_m / self.bead_diameter_m:.3g} filament widths "
+                f"across: its {MAX_PIXELS}-pixel raster gives {per_width:.2g} pixels per width, "
+                f"fewer than the {MIN_PIXELS_PER_WIDTH} W needs")

@@ -61,6 +61,8 @@ TIMESERIES_COLUMNS = (
     "weight_mean_size",
 )
 PSD_WINDOWS = ("start", "15 t*", "late")
+#: The late P(s) window (Table S2's "< 100 t*" row) is given only by runs of at least this many t*.
+LATE_MIN_T_STAR = 50.0
 BLOCK_FRAMES = 8
 
 
@@ -152,6 +154,11 @@ class Pipeline:
     def lp_m(self) -> float | None:
         """ℓ_p over the rolling window (or the whole stream), m; None if undefined."""
         return self._tangents.lp_m
+
+    @property
+    def lp_withheld(self) -> str | None:
+        """Why ℓ_p is None although the filament bends (the goodness-of-fit rule), else None."""
+        return self._tangents.lp_withheld
 
     @property
     def W_m(self) -> float | None:
@@ -296,36 +303,47 @@ class Pipeline:
         return {name: table[:, i] for i, name in enumerate(TIMESERIES_COLUMNS)}
 
     def psd_windows(self, t_star_s: float | None) -> dict[str, dict[str, Any] | None]:
-        """Pooled cluster counts (index = size) in the paper's three P(s) windows.
+        """Pooled cluster counts (index = size) in the paper's three P(s) windows (Table S2),
+        placed in t/t*; a window the run does not cover is None (:meth:`psd_left_out`).
 
-        start: t ≤ t*/2; "15 t*": 14.5 t* ≤ t ≤ 15.5 t* (None if the run is shorter);
-        late: the last fifth of the run. Without t*: the first 5 % and the last fifth. Counts
-        are pooled in blocks of 8 frames; a block overlapping a window counts in it.
+        start: t ≤ t*/2; "15 t*": 14.5 t* ≤ t ≤ 15.5 t*; late: the last fifth of a run of at
+        least :data:`LATE_MIN_T_STAR` t*. Without t* no window can be placed. Counts are pooled
+        in blocks of 8 frames; a block overlapping a window counts in it.
         """
         self._flush_block()
-        if not self._blocks:
-            return dict.fromkeys(PSD_WINDOWS)
-        t_end = self._rows[-1][0]
-        start_end = 0.5 * t_star_s if t_star_s else 0.05 * t_end
-        spans: dict[str, tuple[float, float] | None] = {
-            "start": (0.0, start_end),
-            "15 t*": (14.5 * t_star_s, 15.5 * t_star_s)
-            if t_star_s and t_end >= 15.5 * t_star_s else None,
-            "late": (0.8 * t_end, t_end),
-        }
-        out: dict[str, dict[str, Any] | None] = {}
-        for name, span in spans.items():
-            if span is None:
-                out[name] = None
-                continue
+        out: dict[str, dict[str, Any] | None] = dict.fromkeys(PSD_WINDOWS)
+        for name, span in self._psd_spans(t_star_s).items():
             picked = [c for t0, t1, c in self._blocks if t0 <= span[1] and t1 >= span[0]]
-            if not picked:
-                out[name] = None
-                continue
-            size = max(len(c) for c in picked)
-            counts = np.sum([np.pad(c, (0, size - len(c))) for c in picked], axis=0)
-            out[name] = {"t_from_s": span[0], "t_to_s": span[1], "counts": counts}
+            if picked:
+                size = max(len(c) for c in picked)
+                counts = np.sum([np.pad(c, (0, size - len(c))) for c in picked], axis=0)
+                out[name] = {"t_from_s": span[0], "t_to_s": span[1], "counts": counts}
         return out
+
+    def psd_left_out(self, t_star_s: float | None) -> dict[str, str]:
+        """Why each P(s) window the run does not cover is left out, by window name."""
+        if not self._rows:
+            return dict.fromkeys(PSD_WINDOWS, "no frames")
+        if not t_star_s:
+            return dict.fromkeys(PSD_WINDOWS, "no t* (the filament has not moved): the "
+                                 "windows are placed in t/t*")
+        span = self._rows[-1][0] / t_star_s
+        placed = self._psd_spans(t_star_s)
+        reasons = {"15 t*": f"the run lasts {span:.3g} t*, not the 15.5 t* the window needs",
+                   "late": f"the run lasts {span:.3g} t*; the late window needs at least "
+                           f"{LATE_MIN_T_STAR:g} t*"}
+        return {name: reasons[name] for name in PSD_WINDOWS if name not in placed}
+
+    def _psd_spans(self, t_star_s: float | None) -> dict[str, tuple[float, float]]:
+        if not self._rows or not t_star_s:
+            return {}
+        t_end = self._rows[-1][0]
+        spans = {"start": (0.0, 0.5 * t_star_s)}
+        if t_end >= 15.5 * t_star_s:
+            spans["15 t*"] = (14.5 * t_star_s, 15.5 * t_star_s)
+        if t_end >= LATE_MIN_T_STAR * t_star_s:
+            spans["late"] = (0.8 * t_end, t_end)
+        return spans
 
     def summary(self) -> dict[str, Any]:
         """Fits and scalars of the whole stream (JSON-ready; unknowns are None)."""
@@ -341,9 +359,13 @@ class Pipeline:
                 "fit": None if fit is None else fit.to_dict(),
                 "counts": [int(c) for c in window["counts"]],  # clusters of size s at index s
             }
-        smol = None
-        if growth is not None and len(ts["t"]):
-            half = np.nonzero(ts["mean_cluster_size"] - 1 >= 0.5 * growth.s_L)[0]
+        smol, left_out = None, {f"P(s) {k}": v for k, v in self.psd_left_out(self.t_star_s).items()}
+        saturated = plateau(growth)
+        if saturated is None:
+            left_out["Smoluchowski"] = ("⟨s⟩(t) has not saturated, so the early frames it is "
+                                        "fitted over (up to half of s_L) are not known")
+        elif len(ts["t"]):
+            half = np.nonzero(ts["mean_cluster_size"] - 1 >= 0.5 * saturated.s_L)[0]
             t_max = ts["t"][half[0]] if len(half) else ts["t"][-1]
             counts = np.column_stack([ts[f"n_s{n}"] for n in range(1, 5)])
             kernel = fit_smoluchowski(ts["t"], counts, t_max_s=t_max)
@@ -351,6 +373,12 @@ class Pipeline:
                 smol = {"n_tot": kernel.n_tot, "tau_s": kernel.tau_s,
                         "tau_err_s": kernel.tau_err_s, "t0_s": kernel.t0_s, "k_per_s": kernel.k,
                         "t_max_s": kernel.t_max_s}
+            else:
+                left_out["Smoluchowski"] = "the fit to s_1…s_4 did not converge"
+        if self.lp_withheld:
+            left_out["ℓ_p"] = self.lp_withheld
+        if self._sweep.withheld:
+            left_out["W"] = self._sweep.withheld
         forecast = self._forecast(growth, ts)
         summary = {
             **self._record(growth, ts, forecast).to_dict(),
@@ -371,6 +399,7 @@ class Pipeline:
             "r_centralised_m": centralised_radius_m(arena.tracer_diameter_m, arena.n_tracers),
             "psd": psd,
             "smoluchowski": smol,
+            "left_out": left_out,
             "dropped_nonfinite_positions": self.dropped_nonfinite,
         }
         return _json_ready(summary)

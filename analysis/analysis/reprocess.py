@@ -31,6 +31,8 @@ from .clusters import DEFAULT_LINK_FACTOR
 from .forecast import MasterCurve
 from .pipeline import TIMESERIES_COLUMNS, Pipeline
 
+#: A bag whose positions all stay within this fraction of /arena's radius is warned about.
+FITS_ARENA = 0.25
 _NAN = re.compile(r"(?<![\w.])-?nan(?![\w.])")
 
 
@@ -188,6 +190,11 @@ class _Seen:
             out.append(f"positions lie up to {self.farthest_m:.3g} m from the arena's centre, "
                        f"past its radius {arena.arena_radius_m:.3g} m (another unit, or "
                        "another origin than the arena's centre?)")
+        if 0 < self.farthest_m < FITS_ARENA * arena.arena_radius_m:
+            out.append(f"every position lies within {self.farthest_m:.3g} m of the arena's "
+                       f"centre, {self.farthest_m / arena.arena_radius_m:.2g} of its radius "
+                       f"{arena.arena_radius_m:.3g} m: /arena does not fit the frames (another "
+                       "unit?), and t*, W/D and ⟨r⟩/R rest on its diameter")
         if self.unplaced:
             out.append(f"{self.unplaced} positions are not finite numbers (left out)")
         if self.not_after:
@@ -202,7 +209,8 @@ def _report_warnings(summary: dict[str, Any]) -> list[str]:
     """What the summary leaves open, as warnings: a null s_L and why (with the level reached,
     the honest lower bound, beside the unsaturated fit's extrapolation), and the forecast's own
     warnings while s_L is unknown. Every warning printed is also in ``summary.json``."""
-    out = []
+    out = [f"{name} is null: {summary['left_out'][name]}" for name in ("ℓ_p", "W")
+           if name in summary["left_out"]]
     growth = summary["growth"]
     if summary["n_tracers"] and not growth["saturated"]:
         text = f"s_L is null: {growth['reason']}"

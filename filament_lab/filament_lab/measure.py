@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 from analysis.growth import fit_cluster_decay, fit_growth, observed_level
+from analysis.pipeline import LATE_MIN_T_STAR  # the late window (.tex line 1029: "< 100 t*")
 
 from .results import Point, difference, power_law, seed_stats
 
@@ -325,11 +326,6 @@ def mean_radius(points: list[Point]) -> dict[str, Any]:
         central = first.summary["r_centralised_m"] / (first.record.arena_diameter_m / 2)
     return {"runs": rows, "uniform_start_measured": seed_stats(starts),
             "uniform_paper": 2 / 3, "centralised": central}
-
-
-#: The "late" window (.tex line 1029: "< 100 t*") counts only in runs at least this many t*
-#: long: the last fifth of a short rerun is not late.
-LATE_MIN_T_STAR = 50.0
 
 
 def table_s2(points: list[Point], extra: Sequence[Any] = ()) -> dict[str, Any]:

@@ -111,7 +111,7 @@ def test_correlation_is_blind_to_scale_rotation_and_translation():
     """Tangents are unit vectors: a chain in mm, rotated and shifted, has the same c(s), and
     s scales with the bond length."""
     rng = np.random.default_rng(5)
-    chain = _wormlike(rng, 15, 4.0)
+    chain = np.array([_wormlike(rng, 15, 4.0) for _ in range(50)])
     rot = np.array([[np.cos(1.1), -np.sin(1.1)], [np.sin(1.1), np.cos(1.1)]])
     moved = 1e-3 * chain @ rot.T + np.array([0.3, -0.2])
     a, m = TangentCorrelation(15).compute(chain), TangentCorrelation(15).compute(moved)
@@ -182,3 +182,46 @@ def test_the_search_spans_1e_minus_3_to_1e3_times_the_guess(factor, found):
         assert ell == pytest.approx(factor * guess, rel=1e-7)
     else:
         assert ell is None
+
+
+def test_an_arc_held_over_every_frame_is_not_a_decay():
+    """A chain bent into a half circle: C(s) = cos(πs/ℓ_c) exactly, which an exponential misses
+    by 0.14 rms before C reaches 0 (docs/analysis.md, ℓ_p)."""
+    tc = TangentCorrelation(41).compute(_chain(np.linspace(0, np.pi, 40)))
+    np.testing.assert_allclose(tc.correlation, np.cos(np.pi * np.arange(40) / 39), atol=1e-12)
+    assert tc.lp_m is None and tc.lp_kappa_m is None
+    assert tc.lp_withheld.startswith("exp(−s/ℓ_p) misses the tangent correlation by 0.14 rms "
+                                     "over its first 20 lags")
+
+
+def test_a_travelling_wave_swings_back_and_is_withheld():
+    """A snake θ(k) = 1.5 sin(2πk/10 + φ) over 24 phases: C falls below 0 and comes back to 1
+    at lag 10, the wave's period."""
+    tc = TangentCorrelation(37)
+    for phase in np.linspace(0, 2 * np.pi, 24, endpoint=False):
+        tc.push(_chain(1.5 * np.sin(2 * np.pi * np.arange(36) / 10 + phase)))
+    c = tc.correlation
+    assert c[3] < 0 < c[2] and c[10] == pytest.approx(1.0)
+    assert tc.lp_m is None
+    assert tc.lp_withheld == ("the tangent correlation crosses 0 at s = 3 m and comes back to "
+                              "1.00 (above 0.2): a held coil or wave, not an exponential decay")
+
+
+@pytest.mark.parametrize("back, withheld", [(0.19, False), (0.21, True)])
+def test_the_return_limit_is_0_2(back, withheld):
+    """C(s) = 1, 0.5, 0, ``back`` fed through the running sums: lags 0 and 1 fit exactly, and
+    lag 3 comes back to just under or just over the 0.2 limit."""
+    tc = TangentCorrelation(5)
+    tc._sums[:] = [4.0, 3 * 0.5, 0.0, back]
+    tc._counts[:] = [4, 3, 2, 1]
+    tc._bond_sum, tc._bonds = 4.0, 4
+    assert (tc.lp_m is None) is withheld
+    assert (tc.lp_withheld is not None) is withheld
+
+
+def test_worm_like_chains_are_never_withheld():
+    rng = np.random.default_rng(9)
+    for lp in (2.0, 6.0, 30.0):
+        chains = np.array([_wormlike(rng, 37, lp) for _ in range(200)])
+        tc = TangentCorrelation(37).compute(chains)  # bends of variance b/lp: C = e^(−s/2lp)
+        assert tc.lp_withheld is None and tc.lp_m == pytest.approx(2 * lp, rel=0.1)

@@ -315,3 +315,15 @@ def test_time_windows_close_after_their_interval():
     assert sweep.n_windows == 5
     with pytest.raises(ValueError, match="needs each frame's time"):
         SweepWidth(0.1, 1.0, 5.0, window_s=2.0).push(chain)
+
+
+@pytest.mark.parametrize("widths_across, given", [(1024, True), (1025, False)])
+def test_W_is_withheld_below_four_pixels_per_width(widths_across, given):
+    """A square grid of 4096 pixels over 2·(extent + width): 4 pixels per width at an arena of
+    4096/4 − 2 = 1022 widths and no finer; W is given only from 4 pixels per width on."""
+    width = 1.0
+    extent = (widths_across / 2 - 1) * width
+    sweep = SweepWidth(width, 2.0, extent)
+    sweep.compute(np.array([[[x, 0.0], [x + 1, 0.0]] for x in np.linspace(0, 10, 40)]))
+    assert (sweep.withheld is None) is given
+    assert (sweep.median_m is not None) is given

@@ -41,7 +41,9 @@ def test_zero_tracers():
         p.push(Frame(k * 10**9, np.zeros((0, 2)), np.array([[k, 0.0], [k - 1, 0], [k - 2, 0]])))
     s = p.summary()
     assert s["t_star"] == pytest.approx(10.0) and s["s_L"] is None
-    assert s["psd"]["late"]["fit"] is None
+    assert s["psd"]["start"]["fit"] is None and s["psd"]["late"] is None
+    assert s["left_out"]["P(s) late"] == ("the run lasts 0.4 t*; the late window needs at least "
+                                          "50 t*")
     assert np.isnan(p.timeseries()["mean_cluster_size"]).all()
 
 
@@ -126,19 +128,32 @@ def _psd_pipeline():
 
 def test_psd_windows_by_hand():
     """t* = 2 s: start is t ≤ 1 s (the first block, 8 frames of 4 singletons), 15 t* is
-    29–31 s (the block of frames 24–31: two pairs each), late is the last fifth, 63.2–79 s
+    29–31 s (the block of frames 24–31: two pairs each); the run, 79 s = 39.5 t*, is too short
+    for the late window. At t* = 1.5 s it lasts 52.7 t*, and late is the last fifth, 63.2–79 s
     (the blocks from frame 64: one cluster of 4)."""
-    w = _psd_pipeline().psd_windows(2.0)
+    p = _psd_pipeline()
+    w = p.psd_windows(2.0)
     assert w["start"]["counts"].tolist() == [0, 32]
     assert (w["start"]["t_from_s"], w["start"]["t_to_s"]) == (0.0, 1.0)
     assert w["15 t*"]["counts"].tolist() == [0, 0, 16]
     assert (w["15 t*"]["t_from_s"], w["15 t*"]["t_to_s"]) == (29.0, 31.0)
-    assert w["late"]["counts"].tolist() == [0, 0, 0, 0, 16]
-    assert w["late"]["t_from_s"] == pytest.approx(63.2) and w["late"]["t_to_s"] == 79.0
-    # A run shorter than 15.5 t* has no 15 t* window; without t* the start is the first 5 %.
-    short = _psd_pipeline().psd_windows(6.0)
-    assert short["15 t*"] is None and short["start"]["t_to_s"] == 3.0
-    assert _psd_pipeline().psd_windows(None)["start"]["t_to_s"] == pytest.approx(0.05 * 79)
+    assert w["late"] is None
+    assert p.psd_left_out(2.0) == {"late": "the run lasts 39.5 t*; the late window needs at "
+                                           "least 50 t*"}
+    late = _psd_pipeline().psd_windows(1.5)["late"]
+    assert late["counts"].tolist() == [0, 0, 0, 0, 16]
+    assert late["t_from_s"] == pytest.approx(63.2) and late["t_to_s"] == 79.0
+    assert _psd_pipeline().psd_windows(79 / 50)["late"] is not None  # exactly 50 t*
+    # A run shorter than 15.5 t* has no 15 t* window; without t* no window can be placed.
+    short = _psd_pipeline()
+    assert short.psd_windows(6.0)["15 t*"] is None and short.psd_windows(6.0)["start"][
+        "t_to_s"] == 3.0
+    assert set(short.psd_left_out(6.0)) == {"15 t*", "late"}
+    assert short.psd_left_out(6.0)["15 t*"] == ("the run lasts 13.2 t*, not the 15.5 t* the "
+                                                "window needs")
+    assert short.psd_windows(79 / 15.5)["15 t*"] is not None  # exactly 15.5 t*
+    assert short.psd_windows(None) == {"start": None, "15 t*": None, "late": None}
+    assert set(short.psd_left_out(None)) == {"start", "15 t*", "late"}
     # A window reaching into the next block pools it too: t* = 2.1 puts 15 t* at 30.45–32.55 s
     # (frames 24–31: two pairs; 32–39: one pair and two singletons).
     assert _psd_pipeline().psd_windows(2.1)["15 t*"]["counts"].tolist() == [0, 16, 24]
@@ -160,12 +175,14 @@ def test_each_p_of_s_window_is_fitted_to_its_own_counts():
     arena = Arena(system="sim", arena_diameter_m=100.0, tracer_diameter_m=1.0, n_tracers=44,
                   bead_diameter_m=1.0, n_beads=3, contour_length_m=2.0)
     p = Pipeline(arena)
-    beads = np.array([[2.0, 40.0], [1.0, 40.0], [0.0, 40.0]])
-    for k in range(100):
+    line = np.array([[1.0, 0.0], [0.0, 0.0], [-1.0, 0.0]])
+    for k in range(101):  # the centre crosses wall to wall every 2 s: t* = 2 s, 50 t* in all
+        beads = line + [(-45.0, 0.0), (0.0, 0.0), (45.0, 0.0), (0.0, 0.0)][k % 4]
         p.push(Frame(k * 10**9, place(start if k < 50 else late), beads))
+    assert p.t_star_s == 2.0 and p.t_star_reading == "passage"
     psd = p.summary()["psd"]
     assert psd["start"]["counts"] == (8 * np.bincount(start)).tolist()  # one block of 8 frames
-    assert psd["late"]["counts"] == (20 * np.bincount(late)).tolist()  # the last 20 frames
+    assert psd["late"]["counts"] == (21 * np.bincount(late)).tolist()  # frames 80–100
     fits = {}
     for window in ("start", "late"):
         fits[window] = fit_power_law_cutoff(np.array(psd[window]["counts"])).to_dict()

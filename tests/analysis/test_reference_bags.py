@@ -1,6 +1,7 @@
 """`filament-lab reprocess` end to end on the reference recordings, against their known answers."""
 
 import csv
+import html
 import importlib.util
 import json
 
@@ -48,7 +49,15 @@ def test_outputs_follow_the_design(reprocessed):
         for png in ("cluster_size_distribution", "mean_cluster_size", "mean_radius",
                     "sweep_width", "tangent_correlation", "smoluchowski"):
             assert_a_drawn_figure(target / f"{png}.png", **drawn.get(png, {}))
-        assert "summary.json" in (target / "report.html").read_text()
+        page = (target / "report.html").read_text()
+        assert "summary.json" in page and "<th>unit</th>" in page
+        assert "<tr><th>k_eff</th>" in page and "<td>1/s</td>" in page
+        for reason in summary["left_out"].values():
+            assert html.escape(reason) in page
+        for warning in summary["warnings"]:
+            assert html.escape(warning) in page
+        if summary["s_L_forecast_low"] is not None:
+            assert f"(95 %: {summary['s_L_forecast_low']:.3g} … " in page
 
 
 def _what_each_figure_draws(summary: dict, rows: list[dict]) -> dict[str, dict]:
@@ -95,14 +104,15 @@ def test_growth(reprocessed):
     assert summary["t_star"] == pytest.approx(known["t_star"], rel=2e-3)  # D / ωr
     assert summary["t_star_resolved"]
     assert summary["tau_over_t_star"] == pytest.approx(1 / summary["k_eff"] / summary["t_star"])
-    # The P(s) windows of docs/analysis.md: start = [0, t*/2]; late = the last fifth; 15 t*
-    # null, the run (23.9 s) being shorter than 14.5 t*.
+    # The P(s) windows of docs/analysis.md: start = [0, t*/2]; 15 t* and late null, the run
+    # (23.9 s) being shorter than 15.5 t* and than 50 t*, each left out with its reason.
     psd, duration = summary["psd"], 23.9
     assert (psd["start"]["t_from_s"], psd["start"]["t_to_s"]) == pytest.approx(
         (0.0, summary["t_star"] / 2), rel=1e-9)
-    assert (psd["late"]["t_from_s"], psd["late"]["t_to_s"]) == pytest.approx(
-        (0.8 * duration, duration), rel=1e-9)
-    assert psd["15 t*"] is None
+    assert psd["15 t*"] is None and psd["late"] is None
+    span = f"{duration / summary['t_star']:.3g} t*"
+    assert summary["left_out"]["P(s) late"] == (f"the run lasts {span}; the late window needs "
+                                                "at least 50 t*")
     # At the start the clusters are mostly single: P(s) falls steeply over its four sizes.
     assert psd["start"]["fit"]["n_sizes"] >= 4
     assert psd["start"]["fit"]["inv_s_star"] > 0

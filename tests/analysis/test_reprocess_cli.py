@@ -137,8 +137,43 @@ def test_an_arena_that_does_not_describe_the_frames_is_warned_about(cli, tmp_pat
         "the paper's t* (one passage) needs: t* is D over its ballistic speed instead "
         "(t_star_reading)")
     assert glide["warnings"][1].startswith("s_L is null: ")
+    # Nor is there a Smoluchowski fit (its window ends at half of an s_L not known) or a late
+    # P(s) window (8 s is far from 50 t*): each is left out with its reason.
+    assert glide["smoluchowski"] is None and glide["psd"]["late"] is None
+    assert glide["left_out"]["Smoluchowski"].startswith("⟨s⟩(t) has not saturated")
+    assert glide["left_out"]["P(s) late"].startswith("the run lasts ")
     # Every line on stderr says whose it is, and every warning printed is in summary.json.
     lines = proc.stderr.splitlines()
     prefix = "filament-lab reprocess: warning: "
     assert lines and all(line.startswith(prefix) for line in lines), lines
     assert [line.removeprefix(prefix) for line in lines] == glide["warnings"]
+
+
+def test_an_arena_a_million_times_too_large_gives_no_W_and_says_so(cli, tmp_path):
+    """/arena says 1e6 m; the frames stay within 5 cm (an outside read got W_m = 0.0 and
+    t* = 3.5e9 s with no word). W cannot be resolved on a 4096-pixel raster of a 1e6 m arena,
+    so it is null with its reason, and the misfit is a warning in summary.json."""
+    import numpy as np
+    from bags.contract import Arena
+    from bags.writer import BagWriter
+
+    arena = Arena(system="robot", arena_diameter_m=1e6, tracer_diameter_m=0.005, n_tracers=8,
+                  bead_diameter_m=0.005, n_beads=5, contour_length_m=0.02)
+    rng = np.random.default_rng(1)
+    with BagWriter(tmp_path / "bag", arena=arena) as bag:
+        for k in range(60):
+            beads = np.column_stack([np.linspace(-0.01, 0.01, 5), np.zeros(5)])
+            beads += 0.03 * np.array([np.cos(k / 5), np.sin(k / 5)])
+            bag.write_frame(k * 100_000_000, tracers_m=rng.uniform(-0.05, 0.05, (8, 2)) / 1.5,
+                            beads_m=beads)
+    proc = cli("reprocess", tmp_path / "bag", "--out", tmp_path / "r", "--no-report")
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads((tmp_path / "r" / "summary.json").read_text())
+    assert summary["W_m"] is None and summary["W_over_D"] is None
+    reason = summary["left_out"]["W"]
+    assert reason.startswith("the arena is 2e+08 filament widths across")
+    assert f"W is null: {reason}" in summary["warnings"]
+    assert any(w.startswith("every position lies within 0.04") and "of its radius 5e+05 m: "
+               "/arena does not fit the frames" in w for w in summary["warnings"]), summary[
+                   "warnings"]
+    assert all(f"warning: {w}" in proc.stderr for w in summary["warnings"])

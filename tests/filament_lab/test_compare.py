@@ -61,8 +61,9 @@ def test_a_bag_of_the_tables_system_gets_its_kappa_from_the_table(cli, tmp_path,
     assert 7.0 <= result["matched"]["kappa"] <= 13.0, result["kappa_calibration"]
     warning = [w for w in result["warnings"] if w.startswith("--max-duration 30 τ̃ covers")]
     assert len(warning) == 1 and f"filament-lab compare: warning: {warning[0]}" in proc.stderr
-    late = json.loads((tmp_path / "cmp" / "simulated" / "summary.json").read_text())["psd"]["late"]
-    assert sum(late["counts"]) > 0
+    start = json.loads((tmp_path / "cmp" / "simulated" / "summary.json").read_text())["psd"][
+        "start"]
+    assert sum(start["counts"]) > 0
 
     from filament_lab import compare as module
 
