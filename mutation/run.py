@@ -55,6 +55,11 @@ MODULES: dict[str, tuple[str, list[str], tuple[str, ...] | None, bool]] = {
                   "--deselect=tests/sim_node/test_sweeping.py::test_mean_size_saturates",
                   "--deselect=tests/sim_node/test_sweeping.py::"
                   "test_long_time_size_grows_like_w_squared"], None, False),
+    "reader": ("bags/bags/reader.py", ["tests/bags/test_reader.py",
+                                       "tests/bags/test_reader_index.py"], None, False),
+    "segment": ("tracker_node/tracker_node/segment.py",
+                ["tests/tracker_node/test_segment.py", "tests/tracker_node/test_options.py"],
+                None, False),
     "engine_forces": ("sim_node/sim_node/engine.py", ["tests/sim_node/test_forces.py"],
                       ("_wca", "_rows", "compute_forces", "total_energy"), False),
 }

@@ -139,3 +139,34 @@ def test_messages_lost_inside_a_chunk_are_said(tmp_path):
         "b.mcap is damaged (")
     assert "of the 721 messages its statistics count could be read" in frames.warning
     assert frames.warning.endswith(f"; {n} frames were read") and n < 240
+
+
+def test_two_indexes_of_one_chunk_are_not_read_through(tmp_path, growth_frames):
+    """No summary CRC: chunk index m overwritten by a copy of index m − 1 (records of one
+    size, both chunks holding /chain and /tracers). Each index on its own describes a real
+    chunk, and the message count still adds up if the two chunks hold as many messages; only
+    the overlap tells, and read through it chunk m − 1 would come twice and chunk m never."""
+    src = _rewrite(tmp_path / "src.mcap", enable_crcs=False)
+    data = src.read_bytes()
+    indexes = _chunk_indexes(data)
+    m = len(indexes) // 2
+    size = [9 + struct.unpack_from("<Q", data, i + 1)[0] for i in (indexes[m - 1], indexes[m])]
+    assert size[0] == size[1]
+    copy = data[indexes[m - 1]:indexes[m - 1] + size[0]]
+    _assert_frames_of_growth(_patched(src, tmp_path / "b.mcap", indexes[m], copy),
+                             growth_frames)
+
+
+def test_one_lost_message_is_said(tmp_path):
+    """No summary CRC, and statistics that count one message more than the file holds: one
+    message lost is a damaged file too, and said as such."""
+    src = _rewrite(tmp_path / "src.mcap", enable_crcs=False)
+    data = src.read_bytes()
+    statistics = _summary_records(data, 0x0B)[0]
+    bag = _patched(src, tmp_path / "b.mcap", statistics + 9, struct.pack("<Q", 722))
+    frames = BagFrames(bag)
+    n = sum(1 for _ in frames)
+    assert n == 240
+    assert frames.warning == ("b.mcap is damaged (721 of the 722 messages its statistics count "
+                              "could be read: a record inside a chunk does not decode); 240 "
+                              "frames were read")

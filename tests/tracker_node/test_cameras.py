@@ -77,19 +77,23 @@ def test_n_tracers_rounds_each_frame_to_the_known_total(tmp_path):
     """Discs of ±15 % in size, one by one: counted by coverage alone the frames read more
     than 160 (printed); with `n_tracers: 160` every frame's counts are rounded to 160 and the
     clusters come out right in more frames. `track` ends with the tracers per frame against
-    it, and /arena carries the configured number."""
+    it, and /arena carries the configured number. A wrong `n_tracers: 40` is not rounded to
+    (an outside read: 10 configured for 40 made the counts worse), and is warned about."""
     from support import run_cli
 
     scene = variant(BASE, tracer_shape="disc", polydispersity=0.15)
     truth = render(tmp_path / "v.avi", scene, n_frames=12)
     got = {}
-    for known in (0, scene.n_tracers):
+    for known in (0, scene.n_tracers, 40):
         config = {**truth.config, **({"n_tracers": known} if known else {})}
         (tmp_path / "c.yaml").write_text(yaml.safe_dump(config))
         proc = run_cli("track", tmp_path / "v.avi", "--config", tmp_path / "c.yaml", "--out",
                        tmp_path / f"bag{known}")
         assert proc.returncode == 0, proc.stderr
         got[known] = measure(truth, list(BagFrames(tmp_path / f"bag{known}"))), proc.stdout
+        noted = "filament-lab track: warning: in 12 frame(s) the blobs hold " in proc.stderr
+        assert noted is (known == 40), proc.stderr
+    assert got[40][0] == got[0][0]
     alone, constrained = got[0][0], got[scene.n_tracers][0]
     print(f"±15 % sizes counted by coverage alone: {160 + alone['count_min']}–"
           f"{160 + alone['count_max']} of 160 tracers a frame")

@@ -39,3 +39,26 @@ def test_the_rounding_is_the_most_likely_one(seed):
     else:
         assert got.sum() == total
         assert sum((n - xi) ** 2 / xi for n, xi in zip(got, x)) == pytest.approx(best)
+
+
+def test_coverage_by_hand_clips_each_pixel_to_zero_and_one():
+    """A 3 × 4 blob on a floor of 200 grey, tracer colour 50: ten pixels at 50 cover 1 each, two
+    darker than the tracer (0) are clipped to 1 (unclipped 1.33 each), the ring around the
+    blob at floor grey covers 0, and one ring pixel brighter than the floor (255) is clipped
+    to 0 (unclipped −0.37). One tracer's worth more or less turns on each clip."""
+    import cv2
+    from tracker_node.segment import blob_coverage
+
+    frame = np.full((20, 20, 3), 200, np.uint8)
+    frame[8:12, 8:11] = 50
+    frame[8, 8] = frame[11, 10] = 0
+    frame[7, 9] = 255  # a glint just above the blob
+    mask = np.zeros((20, 20), np.uint8)
+    mask[8:12, 8:11] = 1
+    _, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    clear = (labels == 0).astype(np.uint8)
+    clear[7, 9] = 0  # the glint is not floor
+    chain = np.zeros((20, 20), np.uint8)
+    cover = blob_coverage(frame, labels, stats, np.array([1]), chain, clear,
+                          np.array([200.0, 200, 200]), np.array([50.0, 50, 50]))
+    assert cover.tolist() == [pytest.approx(12.0, abs=1e-12)]

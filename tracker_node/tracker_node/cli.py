@@ -69,6 +69,8 @@ def _track(args: argparse.Namespace) -> int:
     if args.frame and args.preview is None:
         raise FilamentLabError("--frame goes with --preview")
     config = load_config(args.config)
+    for note in config.notes:
+        print(f"filament-lab track: note: {note}", file=sys.stderr)
     check_track_outputs(args.video, config, args.out, annotate=args.annotate,
                         preview=args.preview, force=args.force, keep=(args.config,))
     if args.preview is not None:
@@ -81,7 +83,8 @@ def _track(args: argparse.Namespace) -> int:
             return 0
     report = track(args.video, config, args.out, force=args.force, progress=not args.quiet,
                    annotate=args.annotate, keep=(args.config,))
-    for note in (report["footprint_note"], report["body_note"], report["skipped_note"]):
+    for note in (report["footprint_note"], report["body_note"], report["tracers_note"],
+                 report["skipped_note"]):
         if note:
             print(f"filament-lab track: warning: {note}", file=sys.stderr)
     low, median, high = report["tracers_per_frame"]

@@ -63,6 +63,8 @@ class TrackConfig:
     calibration: str = ""
     n_tracers: int = 0
     extra: dict[str, Any] = field(default_factory=dict)
+    #: What was read other than as written (a hue of 180 read as 179), for the caller to say.
+    notes: tuple[str, ...] = field(default=(), compare=False)
 
     @classmethod
     def from_dict(cls, data: Any, *, source: str = "config") -> TrackConfig:
@@ -74,7 +76,7 @@ class TrackConfig:
         """
         if not isinstance(data, dict):
             raise TrackConfigError(f"{source}: a tracking configuration is a mapping")
-        known = [f for f in cls.__dataclass_fields__ if f != "extra"]
+        known = [f for f in cls.__dataclass_fields__ if f not in ("extra", "notes")]
         for key in data:
             if key not in known and key not in EXTRA_KEYS:
                 near = difflib.get_close_matches(str(key), [*known, *EXTRA_KEYS], n=1)
@@ -100,8 +102,12 @@ class TrackConfig:
             if not data[key] < 0.5 * data["arena_diameter_m"]:
                 raise TrackConfigError(f"{source}: {key} = {data[key]!r} is not smaller than "
                                        f"half the arena ({data['arena_diameter_m']!r} m across)")
+        notes = []
         for key in ("chain_hsv", "tracer_hsv"):
             _hsv(data[key], key, source)
+            if data[key][1][0] == 180:
+                notes.append(f"{key}: an upper hue of 180 (as OpenCV tutorials write it) is read "
+                             "as 179, OpenCV's top hue: the same pixels")
         if data.get("tracer_shape", "disc") not in ("disc", "square"):
             raise TrackConfigError(f"{source}: tracer_shape must be disc or square")
         if "wall_margin" in data:
@@ -132,9 +138,11 @@ class TrackConfig:
         for key in ("n_beads", "blur_px", "n_tracers"):
             if key in values:
                 values[key] = whole(values[key])
-        values["chain_hsv"] = tuple(tuple(int(x) for x in b) for b in data["chain_hsv"])
-        values["tracer_hsv"] = tuple(tuple(int(x) for x in b) for b in data["tracer_hsv"])
-        return cls(**values, extra={k: v for k, v in data.items() if k not in known})
+        for key in ("chain_hsv", "tracer_hsv"):
+            values[key] = tuple(tuple(min(int(x), 179) if i == 0 else int(x)
+                                      for i, x in enumerate(b)) for b in data[key])
+        return cls(**values, extra={k: v for k, v in data.items() if k not in known},
+                   notes=tuple(notes))
 
 
 #: The most midline points a configuration may ask for: a chain of bots or a worm has tens.
@@ -161,10 +169,10 @@ def _hsv(bounds: Any, key: str, source: str) -> None:
                         for b in bounds))
     if not shape_ok:
         raise TrackConfigError(f"{source}: {key} must be [[h, s, v], [h, s, v]] (whole numbers)")
-    for bound in bounds:
-        if not (0 <= bound[0] <= 179 and 0 <= bound[1] <= 255 and 0 <= bound[2] <= 255):
-            raise TrackConfigError(f"{source}: {key}: OpenCV's HSV is h 0–179, s and v 0–255, "
-                                   f"got {bound}")
+    for top, bound in zip((179, 180), bounds):  # an upper hue of 180 means "to the top"
+        if not (0 <= bound[0] <= top and 0 <= bound[1] <= 255 and 0 <= bound[2] <= 255):
+            raise TrackConfigError(f"{source}: {key}: OpenCV's HSV is h 0–179 (180 as an upper "
+                                   f"bound), s and v 0–255, got {bound}")
     if any(lo > hi for lo, hi in zip(bounds[0], bounds[1])):
         raise TrackConfigError(f"{source}: {key}: a lower bound is above its upper bound")
 

@@ -68,6 +68,8 @@ class TrackerNode(Node):
         from pathlib import Path
 
         self.config = load_config(Path(path))
+        for note in self.config.notes:
+            self.get_logger().info(note)
         self.source = str(self.get_parameter("source").value)
         kind = str(self.get_parameter("source_kind").value)
         if kind not in ("auto", "file", "live"):
@@ -159,6 +161,9 @@ class TrackerNode(Node):
             self.capture.release()
             self.capture = None
             self.timer.cancel()
+            if self.tracker is not None:
+                self.tracker.finish()
+                self._note_footprint()
             self.done = True
             return
         if not ok:
@@ -208,7 +213,7 @@ class TrackerNode(Node):
 
     def _note_footprint(self) -> None:
         """Warn once of each note the tracker has: the tracer footprint's, the filament body's."""
-        for name in ("footprint_note", "body_note"):
+        for name in ("footprint_note", "body_note", "tracers_note"):
             note = getattr(self.tracker, name, None)
             if note and name not in self.notes_logged:
                 self.get_logger().warning(note)

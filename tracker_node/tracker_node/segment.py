@@ -16,6 +16,8 @@ blob's pixels (OpenCV) then places the tracers. With the number of tracers known
 
 from __future__ import annotations
 
+import math
+
 import cv2
 import numba
 import numpy as np
@@ -141,6 +143,11 @@ def blob_coverage(frame_bgr: np.ndarray, labels: np.ndarray, stats: np.ndarray,
     boxes = np.ascontiguousarray(stats[ks, :4], dtype=np.int64)
     return _coverage(frame_bgr, labels, chain_mask, clear, boxes, ks,
                      np.asarray(floor_bgr, np.float64), np.asarray(core_bgr, np.float64))
+
+
+#: A frame's blobs are rounded to ``n_tracers`` only when their total by area is within this
+#: fraction of it (plus two tracers): a few hidden under the filament, not a wrong number.
+NEAR_TOTAL = 0.25
 
 
 def constrained_counts(estimates: np.ndarray, total: int, *, slack: float = 0.9) -> np.ndarray:
@@ -269,6 +276,10 @@ class TracerCounter:
         self.core_bgr: np.ndarray | None = None
         #: Largest blob skipped as too large to be tracers, in tracers' areas (0: none).
         self.largest_skipped = 0.0
+        #: Frames whose blobs held a total too far from ``n_tracers`` to be rounded to it, and
+        #: the fewest and most tracers they held by area.
+        self.unconstrained_frames = 0
+        self._far_totals = [math.inf, 0.0]
         self._memo: dict = {}
 
     def __repr__(self) -> str:
@@ -330,8 +341,26 @@ class TracerCounter:
             x[huge] = 0.0
         real = np.nonzero(x > 0)[0]
         counts = np.zeros(len(x), dtype=np.int64)
-        if self.n_tracers and len(real):
+        total = float(x[real].sum())
+        near = abs(total - self.n_tracers) <= NEAR_TOTAL * self.n_tracers + 2
+        if self.n_tracers and len(real) and near:
             counts[real] = constrained_counts(x[real], self.n_tracers)
         else:
+            if self.n_tracers and len(real):
+                self.unconstrained_frames += 1
+                self._far_totals = [min(self._far_totals[0], total),
+                                    max(self._far_totals[1], total)]
             counts[real] = np.maximum(np.rint(x[real]), 1)
         return place_tracers(labels, stats, centroids, counts, self._memo)
+
+    @property
+    def note(self) -> str | None:
+        """One line when some frames were too far from ``n_tracers`` to be rounded to it."""
+        if not self.unconstrained_frames:
+            return None
+        low, high = self._far_totals
+        held = f"{low:.0f}" if round(low) == round(high) else f"{low:.0f}–{high:.0f}"
+        return (f"in {self.unconstrained_frames} frame(s) the blobs hold {held} tracers by area, "
+                f"far from the configured n_tracers {self.n_tracers} (more than "
+                f"{NEAR_TOTAL:.0%} + 2 off): those frames are counted blob by blob, not rounded "
+                "to it (check n_tracers)")

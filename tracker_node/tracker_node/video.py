@@ -29,6 +29,8 @@ from .segment import TracerCounter, hsv_mask, to_hsv
 HOLD_FRAMES = 200
 #: Frames tried for measuring one tracer's footprint, and the mismatch that is reported.
 FOOTPRINT_FRAMES, FOOTPRINT_TOLERANCE = 10, 0.15
+#: Frames with a midline whose median width and length are checked against the configuration.
+BODY_FRAMES = 10
 
 
 @dataclass
@@ -75,9 +77,10 @@ class FrameTracker:
         self._chain: np.ndarray | None = None
         self.width_px = width_px
         #: One line when the filament seen is far from the configured bead_diameter_m or
-        #: contour_length_m (set at the first frame with a midline).
+        #: contour_length_m (the medians over the first BODY_FRAMES frames with a midline).
         self.body_note: str | None = None
         self._body_checked = False
+        self._body_samples: list[tuple[float, float]] = []
 
     def detect(self, frame_bgr: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
         """Tracer centres and the oriented midline, both in pixels (midline None if unseen)."""
@@ -106,7 +109,7 @@ class FrameTracker:
         if line is not None:
             line = line + self._offset
             if not self._body_checked and not touching:
-                self._check_body(chain, line)
+                self._sample_body(chain, line)
         if line is not None and self._previous is not None:
             same = np.abs(line - self._previous).sum()
             flipped = np.abs(line[::-1] - self._previous).sum()
@@ -122,26 +125,39 @@ class FrameTracker:
             self._previous = line
         return tracers, line
 
-    def _check_body(self, chain: np.ndarray, line: np.ndarray) -> None:
-        """The filament's width (its mask's area over its midline's length) and length against
-        the configuration: a factor of three off in width, or two in length, is said once (a
-        bead_diameter_m or contour_length_m in the wrong unit gives wrong t*, W and ℓ_p/ℓ_c).
-        A robot chain's gaps make the width read low, hence the wide bands."""
-        self._body_checked = True
+    def _sample_body(self, chain: np.ndarray, line: np.ndarray) -> None:
+        """One frame's filament width (its mask's area over its midline's length) and length;
+        the check runs once :data:`BODY_FRAMES` frames are in (or at :meth:`finish`)."""
         length_px = float(np.hypot(*np.diff(line, axis=0).T).sum())
-        if length_px <= 0:
-            return
+        if length_px > 0:
+            self._body_samples.append((float(np.count_nonzero(chain)) / length_px, length_px))
+        if len(self._body_samples) >= BODY_FRAMES:
+            self._check_body()
+
+    def finish(self) -> None:
+        """Run the checks still waiting for frames on the frames seen (a short video)."""
+        if not self._body_checked and self._body_samples:
+            self._check_body()
+
+    def _check_body(self) -> None:
+        """The filament's median width and length over the frames sampled, against the
+        configuration: a factor of three off in width, or two in length, is said once (a
+        bead_diameter_m or contour_length_m in the wrong unit gives wrong t*, W and ℓ_p/ℓ_c).
+        One frame can mislead (a chain half hidden, one bot alone in view), so the medians
+        decide. A robot chain's gaps make the width read low, hence the wide bands."""
+        self._body_checked = True
+        seen_width_px, length_px = (float(v) for v in np.median(self._body_samples, axis=0))
         m_per_px = self.calibration.metres_per_px
-        seen_width_px = float(np.count_nonzero(chain)) / length_px
         notes = []
+        frames = f"the median over {len(self._body_samples)} frames"
         if not 1 / 3 < seen_width_px / self.width_px < 3:
             notes.append(f"the filament is about {seen_width_px * m_per_px * 1e3:.3g} mm wide "
-                         f"({seen_width_px:.1f} px), not the configured bead_diameter_m "
-                         f"{self.config.bead_diameter_m * 1e3:.3g} mm")
+                         f"({seen_width_px:.1f} px, {frames}), not the configured "
+                         f"bead_diameter_m {self.config.bead_diameter_m * 1e3:.3g} mm")
         configured = self.config.extra.get("contour_length_m")
         if configured and not 0.5 < length_px * m_per_px / configured < 2:
-            notes.append(f"its midline is {length_px * m_per_px:.3g} m long, not the configured "
-                         f"contour_length_m {configured:g} m")
+            notes.append(f"its midline is {length_px * m_per_px:.3g} m long ({frames}), not "
+                         f"the configured contour_length_m {configured:g} m")
         if notes:
             self.body_note = "; ".join(notes) + " (check the configuration's units)"
 
@@ -176,6 +192,11 @@ class FrameTracker:
             full[self.y0 : self.y1, self.x0 : self.x1] = mask
             out.append(full)
         return out[0], out[1]
+
+    @property
+    def tracers_note(self) -> str | None:
+        """One line when frames held a number of tracers far from the configured n_tracers."""
+        return self.counter.note
 
     @property
     def tracer_area_px(self) -> float:
@@ -385,6 +406,7 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
             emit(hold.push(Tracked(round(index / fps * 1e9), calibration.to_metres(tracers_px),
                                    calibration.to_metres(line_px))))
         emit(hold.release())  # the filament never moved one width: the order as seen
+        tracker.finish()
     finally:
         bar.close()
         capture.release()
@@ -398,7 +420,7 @@ def track(video: Path, config: TrackConfig, out: Path, *, force: bool = False,
     return {"frames": seen, "written": written, "without_filament": stale,
             "metres_per_px": calibration.metres_per_px,
             "tracer_area_px": tracker.tracer_area_px, "footprint_note": tracker.footprint_note,
-            "body_note": tracker.body_note,
+            "body_note": tracker.body_note, "tracers_note": tracker.tracers_note,
             "tracers_per_frame": [int(np.min(counts)), float(np.median(counts)),
                                   int(np.max(counts))],
             "n_tracers": config.n_tracers,
@@ -546,6 +568,7 @@ def preview(video: Path, config: TrackConfig, out: Path, *, frame_index: int = 0
     frames.close()
     if shown is None:
         raise BagError(f"{video}: has no frame {frame_index}")
+    tracker.finish()
     out.parent.mkdir(parents=True, exist_ok=True)
     if not cv2.imwrite(str(out), shown):
         raise BagError(f"{out}: cannot write the preview here")
