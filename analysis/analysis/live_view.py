@@ -3,8 +3,10 @@
 A lab PC at the arena often has no foxglove_bridge. With foxglove-sdk, analysis_node (parameter
 ``foxglove``) serves the filament, the tracers coloured by cluster and the /analysis scalars,
 and the Foxglove app connects to ``ws://HOST:PORT`` with the shipped layout
-(``foxglove/filament_lab.json``). The scalars keep their ROS topic names and a ``data`` field
-(JSON ``{"data": x}``), so the layout's plots read either connection; the scene is
+(``foxglove/filament_lab.json``). Every channel keeps its ROS topic name and the ``data`` field
+of its ROS message (JSON ``{"data": x}`` for a Float64, ``{"data": [...]}`` for P(s),
+``{"data": "<the summary as JSON text>"}`` as std_msgs/String has it), so every message path of
+the layout reads either connection (tests/analysis/test_live_view.py checks each); the scene is
 ``/analysis/scene`` (``foxglove.SceneUpdate``: the arena wall, the filament with its head, a
 sphere per tracer). Messages carry the frame's stamp as log time.
 
@@ -25,6 +27,7 @@ SINGLETON_GREY = 0.75
 SCENE_TOPIC = "/analysis/scene"
 _SCALAR = {"type": "object", "properties": {"data": {"type": "number"}}}
 _ARRAY = {"type": "object", "properties": {"data": {"type": "array", "items": {"type": "number"}}}}
+_STRING = {"type": "object", "properties": {"data": {"type": "string"}}}
 
 
 def tracer_colours(labels: np.ndarray, sizes: np.ndarray) -> np.ndarray:
@@ -74,7 +77,7 @@ class FoxgloveView:
 
         self.scalars = {topic: channel(topic, _SCALAR) for topic in scalars}
         self.histogram = channel(histogram, _ARRAY)
-        self.summary = channel(summary, {"type": "object"})
+        self.summary = channel(summary, _STRING)
         self.scene = SceneUpdateChannel(SCENE_TOPIC, context=self.context)
 
     @property
@@ -97,8 +100,10 @@ class FoxgloveView:
         self.histogram.log({"data": values}, log_time=stamp_ns)
 
     def json(self, summary: dict, stamp_ns: int) -> None:
-        """The refreshed summary."""
-        self.summary.log(summary, log_time=stamp_ns)
+        """The refreshed summary, as JSON text in ``data`` (std_msgs/String's field)."""
+        import json
+
+        self.summary.log({"data": json.dumps(summary)}, log_time=stamp_ns)
 
     def draw(self, *, arena_radius_m: float, bead_diameter_m: float, tracer_diameter_m: float,
              beads_m: np.ndarray, tracers_m: np.ndarray, colours: np.ndarray,

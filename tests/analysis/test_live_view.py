@@ -34,6 +34,7 @@ def _client(url: str, received: list, subscribed: threading.Event, stop: threadi
                 msg = json.loads(await ws.recv())
                 if msg["op"] == "advertise":
                     channels.update({c["id"]: c for c in msg["channels"]})
+                    received.extend(("advertise", c) for c in msg["channels"])
                     await ws.send(json.dumps({"op": "subscribe", "subscriptions": [
                         {"id": cid, "channelId": cid} for cid in channels]}))
                     subscribed.set()
@@ -47,6 +48,20 @@ def _client(url: str, received: list, subscribed: threading.Event, stop: threadi
                     received.append((channels[sub], stamp, data[13:]))
 
     asyncio.run(run())
+
+
+def _refusal(url: str, subprotocol: str) -> int | None:
+    """The HTTP status a client offering only ``subprotocol`` gets (None: it connected)."""
+    import websockets
+
+    async def run() -> int | None:
+        try:
+            async with websockets.connect(url, subprotocols=[subprotocol]):
+                return None
+        except websockets.exceptions.InvalidStatus as err:
+            return err.response.status_code
+
+    return asyncio.run(run())
 
 
 def _scene(payload: bytes):
@@ -75,9 +90,14 @@ def test_a_foxglove_client_sees_the_filament_tracers_by_cluster_and_scalars(tmp_
         reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
         ros = publish_frames(graph, arena_qos=reliable, frames_qos=reliable, n=10)
         graph.spin(1.0)
+        ros_types = {name: types[0] for name, types in
+                     graph.listener().get_topic_names_and_types()}
+        old_client = _refusal(url, "foxglove.websocket.v1")  # as Lichtblick before 1.21
         stop.set()
         thread.join(10)
         assert graph.stop("analysis") == 0, graph.log("analysis")
+    advertised = {c["topic"]: c for kind, c in (r for r in received if len(r) == 2)}
+    received = [r for r in received if len(r) == 3]
     by_topic: dict[str, list] = {}
     for channel, stamp, payload in received:
         by_topic.setdefault(channel["topic"], []).append((channel, stamp, payload))
@@ -99,8 +119,56 @@ def test_a_foxglove_client_sees_the_filament_tracers_by_cluster_and_scalars(tmp_
     assert len(filament.lines[0].points) == 4
     assert filament.spheres[0].pose.position.x == pytest.approx(filament.lines[0].points[0].x)
     assert len(entities["arena"].lines[0].points) == 120
-    summary = json.loads(by_topic["/analysis/summary"][-1][2])
+    # What docs/nodes.md says an older client sees: an HTTP 400 at the handshake.
+    assert old_client == 400
+    summary = json.loads(json.loads(by_topic["/analysis/summary"][-1][2])["data"])
     assert summary["n_frames"] == 10
+    # Every message path of the shipped layout, over this connection: its topic is advertised
+    # and a message on it has the field (an outside read: the summary panel read
+    # `/analysis/summary.data`, and the SDK's summary had no `data`).
+    for topic, fields in _layout_paths():
+        if topic in SDK_LESS:
+            continue
+        assert topic in advertised, f"the layout reads {topic}, which the live view does not send"
+        schema = json.loads(advertised[topic]["schema"])
+        assert fields[0] in schema["properties"], (topic, fields, schema)
+        if topic in by_topic:  # and the messages sent hold it
+            assert fields[0] in json.loads(by_topic[topic][-1][2]), (topic, fields)
+    # ... and over ROS (foxglove_bridge, or a bag): each field is one of its message type's.
+    import importlib
+
+    for topic, fields in _layout_paths():
+        kind = ros_types.get(topic) or ROS_ONLY.get(topic)
+        assert kind, f"the layout reads {topic}, which analysis_node does not publish"
+        package, _, name = kind.split("/")
+        message = getattr(importlib.import_module(f"{package}.msg"), name)
+        assert fields[0] in message.get_fields_and_field_types(), (topic, kind, fields)
+
+
+#: Topics of the layout that the live view does not send (the analysis node's markers for RViz,
+#: the camera image of tracker_node): they are there over foxglove_bridge or in a bag.
+SDK_LESS = {"/analysis/markers", "/tracker/image", "/chain", "/tracers"}
+#: The types of the layout's topics that other nodes publish.
+ROS_ONLY = {"/tracker/image": "sensor_msgs/msg/Image", "/chain": "geometry_msgs/msg/PoseArray",
+            "/tracers": "geometry_msgs/msg/PoseArray"}
+
+
+def _layout_paths() -> list[tuple[str, list[str]]]:
+    """(topic, fields) of every message path in the shipped layout: Plot paths, and the raw
+    message panel's topicPath. ``/analysis/x.data[:]`` is ("/analysis/x", ["data"])."""
+    layout = json.loads((ROOT / "ros_ws" / "src" / "filament_lab_bringup" / "foxglove" /
+                         "filament_lab.json").read_text())
+    paths = []
+    for config in layout["configById"].values():
+        paths += [p["value"] for p in config.get("paths", [])]
+        if "topicPath" in config:
+            paths.append(config["topicPath"])
+    out = []
+    for path in paths:
+        topic, _, rest = path.partition(".")
+        out.append((topic, [f for f in re.split(r"[.\[]", rest) if f and not f.endswith("]")]))
+    assert len(out) >= 9
+    return out
 
 
 def test_a_port_in_use_is_one_line(tmp_path):
