@@ -40,6 +40,11 @@ def register_track(subparsers: argparse._SubParsersAction) -> None:
                         help="propose chain_hsv and tracer_hsv from the first frame by colour "
                         "clustering inside the arena, printed as YAML (the configuration needs "
                         "only arena_diameter_m for this)")
+    parser.add_argument("--write-config", type=path_arg, metavar="OUT.yaml",
+                        help="with --suggest-hsv: write a complete configuration that --preview "
+                        "and track take as it is: the given keys, the suggested bounds, and what "
+                        "is missing of system, tracer_diameter_m, bead_diameter_m (m) and "
+                        "n_beads measured on the first frame (check them)")
     parser.add_argument("--annotate", type=path_arg, metavar="OUT.mp4",
                         help="also write every tracked frame with the overlay of --preview")
     parser.add_argument("--force", action="store_true",
@@ -58,6 +63,8 @@ def _track(args: argparse.Namespace) -> int:
         hint = ("; an image sequence is not read: join it into a video first (ffmpeg -i "
                 f"{args.video.name} out.mp4)") if "%" in args.video.name else ""
         raise BagError(not_a_file(args.video, "video file") + hint)
+    if args.write_config is not None and not args.suggest_hsv:
+        raise FilamentLabError("--write-config goes with --suggest-hsv")
     if args.suggest_hsv:
         _suggest(args)
         if args.out is None and args.preview is None:
@@ -127,6 +134,29 @@ def _suggest(args: argparse.Namespace) -> None:
         raise BagError(f"{args.video}: {err}") from None
     print("# suggested from the first frame by colour clustering; check with --preview")
     print(yaml.safe_dump(bounds, default_flow_style=None, sort_keys=False).strip())
+    if args.write_config is None:
+        return
+    from bags.writer import refuse_existing
+
+    from .config import TrackConfig
+    from .preview import measure_sizes
+
+    refuse_existing(args.write_config, force=args.force, keep=(args.video, args.config),
+                    kind="file")
+    try:
+        measured = measure_sizes(frame, find_arena(frame, float(data["arena_diameter_m"])),
+                                 bounds, square=data.get("tracer_shape") == "square")
+    except ValueError as err:
+        raise BagError(f"{args.video}: {err}") from None
+    guessed = [k for k in measured if k not in data]
+    config = {**{k: measured[k] for k in guessed}, **data, **bounds}
+    TrackConfig.from_dict(config, source=str(args.write_config))  # what track will read
+    note = (f"# {', '.join(guessed)} measured on the first frame of {args.video.name}: check "
+            "them\n" if guessed else "")
+    args.write_config.write_text(
+        f"# written by filament-lab track --suggest-hsv from {args.config.name}\n{note}"
+        + yaml.safe_dump(config, default_flow_style=None, sort_keys=False))
+    print(f"complete configuration -> {args.write_config}")
 
 
 def register_calibrate(subparsers: argparse._SubParsersAction) -> None:

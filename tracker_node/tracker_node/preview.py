@@ -11,6 +11,7 @@ circle) and prints bounds for the filament and the tracers as YAML (:func:`sugge
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import cv2
 import numpy as np
@@ -156,9 +157,102 @@ def suggest_hsv(frame_bgr: np.ndarray, calibration: Calibration, *, k: int = 6,
     rest = [f for f in found if f[2] != chain and f[1] >= 5]
     if not rest:
         raise ValueError("the frame's colours do not separate into a filament and tracers")
-    tracers = max(rest, key=lambda f: f[1])[2]
+    # The tracers' colours: every cluster of about as many blobs as the most (a cube's top and
+    # its lit bevel, a bead's body and its highlight); their core is the one farthest from
+    # the floor.
+    most = max(f[1] for f in rest)
+    parts = [f[2] for f in rest if f[1] >= 0.5 * most]
+    floor = counts > 0.1 * len(pixels)
+    floor_centre = np.average(centres, axis=0, weights=np.where(floor, counts, 0))
+    core = max(parts, key=lambda c: float(np.linalg.norm(centres[c] - floor_centre)))
     return {"chain_hsv": _bounds(pixels[label_of == chain]),
-            "tracer_hsv": _bounds(pixels[label_of == tracers])}
+            "tracer_hsv": _between(pixels[label_of == core], pixels[floor[label_of]],
+                                   pixels[label_of == chain])}
+
+
+def _between(tracer: np.ndarray, floor: np.ndarray, chain: np.ndarray) -> list[list[int]]:
+    """Tracer bounds as one types them between colours: open in saturation and value except
+    in the channel where the tracers and the floor separate most, and there halfway between
+    their medians (one channel only: under uneven light the other may split both); then,
+    if the filament's colour would still pass, halfway between the tracers' and its median in
+    the channel that tells them apart most. Hue is the tracers' own (:func:`_bounds`), all
+    hues for greys.
+
+    One colour cluster is often one face of a tracer (a cube's dark top and not its lit
+    bevel, a bead's body and not its shaded rim): bounds from its own spread cut the rest of
+    the tracer, and the counts with it.
+    """
+    hue = _bounds(tracer)
+    low, high = [hue[0][0], 0, 0], [hue[1][0], 255, 255]
+    gaps = []  # (gap between the 5–95 % ranges, channel, tracers below the floor)
+    for channel in (1, 2):
+        t_lo, t_hi = np.percentile(tracer[:, channel], [5, 95])
+        f_lo, f_hi = np.percentile(floor[:, channel], [5, 95])
+        gaps.append((max(f_lo - t_hi, t_lo - f_hi), channel, t_hi < f_lo))
+    gap, channel, below = max(gaps)
+    if gap > 0:  # the one channel that sets tracers apart from the floor most
+        middle = int(round((np.median(tracer[:, channel]) + np.median(floor[:, channel])) / 2))
+        if below:
+            high[channel] = middle
+        else:
+            low[channel] = middle
+    c_mid = np.median(chain, axis=0)
+    inside = all(lo <= c <= hi for lo, c, hi in zip(low[1:], c_mid[1:], high[1:]))
+    hue_in = low[0] <= c_mid[0] <= high[0]
+    if inside and hue_in:
+        t_mid = np.median(tracer, axis=0)
+        channel = 1 + int(np.argmax(np.abs(c_mid[1:] - t_mid[1:])))
+        middle = int(round((t_mid[channel] + c_mid[channel]) / 2))
+        if c_mid[channel] > t_mid[channel]:
+            high[channel] = min(high[channel], middle)
+        else:
+            low[channel] = max(low[channel], middle)
+    return [low, high]
+
+
+def measure_sizes(frame_bgr: np.ndarray, calibration: Calibration,
+                  bounds: dict[str, list[list[int]]], *, square: bool = False) -> dict[str, Any]:
+    """What a configuration needs besides the colours, measured on one frame with ``bounds``:
+    ``tracer_diameter_m`` (from the median blob of one tracer's area: a disc's diameter, or a
+    square's side with ``square``), and the filament's ``bead_diameter_m``, ``n_beads`` and
+    ``system``: a chain of separate blobs of one size is a robot chain of that many bots, one
+    blob a worm (its width from its area and perimeter; 16 midline points).
+
+    Raises:
+        ValueError: The frame shows no tracer or no filament in these bounds.
+    """
+    hsv = cv2.cvtColor(frame_bgr, cv2.COLOR_BGR2HSV)
+    inside = calibration.inside_mask(frame_bgr.shape[:2], 0.02)
+    m_per_px = calibration.metres_per_px
+
+    def blobs(key: str) -> np.ndarray:
+        mask = cv2.inRange(hsv, np.array(bounds[key][0], np.uint8),
+                           np.array(bounds[key][1], np.uint8)) & inside
+        _, _, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+        return stats[1:][stats[1:, cv2.CC_STAT_AREA] >= 9]
+
+    tracers = blobs("tracer_hsv")[:, cv2.CC_STAT_AREA].astype(float)
+    if not len(tracers):
+        raise ValueError("no tracer in the suggested tracer_hsv")
+    one = float(np.median(tracers[tracers <= 1.6 * np.median(tracers)]))
+    side_px = np.sqrt(one) if square else np.sqrt(4 * one / np.pi)
+    chain = blobs("chain_hsv")
+    if not len(chain):
+        raise ValueError("no filament in the suggested chain_hsv")
+    areas = chain[:, cv2.CC_STAT_AREA].astype(float)
+    big = areas[areas >= 0.5 * areas.max()]
+    if len(big) >= 2:  # bots
+        width_px, n_beads, system = float(np.sqrt(4 * np.median(big) / np.pi)), len(big), "robot"
+    else:  # one body: w from area A and perimeter P of a band, P ≈ 2(L + w), A = L w
+        mask = cv2.inRange(hsv, np.array(bounds["chain_hsv"][0], np.uint8),
+                           np.array(bounds["chain_hsv"][1], np.uint8)) & inside
+        contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+        body = max(contours, key=cv2.contourArea)
+        area, half = cv2.contourArea(body), cv2.arcLength(body, True) / 2
+        width_px = (half - np.sqrt(max(half * half - 4 * area, 0.0))) / 2
+        n_beads, system = 16, "worm"
+    return {"system": system, "tracer_diameter_m": float(side_px * m_per_px),
+            "bead_diameter_m": float(width_px * m_per_px), "n_beads": int(n_beads)}
 
 
 def check_output(path: Path, video: Path, suffixes: tuple[str, ...], *, force: bool,
