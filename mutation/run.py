@@ -56,7 +56,8 @@ MODULES: dict[str, tuple[str, list[str], tuple[str, ...] | None, bool]] = {
                   "--deselect=tests/sim_node/test_sweeping.py::"
                   "test_long_time_size_grows_like_w_squared"], None, False),
     "reader": ("bags/bags/reader.py", ["tests/bags/test_reader.py",
-                                       "tests/bags/test_reader_index.py"], None, False),
+                                       "tests/bags/test_reader_index.py",
+                                       "tests/bags/test_reader_errors.py"], None, False),
     "segment": ("tracker_node/tracker_node/segment.py",
                 ["tests/tracker_node/test_segment.py", "tests/tracker_node/test_options.py"],
                 None, False),

@@ -170,3 +170,13 @@ def test_one_lost_message_is_said(tmp_path):
     assert frames.warning == ("b.mcap is damaged (721 of the 722 messages its statistics count "
                               "could be read: a record inside a chunk does not decode); 240 "
                               "frames were read")
+
+
+def test_a_bag_written_topic_by_topic_is_read_in_time_order(tmp_path, growth_frames):
+    """Every /chain first, then every /tracers (a merge of two recordings): through its index
+    the frames come in log-time order and pair as recorded; read in file order, each /chain
+    would wait for a /tracers that comes only after all of them."""
+    def by_topic(messages):
+        return sorted(messages, key=lambda m: (m[1].topic != "/arena", m[1].topic))
+
+    _assert_frames_of_growth(_rewrite(tmp_path / "b.mcap", order=by_topic), growth_frames)
