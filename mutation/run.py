@@ -58,9 +58,11 @@ MODULES: dict[str, tuple[str, list[str], tuple[str, ...] | None, bool]] = {
     "reader": ("bags/bags/reader.py", ["tests/bags/test_reader.py",
                                        "tests/bags/test_reader_index.py",
                                        "tests/bags/test_reader_errors.py"], None, False),
-    "segment": ("tracker_node/tracker_node/segment.py",
-                ["tests/tracker_node/test_segment.py", "tests/tracker_node/test_options.py"],
-                None, False),
+    # The counting core: how much of a tracer each blob holds, and the counts from it. The
+    # rest (masks, the frame's colours, placing centres) is OpenCV calls tested through
+    # whole videos (tests/tracker_node/test_cameras.py), minutes a mutant.
+    "segment": ("tracker_node/tracker_node/segment.py", ["tests/tracker_node/test_segment.py"],
+                ("single_tracers", "_coverage", "blob_coverage", "constrained_counts"), False),
     "engine_forces": ("sim_node/sim_node/engine.py", ["tests/sim_node/test_forces.py"],
                       ("_wca", "_rows", "compute_forces", "total_energy"), False),
 }
