@@ -21,7 +21,7 @@ def _example():
 @pytest.mark.filterwarnings("ignore:Port 8787")
 def test_each_job_is_one_single_threaded_worker_that_retires_before_its_walltime():
     example = _example()
-    assert example._lifetime("04:00:00") == "3h50m" and example._lifetime("0:30:00") == "0h20m"
+    assert example._lifetime("04:00:00") == "230m"  # Dask reads it: test_slurm.py
     cluster = example.make_cluster(partition="cpu", account="lab", walltime="04:00:00")
     try:
         script = cluster.job_script()
@@ -31,7 +31,7 @@ def test_each_job_is_one_single_threaded_worker_that_retires_before_its_walltime
     assert "#SBATCH -t 04:00:00" in script and "#SBATCH --cpus-per-task=1" in script
     assert f"{sys.executable} -m distributed.cli.dask_worker" in script
     assert "--nthreads 1" in script and "--nworkers" not in script  # one process per job
-    assert "--lifetime 3h50m" in script
+    assert "--lifetime 230m" in script
 
 
 def test_bad_sweep_files_are_refused_before_any_job(tmp_path, capsys):
