@@ -46,9 +46,12 @@ def test_sweep_runs_every_point(cli, tmp_path):
         bag = yaml.safe_load((tmp_path / "out" / row["name"] / "bag" /
                               "metadata.yaml").read_text())
         assert bag["rosbag2_bagfile_information"]["message_count"] > 0
-    lp = {r["name"]: float(r["lp_m"]) for r in rows}
-    assert min(lp["kappa=5.0_seed=0"], lp["kappa=5.0_seed=1"]) > \
-        max(lp["kappa=0.5_seed=0"], lp["kappa=0.5_seed=1"])  # stiffer, straighter
+    # Stiffer, straighter: over the runs whose ℓ_p is given (1 τ̃ of a chain that starts
+    # straight can be withheld by the goodness-of-fit rule, docs/analysis.md).
+    lp = {r["name"]: float(r["lp_m"]) for r in rows if r["lp_m"]}
+    stiff = [v for k, v in lp.items() if k.startswith("kappa=5.0")]
+    soft = [v for k, v in lp.items() if k.startswith("kappa=0.5")]
+    assert stiff and soft and min(stiff) > max(soft), lp
     # The same command again continues: nothing to run, the table unchanged.
     before = (tmp_path / "out" / "sweep.csv").read_text()
     again = cli("sweep", tmp_path / "sweep.yaml", "--quiet")
@@ -60,6 +63,14 @@ def test_sweep_runs_every_point(cli, tmp_path):
     changed = cli("sweep", tmp_path / "sweep.yaml", "--quiet")
     assert changed.returncode == 2 and "duration 1 → 2" in changed.stderr
     assert "--force" in changed.stderr and len(changed.stderr.strip().splitlines()) == 1
+    assert (tmp_path / "out" / "sweep.csv").read_text() == before
+    # So is a changed `set:` (a fault that took it as the same base passed every test).
+    (tmp_path / "sweep.yaml").write_text(CONFIG.format(out=tmp_path / "out")
+                                         .replace("n_tracers: 40", "n_tracers: 41"))
+    changed = cli("sweep", tmp_path / "sweep.yaml", "--quiet")
+    assert changed.returncode == 2, changed.stderr
+    assert ('set {"n_tracers": 40, "record_every": 0.25} → {"n_tracers": 41, '
+            '"record_every": 0.25}') in changed.stderr
     assert (tmp_path / "out" / "sweep.csv").read_text() == before
 
 
