@@ -6,9 +6,10 @@ import json
 import shutil
 
 import pytest
-from filament_lab import sweep_run
 from filament_lab.sweep import expand, load_config
 from filament_lab.sweep_run import checkpoints, run_point
+
+from filament_lab import sweep_run
 
 CONFIG = """
 duration: 2
