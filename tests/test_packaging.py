@@ -67,3 +67,13 @@ def test_rosdep_resolves_every_key_of_the_workspace(tmp_path):
             "python3-numpy", "python3-numba", "python3-opencv", "python3-skimage",
             "python3-yaml"} <= apt, apt
     assert pip == {"rosbags", "mcap", "dask[distributed]", "foxglove-sdk"}, proc.stdout
+
+
+def test_every_package_is_typed():
+    """PEP 561: each installed package ships its py.typed marker, so a lab's mypy reads the
+    annotations instead of treating the packages as untyped."""
+    import importlib
+
+    for name in ("bags", "analysis", "sim_node", "tracker_node", "filament_lab"):
+        module = importlib.import_module(name)
+        assert (Path(module.__file__).parent / "py.typed").is_file(), name
