@@ -264,3 +264,30 @@ footprint:
   why: one more row beyond the window's box, all zeros, like the padding the distance transform adds.
 - plus: 'self._grid[j0 : j1 + 1, i0 : i1 + 2]'
   why: as above, one more column.
+reader:
+- plus: 'Arena & None = None'
+  why: an annotation; with `from __future__ import annotations` it is never evaluated.
+- plus: 'str & None = None'
+  why: as above.
+- plus: 'FrameAssembler & None = None'
+  why: as above.
+- plus: 'BaseException] & None = None'
+  why: as above.
+- plus: 'def read(self, size: int = +1)'
+  why: the default is never used; mcap's readers always pass a size to read().
+- plus: 'def read(self, size: int = -2)'
+  why: as above.
+- plus: '        return False'
+  why: readable() and seekable() of the counting wrapper; mcap never asks, it reads and seeks.
+- plus: 'footer[25:30]'
+  why: the footer read is 29 bytes long, so the slice ends at its end either way.
+- plus: '    end = 1'
+  why: the first chunk starts after the 8-byte magic and the header, never at offset 0 or 1.
+- plus: 'index.chunk_start_offset <= end'
+  why: a chunk is followed by its message index records, so the next chunk never starts where the last ended; a file without them falls back to file order, which reads the same frames.
+- plus: 'stream.read(26)'
+  why: one byte more than the fields read from it; the slices that follow take the same bytes.
+- plus: 'if len(head) < 25 and head[0]'
+  why: a short read is either empty (head[0] raises, and the file is read in file order, as the original does) or has its opcode checked next.
+- plus: 'self.total_bytes + self.bytes_read'
+  why: only bounds the progress count at the file's size; a file is never read past its size.

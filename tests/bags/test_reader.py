@@ -49,7 +49,8 @@ def test_truncated_bag_is_read_as_far_as_possible(tmp_path):
     frames = BagFrames(cut)
     n = len(list(frames))
     assert 60 < n < 130
-    assert "truncated" in frames.warning and f"{n} frames" in frames.warning
+    assert frames.warning == (f"cut.mcap is truncated or damaged (it ends mid-record: a crash "
+                              f"or a cut copy); the {n} frames before it were read")
 
 
 def test_writer_never_overwrites(tmp_path):

@@ -31,16 +31,19 @@ def _bag(path, n=6, *, arena=True):
     return path
 
 
-def _raw_bag(path, messages, *, types=None):
-    """A bag of (topic, stamp, CDR bytes) as given, through the project's topic writer."""
+def _raw_bag(path, messages, *, types=None, chunk_after=()):
+    """A bag of (topic, stamp, CDR bytes) as given, through the project's topic writer, with
+    a chunk closed after each message numbered in ``chunk_after``."""
     from bags.contract import TOPIC_TYPES
 
-    writer = TopicWriter(path)
+    writer = TopicWriter(path, compress=False)
     writer.open()
     for topic, msgtype in (types or TOPIC_TYPES).items():
         writer.add_topic(topic, msgtype)
-    for topic, stamp, data in messages:
+    for k, (topic, stamp, data) in enumerate(messages):
         writer.write(topic, stamp, data)
+        if k in chunk_after:
+            writer.flush()
     writer.close()
     return path
 
@@ -86,6 +89,12 @@ def test_metadata_yaml_orders_the_files_and_is_checked(tmp_path):
         bag_files(bag)
     assert str(err.value) == (f"{meta}: relative_file_paths names '../x.mcap', not a file in "
                               "the bag")
+    info["rosbag2_bagfile_information"]["relative_file_paths"] = ["b_1.mcap", "a\x00b.mcap"]
+    meta.write_text(yaml.safe_dump(info))
+    with pytest.raises(BagError) as err:  # a name no file system holds (resolve() refuses it)
+        bag_files(bag)
+    assert str(err.value).endswith("relative_file_paths names 'a\\x00b.mcap', not a file in "
+                                   "the bag")
     info["rosbag2_bagfile_information"]["relative_file_paths"] = ["b_1.mcap", "gone.mcap"]
     meta.write_text(yaml.safe_dump(info))
     assert bag_files(bag) == [bag / "b_1.mcap"]  # a listed file that is not there is skipped
@@ -127,9 +136,12 @@ def test_frames_before_arena_are_held_and_counted(tmp_path):
                 for t, xy in (("/chain", BEADS), ("/tracers", TRACERS))]
     messages.insert(4, ("/arena", stamps[2], cdr.serialize_string(ARENA.to_json())))
     frames = BagFrames(_raw_bag(tmp_path / "bag", messages))
-    got = list(frames)
+    got = []
+    for frame in frames:
+        assert frames.arena == ARENA  # known before the first frame is handed out
+        got.append(frame)
     assert [f.stamp_ns for f in got] == stamps and frames.n_frames == 4
-    assert frames.arena == ARENA and frames.warning is None
+    assert frames.warning is None and frames.pairing_warnings() == []
 
 
 def test_what_the_pairing_and_the_frame_ids_say(tmp_path):
@@ -169,13 +181,24 @@ def test_progress_counts_every_byte_once(tmp_path):
 
 
 def test_a_torn_bag_before_its_first_frame_is_an_error(tmp_path):
-    bag = _bag(tmp_path / "bag", n=3)
-    data = (bag / "bag.mcap").read_bytes()
-    (tmp_path / "cut.mcap").write_bytes(data[:200])
-    with pytest.raises(BagError) as err:
-        list(BagFrames(tmp_path / "cut.mcap"))
-    assert str(err.value).startswith("cut.mcap: the bag is truncated or damaged before ")
-    assert str(err.value).endswith(" (it ends after 200 bytes)")
+    """Cut before /arena, and cut after /arena but before a whole frame: each says which."""
+    messages = [("/arena", 0, cdr.serialize_string(ARENA.to_json()))]
+    messages += [(t, s, _pose_array(s, xy)) for s in (0, 10**8)
+                 for t, xy in (("/chain", BEADS), ("/tracers", TRACERS))]
+    _raw_bag(tmp_path / "bag", messages, chunk_after=(0,))  # /arena in a chunk of its own
+    data = (tmp_path / "bag" / "bag.mcap").read_bytes()
+    arena_at = data.index(ARENA.to_json().encode()[:20])
+    chain_at = data.index(b"arena\x00", arena_at + len(ARENA.to_json()))  # /chain's frame id
+    for cut, what in ((arena_at + 5, "/arena"), (chain_at + 5, "a whole frame")):
+        (tmp_path / "cut.mcap").write_bytes(data[:cut])
+        with pytest.raises(BagError) as err:
+            list(BagFrames(tmp_path / "cut.mcap"))
+        assert str(err.value) == (f"cut.mcap: the bag is truncated or damaged before {what} "
+                                  f"(it ends after {cut} bytes)")
+
+
+def test_pairing_warnings_before_reading_are_none(tmp_path):
+    assert BagFrames(_bag(tmp_path / "bag")).pairing_warnings() == []
 
 
 def test_the_tear_is_named():

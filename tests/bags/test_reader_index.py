@@ -15,9 +15,9 @@ from support import REFERENCE
 GROWTH = REFERENCE / "growth.mcap"
 
 
-def _rewrite(dst: Path, *, order=list, **options) -> Path:
+def _rewrite(dst: Path, *, order=list, shift_ns: int = 0, **options) -> Path:
     """growth.mcap written again by mcap's own Writer (4 kB chunks unless ``options`` say
-    otherwise), its messages in ``order``."""
+    otherwise), its messages in ``order``, their log times later by ``shift_ns``."""
     from mcap.reader import make_reader
     from mcap.writer import Writer
 
@@ -36,8 +36,8 @@ def _rewrite(dst: Path, *, order=list, **options) -> Path:
                 channels[channel.topic] = writer.register_channel(
                     channel.topic, channel.message_encoding, schemas[schema.name],
                     dict(channel.metadata))
-            writer.add_message(channels[channel.topic], message.log_time, message.data,
-                               message.publish_time, message.sequence)
+            writer.add_message(channels[channel.topic], message.log_time + shift_ns,
+                               message.data, message.publish_time, message.sequence)
         writer.finish()
     return dst
 
@@ -179,4 +179,7 @@ def test_a_bag_written_topic_by_topic_is_read_in_time_order(tmp_path, growth_fra
     def by_topic(messages):
         return sorted(messages, key=lambda m: (m[1].topic != "/arena", m[1].topic))
 
-    _assert_frames_of_growth(_rewrite(tmp_path / "b.mcap", order=by_topic), growth_frames)
+    # Log times off whole tenths of a second (the recorder's): each byte of the index's times
+    # matters when they are checked against the chunks.
+    _assert_frames_of_growth(_rewrite(tmp_path / "b.mcap", order=by_topic, shift_ns=12345),
+                             growth_frames)
