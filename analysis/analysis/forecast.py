@@ -265,7 +265,8 @@ class SizeForecast:
 
     def compute(self, *, W_over_D: float | None, n_tracers: int,
                 t_s: np.ndarray | None = None, mean_size: np.ndarray | None = None,
-                growth: GrowthFit | None | bool = True) -> SizeForecast:
+                growth: GrowthFit | None | bool = True,
+                t_star_s: float | None = None) -> SizeForecast:
         """Forecast from what is known now.
 
         Args:
@@ -275,6 +276,8 @@ class SizeForecast:
             mean_size: ⟨s⟩ at those times, shape (n,).
             growth: The series' fit when the caller has it (None: nothing fits); fitted here
                 by default.
+            t_star_s: The run's t* (s), when known: a series fit relaxing within one passage
+                is a start-up transient and does not enter (:func:`~analysis.growth.fit_growth`).
 
         Returns:
             self.
@@ -297,7 +300,7 @@ class SizeForecast:
         if t_s is not None and mean_size is not None and len(t_s) >= 5:
             t = np.asarray(t_s, dtype=np.float64)
             s = np.asarray(mean_size, dtype=np.float64)
-            fit = fit_growth(t, s) if growth is True else growth
+            fit = fit_growth(t, s, min_tau_s=t_star_s) if growth is True else growth
             self._fit = fit if isinstance(fit, GrowthFit) else None
             keep = np.isfinite(t) & np.isfinite(s)
             t, s = t[keep], s[keep]

@@ -185,7 +185,7 @@ def _relaxation(t: np.ndarray, y: np.ndarray, start: float | None
 
 
 def fit_growth(t_s: np.ndarray, mean_size: np.ndarray, *,
-               start: float | None = None) -> GrowthFit | None:
+               start: float | None = None, min_tau_s: float | None = None) -> GrowthFit | None:
     """Least-squares fit of the saturating exponential to a ⟨s⟩(t) time series.
 
     For a given k_eff the model is linear in s_0 and the rise, so the fit is a one-dimensional
@@ -201,6 +201,10 @@ def fit_growth(t_s: np.ndarray, mean_size: np.ndarray, *,
         mean_size: ⟨s⟩ at those times, shape (n,); NaN entries are skipped.
         start: None fits s_0 (the default); 1.0 forces Eq. 1 through ⟨s(0)⟩ = 1, the paper's
             literal form (.tex line 142).
+        min_tau_s: The run's t* (s), when known: a fit that relaxes faster than one passage
+            (1/k_eff < t*) is not saturated. The aggregation–fragmentation plateau takes many
+            passages (τ/t* ≈ 35, .tex line 149); a relaxation within one is the start-up (the
+            first pairs of a random layout), and a flat series after it looks saturated.
 
     Returns:
         The fit, or None when there is nothing to fit: fewer than five points, times out of
@@ -223,6 +227,10 @@ def fit_growth(t_s: np.ndarray, mean_size: np.ndarray, *,
     k_t = k * float(t[-1])
     late, late_err = _late_rise(t, s)
     reason = _verdict(k_t, s_l, s_l_err, late, late_err, rise, k_eff=k, k_eff_err=k_err)
+    if reason is None and min_tau_s and 1.0 / k < min_tau_s:
+        reason = (f"⟨s⟩(t) relaxes in 1/k_eff = {1 / k:.3g} s, within one passage (t* = "
+                  f"{min_tau_s:.3g} s): a start-up transient, not the plateau, which takes "
+                  "many passages")
     return GrowthFit(s_L=s_l, s_L_err=s_l_err, k_eff=k, k_eff_err=k_err, s_0=float(s_0),
                      k_T=float(k_t), late_rise=float(late / rise), saturated=reason is None,
                      reason=reason)

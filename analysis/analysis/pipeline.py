@@ -200,7 +200,7 @@ class Pipeline:
         if not self.arena.n_tracers or len(self._rows) < 3:
             return None
         ts = self.timeseries()
-        return fit_growth(ts["t"], ts["mean_cluster_size"])
+        return fit_growth(ts["t"], ts["mean_cluster_size"], min_tau_s=self.t_star_s)
 
     def forecast(self, *, growth: GrowthFit | None | bool = True) -> SizeForecast:
         """The forecast of s_L from the master curve at the W measured so far and the ⟨s⟩(t)
@@ -218,7 +218,7 @@ class Pipeline:
         return SizeForecast(self.master_curve).compute(
             W_over_D=w / self.arena.arena_diameter_m if w is not None else None,
             n_tracers=self.arena.n_tracers, t_s=ts["t"], mean_size=ts["mean_cluster_size"],
-            growth=growth)
+            growth=growth, t_star_s=self.t_star_s)
 
     def push(self, frame: Frame) -> tuple[float, ...]:
         """Analyse one frame; returns its time-series row (see ``TIMESERIES_COLUMNS``)."""

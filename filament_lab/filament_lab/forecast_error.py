@@ -103,8 +103,9 @@ def _at(run: HeldOut, curve: MasterCurve | None, t_s: float,
     w_over_d = float(np.median(closed)) / run.arena_diameter_m if len(closed) else None
     seen = run.t_s <= t_s
     t, s = run.t_s[seen], run.mean_size[seen]
+    # t*: the run's (live, analysis_node has its own reading of it from the first passages).
     both = SizeForecast(curve).compute(W_over_D=w_over_d, n_tracers=run.n_tracers,
-                                       t_s=t, mean_size=s)
+                                       t_s=t, mean_size=s, t_star_s=run.t_star_s)
     tail = s[t >= 0.9 * t_s]
     values = {"forecast": both.s_L, "curve": both.curve_s_L, "series": both.series_s_L,
               "current": float(np.nanmean(tail)) - 1 if len(tail) else None,

@@ -228,3 +228,21 @@ def test_outside_the_curves_range_the_curve_is_not_read():
     t, s = _series()
     series = SizeForecast(curve).compute(W_over_D=0.25, n_tracers=600, t_s=t, mean_size=s)
     assert series.source == "⟨s⟩(t)" and series.series_weight == 1.0
+
+
+def test_a_start_up_transient_does_not_outweigh_the_curve():
+    """The same fast start as tests/analysis/test_growth.py, scored with the run's t*: the
+    series does not enter, and the forecast is the curve's."""
+    from analysis.growth import saturating
+
+    curve = MasterCurve.fit(np.array([0.05, 0.1, 0.15, 0.2]),
+                            np.array([0.7, 1.0, 1.3, 1.5]) / 100, n_tracers=100)
+    t = np.arange(0, 219.0, 1.0)
+    s = saturating(t, 0.01, 1 / 8.0) + np.random.default_rng(3).normal(0, 2e-4, len(t))
+    fooled = SizeForecast(curve).compute(W_over_D=0.1, n_tracers=100, t_s=t, mean_size=s)
+    assert fooled.series_weight > 0.5 and fooled.s_L < 0.1
+    judged = SizeForecast(curve).compute(W_over_D=0.1, n_tracers=100, t_s=t, mean_size=s,
+                                         t_star_s=73.0)
+    assert judged.series_weight == 0.0 and judged.source == "master curve"
+    assert judged.s_L == pytest.approx(judged.curve_s_L, rel=1e-12)
+    assert judged.s_L == pytest.approx(math.exp(curve.log_size(0.1)[0]) * 100, rel=1e-12)

@@ -446,3 +446,25 @@ def test_the_short_run_message_rounds_down_and_never_says_3_of_3(k_t, shown):
 
     reason = _verdict(k_t, 5.0, 0.1, 0.0, 0.1, 5.0, k_eff=0.01, k_eff_err=0.0001)
     assert reason == f"the run covers {shown} of the 3 relaxation times 1/k_eff needed"
+
+
+def test_a_relaxation_within_one_passage_is_the_start_not_the_plateau():
+    """⟨s⟩ rises from 1 to 1.01 in 8 s and stays there (a random layout's first pairs), as a
+    collapse run at N_t = 100 did over its first 3 t* (t* = 73 s): the fit passes every other
+    test of saturation, and the live forecast gave it 89 % of its weight, 0.02 against a
+    plateau of 1.42. Given t*, a 1/k_eff under one passage is not the plateau; a relaxation
+    of several passages still is."""
+    rng = np.random.default_rng(3)
+    t = np.arange(0, 219.0, 1.0)
+    s = saturating(t, 0.01, 1 / 8.0) + rng.normal(0, 2e-4, len(t))
+    alone = fit_growth(t, s)
+    assert alone.saturated and 1 / alone.k_eff == pytest.approx(8.0, rel=0.1)
+    judged = fit_growth(t, s, min_tau_s=73.0)
+    assert not judged.saturated and judged.s_L == pytest.approx(alone.s_L, rel=1e-12)
+    assert judged.reason.startswith("⟨s⟩(t) relaxes in 1/k_eff = ")
+    assert "within one passage (t* = 73 s)" in judged.reason
+    slow = np.arange(0, 3000.0, 5.0)
+    s = saturating(slow, 1.4, 1 / 500.0) + rng.normal(0, 2e-3, len(slow))
+    assert fit_growth(slow, s, min_tau_s=73.0).saturated  # τ = 6.8 t*
+    assert fit_growth(slow, s, min_tau_s=480.0).saturated  # τ just over t*
+    assert not fit_growth(slow, s, min_tau_s=520.0).saturated  # and just under
