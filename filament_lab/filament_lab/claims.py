@@ -110,11 +110,15 @@ def _t_star(result: dict[str, Any]) -> tuple[str, str, str]:
     passage = stars.get("passage") or {}
     others = "; ".join(f"{k}: {v['median']:.0f} τ̃ ({v['range'][0]:.0f}–{v['range'][1]:.0f}, "
                        f"{v['n_runs']} runs)" for k, v in stars.items()
-                       if v.get("median") and k not in ("passage", "passage_system"))
+                       if isinstance(v, dict) and v.get("median")
+                       and k not in ("passage", "passage_system"))
     system = stars.get("passage_system") or {}
+    by_n = [g for g in stars.get("passage_system_by_n_tracers") or () if g.get("median")]
     if system.get("median"):
+        split = "".join(f"; N_t = {g['n_tracers']}: {g['median']:.0f} τ̃ ({g['n_transits']})"
+                        for g in by_n) if len(by_n) > 1 else ""
         others = (f"one per system, every run's transits pooled: {system['median']:.0f} τ̃ "
-                  f"({system['n_transits']} transits); " + others)
+                  f"({system['n_transits']} transits{split}); " + others)
     if not passage.get("median"):
         return (f"passage: no run with two transits among the inputs; {others or '—'}",
                 "—", "not tested (the paper's reading is not measured)")

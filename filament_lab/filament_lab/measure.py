@@ -300,6 +300,17 @@ def t_star(points: list[Point], companions: dict[tuple[Any, ...], Any]) -> dict[
                      "range": [float(min(values)), float(max(values))] if values else None}
     pooled, count = pooled_passage(points, companions)
     out["passage_system"] = {"median": pooled, "n_transits": count}
+    # The pool mixes tracer numbers (the collapse runs' N_t = 100 and 250 beside 600): the
+    # same median per N_t, to show whether the tracers slow the filament's passages.
+    by_n: dict[int, list[Point]] = {}
+    for point in _sim(points):
+        first = next((r for r in point.runs if r.record.n_tracers is not None), None)
+        if first is not None:
+            by_n.setdefault(int(first.record.n_tracers), []).append(point)
+    out["passage_system_by_n_tracers"] = [
+        {"n_tracers": n, **dict(zip(("median", "n_transits"),
+                                    pooled_passage(group, companions)))}
+        for n, group in sorted(by_n.items())]
     return out
 
 
