@@ -234,9 +234,12 @@ def _html(out: Path, summary: dict[str, Any]) -> Path:
 
 def _value(summary: dict[str, Any], key: str) -> str:
     value = summary.get(key)
-    if key == "s_L_forecast" and value is not None and summary.get("s_L_forecast_low") is not None:
-        return (f"{value:.4g} (95 %: {summary['s_L_forecast_low']:.3g} … "
-                f"{summary['s_L_forecast_high']:.3g})")
+    low, high = summary.get("s_L_forecast_low"), summary.get("s_L_forecast_high")
+    if key == "s_L_forecast" and value is not None and (low is not None or high is not None):
+        # No high end: the level already reached lies above the whole interval (summary.py).
+        top = "none, the level reached lies above it" if high is None else f"{high:.3g}"
+        bottom = "—" if low is None else f"{low:.3g}"
+        return f"{value:.4g} (95 %: {bottom} … {top})"
     if key == "s_L" and value is None and summary.get("s_L_observed") is not None:
         return "— (not saturated; the level reached is s_L_observed)"
     return _fmt(value)

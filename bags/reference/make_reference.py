@@ -9,7 +9,9 @@ bag is built from closed-form motion, not from the analysis code, and ``KNOWN`` 
   sizes 1, 1, 2, 3, 4. t* = D / v, W = the rod's width, ℓ_p undefined (a rigid rod), ⟨s⟩ = 2.2.
 - ``growth.mcap`` (a bare MCAP file): 60 tracers grouped into clusters whose mean size follows
   1 + s_L (1 − e^(−k t)); the chain is a fresh worm-like conformation of known ℓ_p every frame,
-  its centre of mass moving on a circle at constant speed.
+  its centre of mass moving on a circle at constant speed, fast enough that the relaxation
+  1/k (5 s) is longer than one passage t* = D/v (4 s): a faster one is a start-up transient, not
+  a plateau (docs/analysis.md, the saturation criteria).
 - ``alone/``: a filament alone (zero tracers), a rod circling the arena centre.
 """
 
@@ -31,13 +33,13 @@ FPS = 10.0
 GLIDE = dict(n_beads=10, bead_m=0.01, speed_m_s=0.05, arena_m=1.0, tracer_m=0.02, frames=160,
              cluster_sizes=(1, 1, 2, 3, 4))
 GROWTH = dict(n_tracers=60, s_L=5.0, k_per_s=0.2, n_beads=20, bead_m=0.01, lp_m=0.05,
-              arena_m=0.6, tracer_m=0.01, frames=240, orbit_m=0.15, omega_rad_s=0.5, seed=7)
+              arena_m=0.6, tracer_m=0.01, frames=240, orbit_m=0.15, omega_rad_s=1.0, seed=7)
 ALONE = dict(n_beads=8, bead_m=0.02, arena_m=0.8, orbit_m=0.2, omega_rad_s=1.0, frames=120)
 
 
 def _orbit_speed(orbit_m: float, omega: float) -> float:
     """Centre-of-mass speed on a circle, ωr (the ballistic fit of analysis.spatial reads it
-    to (7/24)(ω/FPS)² relative: 0.07 % for growth.mcap, 0.3 % for alone)."""
+    to (7/24)(ω/FPS)² relative: 0.3 % for growth.mcap and alone)."""
     return orbit_m * omega
 
 

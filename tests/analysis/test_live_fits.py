@@ -63,8 +63,9 @@ def test_live_growth_fit_equals_reprocess(live):
     # The forecast of the end state: the packaged master curve and, once saturated, the fit.
     assert messages["/analysis/s_L_forecast"][-1].data == pytest.approx(
         summary["s_L_forecast"], rel=1e-9)
-    assert live_summary["forecast"]["source"] == summary["forecast"]["source"] \
-        == "master curve and ⟨s⟩(t)"
+    # W/D = 0.05 lies below the packaged curve's range: the curve is not read there, and the
+    # forecast is the saturated fit alone, live as offline.
+    assert live_summary["forecast"]["source"] == summary["forecast"]["source"] == "⟨s⟩(t)"
     assert summary["s_L_forecast_low"] < summary["s_L_forecast"] < summary["s_L_forecast_high"]
     # One record, one set of names: every field of the live summary is summary.json's.
     from analysis.summary import RunSummary

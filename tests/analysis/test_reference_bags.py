@@ -4,6 +4,7 @@ import csv
 import html
 import importlib.util
 import json
+import math
 
 import pytest
 from support import REFERENCE, assert_a_drawn_figure
@@ -101,7 +102,7 @@ def test_growth(reprocessed):
     assert summary["s_norm_L"] == pytest.approx(known["s_norm_L"], rel=0.05)
     assert summary["lp_m"] == pytest.approx(known["lp_m"], rel=0.12)
     assert summary["lp_kappa_m"] == pytest.approx(summary["lp_m"] / 2)
-    assert summary["t_star"] == pytest.approx(known["t_star"], rel=2e-3)  # D / ωr
+    assert summary["t_star"] == pytest.approx(known["t_star"], rel=4e-3)  # D / ωr
     assert summary["t_star_resolved"]
     assert summary["tau_over_t_star"] == pytest.approx(1 / summary["k_eff"] / summary["t_star"])
     # The P(s) windows of docs/analysis.md: start = [0, t*/2]; 15 t* and late null, the run
@@ -113,9 +114,19 @@ def test_growth(reprocessed):
     span = f"{duration / summary['t_star']:.3g} t*"
     assert summary["left_out"]["P(s) late"] == (f"the run lasts {span}; the late window needs "
                                                 "at least 50 t*")
-    # At the start the clusters are mostly single: P(s) falls steeply over its four sizes.
-    assert psd["start"]["fit"]["n_sizes"] >= 4
-    assert psd["start"]["fit"]["inv_s_star"] > 0
+    # The start window holds the clusters the bag was written with, frame by frame (the
+    # generator's own cluster sizes, not the analysis): within t*/2 < 1/k they reach size 3, too
+    # few sizes for the fit of P(s), which is null rather than a fit of three points.
+    g, fps = make_reference.GROWTH, make_reference.FPS
+    expected = [0] * (g["n_tracers"] + 1)
+    for k in range(g["frames"]):  # counts pool in blocks of 8 frames; one overlapping counts
+        if k // 8 * 8 / fps <= psd["start"]["t_to_s"]:
+            target = 1 + g["s_L"] * (1 - math.exp(-g["k_per_s"] * k / fps))
+            for size in make_reference._equal_clusters(g["n_tracers"], target):
+                expected[size] += 1
+    assert psd["start"]["counts"] == expected[:len(psd["start"]["counts"])]
+    assert not any(expected[len(psd["start"]["counts"]):])
+    assert psd["start"]["fit"] is None
 
 
 def test_filament_alone(reprocessed):
