@@ -195,17 +195,21 @@ def test_sim_set_values(items, topology):
 @FAST
 @given(value=st.one_of(scalars, st.lists(scalars, max_size=3)))
 def test_node_parameter_validators(value):
-    """The validators every node applies to its numeric parameters: a number within range, or
-    ValueError with the parameter's name (rclpy reports it as one refusal)."""
-    from bags.rosnode import as_number, integer
+    """The check every node parameter goes through (bags.params.Param): a number within range
+    of the row's type, or ValueError with the parameter's name (one refusal)."""
+    from bags.params import Param
 
-    for check in (lambda v: integer("count", v, minimum=0), lambda v: as_number("rate", v)):
+    rows = (Param(name="count", default=0, minimum=0, description="."),
+            Param(name="rate", default=1.0, positive=True, description="."),
+            Param(name="port", default=1, minimum=0, maximum=65535, description="."))
+    for row in rows:
         try:
-            result = check(value)
+            result = row.check(value)
         except ValueError as err:
-            assert "count" in str(err) or "rate" in str(err)
+            assert str(err).startswith(f"parameter {row.name} ")
             continue
         assert math.isfinite(result) and not isinstance(result, bool)
+        assert type(result) is type(row.default)
 
 
 @pytest.fixture(scope="module")

@@ -44,6 +44,22 @@ def test_colcon_test_and_pkg_executables(ros2, tmp_path):
     assert EXECUTABLES <= listed, EXECUTABLES - listed
 
 
+def _assert_described(out: str, table) -> None:
+    """``ros2 param describe``'s blocks each give the row's description with its unit, its
+    range (min and max where it has one) and read-only for what is read at start-up."""
+    blocks = {b.splitlines()[0].strip(): b for b in out.split("Parameter name: ")[1:]}
+    assert set(blocks) == {p.name for p in table}, out
+    for p in table:
+        block = blocks[p.name]
+        unit = f" [{p.unit}]" if p.unit else ""
+        assert f"  Description: {p.description}{unit}" in block, block
+        assert ("Read only: true" in block) is (not p.live), block
+        ranged = p.kind in ("int", "float") and (p.positive or p.minimum is not None
+                                                 or p.maximum is not None)
+        assert ("Min value:" in block and "Max value:" in block) is ranged, block
+        assert f"Additional constraints: {p.rule()}" in block, block
+
+
 def test_ros2_run_of_every_executable(ros2, tmp_path):
     """`ros2 run` of each executable (tracker_node on a video in the arena launch below); the
     long-running ones answer `ros2 param` and stop on Ctrl-C with exit status 0."""
@@ -61,7 +77,8 @@ def test_ros2_run_of_every_executable(ros2, tmp_path):
         assert replay.returncode == 0 and "replay: published" in replay.stderr, replay.stderr
         tracker = in_graph(graph, "ros2", "run", "tracker_node", "tracker_node", timeout=120)
         assert tracker.returncode == 2 and tracker.stderr.strip().splitlines() == [
-            "tracker_node: error: parameter 'config' (tracking YAML) is required"], tracker.stderr
+            "tracker_node: error: parameter config is required: The tracking YAML (the keys of "
+            "filament-lab track)."], tracker.stderr
         cli = in_graph(graph, "ros2", "run", "filament_lab", "filament-lab", "reprocess",
                    str(REFERENCE / "glide"), "--out", str(tmp_path / "report"), timeout=300)
         assert cli.returncode == 0, cli.stderr
@@ -79,6 +96,20 @@ def test_ros2_run_of_every_executable(ros2, tmp_path):
         assert "Set parameter successful" in got[1], got
         assert "Setting parameter failed: window_frames is read at start-up" in got[2], got
         assert "Set parameter successful" in got[3], got
+        # Every parameter's description, unit, range and read-only, through `ros2 param
+        # describe`; a bad value set live gets the words a bad start value gets.
+        from analysis.node import PARAMETERS as ANALYSIS
+        from bags.recorder import PARAMETERS as RECORDER
+
+        got = ros2_params(graph, ("describe", "/analysis_node", *(p.name for p in ANALYSIS)),
+                          ("describe", "/recorder", *(p.name for p in RECORDER)),
+                          ("set", "/analysis_node", "refresh_period_s", "-1.0"),
+                          ("set", "/analysis_node", "marker_period_s", "0"))
+        _assert_described(got[0], ANALYSIS)
+        _assert_described(got[1], RECORDER)
+        assert got[2].endswith("Setting parameter failed: parameter refresh_period_s must be "
+                               "positive, got -1.0"), got[2]
+        assert "Set parameter successful" in got[3], got  # an int for a float is taken
         for name in ("analysis", "recorder"):
             code, log = interrupt(graph, name)
             assert code == 0 and "Traceback" not in log, log

@@ -91,7 +91,7 @@ def test_a_node_that_fails_at_start_stops_the_launch(ros2, tmp_path):
                                        "preset:=nonsense", f"output:={tmp_path / 'bag'}"])
         graph.wait("launch", timeout=120)
         log = graph.log("launch")
-    assert "sim_node: error: unknown preset 'nonsense'" in log, log[-3000:]
+    assert "sim_node: error: parameter preset must be one of paper, robot" in log, log[-3000:]
     assert "Traceback" not in log
     for node in ("recorder", "analysis_node"):
         assert re.search(rf"\[{node}-\d+\]: process has finished cleanly", log), log[-3000:]

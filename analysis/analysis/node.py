@@ -39,15 +39,17 @@ import math
 import sys
 import time
 from collections import deque
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from bags import cdr, rosnode
 from bags.contract import ARENA_TOPIC, CHAIN_TOPIC, FRAME_ID, TRACERS_TOPIC, Arena
 from bags.errors import ContractError
 from bags.frames import Frame, FrameAssembler
+from bags.params import Param
 from geometry_msgs.msg import Point, PoseArray
-from rclpy.node import Node
 from std_msgs.msg import ColorRGBA, Float64, Float64MultiArray, String
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -69,49 +71,66 @@ SUMMARY = PREFIX + "summary"
 MARKERS = PREFIX + "markers"
 
 
-class AnalysisNode(Node):
+#: The analysis node's parameters (docs/nodes.md's table is made from these rows).
+PARAMETERS = (
+    Param(name="link_factor", default=DEFAULT_LINK_FACTOR, unit="tracer diameters",
+          positive=True, maximum=MAX_LINK_FACTOR,
+          description="Two tracers are linked (one cluster) when their centres are closer "
+                      "than this many diameters (.tex line 83)."),
+    Param(name="window_frames", default=200, unit="frames", minimum=1,
+          description="Rolling window for ℓ_p and the pooled P(s)."),
+    Param(name="max_W_windows", default=20, minimum=1,
+          description="How many of the latest sweep-width windows W is averaged over."),
+    Param(name="max_rows", default=4096, minimum=1,
+          description="Rows of the ⟨s⟩(t) history kept (thinned beyond)."),
+    Param(name="max_held_frames", default=50, unit="frames", minimum=0,
+          description="Frames held while /arena is missing or the recorder is not yet there."),
+    Param(name="reliable", default=False,
+          description="Subscribe /chain and /tracers reliable (a replay that must lose "
+                      "nothing) instead of sensor data."),
+    Param(name="queue_depth", default=100, unit="messages", minimum=1,
+          description="Depth of the reliable subscriptions."),
+    Param(name="refresh_period_s", default=1.0, unit="s", positive=True, live=True,
+          description="Period of ℓ_p, W, t*, s_L and the forecast (the node's clock: "
+                      "use_sim_time paces it with /clock)."),
+    Param(name="marker_period_s", default=0.2, unit="s", minimum=0.0, live=True,
+          description="Period of /analysis/markers; 0 turns them off."),
+    Param(name="foxglove", default=False,
+          description="Serve the Foxglove live view (WebSocket)."),
+    Param(name="foxglove_host", default="127.0.0.1",
+          description="Address the Foxglove live view listens on."),
+    Param(name="foxglove_port", default=8765, minimum=0, maximum=65535,
+          description="TCP port of the Foxglove live view (0: any free one)."),
+    Param(name="master_curve", default="",
+          description="The master curve for the forecast of s_L: empty for the packaged one, "
+                      "a JSON file, or none for the ⟨s⟩(t) series alone."),
+    Param(name="wait_for_subscribers", default=0, minimum=0,
+          description="Hold frames (up to max_held_frames) until the results have this many "
+                      "subscribers (a recording launch's recorder)."),
+)
+
+
+class AnalysisNode(rosnode.FilamentNode):
     """Computes clusters, P(s), ⟨s⟩(t), ℓ_p, W and t* online."""
 
     def __init__(self) -> None:
-        super().__init__("analysis_node")
-        self.link_factor = rosnode.number(self, "link_factor", DEFAULT_LINK_FACTOR)
-        ints = {name: self.declare_parameter(name, default).value for name, default in (
-            ("window_frames", 200), ("max_W_windows", 20), ("max_rows", 4096),
-            ("max_held_frames", 50), ("queue_depth", 100), ("foxglove_port", 8765))}
-        reliable = bool(self.declare_parameter("reliable", False).value)
-        refresh = rosnode.number(self, "refresh_period_s", 1.0)
-        markers = rosnode.number(self, "marker_period_s", 0.2)
-        foxglove = bool(self.declare_parameter("foxglove", False).value)
-        foxglove_host = str(self.declare_parameter("foxglove_host", "127.0.0.1").value)
-        curve_path = str(self.declare_parameter("master_curve", "").value)
-        wait = self.declare_parameter("wait_for_subscribers", 0).value
-        rosnode.refuse_undeclared(self)
+        super().__init__("analysis_node", PARAMETERS)
+        param = self.param
+        self.link_factor = param["link_factor"]
         # Frames are held (up to max_held_frames) until a recorder subscribes to the results.
-        self.gate = rosnode.SubscriberGate(
-            self, rosnode.integer("wait_for_subscribers", wait, minimum=0), timeout_s=10.0,
-            settle_s=0.3)
-        self.window_frames, self.max_W_windows, self.max_rows, depth = (
-            rosnode.integer(name, ints[name], minimum=1)
-            for name in ("window_frames", "max_W_windows", "max_rows", "queue_depth"))
-        self.max_held = rosnode.integer("max_held_frames", ints["max_held_frames"], minimum=0)
-        foxglove_port = rosnode.integer("foxglove_port", ints["foxglove_port"], minimum=0)
-        if foxglove_port > 65535:
-            raise ValueError(f"parameter foxglove_port must be a TCP port (0–65535), got "
-                             f"{foxglove_port}")
+        self.gate = rosnode.SubscriberGate(self, param["wait_for_subscribers"], timeout_s=10.0,
+                                           settle_s=0.3)
+        self.window_frames, self.max_W_windows = param["window_frames"], param["max_W_windows"]
+        self.max_rows, self.max_held = param["max_rows"], param["max_held_frames"]
+        reliable, depth = param["reliable"], param["queue_depth"]
+        refresh, markers = param["refresh_period_s"], param["marker_period_s"]
         # The master curve for the forecast: "" the packaged one, "none" the series alone.
+        curve_path = param["master_curve"]
         try:
             self.master_curve = None if curve_path == "none" else MasterCurve.load(
                 Path(curve_path) if curve_path else None)
         except ValueError as exc:
             raise ValueError(f"parameter master_curve: {exc}") from None
-        if not 0 < self.link_factor <= MAX_LINK_FACTOR:
-            raise ValueError(f"parameter link_factor must be positive and at most "
-                             f"{MAX_LINK_FACTOR:g} (tracer diameters), got {self.link_factor}")
-        if not refresh > 0:
-            raise ValueError(f"parameter refresh_period_s must be positive, got {refresh}")
-        if markers < 0:
-            raise ValueError(f"parameter marker_period_s must be 0 (off) or positive, got "
-                             f"{markers}")
         frames_qos = rosnode.frames_in(reliable=reliable, depth=depth)
         _warm_up()
         # Outputs before inputs: a source that waits for this node's subscriptions finds its
@@ -151,13 +170,10 @@ class AnalysisNode(Node):
                                               self._publish_markers)
         if markers <= 0:
             self.marker_timer.cancel()
-        #: What ``ros2 param set`` changes while it runs.
-        self.live_parameters = {"refresh_period_s": self._set_refresh_period,
-                                "marker_period_s": self._set_marker_period}
         self.create_timer(5.0, self._check_arena)
         self.view: FoxgloveView | None = None
-        if foxglove:
-            self.view = FoxgloveView(host=foxglove_host, port=foxglove_port,
+        if param["foxglove"]:
+            self.view = FoxgloveView(host=param["foxglove_host"], port=param["foxglove_port"],
                                      scalars=[PREFIX + n for n in (*PER_FRAME, *REFRESHED)],
                                      histogram=HISTOGRAM, summary=SUMMARY)
             self.get_logger().info(f"Foxglove live view on {self.view.url}")
@@ -168,17 +184,16 @@ class AnalysisNode(Node):
                 f"⟨s⟩_L = {curve.prefactor:.3g} (W/D)^{curve.exponent:.2f}, {curve.n_runs} runs, "
                 f"N_t = {curve.n_tracers}, W/D {curve.W_over_D_min:.3g}…{curve.W_over_D_max:.3g}")
 
-    def _set_refresh_period(self, value: object) -> None:
-        seconds = rosnode.as_number("refresh_period_s", value)
-        if not seconds > 0:
-            raise ValueError(f"must be positive, got {seconds}")
+    def live_setters(self) -> dict[str, Callable[[Any], None]]:
+        """``refresh_period_s`` and ``marker_period_s``."""
+        return {"refresh_period_s": self._set_refresh_period,
+                "marker_period_s": self._set_marker_period}
+
+    def _set_refresh_period(self, seconds: float) -> None:
         self.refresh_timer.timer_period_ns = int(seconds * 1e9)
         self.refresh_timer.reset()
 
-    def _set_marker_period(self, value: object) -> None:
-        seconds = rosnode.as_number("marker_period_s", value)
-        if seconds < 0:
-            raise ValueError(f"must be 0 (off) or positive, got {seconds}")
+    def _set_marker_period(self, seconds: float) -> None:
         if seconds > 0:
             self.marker_timer.timer_period_ns = int(seconds * 1e9)
             self.marker_timer.reset()

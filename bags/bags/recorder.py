@@ -8,55 +8,58 @@ version 9) with :class:`bags.writer.TopicWriter`, which closes the open chunk ev
 (reliable only if every publisher is, transient-local only if every publisher is), and
 topics appearing later are picked up on the next discovery pass.
 
-Parameters:
-- ``output`` (required): the bag directory to create; an existing path is refused.
-- ``topics``: topics to record; empty (default) records every topic except /rosout and
-  /parameter_events.
-- ``flush_every_s`` (1.0), ``discovery_period_s`` (0.5), ``depth`` (100), ``compress`` (true).
+Parameters: :data:`PARAMETERS` (the node reference's table).
 """
 
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
-from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from . import rosnode
 from .errors import FilamentLabError, OutputExistsError
+from .params import STRING_ARRAY, Param
 from .writer import TopicWriter, offered_qos
 
 IGNORED = ("/rosout", "/parameter_events")
 
 
-class RecorderNode(Node):
+#: The recorder's parameters (docs/nodes.md's table is made from these rows).
+PARAMETERS = (
+    Param(name="output", default="", required=True,
+          description="The bag directory to create; an existing path is refused."),
+    Param(name="topics", default=STRING_ARRAY,
+          description="Topics to record; none given records every topic except /rosout and "
+                      "/parameter_events."),
+    Param(name="flush_every_s", default=1.0, unit="s", positive=True, live=True,
+          description="Close the open chunk this often, so a crash loses at most this much."),
+    Param(name="discovery_period_s", default=0.5, unit="s", positive=True,
+          description="How often new topics are looked for."),
+    Param(name="depth", default=100, unit="messages", minimum=1,
+          description="Queue depth of each subscription."),
+    Param(name="compress", default=True, description="zstd-compress the chunks."),
+)
+
+
+class RecorderNode(rosnode.FilamentNode):
     """Records topics to MCAP through rosbags."""
 
     def __init__(self) -> None:
-        super().__init__("recorder")
-        self.declare_parameter("output", "")
-        flush_every_s = rosnode.number(self, "flush_every_s", 1.0)
-        discovery_period_s = rosnode.number(self, "discovery_period_s", 0.5)
-        self.declare_parameter("depth", 100)
-        self.declare_parameter("compress", True)
-        self.wanted = rosnode.topic_set(self, "topics")
         # Nothing is created before every parameter is known and valid: a typo (`outptu:=`)
         # is named as such, and a bad value leaves no bag behind.
-        rosnode.refuse_undeclared(self)
-        output = str(self.get_parameter("output").value or "")
-        if not output:
-            raise ValueError("parameter 'output' (the bag directory to write) is required")
-        self.output = Path(output)
-        self.depth = rosnode.integer("depth", self.get_parameter("depth").value, minimum=1)
-        for name, seconds in (("flush_every_s", flush_every_s),
-                              ("discovery_period_s", discovery_period_s)):
-            if not seconds > 0:  # rosnode.number has refused a non-finite one
-                raise ValueError(f"parameter {name} must be a positive number of seconds, "
-                                 f"got {seconds}")
+        super().__init__("recorder", PARAMETERS)
+        param = self.param
+        self.wanted = {t if t.startswith("/") else "/" + t for t in param["topics"] if t}
+        self.output = Path(param["output"])
+        self.depth = param["depth"]
+        flush_every_s, discovery_period_s = param["flush_every_s"], param["discovery_period_s"]
         try:  # refuses an existing output before anything is created
             self.writer = TopicWriter(self.output,
-                                      compress=bool(self.get_parameter("compress").value),
+                                      compress=param["compress"],
                                       flush_every_s=flush_every_s)
         except OutputExistsError:
             raise OutputExistsError(f"output {self.output} exists; the recorder never "
@@ -72,15 +75,14 @@ class RecorderNode(Node):
         # Flushing also on a timer: a quiet topic must not hold its last message in memory.
         self.flush_timer = self.create_timer(self.writer.flush_every_s, self.writer.flush,
                                              clock=rosnode.steady())
-        #: What ``ros2 param set`` changes while it records.
-        self.live_parameters = {"flush_every_s": self._set_flush_every}
         what = ", ".join(sorted(self.wanted)) if self.wanted else "every topic"
         self.get_logger().info(f"recording {what} to {self.output}")
 
-    def _set_flush_every(self, value: object) -> None:
-        seconds = rosnode.as_number("flush_every_s", value)
-        if not seconds > 0:
-            raise ValueError(f"must be positive, got {seconds}")
+    def live_setters(self) -> dict[str, Callable[[Any], None]]:
+        """``flush_every_s``."""
+        return {"flush_every_s": self._set_flush_every}
+
+    def _set_flush_every(self, seconds: float) -> None:
         self.writer.flush_every_s = seconds
         self.flush_timer.timer_period_ns = int(seconds * 1e9)
         self.flush_timer.reset()

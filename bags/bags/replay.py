@@ -10,36 +10,27 @@ stays latched; everything else is published reliable, which every subscriber mat
 /clock carries the bag time of each message just before it; a recorded /clock is not
 republished.
 
-Parameters:
-- ``bag`` (required): rosbag2 directory or ``.mcap`` file.
-- ``rate`` (1.0): playback speed factor (2 = twice as fast).
-- ``loop`` (false): start again at the end (bag time, and /clock, jump back).
-- ``start_offset`` (0.0 s): skip the first seconds of the bag (latched topics are still sent).
-- ``topics``: replay only these (default all).
-- ``wait_for_subscribers`` (0): before the first frame, wait until /chain and /tracers each
-  have this many subscribers (at most ``wait_timeout_s``, 10 s), so that nothing is missed.
-- ``recorded_analysis`` (``auto``): what becomes of a bag's recorded ``/analysis/*``:
-  ``drop`` leaves them out, ``remap`` publishes them under ``/recorded/analysis/…``, ``keep``
-  as recorded; ``auto`` drops them when another node already publishes that topic (an
-  analysis node beside the replay, whose output they would otherwise double) and keeps them
-  otherwise. Either way the log says so once.
+Parameters: :data:`PARAMETERS` (the node reference's table). With ``recorded_analysis``
+``auto`` (the default), a bag's recorded ``/analysis/*`` are dropped when another node already
+publishes that topic (an analysis node beside the replay, whose output they would otherwise
+double) and kept otherwise; either way the log says so once.
 """
 
 from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
 from mcap.stream_reader import Channel, Message, Schema
-from rclpy.node import Node
 from rosbags.rosbag2.metadata import parse_qos
 from rosgraph_msgs.msg import Clock
 
 from . import cdr, rosnode
 from .contract import CHAIN_TOPIC, CLOCK_TOPIC, TRACERS_TOPIC, channel_problem
+from .params import STRING_ARRAY, Param
 from .reader import bag_files, file_records, torn
 
 _FRAME_TOPICS = (CHAIN_TOPIC, TRACERS_TOPIC)
@@ -53,38 +44,48 @@ _PERIOD_S = 0.002
 _BUDGET_S = 0.05
 
 
-class ReplayNode(Node):
+#: The replay's parameters (docs/nodes.md's table is made from these rows).
+PARAMETERS = (
+    Param(name="bag", default="", required=True,
+          description="The rosbag2 directory or .mcap file to play."),
+    Param(name="rate", default=1.0, positive=True, live=True,
+          description="Playback speed factor (2 = twice as fast)."),
+    Param(name="loop", default=False, live=True,
+          description="Start again at the end (bag time, and /clock, jump back)."),
+    Param(name="start_offset", default=0.0, unit="s", minimum=0.0,
+          description="Skip the first seconds of the bag (latched topics are still sent)."),
+    Param(name="topics", default=STRING_ARRAY,
+          description="Replay only these topics; none given replays all."),
+    Param(name="wait_for_subscribers", default=0, minimum=0,
+          description="Before the first frame, wait until /chain and /tracers each have this "
+                      "many subscribers (at most wait_timeout_s), so that nothing is missed."),
+    Param(name="wait_timeout_s", default=10.0, unit="s", minimum=0.0,
+          description="The longest wait for wait_for_subscribers."),
+    Param(name="recorded_analysis", default="auto", choices=RECORDED_ANALYSIS,
+          description="What becomes of a bag's recorded /analysis/*: drop, remap (to "
+                      "/recorded/analysis/…), keep, or auto (drop when another node publishes "
+                      "that topic)."),
+)
+
+
+class ReplayNode(rosnode.FilamentNode):
     """Publishes a recorded bag."""
 
+    #: ``ros2 param set use_sim_time`` is refused: this node is the clock.
+    fixed_parameters = rosnode.CLOCK_SOURCE
+
     def __init__(self) -> None:
-        super().__init__("replay")
-        self.declare_parameter("bag", "")
-        self.declare_parameter("loop", False)
-        self.declare_parameter("wait_for_subscribers", 0)
-        self.rate = rosnode.number(self, "rate", 1.0)
-        start_offset_s = rosnode.number(self, "start_offset", 0.0)
-        wait_timeout_s = rosnode.number(self, "wait_timeout_s", 10.0)
-        self.wanted = rosnode.topic_set(self, "topics")
-        self.declare_parameter("recorded_analysis", "auto")
-        self.recorded_analysis = str(self.get_parameter("recorded_analysis").value)
-        if self.recorded_analysis not in RECORDED_ANALYSIS:
-            raise ValueError(f"recorded_analysis must be one of {', '.join(RECORDED_ANALYSIS)}, "
-                             f"got {self.recorded_analysis!r}")
+        super().__init__("replay", PARAMETERS)  # a typo (`bg:=`) is named before 'bag' is missed
+        param = self.param
+        self.rate = param["rate"]
+        self.wanted = {t if t.startswith("/") else "/" + t for t in param["topics"] if t}
+        self.recorded_analysis = param["recorded_analysis"]
         self._analysis_said = False
-        rosnode.refuse_undeclared(self)  # a typo (`bg:=`) is named before 'bag' is missed
-        bag = str(self.get_parameter("bag").value or "")
-        if not bag:
-            raise ValueError("parameter 'bag' (a rosbag2 directory or .mcap file) is required")
-        self.files = bag_files(Path(bag))
-        if not self.rate > 0:  # rosnode.number has refused a non-finite one
-            raise ValueError(f"rate must be positive, got {self.rate}")
-        self.loop = bool(self.get_parameter("loop").value)
-        if start_offset_s < 0:
-            raise ValueError("start_offset must be non-negative")
-        self.start_offset_ns = int(start_offset_s * 1e9)
-        min_subscribers = rosnode.integer(
-            "wait_for_subscribers", self.get_parameter("wait_for_subscribers").value, minimum=0)
-        self.gate = rosnode.SubscriberGate(self, min_subscribers, timeout_s=wait_timeout_s)
+        self.files = bag_files(Path(param["bag"]))
+        self.loop = param["loop"]
+        self.start_offset_ns = int(param["start_offset"] * 1e9)
+        self.gate = rosnode.SubscriberGate(self, param["wait_for_subscribers"],
+                                           timeout_s=param["wait_timeout_s"])
         self.clock_pub = self.create_publisher(Clock, CLOCK_TOPIC, rosnode.FRAMES_OUT)
         self.publishers_by_channel: dict[int, Any] = {}
         self.publishers_by_topic: dict[str, Any] = {}
@@ -95,9 +96,6 @@ class ReplayNode(Node):
         self.done = False
         self.tick_deadline = 0.0
         self.player = self._play()
-        #: What ``ros2 param set`` changes while the bag plays.
-        self.live_parameters = {"rate": self._set_rate, "loop": self._set_loop}
-        self.fixed_parameters = rosnode.CLOCK_SOURCE
         # Wall time, whatever use_sim_time says: this node is where /clock comes from.
         self.create_timer(_PERIOD_S, self._tick, clock=rosnode.steady())
 
@@ -155,10 +153,11 @@ class ReplayNode(Node):
                 "the bag's recorded /analysis/* go out under /recorded/analysis/…")
         return None if mode == "drop" else _REMAPPED + topic
 
-    def _set_rate(self, value: object) -> None:
-        rate = rosnode.as_number("rate", value)
-        if not rate > 0:
-            raise ValueError(f"must be positive, got {rate}")
+    def live_setters(self) -> dict[str, Callable[[Any], None]]:
+        """``rate`` and ``loop``."""
+        return {"rate": self._set_rate, "loop": self._set_loop}
+
+    def _set_rate(self, rate: float) -> None:
         if self.wall0 is not None and self.start_ns is not None:
             # The bag time reached so far stays where it is; only what follows changes speed.
             now = time.monotonic()
@@ -166,10 +165,8 @@ class ReplayNode(Node):
             self.wall0 = now
         self.rate = rate
 
-    def _set_loop(self, value: object) -> None:
-        if not isinstance(value, bool):
-            raise ValueError(f"must be true or false, got {value!r}")
-        self.loop = value
+    def _set_loop(self, loop: bool) -> None:
+        self.loop = loop
 
     def _play(self) -> Iterator[None]:
         """The bag as a generator: it publishes every message that is due and yields when the

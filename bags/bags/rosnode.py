@@ -13,11 +13,10 @@ import importlib
 import os
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import rclpy
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
@@ -34,7 +33,7 @@ from rclpy.signals import SignalHandlerOptions
 from .contract import ARENA_TOPIC
 from .errors import FilamentLabError
 from .nodestart import stop_flag
-from .values import is_real, whole
+from .params import Param
 
 
 def reliable_qos(depth: int) -> QoSProfile:
@@ -50,8 +49,6 @@ LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
 FRAMES_OUT = reliable_qos(10)
 #: Subscribers of frames by default: sensor data (best effort, depth 5).
 FRAMES_IN = qos_profile_sensor_data
-#: A parameter that takes any type (``-p kappa:=1``, an int, for a float); the node converts.
-DYNAMIC = ParameterDescriptor(dynamic_typing=True)
 
 
 def frames_in(*, reliable: bool, depth: int = 10) -> QoSProfile:
@@ -110,20 +107,73 @@ def message_class(msgtype: str) -> Any:
         raise FilamentLabError(f"message type {msgtype} is not installed") from None
 
 
-def run(name: str, factory: Callable[[], Node], args: list[str] | None = None) -> int:
+class FilamentNode(Node):
+    """The base of every filament-lab node: what :func:`run` drives.
+
+    A node declares its parameters as one table of :class:`bags.params.Param` rows; the
+    constructor refuses overrides it does not know (with the nearest name), checks each start
+    value with the row's own check, and declares each with its descriptor, so that
+    ``ros2 param describe`` gives its description, unit, range and read-only. The checked
+    start values are in ``param``. ``ros2 param set`` goes through the same check; a live row
+    is applied by the setter :meth:`live_setters` names, every other row is read-only.
+    """
+
+    #: Set by a node that ends by itself (the simulation's duration, the end of a bag).
+    done: bool = False
+    #: Parameters ``ros2 param set`` and ``-p`` refuse, even rclpy's own, with the reason.
+    fixed_parameters: dict[str, str] = {}
+
+    def __init__(self, name: str,
+                 table: Sequence[Param] | Callable[[dict[str, Any]], Sequence[Param]]) -> None:
+        """``table`` may be a function of the values given (``-p``), for a node whose
+        defaults depend on one of them (sim_node's preset)."""
+        super().__init__(name)
+        if callable(table):
+            table = table({k: v.value for k, v in self._parameter_overrides.items()})
+        self.parameter_table = {p.name: p for p in table}
+        self.param = declare(self, table)
+
+    def live_setters(self) -> dict[str, Callable[[Any], None]]:
+        """The setters of the live rows, by name; each takes the checked value (and may raise
+        ValueError to refuse it for a reason the table cannot know)."""
+        return {}
+
+    def finish(self, *, interrupted: bool) -> None:
+        """Runs when the spin ends by itself or is interrupted (before :meth:`close`)."""
+
+    def close(self) -> None:
+        """Runs last in every case (a bag to close, a camera to release)."""
+
+
+def declare(node: Node, table: Sequence[Param]) -> dict[str, Any]:
+    """Refuse overrides the table does not name, check every start value, then declare each
+    parameter with its descriptor; the checked values by name.
+
+    Raises:
+        ValueError: One line: the unknown name and the nearest one, or the first bad value.
+    """
+    refuse_undeclared(node, also=[p.name for p in table])
+    overrides = node._parameter_overrides  # rclpy keeps no public view of it
+    values = {p.name: p.check(p.default if p.name not in overrides
+                              else overrides[p.name].value) for p in table}
+    for p in table:
+        node.declare_parameter(p.name, p.ros_default(), p.descriptor())
+    return values
+
+
+def run(name: str, factory: Callable[[], FilamentNode], args: list[str] | None = None) -> int:
     """Initialise rclpy, spin the node ``factory`` builds on an executor, and shut down cleanly.
 
     The node's work runs in its timers, so its parameter and other services answer while it
-    publishes. A node that ends by itself (the simulation's duration, the end of a bag) sets
-    ``done``; its ``finish()`` (if any) then runs, and its ``close()`` (if any) runs last in
-    every case. SIGINT and SIGTERM stop the spin within 0.1 s; further signals during the
-    shutdown are ignored, so a Ctrl-C that ``ros2 launch`` forwards on top of the terminal's
-    leaves no traceback and exit status 0. Parameter overrides the node does not declare
-    (``-p kapa:=3``), bad parameters and other failures give one line on stderr and exit status
-    2 (``FILAMENT_LAB_DEBUG=1`` shows the traceback instead).
+    publishes. A node that ends by itself sets ``done``; its ``finish()`` then runs, and its
+    ``close()`` runs last in every case. SIGINT and SIGTERM stop the spin within 0.1 s;
+    further signals during the shutdown are ignored, so a Ctrl-C that ``ros2 launch`` forwards
+    on top of the terminal's leaves no traceback and exit status 0. Parameter overrides the
+    node does not declare (``-p kapa:=3``), bad parameters and other failures give one line on
+    stderr and exit status 2 (``FILAMENT_LAB_DEBUG=1`` shows the traceback instead).
     """
     stop = stop_flag()  # installed before the imports by bags.nodestart, else now
-    node = None
+    node: FilamentNode | None = None
     status = 0
     try:
         try:
@@ -135,18 +185,19 @@ def run(name: str, factory: Callable[[], Node], args: list[str] | None = None) -
             raise ValueError(text) from None
         refuse_other_arguments(name, args)
         node = factory()
-        refuse_undeclared(node)
         refuse_fixed_overrides(node)
-        node.add_pre_set_parameters_callback(_known_names(node))
-        node.add_on_set_parameters_callback(_on_set(getattr(node, "live_parameters", {}),
-                                                    getattr(node, "fixed_parameters", {})))
+        live = node.live_setters()
+        table = node.parameter_table
+        wanted = {p.name for p in table.values() if p.live}
+        if set(live) != wanted:
+            raise RuntimeError(f"{name}: live rows {sorted(wanted)} but setters {sorted(live)}")
+        node.add_pre_set_parameters_callback(_checked(node, table, node.fixed_parameters))
+        node.add_on_set_parameters_callback(_on_set(live))
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        while not stop.requested and rclpy.ok() and not getattr(node, "done", False):
+        while not stop.requested and rclpy.ok() and not node.done:
             executor.spin_once(timeout_sec=0.1)
-        finish = getattr(node, "finish", None)
-        if finish is not None:
-            finish(interrupted=stop.requested or not rclpy.ok())
+        node.finish(interrupted=stop.requested or not rclpy.ok())
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (ValueError, FilamentLabError, OSError) as err:
@@ -160,29 +211,32 @@ def run(name: str, factory: Callable[[], Node], args: list[str] | None = None) -
     finally:
         stop.ignore_further()
         if node is not None:
-            close = getattr(node, "close", None)
-            if close is not None:
-                close()
+            node.close()
             node.destroy_node()
         rclpy.try_shutdown()
     return status
 
 
-def refuse_undeclared(node: Node) -> None:
-    """Refuse parameter overrides (``-p``, ``--params-file``) that the node never declared.
+def refuse_undeclared(node: Node, *, also: Sequence[str] = ()) -> None:
+    """Refuse parameter overrides (``-p``, ``--params-file``) that the node does not declare
+    (those declared, and the names in ``also`` it is about to declare).
 
     rclpy drops them silently, so ``-p kapa:=3.0`` would run with the default κ.
 
     Raises:
         ValueError: One line naming the unknown parameter and the nearest declared one.
     """
-    declared = sorted(node._parameters)  # rclpy keeps no public view of either dict
+    declared = sorted({*node._parameters, *also})  # rclpy keeps no public view of either dict
     unknown = sorted(name for name in node._parameter_overrides
-                     if name not in node._parameters and not name.startswith("qos_overrides."))
+                     if name not in declared and not name.startswith("qos_overrides."))
     if unknown:
-        near = difflib.get_close_matches(unknown[0], declared, n=1, cutoff=0.5)
-        hint = f"did you mean '{near[0]}'?" if near else "it declares " + ", ".join(declared)
-        raise ValueError(f"{node.get_name()} has no parameter '{unknown[0]}'; {hint}")
+        raise ValueError(_no_such(node, unknown[0], declared))
+
+
+def _no_such(node: Node, name: str, declared: Sequence[str]) -> str:
+    near = difflib.get_close_matches(name, declared, n=1, cutoff=0.5)
+    hint = f"did you mean '{near[0]}'?" if near else "it declares " + ", ".join(declared)
+    return f"{node.get_name()} has no parameter '{name}'; {hint}"
 
 
 def refuse_other_arguments(name: str, args: list[str] | None) -> None:
@@ -200,26 +254,31 @@ def refuse_other_arguments(name: str, args: list[str] | None) -> None:
                          f"--ros-args, e.g. {name} --ros-args -p kappa:=3.0")
 
 
-def refuse_fixed_overrides(node: Node) -> None:
+def refuse_fixed_overrides(node: FilamentNode) -> None:
     """Refuse at start what ``fixed_parameters`` refuses at run time (``-p use_sim_time:=true``
     on a node that publishes /clock): a start-up override would otherwise be taken silently.
 
     Raises:
         ValueError: One line with the parameter and the reason.
     """
-    fixed = getattr(node, "fixed_parameters", {})
-    for name, reason in fixed.items():
+    for name, reason in node.fixed_parameters.items():
         given = node._parameter_overrides.get(name)  # rclpy keeps no public view of it
         if given is not None and name == "use_sim_time" and given.value is True:
             raise ValueError(f"use_sim_time:=true is refused: {reason}")
 
 
-def _known_names(node: Node) -> Callable[[list[Any]], list[Any]]:
-    """A pre-set-parameters callback that refuses undeclared names with the nearest declared
-    one (rclpy's own refusal reads "undeclared parameter(s): []", an emptied generator)."""
+def _checked(node: Node, table: dict[str, Param],
+             fixed: dict[str, str]) -> Callable[[list[Any]], list[Any]]:
+    """A pre-set-parameters callback (it runs before rclpy's own checks): an undeclared name
+    is refused with the nearest declared one, a row read at start-up with that reason, a bad
+    value with its row's message; a good one goes on converted (an int for a float). rclpy's
+    own refusals read "undeclared parameter(s): []" or "Trying to set a read-only parameter"."""
     from rclpy.exceptions import ParameterNotDeclaredException
+    from rclpy.parameter import Parameter
 
-    class Undeclared(ParameterNotDeclaredException):
+    class Refused(ParameterNotDeclaredException):
+        """rclpy's parameter service answers this exception class with its text."""
+
         def __init__(self, text: str) -> None:
             Exception.__init__(self, text)
             self.text = text
@@ -227,21 +286,32 @@ def _known_names(node: Node) -> Callable[[list[Any]], list[Any]]:
         def __str__(self) -> str:
             return self.text
 
+    live = sorted(name for name, p in table.items() if p.live)
+
     def callback(params: list[Any]) -> list[Any]:
-        declared = sorted(node._parameters)
+        out = []
         for param in params:
+            if param.name in fixed:
+                raise Refused(fixed[param.name])
             if param.name not in node._parameters:
-                near = difflib.get_close_matches(param.name, declared, n=1, cutoff=0.5)
-                hint = f"did you mean '{near[0]}'?" if near else "it declares " + \
-                    ", ".join(declared)
-                raise Undeclared(f"{node.get_name()} has no parameter '{param.name}'; {hint}")
-        return params
+                raise Refused(_no_such(node, param.name, sorted(node._parameters)))
+            row = table.get(param.name)
+            if row is None:  # rclpy's own (use_sim_time)
+                out.append(param)
+                continue
+            if not row.live:
+                raise Refused(f"{param.name} is read at start-up; restart the node to change it"
+                              + (f" (settable now: {', '.join(live)})" if live else ""))
+            try:
+                value = row.check(param.value)
+            except ValueError as err:
+                raise Refused(str(err)) from None
+            out.append(Parameter(param.name, value=value))
+        return out
 
     return callback
 
 
-#: Parameters rclpy itself handles at run time (the clock source).
-_RCLPY_LIVE = ("use_sim_time",)
 #: For the nodes that publish /clock (``fixed_parameters``).
 CLOCK_SOURCE = {"use_sim_time": "this node publishes /clock; it does not follow one"}
 
@@ -253,30 +323,20 @@ def steady() -> Any:
     return Clock(clock_type=ClockType.STEADY_TIME)
 
 
-def _on_set(live: dict[str, Callable[[Any], None]],
-            fixed: dict[str, str]) -> Callable[[list[Any]], Any]:
-    """An on-set-parameters callback: names in ``live`` are applied by their setter (which
-    raises ValueError to refuse a value); ``fixed`` ones (even rclpy's own) are refused with
-    their reason; every other parameter is read at start-up only, and ``ros2 param set`` gets a
-    reason instead of a silent change that does nothing."""
+def _on_set(live: dict[str, Callable[[Any], None]]) -> Callable[[list[Any]], Any]:
+    """An on-set-parameters callback: a live row's value (checked by :func:`_checked`) goes
+    to its setter, which raises ValueError to refuse it for a reason of its own."""
     from rcl_interfaces.msg import SetParametersResult
 
     def callback(params: list[Any]) -> SetParametersResult:
         for param in params:
-            if param.name in fixed:
-                return SetParametersResult(successful=False, reason=fixed[param.name])
-            if param.name in _RCLPY_LIVE:
-                continue
             setter = live.get(param.name)
             if setter is None:
-                return SetParametersResult(
-                    successful=False,
-                    reason=f"{param.name} is read at start-up; restart the node to change it"
-                           + (f" (settable now: {', '.join(sorted(live))})" if live else ""))
+                continue
             try:
                 setter(param.value)
             except (TypeError, ValueError) as err:
-                return SetParametersResult(successful=False, reason=f"{param.name}: {err}")
+                return SetParametersResult(successful=False, reason=str(err))
         return SetParametersResult(successful=True)
 
     return callback
@@ -291,20 +351,6 @@ def from_bag_qos(topic: str, offered: list[Any], *, depth: int = 10) -> QoSProfi
         return LATCHED if topic == ARENA_TOPIC else reliable_qos(depth)
     latched = any(q.durability.value == DurabilityPolicy.TRANSIENT_LOCAL.value for q in offered)
     return LATCHED if latched else reliable_qos(depth)
-
-
-def topic_set(node: Node, name: str) -> set[str]:
-    """Declare a string-array parameter of topic names with no default; the names given,
-    each with a leading ``/`` (an empty set when none)."""
-    from rclpy.exceptions import ParameterUninitializedException
-    from rclpy.parameter import Parameter
-
-    node.declare_parameter(name, Parameter.Type.STRING_ARRAY)
-    try:
-        names = [str(v) for v in node.get_parameter(name).value or [] if v]
-    except ParameterUninitializedException:
-        return set()
-    return {t if t.startswith("/") else "/" + t for t in names}
 
 
 class SubscriberGate:
@@ -358,37 +404,6 @@ def drain(node: Node, publishers: list[Any], *, timeout_s: float = 2.0) -> None:
     if node.context.ok():
         for pub in publishers:
             pub.wait_for_all_acked(Duration(nanoseconds=int(timeout_s * 1e9)))
-
-
-def number(node: Node, name: str, default: float) -> float:
-    """Declare a float parameter that also takes an integer (``-p rate:=2``); its value."""
-    return as_number(name, node.declare_parameter(name, float(default), DYNAMIC).value)
-
-
-def integer(name: str, value: Any, *, minimum: int) -> int:
-    """``value`` as an integer of at least ``minimum`` (a whole float is accepted, 2.5 and true
-    are not: they used to become 2 and 1 silently).
-
-    Raises:
-        ValueError: Not a whole number, or below ``minimum``.
-    """
-    count = whole(value)
-    if count is None:
-        raise ValueError(f"parameter {name} must be a whole number, got {value!r}")
-    if count < minimum:
-        raise ValueError(f"parameter {name} must be at least {minimum}, got {count}")
-    return count
-
-
-def as_number(name: str, value: Any) -> float:
-    """``value`` as a float (an integer is accepted).
-
-    Raises:
-        ValueError: ``value`` is not a number.
-    """
-    if not is_real(value):
-        raise ValueError(f"parameter {name} must be a finite number, got {value!r}")
-    return float(value)
 
 
 #: rclpy's parameter types in a user's words.

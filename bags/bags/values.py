@@ -115,3 +115,24 @@ def path_arg(text: str) -> Path:
     if not text.strip():
         raise argparse.ArgumentTypeError("must name a file or folder, not an empty text")
     return Path(text)
+
+
+def range_words(minimum: float | None, maximum: float | None, *, positive: bool = False) -> str:
+    """A range in the words every check uses: ``positive``, ``non-negative``, ``from 0 to 10``,
+    ``at least 1``, ``at most 5`` ("" for none). ``positive`` means above ``minimum`` = 0."""
+    if positive:
+        return "positive" + (f" and at most {maximum:g}" if maximum is not None else "")
+    if minimum is not None and maximum is not None:
+        return f"from {minimum:g} to {maximum:g}"
+    if minimum == 0:
+        return "non-negative"
+    if minimum is not None:
+        return f"at least {minimum:g}"
+    return f"at most {maximum:g}" if maximum is not None else ""
+
+
+def in_range(value: float, minimum: float | None, maximum: float | None, *,
+             positive: bool = False) -> bool:
+    """Whether ``value`` lies in the range :func:`range_words` says."""
+    return not ((positive and not value > 0) or (minimum is not None and value < minimum)
+                or (maximum is not None and value > maximum))

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from bags.errors import FilamentLabError
-from bags.values import is_real, is_whole, parse_real, parse_whole, whole
+from bags.values import in_range, is_real, is_whole, parse_real, parse_whole, range_words, whole
 
 TOPOLOGIES = ("linear", "split_tail", "starfish", "snake", "scoop")
 
@@ -84,24 +84,10 @@ class SimParams:
                 setattr(self, f.name, whole(value))
             if f.type in ("float", float) and not is_real(value):
                 raise ParameterError(f"{f.name} must be a finite number, got {value!r}")
-        positive = ("arena_diameter", "record_every", "length_unit_m", "time_unit_s", "dt",
-                    "tracer_diameter", "tracer_gamma", "k_bond", "skin")
-        for name in positive:
-            if not getattr(self, name) > 0:
-                raise ParameterError(f"{name} must be positive, got {getattr(self, name)!r}")
-        for name in ("kappa", "f_p", "kT"):
-            if not getattr(self, name) >= 0:
-                raise ParameterError(f"{name} must be non-negative, got {getattr(self, name)!r}")
-        if not 0 <= self.seed < 2**63:
-            raise ParameterError(f"seed must be in 0 … 2^63 − 1, got {self.seed}")
-        for name, (low, high) in LIMITS.items():
-            if not low <= getattr(self, name) <= high:
-                raise ParameterError(f"{name} must be from {low:g} to {high:g}, got "
-                                     f"{getattr(self, name)!r}")
-        if self.n_beads < 1:
-            raise ParameterError(f"n_beads must be at least 1, got {self.n_beads}")
-        if self.n_tracers < 0 or self.n_reinjectors < 0:
-            raise ParameterError("n_tracers and n_reinjectors must be non-negative")
+        for name, (low, high, above) in RANGES.items():
+            if not in_range(getattr(self, name), low, high, positive=above):
+                raise ParameterError(f"{name} must be {range_words(low, high, positive=above)}, "
+                                     f"got {getattr(self, name)!r}")
         if self.topology not in TOPOLOGIES:
             raise ParameterError(f"topology {self.topology!r} is not one of "
                                  f"{', '.join(TOPOLOGIES)}")
@@ -141,9 +127,18 @@ class SimParams:
 
 #: Ranges beyond which a value is a mistyped number (or another unit): the cell grid of an
 #: arena of 10⁵ σ needs 150 GiB, a σ of 10³⁰⁰ m overflows the bag's nanosecond stamps.
-LIMITS: dict[str, tuple[float, float]] = {
-    "arena_diameter": (0.0, 5000.0), "n_reinjectors": (0, 10_000), "dt": (1e-9, 1.0),
-    "length_unit_m": (1e-12, 1e6), "time_unit_s": (1e-12, 1e6), "record_every": (0.0, 1e9),
+#: Each number's range, (minimum, maximum, above zero): validate() checks them, and sim_node's
+#: parameter descriptors show them (``ros2 param describe``). A size past its maximum would
+#: only exhaust memory or time.
+RANGES: dict[str, tuple[float | None, float | None, bool]] = {
+    "n_beads": (1, None, False), "n_tracers": (0, None, False),
+    "n_reinjectors": (0, 10_000, False), "kappa": (0, None, False), "f_p": (0, None, False),
+    "kT": (0, None, False), "seed": (0, 2**63 - 1, False),
+    "arena_diameter": (None, 5000.0, True), "record_every": (None, 1e9, True),
+    "length_unit_m": (1e-12, 1e6, False), "time_unit_s": (1e-12, 1e6, False),
+    "dt": (1e-9, 1.0, False), "tracer_diameter": (None, None, True),
+    "tracer_gamma": (None, None, True), "k_bond": (None, None, True),
+    "skin": (None, None, True),
 }
 
 #: Largest N_t d² / D² (the tracers' area over the arena's, both times 4/π) that is accepted.
@@ -151,6 +146,22 @@ MAX_TRACER_COVER = 0.5
 
 #: The most time steps one run may take: about a week of one core at 200 000 steps/s.
 MAX_STEPS = 10**11
+
+
+def field_docs() -> dict[str, str]:
+    """Each ``SimParams`` field's description, from its docstring's ``Attributes`` section
+    (one place for the words: the API reference and ``ros2 param describe`` show the same)."""
+    docs: dict[str, str] = {}
+    name = None
+    lines = (SimParams.__doc__ or "").split("Attributes:", 1)[1].splitlines()
+    for line in lines:
+        head, sep, text = line.strip().partition(": ")
+        indent = len(line) - len(line.lstrip())
+        if sep and indent == 8 and head.isidentifier():
+            name, docs[head] = head, text
+        elif name and line.strip():
+            docs[name] += " " + line.strip()
+    return docs
 
 
 def steps_in(duration: float, dt: float, *, name: str = "duration") -> int:

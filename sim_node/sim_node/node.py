@@ -1,18 +1,11 @@
 """ROS 2 node ``sim_node``: the Brownian-dynamics engine in-process, publishing the contract topics.
 
-A thin adapter over :class:`sim_node.run.Simulation`. Its ROS parameters are the engine's: a
-``preset`` (the names of ``filament-lab sim --preset``), then every ``--set`` key of the command
-line (``n_beads``, ``n_tracers``, ``kappa``, ``f_p``, ``arena_diameter`` σ, ``record_every`` τ̃,
-``length_unit_m``, ``time_unit_s``, …; ``topology_args`` as JSON), each defaulting to the
-preset's value. Node parameters:
-
-- ``duration`` (τ̃; 0 = until stopped);
-- ``real_time_factor`` (0 = as fast as the engine goes; r > 0 paces the run so that r seconds
-  of simulated time (τ̃ × ``time_unit_s``) pass per wall second; when the engine falls behind
-  by more than a frame, the schedule restarts from there instead of catching up in a burst,
-  with a warning at most every 10 s);
-- ``wait_for_subscribers`` (0): start only once /chain and /tracers each have this many
-  subscribers (at most ``wait_timeout_s``, 10 s), so that a recorder misses nothing.
+A thin adapter over :class:`sim_node.run.Simulation`. Its ROS parameters (:func:`parameters`,
+the node reference's table) are the engine's: a ``preset`` (the names of ``filament-lab sim
+--preset``), then every ``--set`` key of the command line (``topology_args`` as JSON), each
+defaulting to the preset's value; then the node's own (:data:`NODE_PARAMETERS`). When the
+engine falls behind ``real_time_factor`` by more than a frame, the schedule restarts from
+there instead of catching up in a burst, with a warning at most every 10 s.
 
 ``duration`` and ``real_time_factor`` can be changed while it runs (``ros2 param set``); the
 engine's parameters are fixed at start-up, and setting one is refused with that reason. The
@@ -32,65 +25,83 @@ import dataclasses
 import json
 import sys
 import time
+from collections.abc import Callable
+from typing import Any
 
 from bags import rosnode
 from bags.contract import ARENA_TOPIC, CHAIN_TOPIC, CLOCK_TOPIC, TRACERS_TOPIC
+from bags.params import Param
 from bags.writer import frame_messages
 from geometry_msgs.msg import PoseArray
-from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
-from .model import ParameterError, SimParams, steps_in
-from .presets import preset
+from .model import RANGES, TOPOLOGIES, ParameterError, SimParams, field_docs, steps_in
+from .presets import PRESETS, preset
 from .run import Simulation
 
-_NOT_PARAMETERS = ("preset", "topology_args")
 #: Longest wall time one timer call runs the engine before the executor gets control back (s).
 _BUDGET_S = 0.05
+#: The preset, read first: the engine rows' defaults are its values.
+PRESET = Param(name="preset", default="paper", choices=tuple(PRESETS),
+               description="The named parameter set the engine rows default to "
+                           "(filament-lab sim --preset).")
+#: The node's own rows, after the engine's.
+NODE_PARAMETERS = (
+    Param(name="duration", default=0.0, unit="τ̃", minimum=0.0, live=True,
+          description="Simulated time to run; 0 runs until stopped."),
+    Param(name="real_time_factor", default=0.0, minimum=0.0, live=True,
+          description="0 runs as fast as the engine goes; r > 0 paces the run so that r "
+                      "seconds of simulated time (τ̃ × time_unit_s) pass per wall second."),
+    Param(name="wait_for_subscribers", default=0, minimum=0,
+          description="Start only once /chain and /tracers each have this many subscribers "
+                      "(at most wait_timeout_s), so that a recorder misses nothing."),
+    Param(name="wait_timeout_s", default=10.0, unit="s", minimum=0.0,
+          description="The longest wait for wait_for_subscribers."),
+)
 
 
-def parameter_names() -> list[str]:
-    """The engine parameters the node declares besides ``preset`` and ``topology_args``."""
-    return [f.name for f in dataclasses.fields(SimParams) if f.name not in _NOT_PARAMETERS]
+def parameters(preset_name: str = "paper") -> tuple[Param, ...]:
+    """sim_node's table: the preset, every engine parameter (``SimParams``, read-only, its
+    default the preset's value, its range ``model.RANGES``), then the node's own rows."""
+    base = preset(preset_name)
+    docs = field_docs()
+    rows = [dataclasses.replace(PRESET, default=preset_name)]
+    for f in dataclasses.fields(SimParams):
+        if f.name == "preset":
+            continue
+        low, high, above = RANGES.get(f.name, (None, None, False))
+        default = getattr(base, f.name)
+        if f.name == "topology_args":
+            default = json.dumps(default)
+        rows.append(Param(name=f.name, default=default, description=docs[f.name],
+                          minimum=low, maximum=high, positive=above,
+                          choices=TOPOLOGIES if f.name == "topology" else ()))
+    return (*rows, *NODE_PARAMETERS)
 
 
-class SimNode(Node):
+def _table(given: dict[str, object]) -> tuple[Param, ...]:
+    return parameters(PRESET.check(given.get("preset", PRESET.default)))
+
+
+class SimNode(rosnode.FilamentNode):
     """Runs a simulation and publishes it frame by frame."""
 
+    #: ``ros2 param set use_sim_time`` is refused: this node is the clock.
+    fixed_parameters = rosnode.CLOCK_SOURCE
+
     def __init__(self) -> None:
-        super().__init__("sim_node")
-        name = self.declare_parameter("preset", "paper").value
-        base = preset(name)
-        updates = {}
-        for key in parameter_names():
-            default = getattr(base, key)
-            value = self.declare_parameter(key, default, rosnode.DYNAMIC).value
-            if isinstance(default, bool) or not isinstance(default, (int, float)):
-                try:
-                    updates[key] = type(default)(value)
-                except (TypeError, ValueError):
-                    raise ValueError(f"parameter {key} needs {type(default).__name__}, "
-                                     f"got {value!r}") from None
-            elif isinstance(default, int):
-                updates[key] = rosnode.integer(key, value, minimum=0)
-            else:
-                updates[key] = rosnode.as_number(key, value)
-        args = self.declare_parameter("topology_args", json.dumps(base.topology_args)).value
+        super().__init__("sim_node", _table)  # before the engine is built
+        param = self.param
+        engine = {f.name for f in dataclasses.fields(SimParams)} - {"preset"}
+        updates = {name: param[name] for name in engine}
         try:
-            updates["topology_args"] = json.loads(args or "{}")
+            updates["topology_args"] = json.loads(param["topology_args"] or "{}")
         except json.JSONDecodeError:
-            raise ValueError(f"topology_args must be JSON, got {args!r}") from None
-        self.duration = rosnode.number(self, "duration", 0.0)
-        self.rtf = rosnode.number(self, "real_time_factor", 0.0)
-        self.min_subscribers = rosnode.integer(
-            "wait_for_subscribers", self.declare_parameter("wait_for_subscribers", 0).value,
-            minimum=0)
-        self.wait_timeout_s = rosnode.number(self, "wait_timeout_s", 10.0)
-        rosnode.refuse_undeclared(self)  # before the engine is built
-        if self.duration < 0 or self.rtf < 0:
-            raise ValueError("duration and real_time_factor must be non-negative")
-        self.params = base.with_updates(updates).validate()
+            raise ValueError(f"parameter topology_args must be JSON, got "
+                             f"{param['topology_args']!r}") from None
+        self.duration, self.rtf = param["duration"], param["real_time_factor"]
+        self.params = preset(param["preset"]).with_updates(updates).validate()
         self.sim = Simulation(self.params)
         self.pub_arena = self.create_publisher(String, ARENA_TOPIC, rosnode.LATCHED)
         self.pub_clock = self.create_publisher(Clock, CLOCK_TOPIC, rosnode.FRAMES_OUT)
@@ -104,17 +115,17 @@ class SimNode(Node):
         self.every = max(int(round(p.record_every / p.dt)), 1)
         self.start_step = self.sim.step
         self._set_duration(self.duration)
-        self.gate = rosnode.SubscriberGate(self, self.min_subscribers,
-                                           timeout_s=self.wait_timeout_s)
+        self.gate = rosnode.SubscriberGate(self, param["wait_for_subscribers"],
+                                           timeout_s=param["wait_timeout_s"])
         self.wall0, self.sim0 = time.monotonic(), self.sim.time
         self.logged, self.logged_step = time.monotonic(), self.sim.step
         self.started = self.done = False
-        #: What ``ros2 param set`` changes while the node runs; the engine's are fixed.
-        self.fixed_parameters = rosnode.CLOCK_SOURCE
-        self.live_parameters = {"duration": self._set_duration,
-                                "real_time_factor": self._set_rtf}
         # Wall time, whatever use_sim_time says: this node is where /clock comes from.
         self.timer = self.create_timer(self._period_s(), self._tick, clock=rosnode.steady())
+
+    def live_setters(self) -> dict[str, Callable[[Any], None]]:
+        """``duration`` and ``real_time_factor``; the engine's parameters are fixed."""
+        return {"duration": self._set_duration, "real_time_factor": self._set_rtf}
 
     def _publish(self) -> None:
         stamp, beads, tracers = self.sim.frame_si()
@@ -122,10 +133,7 @@ class SimNode(Node):
             self.publishers_by_topic[topic].publish(data)
         self.frames += 1
 
-    def _set_duration(self, value: object) -> None:
-        duration = rosnode.as_number("duration", value)
-        if duration < 0:
-            raise ValueError("must be non-negative (τ̃; 0 = until stopped)")
+    def _set_duration(self, duration: float) -> None:
         try:
             steps = steps_in(duration, self.params.dt, name="duration") if duration else 0
         except ParameterError as err:
@@ -133,10 +141,7 @@ class SimNode(Node):
         self.duration = duration
         self.end = self.start_step + steps if duration else None
 
-    def _set_rtf(self, value: object) -> None:
-        rtf = rosnode.as_number("real_time_factor", value)
-        if rtf < 0:
-            raise ValueError("must be non-negative (0 = as fast as possible)")
+    def _set_rtf(self, rtf: float) -> None:
         self.rtf = rtf
         self.wall0, self.sim0 = time.monotonic(), self.sim.time  # pace from now on
         self.timer.timer_period_ns = int(self._period_s() * 1e9)

@@ -65,7 +65,7 @@ def test_a_pace_the_engine_cannot_keep_is_said_once_and_every_frame_still_comes(
 
 
 @pytest.mark.parametrize("params,words", [
-    (["preset:=nonsense"], "unknown preset"),
+    (["preset:=nonsense"], "parameter preset must be one of paper, robot"),
     (["kappa:=-1.0"], "kappa must be non-negative"),
     (["n_tracers:=many"], "parameter n_tracers must be a whole number, got 'many'"),
     (["duration:=-5.0"], "non-negative"),

@@ -1,14 +1,9 @@
 """ROS 2 node: a camera, file or stream becomes /chain, /tracers, /arena and an annotated image.
 
-A thin adapter over :class:`tracker_node.video.FrameTracker`. Parameters:
-- ``config``: tracking YAML (required; the keys of ``filament-lab track``);
-- ``source``: a camera index (``0``), a file or a stream URL;
-- ``fps``: frame rate to poll at when the source does not say (default 30); a source that
-  was missing at start-up and opens later sets the rate it reports then;
-- ``annotate``: publish ``/tracker/image`` (default true; ``ros2 param set`` changes it while
-  the node runs);
-- ``source_kind``: ``file`` (a recording: played once), ``live`` (a camera or a stream), or
-  ``auto`` (the default: a camera index or a URL with ``://`` is live, anything else a file).
+A thin adapter over :class:`tracker_node.video.FrameTracker`. Parameters: :data:`PARAMETERS`
+(the node reference's table). With ``source_kind`` ``auto`` a camera index or a URL with
+``://`` is live, anything else a file; a source that was missing at start-up and opens later
+sets the frame rate it reports then.
 
 A file is played once: at its last frame the node says how many frames it tracked and ends,
 so a launch shuts down with a closed bag (it used to start the file again, and a 60-frame
@@ -31,14 +26,15 @@ import math
 import sys
 import time
 from collections.abc import Callable
+from typing import Any
 
 import cv2
 import numpy as np
 from bags import cdr, rosnode
 from bags.contract import ARENA_TOPIC, CHAIN_TOPIC, TRACERS_TOPIC
+from bags.params import Param
 from bags.writer import chain_yaw
 from geometry_msgs.msg import PoseArray
-from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import Image
 from std_msgs.msg import String
@@ -50,40 +46,43 @@ from .video import FrameTracker, HeadHold, Tracked, _undistorter
 IMAGE_TOPIC = "/tracker/image"
 
 
-class TrackerNode(Node):
+#: The tracker node's parameters (docs/nodes.md's table is made from these rows).
+PARAMETERS = (
+    Param(name="config", default="", required=True,
+          description="The tracking YAML (the keys of filament-lab track)."),
+    Param(name="source", default="0",
+          description="A camera index (0), a video file or a stream URL."),
+    Param(name="source_kind", default="auto", choices=("auto", "file", "live"),
+          description="file: a recording, played once; live: a camera or stream, reopened "
+                      "when lost; auto: a camera index or a URL with :// is live, else a file."),
+    Param(name="fps", default=30.0, unit="frames/s", positive=True,
+          description="Frame rate to poll at when the source does not report one."),
+    Param(name="annotate", default=True, live=True,
+          description="Publish the annotated image on /tracker/image."),
+    Param(name="reconnect_max_s", default=8.0, unit="s", positive=True,
+          description="Longest back-off between tries to reopen a lost live source."),
+)
+
+
+class TrackerNode(rosnode.FilamentNode):
     """Publishes the contract topics from a camera."""
 
     def __init__(self) -> None:
-        super().__init__("tracker_node")
-        self.declare_parameter("config", "")
-        self.declare_parameter("source", "0")
-        self.declare_parameter("fps", 30.0, rosnode.DYNAMIC)
-        self.declare_parameter("annotate", True)
-        self.declare_parameter("reconnect_max_s", 8.0)
-        self.declare_parameter("source_kind", "auto")
-        rosnode.refuse_undeclared(self)  # before 'config' is missed or the camera opened
-        path = self.get_parameter("config").value
-        if not path:
-            raise ValueError("parameter 'config' (tracking YAML) is required")
+        super().__init__("tracker_node", PARAMETERS)  # before the camera is opened
+        param = self.param
         from pathlib import Path
 
-        self.config = load_config(Path(path))
+        self.config = load_config(Path(param["config"]))
         for note in self.config.notes:
             self.get_logger().info(note)
-        self.source = str(self.get_parameter("source").value)
-        kind = str(self.get_parameter("source_kind").value)
-        if kind not in ("auto", "file", "live"):
-            raise ValueError(f"parameter source_kind must be auto, file or live, got {kind!r}")
+        self.source = param["source"]
+        kind = param["source_kind"]
         self.is_file = kind == "file" or (
             kind == "auto" and not self.source.isdigit() and "://" not in self.source)
         self.done = False
-        self.annotate = bool(self.get_parameter("annotate").value)
-        self.backoff_max = rosnode.as_number("reconnect_max_s",
-                                             self.get_parameter("reconnect_max_s").value)
-        fps_default = rosnode.as_number("fps", self.get_parameter("fps").value)
-        for name, value in (("reconnect_max_s", self.backoff_max), ("fps", fps_default)):
-            if not value > 0:
-                raise ValueError(f"parameter {name} must be positive, got {value!r}")
+        self.annotate = param["annotate"]
+        self.backoff_max = param["reconnect_max_s"]
+        fps_default = param["fps"]
         self.pub_chain = self.create_publisher(PoseArray, CHAIN_TOPIC, rosnode.FRAMES_OUT)
         self.pub_tracers = self.create_publisher(PoseArray, TRACERS_TOPIC, rosnode.FRAMES_OUT)
         self.pub_arena = self.create_publisher(String, ARENA_TOPIC, rosnode.LATCHED)
@@ -108,18 +107,18 @@ class TrackerNode(Node):
             self._lost("cannot open")
         self.fps = self._source_fps()
         self.timer = self.create_timer(1.0 / self.fps, self._tick)
-        #: What ``ros2 param set`` changes while it runs.
-        self.live_parameters = {"annotate": self._set_annotate}
 
     def _source_fps(self) -> float:
         """The frame rate the open source reports, else the ``fps`` parameter (frames/s)."""
         fps = self.capture.get(cv2.CAP_PROP_FPS) if self.capture is not None else 0
         return float(fps if fps and fps > 0 and math.isfinite(fps) else self.fps_default)
 
-    def _set_annotate(self, value: object) -> None:
-        if not isinstance(value, bool):
-            raise ValueError(f"must be true or false, got {value!r}")
-        self.annotate = value
+    def live_setters(self) -> dict[str, Callable[[Any], None]]:
+        """``annotate``."""
+        return {"annotate": self._set_annotate}
+
+    def _set_annotate(self, annotate: bool) -> None:
+        self.annotate = annotate
 
     def _open(self) -> bool:
         source = int(self.source) if self.source.isdigit() else self.source
