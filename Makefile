@@ -7,7 +7,7 @@ PACKAGES := bags analysis sim_node tracker_node filament_lab ros_ws/src/filament
 PACKAGE_FILES := $(shell find $(PACKAGES) -path '*/reference' -prune -o -path '*/build' -prune -o \( -name '*.py' -o -name 'setup.cfg' -o -name 'package.xml' -o -name '*.yaml' -o -name '*.json' \) -print)
 RUNS := runs
 
-.PHONY: all setup demo test bench bench-memory bench-collection mutation clean
+.PHONY: all setup docs demo test bench bench-memory bench-collection mutation clean
 
 all: setup
 
@@ -27,6 +27,18 @@ $(VENV)/.packages: $(VENV)/.requirements $(PACKAGE_FILES)
 	rm -rf $(addsuffix /build,$(PACKAGES))
 	$(BIN)/pip install --quiet --no-deps --no-build-isolation --force-reinstall $(addprefix ./,$(PACKAGES))
 	touch $@
+
+# The documentation site (mkdocs.yml; docs/gen_reference.py writes the command-line, node and
+# API references and the validation page at build time) into runs/site. --strict: a broken
+# link, a missing page or a docstring mkdocstrings cannot read fails the build.
+DOCS_ENV := NO_MKDOCS_2_WARNING=1 DISABLE_MKDOCS_2_WARNING=true
+$(VENV)/.docs: docs/requirements.txt | $(BIN)/python
+	$(BIN)/pip install --quiet -r docs/requirements.txt
+	touch $@
+
+docs: setup $(VENV)/.docs
+	$(DOCS_ENV) $(BIN)/mkdocs build --strict
+	@echo "site: runs/site/index.html"
 
 # A short run of the paper's simulation (150 τ̃) through the live nodes: sim_node publishing,
 # analysis_node computing online, the recorder writing the bag; then the bag reprocessed; then
@@ -55,9 +67,10 @@ demo: setup
 # allocation; on this VM each fresh page costs a fault, which made the test renderers' image
 # arithmetic 5–10× slower. The two MALLOC_ settings keep freed memory in the process.
 TEST_MALLOC := MALLOC_MMAP_MAX_=0 MALLOC_TRIM_THRESHOLD_=17179869184
-test: setup
+test: setup $(VENV)/.docs
 	$(BIN)/ruff check .
 	$(BIN)/mypy
+	$(DOCS_ENV) $(BIN)/mkdocs build --strict --site-dir $(RUNS)/site-test
 	$(TEST_MALLOC) $(BIN)/python -m pytest -n 3 --dist loadfile
 
 bench: setup

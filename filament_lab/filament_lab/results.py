@@ -125,7 +125,8 @@ def power_law(x: np.ndarray, y: np.ndarray, groups: np.ndarray | None = None, *,
     """Least-squares fit of y = a x^b in log-log over runs, with two 95 % intervals of b.
 
     Args:
-        x, y: One value per run, shape (n,); non-positive or non-finite pairs are dropped.
+        x: One value per run, shape (n,); non-positive or non-finite pairs are dropped.
+        y: The values of y at ``x``, shape (n,).
         groups: The point of each run, shape (n,): the bootstrap draws points with all their
             runs; None treats each run as its own point.
         samples: Bootstrap resamples.

@@ -1,4 +1,4 @@
-"""The figures the user guide (docs/guide.md) and docs/engine.md quote of the benchmarks are
+"""The figures the documentation pages (docs/*.md) and docs/engine.md quote of the benchmarks are
 the benchmarks' committed outputs, to the digits written; the paper grid's committed dry run is
 self-consistent. The paper's claims themselves are generated (sweeps/figures/claims.md,
 tests/filament_lab/test_figures.py) and quoted nowhere by hand.
@@ -15,7 +15,8 @@ from support import ROOT
 
 @cache
 def _guide() -> str:
-    return (ROOT / "docs" / "guide.md").read_text()
+    """The documentation's pages, one after the other (the guide was split into pages)."""
+    return "\n".join(p.read_text() for p in sorted((ROOT / "docs").glob("*.md")))
 
 
 def _number(text: str) -> float:
