@@ -77,3 +77,14 @@ def test_every_package_is_typed():
     for name in ("bags", "analysis", "sim_node", "tracker_node", "filament_lab"):
         module = importlib.import_module(name)
         assert (Path(module.__file__).parent / "py.typed").is_file(), name
+
+
+def test_every_package_names_its_modules_in_all():
+    """Each installed package's ``__all__`` is exactly the modules it ships (a module added
+    without its name, or a name left behind by a removed module, fails here)."""
+    import importlib
+
+    for name in ("bags", "analysis", "sim_node", "tracker_node", "filament_lab"):
+        module = importlib.import_module(name)
+        shipped = {p.stem for p in Path(module.__file__).parent.glob("*.py")} - {"__init__"}
+        assert sorted(module.__all__) == sorted(shipped), name

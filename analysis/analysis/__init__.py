@@ -6,3 +6,9 @@ pipeline (frames → time series and summary, online and offline alike), report 
 """
 
 __version__ = "0.1.0"
+
+#: The package's modules (each imported by name: the package imports none of them).
+__all__ = [
+    "cli", "clusters", "conformation", "defaults", "distribution", "footprint", "forecast",
+    "growth", "live_view", "node", "pipeline", "report", "reprocess", "spatial", "summary",
+]

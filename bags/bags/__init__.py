@@ -7,3 +7,9 @@ imports no ROS; only the nodes (recorder, replay, rosnode, nodestart) import rcl
 """
 
 __version__ = "0.1.0"
+
+#: The package's modules (each imported by name: the package imports none of them).
+__all__ = [
+    "cdr", "contract", "errors", "frames", "nodestart", "packaging", "params", "reader",
+    "recorder", "replay", "rosnode", "values", "writer", "yamlfile",
+]
