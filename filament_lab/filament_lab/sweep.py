@@ -17,6 +17,9 @@ A sweep is a YAML file::
       n_beads: [18, 37]
       kappa: [0.1, 1.0, 10.0]
 
+``grid`` may also name ``preset``: each run then starts from its own preset (the robot
+design atlas: ``preset: [atlas_linear, atlas_scoop, …]``), and the other keys override it.
+
 The sweeping model sweeps too: ``model: sweeping``, ``duration`` in sweeps, and ``set`` /
 ``grid`` over ``L`` (cells), ``n_tracers`` (N_t), ``w`` (half-width, W = 2w + 1 cells) and
 ``seed``.
@@ -137,7 +140,12 @@ def _check_bd(config: dict[str, Any]) -> None:
     from sim_node.presets import preset
     from sim_node.run import build_topology, check_layout
 
-    base = preset(config["preset"])
+    presets = config["grid"].get("preset", [config["preset"]])
+    for name in presets:  # a grid over presets: each run's base is its own preset
+        if not isinstance(name, str):
+            raise FilamentLabError(f"grid: preset must be a preset's name, got {name!r}")
+        preset(name)
+    base = preset(presets[0])
     duration = float(config["duration"])
     if duration < base.dt:
         raise FilamentLabError(f"duration must be at least one time step ({base.dt:g} τ̃)")
@@ -159,12 +167,13 @@ def _check_bd(config: dict[str, Any]) -> None:
     if not _positive(config["checkpoint_every"]):
         raise FilamentLabError("checkpoint_every must be a positive number of τ̃")
     config["set"] = coerce_updates(config["set"], base, where="set: ")
-    config["grid"] = {key: [coerce_updates({key: v}, base, where="grid: ")[key]
-                            for v in values] for key, values in config["grid"].items()}
+    config["grid"] = {key: values if key == "preset" else
+                      [coerce_updates({key: v}, base, where="grid: ")[key] for v in values]
+                      for key, values in config["grid"].items()}
     longest = until["max_duration"] if until is not None else duration
     for run in expand(config):  # every run is checked before anything is created or submitted
         try:
-            params = base.with_updates(run["overrides"]).validate()
+            params = preset(run["preset"]).with_updates(run["overrides"]).validate()
             steps_in(longest, params.dt,
                      name="until_plateau: max_duration" if until else "duration")
             check_layout(params, build_topology(params))
@@ -217,7 +226,9 @@ def expand(config: dict[str, Any]) -> list[dict[str, Any]]:
         for seed in seeds:
             overrides = {**config["set"], **point, "seed": seed}
             name = "_".join(f"{k}={v}" for k, v in {**point, "seed": seed}.items())
-            runs.append({"name": name, "model": config["model"], "preset": config["preset"],
+            # A grid over presets: the preset is the run's base, not an override.
+            base_preset = overrides.pop("preset", config["preset"])
+            runs.append({"name": name, "model": config["model"], "preset": base_preset,
                          "overrides": overrides, "duration": config["duration"],
                          "until_plateau": config.get("until_plateau"),
                          "checkpoint_every": config.get("checkpoint_every"),

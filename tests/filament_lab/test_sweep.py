@@ -8,6 +8,7 @@ import pytest
 import yaml
 from analysis.summary import RunSummary
 from filament_lab.sweep import SUMMARY_KEYS, SweepConfigError, expand, load_config
+from support import ROOT
 
 CONFIG = """
 preset: paper
@@ -104,18 +105,45 @@ def test_expand_and_bad_configs(tmp_path):
              ("duration: 1\nout: x\ngrid: {kappa: [1, 1.0]}\n", "grid 'kappa' names a value twice"),
              ("duration: 1\nout: x\nset: {kappa: 1}\ngrid: {kappa: [2]}\n", "in both set and grid"),
              ("duration: 1\nout: x\nset: {seed: 5}\n", "seed goes in grid"),
-             ("duration: 1\nout: x\ngrid: {seed: [-5]}\n", "seed must be in 0"),
+             ("duration: 1\nout: x\ngrid: {seed: [-5]}\n", "seed must be from 0"),
              ("duration: 0.00001\nout: x\n", "at least one time step"),
              ("duration: 1\nout: x\ngrid: {kappa: ['1e-3']}\n",
               "kappa must be a finite number, got '1e-3'"),
              ("model: sweeping\nduration: 10\nout: x\nset: {L: 100000000}\n", "4096"),
              ("model: sweeping\nduration: 10\nout: x\ngrid: {seed: [99999999999999999999999]}\n",
               "seed must be in 0"),
-             ("model: sweeping\npreset: paper\nduration: 10\nout: x\n", "preset is for")]
+             ("model: sweeping\npreset: paper\nduration: 10\nout: x\n", "preset is for"),
+             ("duration: 1\nout: x\ngrid: {preset: [robot, atlas_nope]}\n",
+              "unknown preset 'atlas_nope'"),
+             ("duration: 1\nout: x\ngrid: {preset: [robot, 3]}\n",
+              "grid: preset must be a preset's name, got 3"),
+             ("duration: 1\nout: x\ngrid: {preset: [robot, robot]}\n",
+              "grid 'preset' names a value twice")]
     for text, words in cases:
         path.write_text(text)
         with pytest.raises(SweepConfigError, match=words):
             load_config(path)
+
+
+def test_a_grid_over_presets_starts_each_run_from_its_own(tmp_path):
+    """The design atlas (sweeps/atlas.yaml): each run's base is its preset, the other keys
+    override it, and the preset is no override (run.json and the worker read it as base)."""
+    from sim_node.presets import preset
+
+    path = tmp_path / "s.yaml"
+    path.write_text("preset: paper\nduration: 1\nout: x\nreplicas: 2\nset: {record_every: 1}\n"
+                    "grid: {preset: [atlas_linear, atlas_scoop], kappa: [3.0]}\n")
+    runs = expand(load_config(path))
+    assert [(r["name"], r["preset"]) for r in runs] == [
+        ("preset=atlas_linear_kappa=3.0_seed=0", "atlas_linear"),
+        ("preset=atlas_linear_kappa=3.0_seed=1", "atlas_linear"),
+        ("preset=atlas_scoop_kappa=3.0_seed=0", "atlas_scoop"),
+        ("preset=atlas_scoop_kappa=3.0_seed=1", "atlas_scoop")]
+    assert all(r["overrides"] == {"record_every": 1.0, "kappa": 3.0, "seed": r["overrides"]["seed"]}
+               for r in runs)
+    scoop = preset("atlas_scoop").with_updates(runs[2]["overrides"]).validate()
+    assert scoop.topology == "scoop" and scoop.kappa == 3.0 and scoop.n_tracers == 120
+    assert len(expand(load_config(ROOT / "sweeps" / "atlas.yaml"))) == 18
 
 
 def test_sweep_on_a_separately_started_scheduler(cli, tmp_path):
