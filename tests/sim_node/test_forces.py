@@ -224,3 +224,85 @@ def test_a_partial_sweep_equals_a_full_one():
     expected = engine_forces(full)
     assert np.abs(expected[6:9]).max(axis=1).min() > 1.0  # the row pushes
     np.testing.assert_array_equal(partial[due], expected[due])
+
+
+#: Every topology of the atlas, with κ > 0 and a curvature where it has one.
+TOPOLOGIES = {
+    "linear": lambda: topology.linear(7, kappa=2.0, f_p=0.8),
+    "split_tail": lambda: topology.split_tail(6, branch=3, kappa=2.0, f_p=0.8),
+    "starfish": lambda: topology.starfish(3, 3, kappa=2.0, f_p=0.8),
+    "snake": lambda: topology.snake(7, kappa=2.0, f_p=0.8, head_f_p=0.3, head_gamma=4.0),
+    "scoop": lambda: topology.scoop(7, kappa=3.0, f_p=0.8, curvature_rad=0.3),
+}
+
+
+def _spread_tree(bonds, n, rng):
+    """Unit bonds laid out from bead 0 outwards: each bead's children fan out 1.1 rad apart
+    around its own direction, each turned by up to ±0.35 rad more, so every angle is bent and
+    no two unbonded beads touch."""
+    neighbours = {i: [] for i in range(n)}
+    for a, b in bonds.tolist():
+        neighbours[a].append(b)
+        neighbours[b].append(a)
+    pos, heading = np.zeros((n, 2)), np.zeros(n)
+    seen, queue = {0}, [0]
+    heading[0] = 0.4
+    while queue:
+        bead = queue.pop(0)
+        children = [c for c in neighbours[bead] if c not in seen]
+        fan = 1.1 if bead else 2 * np.pi / max(len(children), 1)  # the root's all around
+        for k, child in enumerate(children):
+            turn = (k - (len(children) - 1) / 2) * fan + rng.uniform(-0.35, 0.35)
+            heading[child] = heading[bead] + turn
+            pos[child] = pos[bead] + [np.cos(heading[child]), np.sin(heading[child])]
+            seen.add(child)
+            queue.append(child)
+    return pos
+
+
+@pytest.mark.parametrize("name", sorted(TOPOLOGIES))
+def test_bond_and_bending_forces_of_every_topology(name):
+    """On each topology of the design atlas, bent out of its rest shape in the middle of an
+    empty arena (no tracer, no wall in reach): the engine's bond and bending forces are minus
+    the gradient of the design card's energy (central differences), and, being internal, they
+    carry no net force and no net torque about any point (momentum and angular momentum);
+    the active force on every bead is f_p,i/deg_i along each of its bonds."""
+    filament = TOPOLOGIES[name]()
+    sim = _sim(filament, n_tracers=0, arena_diameter=40, f_p=0.8)
+    rng = np.random.default_rng(3)
+    pos = _spread_tree(filament.bonds, len(sim.pos), rng)
+    pos += rng.normal(0.0, 0.05, pos.shape)  # bonds stretched and squeezed
+    pos -= pos.mean(axis=0)  # the arena's centre, far from the wall
+    place(sim, pos)
+    fp_share, k_bond, kappa = sim.fp_share.copy(), sim.params.k_bond, sim.kappa.copy()
+    sim.fp_share[:], sim.params.k_bond, sim.kappa[:] = 0.0, 0.0, 0.0
+    wca = engine_forces(sim)  # WCA alone: nothing may touch, or it would hide in the check
+    assert np.abs(wca).max() == 0.0, np.abs(wca).max()
+    sim.params.k_bond, sim.kappa[:] = k_bond, kappa
+    for term in ("bond", "bend"):
+        saved = sim.params.k_bond, sim.kappa.copy()
+        if term == "bond":
+            sim.kappa[:] = 0.0
+        else:
+            sim.params.k_bond = 0.0
+        force = engine_forces(sim)
+        sim.params.k_bond, sim.kappa[:] = saved
+        index = {"bond": 1, "bend": 2}[term]
+
+        def energy(p, index=index):
+            return _reference_energy(p, sim, filament)[index]
+
+        expected = -numeric_gradient(energy, pos, h=1e-6)
+        scale = np.abs(expected).max()
+        assert scale > 0.5, f"{term}: the conformation must exercise it"
+        assert np.abs(force - expected).max() <= 1e-6 * scale, (term, np.abs(
+            force - expected).max())
+        assert np.abs(force.sum(axis=0)).max() <= 1e-9 * scale, (term, "net force")
+        for origin in (np.zeros(2), np.array([3.0, -7.0])):
+            r = pos - origin
+            torque = float(np.sum(r[:, 0] * force[:, 1] - r[:, 1] * force[:, 0]))
+            assert abs(torque) <= 1e-8 * scale * np.abs(r).max(), (term, "net torque", origin)
+    sim.params.k_bond, sim.kappa[:] = 0.0, 0.0
+    sim.fp_share[:] = fp_share
+    active = engine_forces(sim)
+    assert active == pytest.approx(_reference_active(pos, filament, len(pos)), abs=1e-12)
