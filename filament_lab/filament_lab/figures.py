@@ -45,20 +45,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-from analysis.forecast import MasterCurve
 from analysis.summary import RunSummary
-from bags.errors import FilamentLabError
 from bags.values import is_real, is_whole
 
-from .forecast_error import held_out_run, score, summarise
-from .forecast_error import write as write_forecast_error
-
-WINDOW_LABELS = {"start": "0 t*", "15 t*": "≈ 15 t*", "late": "late (last fifth)"}
-
-
-class FiguresError(FilamentLabError):
-    """An input is not a sweep, a report or a bag, or nothing can be drawn."""
+from .figure_registry import FiguresError
 
 
 @dataclass(frozen=True)
@@ -270,45 +260,6 @@ def load_runs(paths: list[Path], *, work: Path) -> list[Run]:
     return runs
 
 
-def _write_table_s2(table: dict[str, Any], out: Path) -> None:
-    """``table_s2.csv`` and ``.md``: per system and link factor, the mean over runs of each
-    run's exponent −γ with the runs' standard deviation, and the pooled counts' fit."""
-    from .measure import S2_WINDOWS
-
-    labels = {"start": "0 t*", "15 t*": "≈ 15 t*", "late": "late (last fifth)"}
-    with (out / "table_s2.csv").open("w", newline="") as stream:
-        writer = csv.writer(stream, lineterminator="\n")
-        writer.writerow(["group", "window", "n_runs", "mean_exponent", "sd_exponent",
-                         "pooled_exponent"])
-        for group, entry in table.items():
-            for window in S2_WINDOWS:
-                cell = entry[window]
-                per, pooled = cell["per_run"], cell["pooled"]
-                writer.writerow([group, labels[window], per["n"], _g(per["mean"]),
-                                 _g(per["sd"]), _g(pooled and pooled["exponent"])])
-    lines = ["P(s) ∝ s^(−γ) e^(−s/s*): the exponent −γ per window (.tex lines 1023–1030), the "
-             "mean over runs ± the runs' standard deviation (runs), and [the fit to the runs' "
-             "pooled counts]", "",
-             "| group | " + " | ".join(labels[w] for w in S2_WINDOWS) + " |",
-             "|---|" + "---|" * len(S2_WINDOWS)]
-    for group, entry in table.items():
-        cells = []
-        for window in S2_WINDOWS:
-            per, pooled = entry[window]["per_run"], entry[window]["pooled"]
-            text = "—" if per["mean"] is None else (
-                f"{per['mean']:.2f}" + (f" ± {per['sd']:.2f}" if per["sd"] is not None else "")
-                + f" ({per['n']})")
-            if pooled:
-                text += f" [{pooled['exponent']:.2f}]"
-            cells.append(text)
-        lines.append(f"| {group} | " + " | ".join(cells) + " |")
-    (out / "table_s2.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
-
-
-def _g(value: Any) -> str:
-    return "" if value is None else f"{value:.4g}"
-
-
 @dataclass(frozen=True)
 class Reading:
     """One run read under another rule (``sweeps/make_readings.py``): its scalars and P(s)."""
@@ -368,93 +319,22 @@ def draw(runs: list[Run], out: Path, *, chosen: str | None = None,
         readings: Runs read under the paper's other windows of W and link rules
             (``--readings``, ``sweeps/make_readings.py``).
     """
-    from . import claims, figure_plots, measure
+    from . import claims, measure
+    from .figure_registry import FIGURES, Inputs
     from .results import group_points
 
     used = [r for r in runs if r.record.saturated or r.long_enough or include_unsaturated]
-    points = group_points(used)
-    companions = measure.companions_of(kinematics or [])
+    inputs_ = Inputs(runs=runs, used=used, points=group_points(used), out=out,
+                     kinematics=kinematics or [], readings=readings or [], chosen=chosen,
+                     include_unsaturated=include_unsaturated)
     result: dict[str, Any] = {
         "inputs": inputs or [],
         "include_unsaturated": include_unsaturated,
         "runs": [{"name": r.name, "source": r.source, **r.record.row()} for r in runs],
         "left_out": [{"name": r.name, "source": r.source, "reason": _why_left_out(r)}
                      for r in runs if r not in used]}
-    curve = measure.master_curve(points)
-    fit = curve.get("fit")
-    result["master_curve"] = None if fit is None else {
-        "quantity": "s_norm_L", "reading": curve["reading"],
-        "W_exponent": fit["exponent"], "W_exponent_err": fit["exponent_err"],
-        "W_exponent_ci95": fit["exponent_ci95"],
-        "W_exponent_ci95_bootstrap": fit["exponent_ci95_bootstrap"],
-        "prefactor": fit["prefactor"], "n_runs": fit["n"], "n_points": fit["n_points"],
-        "r2": fit["r2"], "W_over_D_range": curve["W_over_D_range"],
-        "s_L": curve["fit_s_L"], "lower_half": curve.get("fit_lower_half"),
-        "upper_half": curve.get("fit_upper_half"), "split_W_over_D": curve.get("split_W_over_D")}
-    model = measure.sweeping_model(points)
-    main = model.get("W=2w+1")
-    result["sweeping_model"] = None if not main else {
-        "quantity": "s_norm_L", "W_convention": "2w+1", "W_exponent": main["exponent"],
-        "W_exponent_err": main["exponent_err"], "W_exponent_ci95": main["exponent_ci95"],
-        "W_exponent_ci95_bootstrap": main["exponent_ci95_bootstrap"], "n_runs": main["n"],
-        "conventions": {k: v for k, v in model.items() if k.startswith("W=")}}
-    result["fig3"] = measure.fig3(points)
-    result["orderings"] = measure.orderings(points)
-    result["t_star"] = measure.t_star(points, companions)
-    result["tau_over_t_star"] = measure.tau_over_t_star(points, companions)
-    result["mean_radius"] = measure.mean_radius(points)
-    result["collapse"] = measure.collapse(points)
-    result["unsaturated"] = measure.unsaturated(points)
-    readings = readings or []
-    w_readings: dict[str, dict[str, Any]] = {}
-    for reading in readings:
-        if reading.sweep in {Path(r.source).name for r in kinematics or []}:
-            w_readings.setdefault(reading.name, {})[reading.reading] = reading.summary
-    result["master_curve_by_W_window"] = measure.master_curve_by_window(
-        points, w_readings, {r.name: r for r in kinematics or []})
-    table = measure.table_s2(points, [*(kinematics or []),
-                                      *(r for r in readings if r.reading.startswith("link_"))])
-    result["table_s2"] = table
-    _write_table_s2(table, out)
-
-    data = [r for r in used if r.record.system != "toy"]
-    fitted = [r for r in data if r.record.saturated and r.record.W_over_D and r.record.s_norm_L]
-    master = MasterCurve.fit(np.array([r.record.W_over_D for r in fitted], float),
-                             np.array([r.record.s_norm_L for r in fitted], float),
-                             n_tracers=np.array([r.record.n_tracers for r in fitted], float))
-    if master is not None:
-        (out / "master_curve.json").write_text(
-            json.dumps(measure.finite(master.to_dict()), indent=1, ensure_ascii=False) + "\n",
-            encoding="utf-8")
-    point_of = {id(r): p.label for p in points for r in p.runs}
-    held = []
-    for r in data:
-        if r.summary and r.timeseries:
-            try:
-                h = held_out_run(r.name, r.summary, r.timeseries, point=point_of[id(r)])
-            except (ValueError, KeyError, TypeError):
-                raise FiguresError(f"{r.timeseries}: not a timeseries.csv as reprocess writes "
-                                   "it (a t and a mean_cluster_size column of numbers)") from None
-            if h is not None:
-                held.append(h)
-    scored = score(held)
-    result["forecast_error"] = summarise(scored) if scored else None
-    if scored:
-        write_forecast_error(scored, result["forecast_error"], out)
-
-    figure_plots.draw_fig3(points, out, include_unsaturated=include_unsaturated)
-    figure_plots.draw_tau_over_t_star(points, result["tau_over_t_star"], out)
-    figure_plots.draw_master_curve(points, curve, model, out)
-    figure_plots.draw_collapse(points, out)
-    figure_plots.draw_mean_radius(points, result["mean_radius"], out)
-    with_psd = [r for r in used if r.summary and r.summary.get("psd")]
-    shown = next((r for r in with_psd if r.name == chosen), None) if chosen else None
-    if chosen and shown is None:
-        raise FiguresError(f"--run {chosen}: no such run with P(s) among the inputs")
-    if shown is None and with_psd:
-        shown = max(with_psd, key=lambda r: r.record.n_frames)
-    result["psd_windows"] = {"run": shown.name if shown else None,
-                             "windows": figure_plots.draw_psd_windows(shown, out)}
+    for key, figure in FIGURES:
+        result[key] = figure(inputs_, result)
     result = json.loads(json.dumps(measure.finite(result)))
     (out / "figures.json").write_text(json.dumps(result, indent=2) + "\n")
     claims.write(result, out / "claims.md")
