@@ -7,6 +7,6 @@ the sink (analysis).
 
 #: The package's modules (each imported by name: the package imports none of them).
 __all__ = [
-    "calibration", "claims", "cli", "commands", "compare", "figure_plots", "figures",
-    "forecast_error", "measure", "results", "sweep", "sweep_estimate", "sweep_run",
+    "calibration", "claims", "cli", "commands", "compare", "figure_plots", "figure_registry",
+    "figures", "forecast_error", "measure", "results", "sweep", "sweep_estimate", "sweep_run",
 ]
