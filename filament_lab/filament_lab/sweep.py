@@ -275,8 +275,10 @@ def write_tables(config: dict[str, Any], runs: list[dict[str, Any]],
                  done: dict[str, dict[str, Any]]) -> Path:
     """Rewrite ``sweep.csv`` (one row per finished run, grid order) and ``sweep.json``."""
     out = Path(config["out"])
-    rows = [{"name": run["name"], **run["overrides"], **done[run["name"]]}
-            for run in runs if run["name"] in done]
+    # A grid over presets: the preset is a column, so that figures keeps the designs apart.
+    by_preset = "preset" in config["grid"]
+    rows = [{"name": run["name"], **({"preset": run["preset"]} if by_preset else {}),
+             **run["overrides"], **done[run["name"]]} for run in runs if run["name"] in done]
     columns = list(dict.fromkeys(["name", *(k for row in rows for k in row)]))
     text = io.StringIO()
     writer = csv.DictWriter(text, fieldnames=columns, lineterminator="\n")

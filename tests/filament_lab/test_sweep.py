@@ -144,6 +144,15 @@ def test_a_grid_over_presets_starts_each_run_from_its_own(tmp_path):
     scoop = preset("atlas_scoop").with_updates(runs[2]["overrides"]).validate()
     assert scoop.topology == "scoop" and scoop.kappa == 3.0 and scoop.n_tracers == 120
     assert len(expand(load_config(ROOT / "sweeps" / "atlas.yaml"))) == 18
+    # sweep.csv names each run's preset: figures groups runs by their columns, and the
+    # atlas's linear chain, snakes and scoop share N, κ and N_t.
+    from filament_lab.sweep import write_tables
+
+    config = load_config(path)
+    config["out"] = str(tmp_path)
+    write_tables(config, runs, {r["name"]: {"system": "sim"} for r in runs})
+    rows = list(csv.DictReader((tmp_path / "sweep.csv").open()))
+    assert [row["preset"] for row in rows] == [r["preset"] for r in runs]
 
 
 def test_sweep_on_a_separately_started_scheduler(cli, tmp_path):
