@@ -12,7 +12,6 @@ theme:
 exclude_docs: |
   requirements.txt
   gen_reference.py
-  slurm_sweep.py
 validation:
   omitted_files: warn
   absolute_links: warn

@@ -71,7 +71,7 @@ SUMMARY = PREFIX + "summary"
 MARKERS = PREFIX + "markers"
 
 
-#: The analysis node's parameters (docs/nodes.md's table is made from these rows).
+#: The analysis node's parameters: the node reference is made from these rows.
 PARAMETERS = (
     Param(name="link_factor", default=DEFAULT_LINK_FACTOR, unit="tracer diameters",
           positive=True, maximum=MAX_LINK_FACTOR,

@@ -28,7 +28,7 @@ from .writer import TopicWriter, offered_qos
 IGNORED = ("/rosout", "/parameter_events")
 
 
-#: The recorder's parameters (docs/nodes.md's table is made from these rows).
+#: The recorder's parameters: the node reference is made from these rows.
 PARAMETERS = (
     Param(name="output", default="", required=True,
           description="The bag directory to create; an existing path is refused."),

@@ -44,7 +44,7 @@ _PERIOD_S = 0.002
 _BUDGET_S = 0.05
 
 
-#: The replay's parameters (docs/nodes.md's table is made from these rows).
+#: The replay's parameters: the node reference is made from these rows.
 PARAMETERS = (
     Param(name="bag", default="", required=True,
           description="The rosbag2 directory or .mcap file to play."),

@@ -46,7 +46,7 @@ from .video import FrameTracker, HeadHold, Tracked, _undistorter
 IMAGE_TOPIC = "/tracker/image"
 
 
-#: The tracker node's parameters (docs/nodes.md's table is made from these rows).
+#: The tracker node's parameters: the node reference is made from these rows.
 PARAMETERS = (
     Param(name="config", default="", required=True,
           description="The tracking YAML (the keys of filament-lab track)."),
