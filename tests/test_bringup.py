@@ -118,8 +118,9 @@ def test_tracking_configs_load():
         assert config.system == system
     keys = set(yaml.safe_load((CONFIG / "tracker.yaml").read_text())
                ["tracker_node"]["ros__parameters"])
-    source = (ROOT / "tracker_node" / "tracker_node" / "node.py").read_text()
-    assert all(f'declare_parameter("{k}"' in source for k in keys)
+    from tracker_node.node import PARAMETERS
+
+    assert keys <= {p.name for p in PARAMETERS}, keys - {p.name for p in PARAMETERS}
 
 
 def test_foxglove_layout_uses_existing_topics():
