@@ -53,10 +53,10 @@ nav:
       - Command line: reference/cli.md
       - Nodes: reference/nodes.md
       - API:
-          - bags: reference/api/bags.md
-          - analysis: reference/api/analysis.md
-          - sim_node: reference/api/sim_node.md
-          - tracker_node: reference/api/tracker_node.md
+          - filament_lab_bags: reference/api/filament_lab_bags.md
+          - filament_lab_analysis: reference/api/filament_lab_analysis.md
+          - filament_lab_sim: reference/api/filament_lab_sim.md
+          - filament_lab_tracker: reference/api/filament_lab_tracker.md
           - filament_lab: reference/api/filament_lab.md
   - Choices and measurements:
       - Analysis: analysis.md

@@ -2,7 +2,7 @@
 
 from setuptools import find_packages, setup
 
-PACKAGE = 'analysis'
+PACKAGE = 'filament_lab_analysis'
 
 setup(
     name=PACKAGE,
@@ -13,7 +13,7 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    install_requires=['bags', 'numpy', 'numba', 'scipy', 'matplotlib', 'tqdm',
+    install_requires=['filament_lab_bags', 'numpy', 'numba', 'scipy', 'matplotlib', 'tqdm',
                       'opencv-python-headless', 'foxglove-sdk'],
     extras_require={'test': ['pytest']},
     zip_safe=True,
@@ -25,10 +25,10 @@ setup(
     python_requires=">=3.10",
     entry_points={
         'console_scripts': [
-            'analysis_node = bags.nodestart:analysis_node',
+            'analysis_node = filament_lab_bags.nodestart:analysis_node',
         ],
         'filament_lab.commands': [
-            'reprocess = analysis.cli:register_reprocess',
+            'reprocess = filament_lab_analysis.cli:register_reprocess',
         ],
     },
 )

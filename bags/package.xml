@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
 <package format="3">
-  <name>bags</name>
+  <name>filament_lab_bags</name>
   <version>0.1.0</version>
   <description>The filament-lab topic contract, MCAP bag writing and streaming reading, the recorder and replay nodes.</description>
   <maintainer email="maintainers@filament-lab.org">filament-lab maintainers</maintainer>

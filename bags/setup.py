@@ -2,7 +2,7 @@
 
 from setuptools import find_packages, setup
 
-PACKAGE = 'bags'
+PACKAGE = 'filament_lab_bags'
 
 setup(
     name=PACKAGE,
@@ -24,8 +24,8 @@ setup(
     python_requires=">=3.10",
     entry_points={
         'console_scripts': [
-            'recorder = bags.nodestart:recorder',
-            'replay = bags.nodestart:replay',
+            'recorder = filament_lab_bags.nodestart:recorder',
+            'replay = filament_lab_bags.nodestart:replay',
         ],
     },
 )

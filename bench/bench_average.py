@@ -4,7 +4,8 @@ The design pins ⟨s⟩ = Σ s P(s) = N_t / (number of clusters), the number ave
 may instead mean the weight average Σ s² n_s / N_t, the size of the cluster a random
 particle is in. For each bag given (default: the finished runs of the committed Fig. 3
 sweep, ``sweeps/fig3/*/bag``, which `filament-lab sweep sweeps/fig3.yaml` regenerates), both
-series are fitted with the same saturating exponential (analysis.growth.fit_growth); t* is the
+series are fitted with the same saturating exponential (filament_lab_analysis.growth.fit_growth);
+t* is the
 summary's. Prints one row per run: s_L, τ/t* and whether the fit saturated, for each reading.
 """
 
@@ -15,10 +16,10 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from analysis.clusters import DEFAULT_LINK_FACTOR, Clusters
-from analysis.growth import fit_growth
-from analysis.spatial import CentreOfMassSpeed
-from bags.reader import BagFrames
+from filament_lab_analysis.clusters import DEFAULT_LINK_FACTOR, Clusters
+from filament_lab_analysis.growth import fit_growth
+from filament_lab_analysis.spatial import CentreOfMassSpeed
+from filament_lab_bags.reader import BagFrames
 
 ROOT = Path(__file__).resolve().parents[1]
 

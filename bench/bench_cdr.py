@@ -1,4 +1,5 @@
-"""PoseArray encoding and decoding for 600 poses: bags.cdr's numpy codec (what every publisher
+"""PoseArray encoding and decoding for 600 poses: filament_lab_bags.cdr's numpy codec (what every
+publisher
 and reader here uses) against rosbags' typestore serialiser and deserialiser, in the same run.
 Prints the time per message and the ratio.
 """
@@ -6,8 +7,8 @@ Prints the time per message and the ratio.
 from __future__ import annotations
 
 import numpy as np
-from bags import cdr
 from common import best_time
+from filament_lab_bags import cdr
 
 
 def main() -> int:

@@ -10,8 +10,8 @@ from __future__ import annotations
 import sys
 
 import numpy as np
-from analysis.clusters import Clusters
 from common import best_time
+from filament_lab_analysis.clusters import Clusters
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree

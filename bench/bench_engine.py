@@ -29,9 +29,9 @@ import time
 from pathlib import Path
 
 import numpy as np
-from sim_node.model import SimParams
-from sim_node.presets import PAPER_GRID
-from sim_node.run import Simulation
+from filament_lab_sim.model import SimParams
+from filament_lab_sim.presets import PAPER_GRID
+from filament_lab_sim.run import Simulation
 
 SIZES = (600, 2000, 6000)
 PLATEAU = Path(__file__).resolve().parents[1] / "tests" / "sim_node" / "data" / \

@@ -1,5 +1,6 @@
 """The distance transform behind W: OpenCV's exact Euclidean transform (cv2.DIST_MASK_PRECISE,
-what analysis.footprint uses) against scipy.ndimage.distance_transform_edt on footprints the
+what filament_lab_analysis.footprint uses) against scipy.ndimage.distance_transform_edt on
+footprints the
 size W windows make (the paper's arena at 16 px per filament width: 800 × 800 px), in the same
 run. Prints the speed ratio and the largest difference of the peak (px) over the masks.
 """

@@ -47,8 +47,8 @@ except BaseException:
 
 def frames(n_frames: int) -> tuple[str, list[tuple[np.ndarray, np.ndarray]]]:
     """The paper's system after a short run: /arena JSON and (beads, tracers) in metres."""
-    from sim_node.presets import preset
-    from sim_node.run import Simulation
+    from filament_lab_sim.presets import preset
+    from filament_lab_sim.run import Simulation
 
     sim = Simulation(preset("paper"))
     out = []
@@ -67,8 +67,8 @@ def main() -> int:
     args = parser.parse_args()
 
     import rclpy
-    from bags import cdr
-    from bags.writer import chain_yaw
+    from filament_lab_bags import cdr
+    from filament_lab_bags.writer import chain_yaw
     from geometry_msgs.msg import PoseArray
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy

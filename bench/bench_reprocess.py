@@ -16,9 +16,9 @@ import time
 from pathlib import Path
 
 import numpy as np
-from analysis.reprocess import reprocess
-from bags.contract import Arena
-from bags.writer import BagWriter
+from filament_lab_analysis.reprocess import reprocess
+from filament_lab_bags.contract import Arena
+from filament_lab_bags.writer import BagWriter
 from rosbags.highlevel import AnyReader
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components

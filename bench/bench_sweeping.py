@@ -13,10 +13,10 @@ import sys
 import time
 
 import numpy as np
+from filament_lab_sim.sweeping import count_clusters, run_sweeping, sweep_once
 from scipy import ndimage
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
-from sim_node.sweeping import count_clusters, run_sweeping, sweep_once
 
 L, NT, W, SWEEPS, BASELINE_SWEEPS = 100, 800, 5, 200_000, 3_000
 

@@ -27,12 +27,12 @@ import cv2
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from filament_lab_tracker.arena import find_arena
+from filament_lab_tracker.config import TrackConfig
+from filament_lab_tracker.video import FrameTracker
 from render_arena import render
 from render_camera import Scene, variant
 from render_camera import render as render_camera
-from tracker_node.arena import find_arena
-from tracker_node.config import TrackConfig
-from tracker_node.video import FrameTracker
 
 FRAMES, COMPARED = 120, 40
 

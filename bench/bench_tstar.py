@@ -12,9 +12,9 @@ import argparse
 import sys
 
 import numpy as np
-from analysis.spatial import CentreOfMassSpeed
-from sim_node.presets import preset
-from sim_node.run import Simulation
+from filament_lab_analysis.spatial import CentreOfMassSpeed
+from filament_lab_sim.presets import preset
+from filament_lab_sim.run import Simulation
 
 FINE = 0.1  # τ̃
 INTERVALS = (0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0)  # τ̃

@@ -26,9 +26,10 @@ ROOT = Path(__file__).resolve().parent.parent
 # The work tree's sources, not an older install in the venv (the API pages read them too).
 sys.path[:0] = [str(ROOT / name) for name in ("bags", "analysis", "sim_node", "tracker_node",
                                               "filament_lab")]
-PACKAGES = {"bags": ROOT / "bags" / "bags", "analysis": ROOT / "analysis" / "analysis",
-            "sim_node": ROOT / "sim_node" / "sim_node",
-            "tracker_node": ROOT / "tracker_node" / "tracker_node",
+PACKAGES = {"filament_lab_bags": ROOT / "bags" / "filament_lab_bags",
+            "filament_lab_analysis": ROOT / "analysis" / "filament_lab_analysis",
+            "filament_lab_sim": ROOT / "sim_node" / "filament_lab_sim",
+            "filament_lab_tracker": ROOT / "tracker_node" / "filament_lab_tracker",
             "filament_lab": ROOT / "filament_lab" / "filament_lab"}
 
 
@@ -50,22 +51,24 @@ def cli_page() -> str:
 
 
 def nodes_page() -> str:
-    from analysis.node import PARAMETERS as ANALYSIS
-    from bags.params import markdown_table
-    from bags.recorder import PARAMETERS as RECORDER
-    from bags.replay import PARAMETERS as REPLAY
-    from sim_node.node import parameters
-    from tracker_node.node import PARAMETERS as TRACKER
+    from filament_lab_analysis.node import PARAMETERS as ANALYSIS
+    from filament_lab_bags.params import markdown_table
+    from filament_lab_bags.recorder import PARAMETERS as RECORDER
+    from filament_lab_bags.replay import PARAMETERS as REPLAY
+    from filament_lab_sim.node import parameters
+    from filament_lab_tracker.node import PARAMETERS as TRACKER
 
-    nodes = [("sim_node", "sim_node", parameters("paper"),
+    nodes = [("filament_lab_sim", "sim_node", parameters("paper"),
               "Engine rows default to the preset's values (here `paper`); the engine's rows "
               "are fixed at start-up."),
-             ("analysis", "analysis_node", ANALYSIS, ""),
-             ("tracker_node", "tracker_node", TRACKER, ""),
-             ("bags", "recorder", RECORDER, ""), ("bags", "replay", REPLAY, "")]
+             ("filament_lab_analysis", "analysis_node", ANALYSIS, ""),
+             ("filament_lab_tracker", "tracker_node", TRACKER, ""),
+             ("filament_lab_bags", "recorder", RECORDER, ""),
+             ("filament_lab_bags", "replay", REPLAY, "")]
     parts = ["# Node reference", "",
              "Generated at build time from the parameter table each node declares "
-             "(`bags.params.Param`): the same rows give `ros2 param describe` its description, "
+             "(`filament_lab_bags.params.Param`): the same rows give `ros2 param describe` "
+             "its description, "
              "range and read-only, and check the start value and every `ros2 param set` with "
              "one message. Topics: [the topic contract](../contract.md).", ""]
     for package, exe, table, note in nodes:

@@ -7,9 +7,9 @@
   <maintainer email="maintainers@filament-lab.org">filament-lab maintainers</maintainer>
   <license>Apache-2.0</license>
 
-  <exec_depend>bags</exec_depend>
-  <exec_depend>analysis</exec_depend>
-  <exec_depend>sim_node</exec_depend>
+  <exec_depend>filament_lab_bags</exec_depend>
+  <exec_depend>filament_lab_analysis</exec_depend>
+  <exec_depend>filament_lab_sim</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

@@ -37,33 +37,35 @@ PACKAGES = ("analysis", "bags", "sim_node", "tracker_node")
 #: which is fast enough for these tests and saves a compilation per mutant; footprint's tests
 #: need the compiled kernel.
 MODULES: dict[str, tuple[str, list[str], tuple[str, ...] | None, bool]] = {
-    "cdr": ("bags/bags/cdr.py", ["tests/bags/test_cdr.py"], None, False),
-    "clusters": ("analysis/analysis/clusters.py", ["tests/analysis/test_clusters.py"], None,
-                 False),
-    "growth": ("analysis/analysis/growth.py", ["tests/analysis/test_growth.py"], None, False),
-    "conformation": ("analysis/analysis/conformation.py",
+    "cdr": ("bags/filament_lab_bags/cdr.py", ["tests/bags/test_cdr.py"], None, False),
+    "clusters": ("analysis/filament_lab_analysis/clusters.py",
+                 ["tests/analysis/test_clusters.py"], None, False),
+    "growth": ("analysis/filament_lab_analysis/growth.py", ["tests/analysis/test_growth.py"],
+               None, False),
+    "conformation": ("analysis/filament_lab_analysis/conformation.py",
                      ["tests/analysis/test_conformation.py"], None, False),
-    "forecast": ("analysis/analysis/forecast.py", ["tests/analysis/test_forecast.py"], None,
-                 False),
-    "footprint": ("analysis/analysis/footprint.py", ["tests/analysis/test_footprint.py"], None,
-                  True),
+    "forecast": ("analysis/filament_lab_analysis/forecast.py",
+                 ["tests/analysis/test_forecast.py"], None, False),
+    "footprint": ("analysis/filament_lab_analysis/footprint.py",
+                  ["tests/analysis/test_footprint.py"], None, True),
     # The JIT off, and without the two statistical tests (⟨s⟩ saturating, ⟨s⟩_L ∝ W²: 59 000
     # sweeps of L = 100), which take minutes as Python: with the JIT on, a compilation per
     # mutant made the run about three hours here. The exact tests stay.
-    "sweeping": ("sim_node/sim_node/sweeping.py",
+    "sweeping": ("sim_node/filament_lab_sim/sweeping.py",
                  ["tests/sim_node/test_sweeping.py",
                   "--deselect=tests/sim_node/test_sweeping.py::test_mean_size_saturates",
                   "--deselect=tests/sim_node/test_sweeping.py::"
                   "test_long_time_size_grows_like_w_squared"], None, False),
-    "reader": ("bags/bags/reader.py", ["tests/bags/test_reader.py",
+    "reader": ("bags/filament_lab_bags/reader.py", ["tests/bags/test_reader.py",
                                        "tests/bags/test_reader_index.py",
                                        "tests/bags/test_reader_errors.py"], None, False),
     # The counting core: how much of a tracer each blob holds, and the counts from it. The
     # rest (masks, the frame's colours, placing centres) is OpenCV calls tested through
     # whole videos (tests/tracker_node/test_cameras.py), minutes a mutant.
-    "segment": ("tracker_node/tracker_node/segment.py", ["tests/tracker_node/test_segment.py"],
+    "segment": ("tracker_node/filament_lab_tracker/segment.py",
+                ["tests/tracker_node/test_segment.py"],
                 ("single_tracers", "_coverage", "blob_coverage", "constrained_counts"), False),
-    "engine_forces": ("sim_node/sim_node/engine.py", ["tests/sim_node/test_forces.py"],
+    "engine_forces": ("sim_node/filament_lab_sim/engine.py", ["tests/sim_node/test_forces.py"],
                       ("_wca", "_rows", "compute_forces", "total_energy"), False),
 }
 

@@ -1,13 +1,13 @@
 <?xml version="1.0"?>
 <?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
 <package format="3">
-  <name>sim_node</name>
+  <name>filament_lab_sim</name>
   <version>0.1.0</version>
   <description>Simulated sources for filament-lab: the paper's sweeping model (and the Brownian-dynamics engine).</description>
   <maintainer email="maintainers@filament-lab.org">filament-lab maintainers</maintainer>
   <license>Apache-2.0</license>
 
-  <exec_depend>bags</exec_depend>
+  <exec_depend>filament_lab_bags</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>

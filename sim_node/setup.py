@@ -2,7 +2,7 @@
 
 from setuptools import find_packages, setup
 
-PACKAGE = 'sim_node'
+PACKAGE = 'filament_lab_sim'
 
 setup(
     name=PACKAGE,
@@ -13,7 +13,7 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    install_requires=['bags', 'numpy', 'numba', 'tqdm'],
+    install_requires=['filament_lab_bags', 'numpy', 'numba', 'tqdm'],
     extras_require={'test': ['pytest']},
     zip_safe=True,
     maintainer="filament-lab maintainers",
@@ -24,11 +24,11 @@ setup(
     python_requires=">=3.10",
     entry_points={
         'console_scripts': [
-            'sim_node = bags.nodestart:sim_node',
+            'sim_node = filament_lab_bags.nodestart:sim_node',
         ],
         'filament_lab.commands': [
-            'sim = sim_node.cli:register_sim',
-            'toy = sim_node.cli:register_toy',
+            'sim = filament_lab_sim.cli:register_sim',
+            'toy = filament_lab_sim.cli:register_toy',
         ],
     },
 )

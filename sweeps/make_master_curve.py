@@ -4,7 +4,7 @@
     python sweeps/make_master_curve.py
 
 copies sweeps/figures/master_curve.json (the curve ⟨s⟩_L(W/D) fitted on the saturated runs)
-to analysis/analysis/data/master_curve.json, which analysis_node and reprocess read.
+to analysis/filament_lab_analysis/data/master_curve.json, which analysis_node and reprocess read.
 """
 
 import json
@@ -14,7 +14,7 @@ from pathlib import Path
 
 HERE = Path(__file__).parent
 SOURCE = HERE / "figures" / "master_curve.json"
-TARGET = HERE.parent / "analysis" / "analysis" / "data" / "master_curve.json"
+TARGET = HERE.parent / "analysis" / "filament_lab_analysis" / "data" / "master_curve.json"
 
 
 def main() -> int:

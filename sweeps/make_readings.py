@@ -25,9 +25,9 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from analysis.pipeline import Pipeline
-from analysis.summary import RunSummary
-from bags.reader import BagFrames
+from filament_lab_analysis.pipeline import Pipeline
+from filament_lab_analysis.summary import RunSummary
+from filament_lab_bags.reader import BagFrames
 from tqdm import tqdm
 
 LINK_FACTORS = (1.0, 1.15, 2.0)

@@ -1,5 +1,5 @@
 # The paper's whole simulation grid (Methods): N = 9, 18, 28, 37 × κ = 0.01 … 10 (ten values,
-# log-spaced as sim_node.presets.PAPER_GRID) × N_t = 50, 100, 250, 500, 600 × 5 replicas,
+# log-spaced as filament_lab_sim.presets.PAPER_GRID) × N_t = 50, 100, 250, 500, 600 × 5 replicas,
 # each run to its plateau (s_L to 10 %) or 30 000 τ̃. Not run here: see its --dry-run estimate
 # in the README. On a cluster: python docs/slurm_sweep.py sweeps/paper_grid.yaml --partition …
 preset: paper

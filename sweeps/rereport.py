@@ -15,9 +15,9 @@ import json
 import sys
 from pathlib import Path
 
-from analysis.reprocess import reprocess
-from analysis.summary import RunSummary
 from filament_lab.sweep_run import RESULT, thin_timeseries, write_json_atomic
+from filament_lab_analysis.reprocess import reprocess
+from filament_lab_analysis.summary import RunSummary
 from tqdm import tqdm
 
 

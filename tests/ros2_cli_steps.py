@@ -17,9 +17,9 @@ import yaml
 from ros_graph import Graph
 
 #: The design's executables, as `ros2 pkg executables` lists them.
-EXECUTABLES = {("analysis", "analysis_node"), ("filament_lab", "filament-lab"),
-               ("bags", "recorder"), ("bags", "replay"), ("sim_node", "sim_node"),
-               ("tracker_node", "tracker_node")}
+EXECUTABLES = {("filament_lab_analysis", "analysis_node"), ("filament_lab", "filament-lab"),
+               ("filament_lab_bags", "recorder"), ("filament_lab_bags", "replay"),
+               ("filament_lab_sim", "sim_node"), ("filament_lab_tracker", "tracker_node")}
 #: How `ros2 topic echo` must ask for /arena to get the message latched before it started.
 LATCHED = ("--qos-durability", "transient_local", "--qos-reliability", "reliable")
 ANALYSIS_TOPICS = {"/analysis/mean_cluster_size", "/analysis/n_clusters",

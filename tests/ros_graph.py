@@ -166,8 +166,8 @@ def publish_frames(graph: Graph, *, arena_qos, frames_qos, n: int = 5,
     a straight 4-bead filament moving along x; the ⟨s⟩ values analysis_node publishes back
     (listened to from the start, or with ``listen_first=False`` only after the frames)."""
     import numpy as np
-    from bags import cdr
-    from bags.contract import Arena
+    from filament_lab_bags import cdr
+    from filament_lab_bags.contract import Arena
     from geometry_msgs.msg import PoseArray
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from std_msgs.msg import Float64, String

@@ -65,7 +65,8 @@ def run_cli_here(*args: object, cwd: Path | None = None) -> subprocess.Completed
 
 
 def scipy_cluster_labels(xy: np.ndarray, link_distance: float) -> tuple[int, np.ndarray]:
-    """Reference clustering, independent of analysis.clusters: scipy's cKDTree pairs closer than
+    """Reference clustering, independent of filament_lab_analysis.clusters: scipy's cKDTree pairs
+    closer than
     ``link_distance`` and connected components. Returns (number of clusters, labels)."""
     import numpy as np
     from scipy.sparse import coo_matrix
@@ -80,7 +81,7 @@ def scipy_cluster_labels(xy: np.ndarray, link_distance: float) -> tuple[int, np.
 
 def periodic_cluster_sizes(cells: np.ndarray, L: int) -> np.ndarray:
     """Reference clustering of occupied cells on an L × L torus, independent of
-    sim_node.sweeping: scipy.ndimage.label (4-connectivity), then the labels touching across
+    filament_lab_sim.sweeping: scipy.ndimage.label (4-connectivity), then the labels touching across
     each pair of opposite edges merged. Returns the cluster sizes."""
     import numpy as np
     from scipy import ndimage
@@ -101,10 +102,10 @@ def periodic_cluster_sizes(cells: np.ndarray, L: int) -> np.ndarray:
 def copy_bag(src: Path, dst: Path, *, drop: str | None = None,
              arena_json: str | None = None) -> None:
     """Copy a bag message by message, leaving out topic ``drop`` or replacing /arena's JSON."""
-    from bags import cdr
-    from bags.contract import Arena
-    from bags.reader import BagFrames
-    from bags.writer import BagWriter
+    from filament_lab_bags import cdr
+    from filament_lab_bags.contract import Arena
+    from filament_lab_bags.reader import BagFrames
+    from filament_lab_bags.writer import BagWriter
 
     unused = Arena(system="sim", arena_diameter_m=1, tracer_diameter_m=1, n_tracers=1,
                    bead_diameter_m=1, n_beads=1, contour_length_m=0)
@@ -131,8 +132,9 @@ LIVE_SCALARS = ("mean_cluster_size", "n_clusters", "mean_radius_m")
 
 def read_with_rosbags(bag: Path) -> tuple[dict, dict, dict]:
     """Message types, offered QoS and deserialised messages by topic, through rosbags' own
-    Reader (independent of bags.reader; it needs the footer, index and metadata.yaml)."""
-    from bags import cdr
+    Reader (independent of filament_lab_bags.reader; it needs the footer, index and
+    metadata.yaml)."""
+    from filament_lab_bags import cdr
     from rosbags.rosbag2 import Reader
 
     types, qos, messages = {}, {}, {}
@@ -180,7 +182,7 @@ def place(sim: Any, pos: np.ndarray) -> None:
 
 def engine_forces(sim: Any) -> np.ndarray:
     """The engine's deterministic forces on every particle of ``sim`` now (a copy)."""
-    from sim_node import engine
+    from filament_lab_sim import engine
 
     engine.compute_forces(sim.pos, sim.sig, sim.static, sim.static_sig, sim.lists, sim.bonds,
                           sim.params.k_bond, sim.triplets, sim.kappa, sim.psi0, sim.fp_share,

@@ -52,8 +52,8 @@ def test_a_checkpoint_of_pickled_objects_is_refused_unloaded(tmp_path):
     """An .npz whose arrays are pickled objects (numpy writes them so by default): refused
     as such, and nothing in it runs."""
     import numpy as np
-    from bags.errors import FilamentLabError
-    from sim_node.run import Simulation
+    from filament_lab_bags.errors import FilamentLabError
+    from filament_lab_sim.run import Simulation
 
     planted = np.empty(1, dtype=object)
     planted[0] = _Planted(tmp_path / "ran.txt")
@@ -107,8 +107,8 @@ def test_a_bag_cut_before_its_arena_is_reported_as_truncated(cli, tmp_path):
 
 
 def _checkpoint(tmp_path: Path) -> Path:
-    from sim_node.model import SimParams
-    from sim_node.run import Simulation
+    from filament_lab_sim.model import SimParams
+    from filament_lab_sim.run import Simulation
 
     sim = Simulation(SimParams(n_beads=6, n_tracers=20, arena_diameter=20.0, seed=1))
     sim.run(50)
@@ -121,8 +121,8 @@ def test_a_cut_or_altered_checkpoint_is_one_line(cli, tmp_path):
     position array of the wrong shape or type, or a broken random state: refused by name."""
     import numpy as np
     import pytest
-    from bags.errors import FilamentLabError
-    from sim_node.run import Simulation
+    from filament_lab_bags.errors import FilamentLabError
+    from filament_lab_sim.run import Simulation
 
     good = _checkpoint(tmp_path)
     with np.load(good) as data:
@@ -155,9 +155,9 @@ def test_a_checkpoint_save_that_dies_leaves_the_last_one_whole(tmp_path, monkeyp
     """The save goes to a temporary file and is renamed: a save stopped half-way (here numpy
     raising after writing some bytes) leaves the previous checkpoint as it was, and no
     temporary file behind."""
+    import filament_lab_sim.run as run_module
     import pytest
-    import sim_node.run as run_module
-    from sim_node.run import Simulation
+    from filament_lab_sim.run import Simulation
 
     path = _checkpoint(tmp_path)
     before = path.read_bytes()
@@ -346,8 +346,8 @@ def test_force_never_eats_an_input_and_a_fifth_read(cli, tmp_path):
                           "--link-factor must be a positive number")
     assert_one_line_error(cli("reprocess", bag, "--out", tmp_path / "r", "--link-factor", "inf"),
                           "argument --link-factor: must be a finite number")
-    from bags.contract import Arena
-    from bags.errors import ContractError
+    from filament_lab_bags.contract import Arena
+    from filament_lab_bags.errors import ContractError
 
     good = {"system": "sim", "arena_diameter_m": 0.05, "tracer_diameter_m": 0.0005,
             "bead_diameter_m": 0.001, "n_tracers": 10, "n_beads": 5, "contour_length_m": 0.004}
@@ -449,7 +449,7 @@ def test_what_a_sixth_outside_read_found(cli, tmp_path):
     assert_one_line_error(cli("sweep", tmp_path / "s.yaml", "--dry-run"),
                           "run n_beads=45_seed=0: the filament's initial layout reaches")
     # Whole numbers as 3e1 in a tracking configuration, as in a sweep file and --set.
-    from tracker_node.config import TrackConfig
+    from filament_lab_tracker.config import TrackConfig
 
     config = TrackConfig.from_dict({**truth.config, "n_beads": 3e1}, source="c.yaml")
     assert config.n_beads == 30 and type(config.n_beads) is int
@@ -494,8 +494,8 @@ def test_what_a_seventh_outside_read_found(cli, tmp_path):
 
     import cv2
     import yaml
-    from bags.contract import Arena
-    from bags.errors import ContractError
+    from filament_lab_bags.contract import Arena
+    from filament_lab_bags.errors import ContractError
     from render_arena import render
 
     good = {"system": "sim", "arena_diameter_m": 0.05, "tracer_diameter_m": 0.0005,
@@ -665,9 +665,9 @@ def test_what_an_eighth_outside_read_found(cli, tmp_path):
 
 def test_a_checkpoint_whose_parameters_are_not_a_mapping_is_refused_in_words(tmp_path):
     import numpy as np
-    from bags.errors import FilamentLabError
-    from sim_node.presets import preset
-    from sim_node.run import Simulation
+    from filament_lab_bags.errors import FilamentLabError
+    from filament_lab_sim.presets import preset
+    from filament_lab_sim.run import Simulation
 
     c = tmp_path / "c.npz"
     Simulation(preset("worm")).checkpoint(c)

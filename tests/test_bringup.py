@@ -66,7 +66,7 @@ def test_launch_file_names_real_executables_and_files(path):
 
 @pytest.mark.parametrize("path", sorted(CONFIG.glob("sim_*.yaml")), ids=lambda p: p.stem)
 def test_sim_yaml_is_its_preset_and_runs(tmp_path, path):
-    from sim_node.presets import preset
+    from filament_lab_sim.presets import preset
 
     params = yaml.safe_load(path.read_text())["sim_node"]["ros__parameters"]
     base = preset(params["preset"])
@@ -111,21 +111,21 @@ def test_node_yaml_keys_are_parameters_the_node_declares(tmp_path, node, exe, ex
 
 
 def test_tracking_configs_load():
-    from tracker_node.config import load_config
+    from filament_lab_tracker.config import load_config
 
     for system in ("robot", "worm"):
         config = load_config(CONFIG / f"track_{system}.yaml")
         assert config.system == system
     keys = set(yaml.safe_load((CONFIG / "tracker.yaml").read_text())
                ["tracker_node"]["ros__parameters"])
-    from tracker_node.node import PARAMETERS
+    from filament_lab_tracker.node import PARAMETERS
 
     assert keys <= {p.name for p in PARAMETERS}, keys - {p.name for p in PARAMETERS}
 
 
 def test_foxglove_layout_uses_existing_topics():
-    from analysis import node as analysis_node
-    from analysis.live_view import SCENE_TOPIC
+    from filament_lab_analysis import node as analysis_node
+    from filament_lab_analysis.live_view import SCENE_TOPIC
 
     layout = json.loads((BRINGUP / "foxglove" / "filament_lab.json").read_text())
     published = {analysis_node.PREFIX + n for n in (*analysis_node.PER_FRAME,

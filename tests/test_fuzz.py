@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from bags.errors import FilamentLabError
+from filament_lab_bags.errors import FilamentLabError
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from support import REFERENCE
@@ -51,7 +51,7 @@ def _yaml_text(data: object) -> str:
 @given(changes=st.dictionaries(st.sampled_from(TRACK_KEYS), values, min_size=1, max_size=4),
        drop=st.lists(st.sampled_from(list(GOOD_TRACK)), max_size=2))
 def test_tracking_configs(tmp_path_factory, changes, drop):
-    from tracker_node.config import load_config
+    from filament_lab_tracker.config import load_config
 
     config = {k: v for k, v in {**GOOD_TRACK, **changes}.items() if k not in drop}
     path = tmp_path_factory.mktemp("cfg") / "c.yaml"
@@ -67,7 +67,7 @@ def test_tracking_configs(tmp_path_factory, changes, drop):
 def test_a_tracking_config_in_e_notation_is_read_as_numbers(tmp_path):
     """``tracer_diameter_m: 2e-2`` is 2 cm (YAML 1.2), not the text that PyYAML would make of
     it and the range check would then refuse."""
-    from tracker_node.config import load_config
+    from filament_lab_tracker.config import load_config
 
     rest = {k: v for k, v in GOOD_TRACK.items() if k != "tracer_diameter_m"}
     path = tmp_path / "c.yaml"
@@ -94,8 +94,8 @@ sizes = st.one_of(values, st.integers(-3, 10**12), st.sampled_from([2, 10_000, 1
 def test_a_config_that_loads_tracks_or_says_why(small_video, tmp_path_factory, changes):
     """What ``load_config`` accepts, ``track`` runs on a short video: to the end, or with one
     line of the project's own error (a billion midline points once loaded and then hung)."""
-    from tracker_node.config import load_config
-    from tracker_node.video import track
+    from filament_lab_tracker.config import load_config
+    from filament_lab_tracker.video import track
 
     where = tmp_path_factory.mktemp("track")
     (where / "c.yaml").write_text(_yaml_text({**GOOD_TRACK, **changes}))
@@ -110,7 +110,7 @@ def test_a_config_that_loads_tracks_or_says_why(small_video, tmp_path_factory, c
 @given(text=st.one_of(st.text(max_size=200), st.binary(max_size=200).map(
     lambda b: b.decode("latin-1"))))
 def test_any_text_as_a_tracking_config(tmp_path_factory, text):
-    from tracker_node.config import load_config
+    from filament_lab_tracker.config import load_config
 
     path = tmp_path_factory.mktemp("cfg") / "c.yaml"
     path.write_text(text, encoding="utf-8", errors="surrogateescape")
@@ -130,7 +130,7 @@ def test_sweep_files_are_checked_before_anything_runs(tmp_path_factory, config, 
     """load_config + expand either accept a file whose every run is valid, or refuse it with a
     SweepConfigError: nothing is left to fail on the workers."""
     from filament_lab.sweep import expand, load_config
-    from sim_node.model import SimParams
+    from filament_lab_sim.model import SimParams
 
     folder = tmp_path_factory.mktemp("sweep")
     data = {"duration": 1, "out": str(folder / "out"), **config}
@@ -143,9 +143,9 @@ def test_sweep_files_are_checked_before_anything_runs(tmp_path_factory, config, 
     except FilamentLabError as err:
         assert "\n" not in str(err).strip()
         return
-    from sim_node.presets import preset
+    from filament_lab_sim.presets import preset
     base = preset(load_config(path)["preset"])
-    from sim_node.run import build_topology
+    from filament_lab_sim.run import build_topology
 
     for run in runs:  # what a worker would do first: every run validates and builds
         params = base.with_updates(run["overrides"])
@@ -178,9 +178,9 @@ set_values = st.one_of(set_values, topology_args)
 def test_sim_set_values(items, topology):
     """`sim --set K=V` (and sim_node's parameters, parsed the same way): a bad value is a
     FilamentLabError before the simulation is built; a good set of values validates."""
-    from sim_node.model import parse_set
-    from sim_node.presets import preset
-    from sim_node.run import build_topology
+    from filament_lab_sim.model import parse_set
+    from filament_lab_sim.presets import preset
+    from filament_lab_sim.run import build_topology
 
     base = preset("paper").with_updates({"topology": topology})
     try:
@@ -195,9 +195,10 @@ def test_sim_set_values(items, topology):
 @FAST
 @given(value=st.one_of(scalars, st.lists(scalars, max_size=3)))
 def test_node_parameter_validators(value):
-    """The check every node parameter goes through (bags.params.Param): a number within range
+    """The check every node parameter goes through (filament_lab_bags.params.Param): a number
+    within range
     of the row's type, or ValueError with the parameter's name (one refusal)."""
-    from bags.params import Param
+    from filament_lab_bags.params import Param
 
     rows = (Param(name="count", default=0, minimum=0, description="."),
             Param(name="rate", default=1.0, positive=True, description="."),
@@ -214,8 +215,8 @@ def test_node_parameter_validators(value):
 
 @pytest.fixture(scope="module")
 def checkpoint_bytes(tmp_path_factory):
-    from sim_node.model import SimParams
-    from sim_node.run import Simulation
+    from filament_lab_sim.model import SimParams
+    from filament_lab_sim.run import Simulation
 
     sim = Simulation(SimParams(n_beads=5, n_tracers=8, arena_diameter=20.0, seed=2))
     sim.run(20)
@@ -231,7 +232,7 @@ def checkpoint_bytes(tmp_path_factory):
 def test_corrupted_checkpoints_are_one_error(tmp_path_factory, checkpoint_bytes, cut, flips):
     """A checkpoint cut at any length or with bytes overwritten anywhere: resumed (the change
     hit nothing that matters), or refused with the project's error, never another exception."""
-    from sim_node.run import Simulation
+    from filament_lab_sim.run import Simulation
 
     data = bytearray(checkpoint_bytes[: max(1, int(cut * len(checkpoint_bytes)))])
     for where, byte in flips:
@@ -258,7 +259,7 @@ def glide_bytes():
 def test_corrupted_bags_are_one_error(tmp_path_factory, glide_bytes, cut, flips, yaml_text):
     """The reference bag cut at any length, bytes overwritten anywhere, metadata.yaml replaced
     by any text: reprocess finishes, or stops with a BagError/ContractError (FilamentLabError)."""
-    from analysis.reprocess import reprocess
+    from filament_lab_analysis.reprocess import reprocess
 
     folder = tmp_path_factory.mktemp("bag")
     bag = folder / "glide"
@@ -300,7 +301,7 @@ def test_the_cli_turns_these_errors_into_one_line(tmp_path, capsys):
 def test_sweeping_model_parameters(L, n_tracers, w, n_sweeps, record_every):
     """`filament-lab toy`'s parameters: refused with a ValueError (one line from the CLI), or a
     run that conserves its tracers on the grid and halts only with an empty site left nowhere."""
-    from sim_node.sweeping import run_sweeping
+    from filament_lab_sim.sweeping import run_sweeping
 
     try:
         res = run_sweeping(L=L, n_tracers=n_tracers, w=w, n_sweeps=n_sweeps,
@@ -316,7 +317,7 @@ def test_sweeping_model_parameters(L, n_tracers, w, n_sweeps, record_every):
 
 @pytest.fixture(scope="module")
 def glide_summary(tmp_path_factory):
-    from analysis.reprocess import reprocess
+    from filament_lab_analysis.reprocess import reprocess
 
     out = tmp_path_factory.mktemp("glide") / "report"
     reprocess(REFERENCE / "glide", out, progress=False, report=False)

@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from bags import packaging
+from filament_lab_bags import packaging
 from support import ROOT
 
 PACKAGES = [ROOT / "bags", ROOT / "analysis", ROOT / "sim_node", ROOT / "tracker_node",
@@ -35,7 +35,8 @@ def test_a_missing_key_is_found(tmp_path):
     xml = copy / "package.xml"
     xml.write_text(xml.read_text().replace("<exec_depend>python3-numba</exec_depend>", ""))
     assert packaging.undeclared(copy) == [
-        "numba (imported by sim_node/engine.py) needs <exec_depend>python3-numba</exec_depend>"
+        "numba (imported by filament_lab_sim/engine.py) needs "
+        "<exec_depend>python3-numba</exec_depend>"
         " in package.xml"]
 
 
@@ -74,7 +75,8 @@ def test_every_package_is_typed():
     annotations instead of treating the packages as untyped."""
     import importlib
 
-    for name in ("bags", "analysis", "sim_node", "tracker_node", "filament_lab"):
+    for name in ("filament_lab_bags", "filament_lab_analysis", "filament_lab_sim",
+                 "filament_lab_tracker", "filament_lab"):
         module = importlib.import_module(name)
         assert (Path(module.__file__).parent / "py.typed").is_file(), name
 
@@ -84,7 +86,8 @@ def test_every_package_names_its_modules_in_all():
     without its name, or a name left behind by a removed module, fails here)."""
     import importlib
 
-    for name in ("bags", "analysis", "sim_node", "tracker_node", "filament_lab"):
+    for name in ("filament_lab_bags", "filament_lab_analysis", "filament_lab_sim",
+                 "filament_lab_tracker", "filament_lab"):
         module = importlib.import_module(name)
         shipped = {p.stem for p in Path(module.__file__).parent.glob("*.py")} - {"__init__"}
         assert sorted(module.__all__) == sorted(shipped), name

@@ -64,18 +64,19 @@ def test_ros2_run_of_every_executable(ros2, tmp_path):
     """`ros2 run` of each executable (tracker_node on a video in the arena launch below); the
     long-running ones answer `ros2 param` and stop on Ctrl-C with exit status 0."""
     with Graph(tmp_path, env=ros2) as graph:
-        sim = in_graph(graph, "ros2", "run", "sim_node", "sim_node", "--ros-args",
+        sim = in_graph(graph, "ros2", "run", "filament_lab_sim", "sim_node", "--ros-args",
                    "-p", "duration:=0.5", "-p", "record_every:=0.1", timeout=120)
         assert sim.returncode == 0 and "published 6 frames" in sim.stderr, sim.stderr
-        typo = in_graph(graph, "ros2", "run", "sim_node", "sim_node", "--ros-args",
+        typo = in_graph(graph, "ros2", "run", "filament_lab_sim", "sim_node", "--ros-args",
                     "-p", "kapa:=3.0", timeout=120)
         assert typo.returncode == 2, typo.stderr
         assert typo.stderr.strip().splitlines()[-1] == (
             "sim_node: error: sim_node has no parameter 'kapa'; did you mean 'kappa'?")
-        replay = in_graph(graph, "ros2", "run", "bags", "replay", "--ros-args",
+        replay = in_graph(graph, "ros2", "run", "filament_lab_bags", "replay", "--ros-args",
                       "-p", f"bag:={REFERENCE / 'glide'}", "-p", "rate:=50.0", timeout=120)
         assert replay.returncode == 0 and "replay: published" in replay.stderr, replay.stderr
-        tracker = in_graph(graph, "ros2", "run", "tracker_node", "tracker_node", timeout=120)
+        tracker = in_graph(graph, "ros2", "run", "filament_lab_tracker", "tracker_node",
+                           timeout=120)
         assert tracker.returncode == 2 and tracker.stderr.strip().splitlines() == [
             "tracker_node: error: parameter config is required: The tracking YAML (the keys of "
             "filament-lab track)."], tracker.stderr
@@ -84,9 +85,9 @@ def test_ros2_run_of_every_executable(ros2, tmp_path):
         assert cli.returncode == 0, cli.stderr
         assert json.loads((tmp_path / "report" / "summary.json").read_text())["lc_m"] > 0
 
-        graph.start_command("analysis", ["ros2", "run", "analysis", "analysis_node"])
-        graph.start_command("recorder", ["ros2", "run", "bags", "recorder", "--ros-args",
-                                         "-p", f"output:={tmp_path / 'bag'}"])
+        graph.start_command("analysis", ["ros2", "run", "filament_lab_analysis", "analysis_node"])
+        graph.start_command("recorder", ["ros2", "run", "filament_lab_bags", "recorder",
+                                         "--ros-args", "-p", f"output:={tmp_path / 'bag'}"])
         wait_for_nodes(graph, {"analysis_node", "recorder"})
         got = ros2_params(graph, ("get", "/analysis_node", "window_frames"),
                       ("set", "/analysis_node", "refresh_period_s", "0.5"),
@@ -98,8 +99,8 @@ def test_ros2_run_of_every_executable(ros2, tmp_path):
         assert "Set parameter successful" in got[3], got
         # Every parameter's description, unit, range and read-only, through `ros2 param
         # describe`; a bad value set live gets the words a bad start value gets.
-        from analysis.node import PARAMETERS as ANALYSIS
-        from bags.recorder import PARAMETERS as RECORDER
+        from filament_lab_analysis.node import PARAMETERS as ANALYSIS
+        from filament_lab_bags.recorder import PARAMETERS as RECORDER
 
         got = ros2_params(graph, ("describe", "/analysis_node", *(p.name for p in ANALYSIS)),
                           ("describe", "/recorder", *(p.name for p in RECORDER)),

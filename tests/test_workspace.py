@@ -9,14 +9,18 @@ from pathlib import Path
 import pytest
 from support import ROOT
 
-PACKAGES = ("bags", "analysis", "sim_node", "tracker_node", "filament_lab",
-            "filament_lab_bringup")
-SOURCES = {name: ROOT / name for name in PACKAGES[:5]}
+#: ROS package (REP 144 names) → its folder: the design card's folder names, also the
+#: names of ros_ws/src's links.
+FOLDERS = {"filament_lab_bags": "bags", "filament_lab_analysis": "analysis",
+           "filament_lab_sim": "sim_node", "filament_lab_tracker": "tracker_node",
+           "filament_lab": "filament_lab", "filament_lab_bringup": "filament_lab_bringup"}
+PACKAGES = tuple(FOLDERS)
+SOURCES = {name: ROOT / folder for name, folder in FOLDERS.items()}
 SOURCES["filament_lab_bringup"] = ROOT / "ros_ws" / "src" / "filament_lab_bringup"
 #: The design's executables: `ros2 run PACKAGE EXECUTABLE`.
-EXECUTABLES = {"bags": ("recorder", "replay"), "analysis": ("analysis_node",),
-               "sim_node": ("sim_node",), "tracker_node": ("tracker_node",),
-               "filament_lab": ("filament-lab",)}
+EXECUTABLES = {"filament_lab_bags": ("recorder", "replay"),
+               "filament_lab_analysis": ("analysis_node",), "filament_lab_sim": ("sim_node",),
+               "filament_lab_tracker": ("tracker_node",), "filament_lab": ("filament-lab",)}
 BIN = Path(sys.executable).parent
 
 
@@ -44,7 +48,7 @@ def test_colcon_sees_ament_python_packages():
     out = subprocess.run([str(BIN / "colcon"), "list"], cwd=ROOT / "ros_ws", env=_env(),
                          capture_output=True, text=True, check=True).stdout
     for name in PACKAGES:
-        assert f"{name}\tsrc/{name}\t(ros.ament_python)" in out, out
+        assert f"{name}\tsrc/{FOLDERS[name]}\t(ros.ament_python)" in out, out
 
 
 def test_colcon_build(tmp_path):

@@ -1,13 +1,13 @@
 <?xml version="1.0"?>
 <?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
 <package format="3">
-  <name>tracker_node</name>
+  <name>filament_lab_tracker</name>
   <version>0.1.0</version>
   <description>Camera tracking of filaments and tracers into the filament-lab topics.</description>
   <maintainer email="maintainers@filament-lab.org">filament-lab maintainers</maintainer>
   <license>Apache-2.0</license>
 
-  <exec_depend>bags</exec_depend>
+  <exec_depend>filament_lab_bags</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>

@@ -2,7 +2,7 @@
 
 from setuptools import find_packages, setup
 
-PACKAGE = 'tracker_node'
+PACKAGE = 'filament_lab_tracker'
 
 setup(
     name=PACKAGE,
@@ -13,7 +13,8 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    install_requires=['bags', 'numba', 'numpy', 'opencv-python-headless', 'scikit-image', 'scipy',
+    install_requires=['filament_lab_bags', 'numba', 'numpy', 'opencv-python-headless',
+                      'scikit-image', 'scipy',
                       'pyyaml', 'tqdm'],
     extras_require={'test': ['pytest']},
     zip_safe=True,
@@ -24,11 +25,11 @@ setup(
     python_requires=">=3.10",
     entry_points={
         'console_scripts': [
-            'tracker_node = bags.nodestart:tracker_node',
+            'tracker_node = filament_lab_bags.nodestart:tracker_node',
         ],
         'filament_lab.commands': [
-            'track = tracker_node.cli:register_track',
-            'calibrate = tracker_node.cli:register_calibrate',
+            'track = filament_lab_tracker.cli:register_track',
+            'calibrate = filament_lab_tracker.cli:register_calibrate',
         ],
     },
 )

@@ -24,8 +24,8 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from bags.contract import Arena
-from bags.writer import BagWriter
+from filament_lab_bags.contract import Arena
+from filament_lab_bags.writer import BagWriter
 
 HERE = Path(__file__).resolve().parent
 FPS = 10.0
@@ -38,7 +38,8 @@ ALONE = dict(n_beads=8, bead_m=0.02, arena_m=0.8, orbit_m=0.2, omega_rad_s=1.0, 
 
 
 def _orbit_speed(orbit_m: float, omega: float) -> float:
-    """Centre-of-mass speed on a circle, ωr (the ballistic fit of analysis.spatial reads it
+    """Centre-of-mass speed on a circle, ωr (the ballistic fit of filament_lab_analysis.spatial
+    reads it
     to (7/24)(ω/FPS)² relative: 0.3 % for growth.mcap and alone)."""
     return orbit_m * omega
 

@@ -113,7 +113,7 @@ class Calibration:
 
 def table_rows(sweep_csv: Path) -> list[dict[str, float]]:
     """The table's rows from a calibration sweep's ``sweep.csv`` (runs with an ℓ_p only)."""
-    from sim_node.presets import preset
+    from filament_lab_sim.presets import preset
 
     base = preset("paper")
     with sweep_csv.open() as stream:

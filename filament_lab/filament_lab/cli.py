@@ -2,7 +2,8 @@
 
 Following ros2cli, each package registers its subcommands through the entry-point group
 ``filament_lab.commands`` (a callable taking the argparse subparsers), so this dispatcher imports
-none of them. Every :class:`~bags.errors.FilamentLabError` becomes one line on stderr and exit 2.
+none of them. Every :class:`~filament_lab_bags.errors.FilamentLabError` becomes one line on stderr
+and exit 2.
 It lives in the workflows package, on top of the others, so that ``bags`` (the contract) holds
 no command line.
 """
@@ -14,7 +15,7 @@ import sys
 from collections.abc import Sequence
 from importlib.metadata import entry_points
 
-from bags.errors import FilamentLabError
+from filament_lab_bags.errors import FilamentLabError
 
 GROUP = "filament_lab.commands"
 ORDER = ("sim", "toy", "track", "calibrate", "reprocess", "compare", "sweep", "figures")
@@ -42,7 +43,7 @@ def build_parser() -> ArgumentParser:
         description=DESCRIPTION,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    from bags import __version__
+    from filament_lab_bags import __version__
 
     parser.add_argument("--version", action="version", version=f"filament-lab {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=ArgumentParser)

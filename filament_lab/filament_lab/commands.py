@@ -8,8 +8,8 @@ import ast
 from importlib.util import find_spec
 from pathlib import Path
 
-from bags.errors import FilamentLabError
-from bags.values import path_arg, real_arg, whole_arg
+from filament_lab_bags.errors import FilamentLabError
+from filament_lab_bags.values import path_arg, real_arg, whole_arg
 
 
 def _doc(module: str) -> str | None:

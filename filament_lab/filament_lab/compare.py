@@ -22,11 +22,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from analysis.summary import RunSummary
-from bags.errors import FilamentLabError
-from bags.writer import BagWriter, prepare_output, refuse_existing
-from sim_node.model import SimParams
-from sim_node.run import Simulation, record
+from filament_lab_analysis.summary import RunSummary
+from filament_lab_bags.errors import FilamentLabError
+from filament_lab_bags.writer import BagWriter, prepare_output, refuse_existing
+from filament_lab_sim.model import SimParams
+from filament_lab_sim.run import Simulation, record
 
 from .calibration import Calibration
 
@@ -49,7 +49,7 @@ def matched_params(summary: dict[str, Any], *, seed: int = 0) -> SimParams:
 
 
 def _measure(params: SimParams, duration: float, work: Path) -> dict[str, Any]:
-    from analysis.reprocess import reprocess
+    from filament_lab_analysis.reprocess import reprocess
 
     sim = Simulation(params)
     with BagWriter(work / "bag", arena=sim.arena(), force=True) as bag:
@@ -119,7 +119,7 @@ MATCH_TOLERANCE = 1.5
 def compare(bag: Path, out: Path, *, force: bool = False, max_duration: float = 500.0,
             seed: int = 0) -> dict[str, Any]:
     """Reprocess ``bag``, simulate the matched system and write the overlay into ``out``."""
-    from analysis.reprocess import reprocess
+    from filament_lab_analysis.reprocess import reprocess
 
     keep = (Path(bag),)  # --force never eats the bag
     refuse_existing(out, force=force, keep=keep, kind="folder", marker="compare.json")

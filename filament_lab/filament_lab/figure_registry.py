@@ -18,8 +18,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from analysis.forecast import MasterCurve
-from bags.errors import FilamentLabError
+from filament_lab_analysis.forecast import MasterCurve
+from filament_lab_bags.errors import FilamentLabError
 
 from . import figure_plots, measure
 from .forecast_error import held_out_run, score, summarise

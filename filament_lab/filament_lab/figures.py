@@ -27,7 +27,8 @@ Outputs in ``--out`` (numbers from :mod:`filament_lab.measure`):
 - ``figures.json``: every number with its interval and the runs it rests on;
 - ``claims.md``: the paper's claims, with their line numbers, beside the measured values and a
   stated verdict rule (:mod:`filament_lab.claims`);
-- ``master_curve.json``: the master curve ⟨s̃⟩_L(W/D) as :class:`analysis.forecast.MasterCurve`
+- ``master_curve.json``: the master curve ⟨s̃⟩_L(W/D) as
+:class:`filament_lab_analysis.forecast.MasterCurve`
   reads it, for the live forecast (``sweeps/make_master_curve.py`` packages the committed one);
 - ``forecast_error.png``, ``.csv`` and ``.md`` (and ``forecast_runs.csv``): the forecast's error
   against each run's final s_L as a function of the elapsed t/t*, leave-one-point-out.
@@ -45,8 +46,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from analysis.summary import RunSummary
-from bags.values import is_real, is_whole
+from filament_lab_analysis.summary import RunSummary
+from filament_lab_bags.values import is_real, is_whole
 
 from .figure_registry import FiguresError
 
@@ -210,7 +211,7 @@ def load_runs(paths: list[Path], *, work: Path) -> list[Run]:
     Raises:
         FiguresError: An input is none of these.
     """
-    from analysis.reprocess import reprocess
+    from filament_lab_analysis.reprocess import reprocess
 
     runs: list[Run] = []
     for k, path in enumerate(paths):
@@ -348,7 +349,7 @@ def figures(paths: list[Path], out: Path, *, force: bool = False,
     """Read the inputs and draw everything into ``out`` (refused if it exists, unless
     ``force``); returns figures.json. ``kinematics``: sweep folders of finely sampled reruns
     whose t* readings stand in where a run's summary lacks them (:func:`draw`)."""
-    from bags.writer import prepare_output, refuse_existing
+    from filament_lab_bags.writer import prepare_output, refuse_existing
 
     keep = tuple(paths)
     refuse_existing(out, force=force, keep=keep, kind="folder", marker="figures.json")

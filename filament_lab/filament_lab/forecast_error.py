@@ -6,7 +6,8 @@ replayed from what its summary keeps: at each elapsed time t = x t*, W is the me
 latest :data:`LIVE_W_WINDOWS` sweep-width windows closed by then (analysis_node's default
 ``max_W_windows``) and the ⟨s⟩(t) series is the run's committed thinned series up to t (every
 frame at the start, geometric thinning later: ``sweep_run.thin_timeseries``). The forecast is
-:class:`analysis.forecast.SizeForecast`, the object analysis_node publishes from, and the truth
+:class:`filament_lab_analysis.forecast.SizeForecast`, the object analysis_node publishes from, and
+the truth
 is the run's final s_L. The curve alone, the series fit alone, the current ⟨s⟩ − 1 and a
 baseline that knows nothing of the run (the mean ⟨s̃⟩_L of the runs fitted, times its N_t) are
 scored beside it: a forecast is worth its name where it beats the baseline.
@@ -21,7 +22,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from analysis.forecast import MasterCurve, SizeForecast
+from filament_lab_analysis.forecast import MasterCurve, SizeForecast
 
 #: analysis_node's default ``max_W_windows``: live, W is the median of the latest this many.
 LIVE_W_WINDOWS = 20

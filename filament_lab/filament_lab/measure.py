@@ -17,8 +17,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from analysis.growth import fit_cluster_decay, fit_growth, observed_level
-from analysis.pipeline import LATE_MIN_T_STAR  # the late window (.tex line 1029: "< 100 t*")
+from filament_lab_analysis.growth import fit_cluster_decay, fit_growth, observed_level
+from filament_lab_analysis.pipeline import (
+    LATE_MIN_T_STAR,  # the late window (.tex line 1029: "< 100 t*")
+)
 
 from .results import Point, difference, power_law, seed_stats
 
@@ -31,7 +33,8 @@ __all__ = ["LATE_MIN_T_STAR", "S2_WINDOWS", "T_STAR_READINGS", "TAU_READINGS", "
 #: literal form, .tex line 142), the relaxation of the number of clusters, Eq. 1 on the
 #: weight-average size Σ s² n_s / N_t.
 TAU_READINGS = ("eq1_free", "eq1_forced", "n_clusters", "weight_average")
-#: t*'s readings (analysis.spatial): the run's median passage; one value per system, the median
+#: t*'s readings (filament_lab_analysis.spatial): the run's median passage; one value per system,
+#: the median
 #: of every run's passages pooled (the paper gives one t* per system, .tex line 149); D over
 #: the ballistic speed; D over the speed along the contour.
 T_STAR_READINGS = ("passage", "passage_system", "ballistic", "contour")
@@ -182,7 +185,7 @@ def _verdict(d: dict[str, Any]) -> str:
 
 def _tau_fits(run: Any) -> dict[str, float | None]:
     """τ (s) under each reading, where that fit has saturated (k·T ≥ 3 and the verdict of
-    :func:`analysis.growth.fit_growth`); None otherwise."""
+    :func:`filament_lab_analysis.growth.fit_growth`); None otherwise."""
     ts = series_of(run)
     out: dict[str, float | None] = dict.fromkeys(TAU_READINGS)
     if ts is None:
@@ -348,7 +351,7 @@ def table_s2(points: list[Point], extra: Sequence[Any] = ()) -> dict[str, Any]:
     whose t* is the passage reading count (a summary from before it placed them by the
     ballistic one); the late window counts only in runs of at least :data:`LATE_MIN_T_STAR` t*.
     """
-    from analysis.distribution import fit_power_law_cutoff
+    from filament_lab_analysis.distribution import fit_power_law_cutoff
 
     groups: dict[tuple[str, float], list[Any]] = {}
     for run in list(extra) + [r for p in points for r in p.runs]:

@@ -43,9 +43,9 @@ import os
 from pathlib import Path
 from typing import Any
 
-from bags.errors import FilamentLabError, OutputExistsError
-from bags.values import is_real, is_whole, whole
-from bags.yamlfile import load_yaml
+from filament_lab_bags.errors import FilamentLabError, OutputExistsError
+from filament_lab_bags.values import is_real, is_whole, whole
+from filament_lab_bags.yamlfile import load_yaml
 
 from .sweep_run import SUMMARY_KEYS, finished_row, run_point, write_json_atomic
 
@@ -136,9 +136,9 @@ def load_config(path: Path) -> dict[str, Any]:
 
 
 def _check_bd(config: dict[str, Any]) -> None:
-    from sim_node.model import coerce_updates, steps_in
-    from sim_node.presets import preset
-    from sim_node.run import build_topology, check_layout
+    from filament_lab_sim.model import coerce_updates, steps_in
+    from filament_lab_sim.presets import preset
+    from filament_lab_sim.run import build_topology, check_layout
 
     presets = config["grid"].get("preset", [config["preset"]])
     for name in presets:  # a grid over presets: each run's base is its own preset
@@ -182,14 +182,14 @@ def _check_bd(config: dict[str, Any]) -> None:
 
 
 def _check_sweeping(config: dict[str, Any]) -> None:
-    from sim_node.sweeping import run_sweeping
+    from filament_lab_sim.sweeping import run_sweeping
 
     if config["until_plateau"] is not None:
         raise FilamentLabError("until_plateau is for Brownian-dynamics sweeps")
     if not float(config["duration"]).is_integer():
         raise FilamentLabError("duration must be a whole number of sweeps")
     config["duration"] = int(config["duration"])
-    from sim_node.sweeping import MAX_SWEEPS
+    from filament_lab_sim.sweeping import MAX_SWEEPS
 
     if config["duration"] > MAX_SWEEPS:
         raise FilamentLabError(f"duration must be at most {MAX_SWEEPS:,} sweeps")
@@ -309,7 +309,7 @@ def check_out(config: dict[str, Any], *, force: bool, keep: tuple[Path, ...] = (
     Raises:
         OutputExistsError: As above.
     """
-    from bags.writer import refuse_existing
+    from filament_lab_bags.writer import refuse_existing
 
     out = Path(config["out"])
     if not out.exists():
@@ -342,8 +342,8 @@ def run_sweep(config: dict[str, Any], *, scheduler: str | None = None, force: bo
     import logging
     import warnings
 
-    from bags.writer import prepare_output
     from distributed import Client, LocalCluster, as_completed
+    from filament_lab_bags.writer import prepare_output
     from tqdm import tqdm
 
     say = report_line or (lambda text: tqdm.write(text))

@@ -35,7 +35,7 @@ def _size(overrides: dict[str, Any]) -> tuple:
 
 def bd_steps_per_s(params: Any, *, steps: int = 20_000) -> float:
     """The engine's speed for ``params`` on this core (steps/s), after a warm-up."""
-    from sim_node.run import Simulation
+    from filament_lab_sim.run import Simulation
 
     sim = Simulation(params)
     sim.run(2_000)  # compiles (or loads the cache) and settles the neighbour lists
@@ -46,7 +46,7 @@ def bd_steps_per_s(params: Any, *, steps: int = 20_000) -> float:
 
 def sweeping_sweeps_per_s(p: dict[str, int], *, sweeps: int = 200) -> float:
     """The sweeping model's speed for ``p`` (sweeps/s), after a warm-up."""
-    from sim_node.sweeping import run_sweeping
+    from filament_lab_sim.sweeping import run_sweeping
 
     run_sweeping(L=p["L"], n_tracers=p["n_tracers"], w=p["w"], n_sweeps=5, seed=p["seed"])
     t0 = time.perf_counter()
@@ -67,7 +67,7 @@ def _cut_off_at(directory: Path, dt: float) -> float:
 
 def dry_run(config: dict[str, Any], *, workers: int) -> list[str]:
     """The lines ``sweep --dry-run`` prints: one per run, the speeds measured, the total."""
-    from sim_node.presets import preset
+    from filament_lab_sim.presets import preset
 
     out = Path(config["out"])
     runs, done = plan(config)

@@ -24,9 +24,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from analysis.summary import RunSummary
-from bags.errors import FilamentLabError
-from bags.frames import Frame
+from filament_lab_analysis.summary import RunSummary
+from filament_lab_bags.errors import FilamentLabError
+from filament_lab_bags.frames import Frame
 
 RESULT = "result.json"
 SPEC = "run.json"
@@ -124,7 +124,7 @@ def checkpoints(directory: Path) -> list[tuple[int, Path]]:
 def _resume(directory: Path, params: Any) -> tuple[Any, int] | None:
     """The newest checkpoint that loads, whose parameters are this run's and whose segments
     are all there, as (simulation, segments kept); None to start from scratch."""
-    from sim_node.run import Simulation
+    from filament_lab_sim.run import Simulation
 
     segments = directory / "segments"
     for count, path in checkpoints(directory):
@@ -141,7 +141,7 @@ def _resume(directory: Path, params: Any) -> tuple[Any, int] | None:
 
 def _segment_frames(segments: Path, count: int) -> Iterator[Frame]:
     """The frames of the first ``count`` complete segments, in order."""
-    from bags.reader import BagFrames
+    from filament_lab_bags.reader import BagFrames
 
     for k in range(count):
         yield from BagFrames(segments / f"{k:04d}")
@@ -160,7 +160,7 @@ class _Tee:
 
 def at_plateau(pipeline: Any, rel_err: float) -> bool:
     """Whether ⟨s⟩(t) so far has saturated with s_L known to ``rel_err`` (relative)."""
-    from analysis.growth import plateau
+    from filament_lab_analysis.growth import plateau
 
     fit = plateau(pipeline.growth())
     return fit is not None and fit.s_L > 0 and fit.s_L_err <= rel_err * fit.s_L
@@ -168,11 +168,11 @@ def at_plateau(pipeline: Any, rel_err: float) -> bool:
 
 def _run_bd(spec: dict[str, Any], directory: Path, *,
             on_checkpoint: Any = None) -> dict[str, Any]:
-    from analysis.pipeline import Pipeline
-    from analysis.reprocess import reprocess
-    from bags.writer import BagWriter
-    from sim_node.presets import preset
-    from sim_node.run import Simulation, record
+    from filament_lab_analysis.pipeline import Pipeline
+    from filament_lab_analysis.reprocess import reprocess
+    from filament_lab_bags.writer import BagWriter
+    from filament_lab_sim.presets import preset
+    from filament_lab_sim.run import Simulation, record
 
     params = preset(spec["preset"]).with_updates(spec["overrides"]).validate()
     segments = directory / "segments"
@@ -267,8 +267,8 @@ def _run_sweeping(spec: dict[str, Any], directory: Path) -> dict[str, Any]:
     the simulator's ⟨s⟩(t) is, on the model's own periodic cluster count. Its record is in
     cells and sweeps (D = L, W = 2w + 1, ℓ_c = L − 1); one sweep crosses the box once, so it
     is the model's t* and τ/t* = 1/k_eff in sweeps."""
-    from analysis.growth import fit_growth, plateau
-    from sim_node.sweeping import run_sweeping
+    from filament_lab_analysis.growth import fit_growth, plateau
+    from filament_lab_sim.sweeping import run_sweeping
 
     p = {"L": 100, "n_tracers": 800, "w": 5, "seed": 0, **spec["overrides"]}
     n_sweeps = int(spec["duration"])

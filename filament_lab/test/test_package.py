@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from bags import packaging
+from filament_lab_bags import packaging
 
 PACKAGE = Path(__file__).resolve().parents[1]
 

@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from analysis.clusters import Clusters
+from filament_lab_analysis.clusters import Clusters
 from support import scipy_cluster_labels
 
 

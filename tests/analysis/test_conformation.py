@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from analysis.conformation import TangentCorrelation
+from filament_lab_analysis.conformation import TangentCorrelation
 
 
 def _chain(angles, b=1.0):
@@ -43,7 +43,7 @@ def test_worm_like_chains_of_known_lp(lp):
 
 @pytest.mark.parametrize("lp", [0.3, 2.0, 15.0])
 def test_decay_length_fit_equals_curve_fit(lp):
-    from analysis.conformation import fit_decay_length
+    from filament_lab_analysis.conformation import fit_decay_length
     from scipy.optimize import curve_fit
 
     rng = np.random.default_rng(int(lp * 10))
@@ -150,7 +150,7 @@ def test_a_correlation_within_1e_9_of_one_is_a_rod(one_minus_c, is_rod):
 def test_a_stiff_worm_in_metres_is_fitted():
     """ℓ_p ≫ L in metres: 1 mm bonds and ℓ_p = 1 m, as an exact exponential and as a
     three-bead chain bent by arccos(e^(−b/ℓ_p)); the guess from the last lag must bracket ℓ_p."""
-    from analysis.conformation import fit_decay_length
+    from filament_lab_analysis.conformation import fit_decay_length
 
     s = 1e-3 * np.arange(20)
     assert fit_decay_length(s, np.exp(-s / 1.0), guess=-s[-1] / np.log(np.exp(-s[-1] / 1.0))) \
@@ -162,7 +162,7 @@ def test_a_stiff_worm_in_metres_is_fitted():
 
 @pytest.mark.parametrize("guess", [0.0, -1.0, np.nan, np.inf])
 def test_a_guess_that_is_not_a_positive_length_gives_none(guess):
-    from analysis.conformation import fit_decay_length
+    from filament_lab_analysis.conformation import fit_decay_length
 
     s = np.arange(5.0)
     assert fit_decay_length(s, np.exp(-s / 2.0), guess=guess) is None
@@ -173,7 +173,7 @@ def test_a_guess_that_is_not_a_positive_length_gives_none(guess):
 def test_the_search_spans_1e_minus_3_to_1e3_times_the_guess(factor, found):
     """An exact exponential of decay length factor × guess is found inside the documented range
     and gives None beyond either edge."""
-    from analysis.conformation import fit_decay_length
+    from filament_lab_analysis.conformation import fit_decay_length
 
     guess = 1e-3
     s = np.linspace(0.0, 5.0, 30) * factor * guess

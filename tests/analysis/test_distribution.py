@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from analysis.distribution import fit_power_law_cutoff, mean_size, size_pdf
+from filament_lab_analysis.distribution import fit_power_law_cutoff, mean_size, size_pdf
 
 
 def test_exact_pdf_and_mean():

@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from analysis.footprint import SweepWidth, inscribed_diameter
+from filament_lab_analysis.footprint import SweepWidth, inscribed_diameter
 
 
 def test_inscribed_diameter_of_a_disc():
@@ -140,7 +140,7 @@ GRIDS = {"metres": (-0.83, -0.61, 0.0123), "pixel units": (310.0, 1450.0, 1.7)}
 def test_raster_is_every_pixel_centre_within_the_radius(name, beads, grid_units):
     """The capsule-interval raster against the brute-force distance of every pixel centre,
     on an offset grid with non-square extent; its bounding box is that of the set pixels."""
-    from analysis.footprint import _rasterise
+    from filament_lab_analysis.footprint import _rasterise
 
     shape, radius = (90, 130), 0.047
     x0, y0, pixel = GRIDS[grid_units]

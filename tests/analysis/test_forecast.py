@@ -1,4 +1,5 @@
-"""The forecast of s_L (analysis.forecast): the master curve against scipy and exact cases, its
+"""The forecast of s_L (filament_lab_analysis.forecast): the master curve against scipy and exact
+cases, its
 prediction interval against the process that generated the data, and the combination rules."""
 
 from __future__ import annotations
@@ -10,8 +11,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from analysis.forecast import MasterCurve, SizeForecast
-from analysis.growth import fit_growth
+from filament_lab_analysis.forecast import MasterCurve, SizeForecast
+from filament_lab_analysis.growth import fit_growth
 from scipy import stats
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -233,7 +234,7 @@ def test_outside_the_curves_range_the_curve_is_not_read():
 def test_a_start_up_transient_does_not_outweigh_the_curve():
     """The same fast start as tests/analysis/test_growth.py, scored with the run's t*: the
     series does not enter, and the forecast is the curve's."""
-    from analysis.growth import saturating
+    from filament_lab_analysis.growth import saturating
 
     curve = MasterCurve.fit(np.array([0.05, 0.1, 0.15, 0.2]),
                             np.array([0.7, 1.0, 1.3, 1.5]) / 100, n_tracers=100)

@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from analysis.growth import fit_growth, fit_smoluchowski, saturating, smoluchowski
+from filament_lab_analysis.growth import fit_growth, fit_smoluchowski, saturating, smoluchowski
 
 
 def test_exact_formula():
@@ -123,7 +123,7 @@ def test_late_rise_of_a_hand_series():
     """The late-rise check by hand: a series flat at 2 until two thirds of the run, then a
     straight line of slope 0.03 over the last third (t = 20…30 s): a rise of exactly 0.3 with
     zero standard error; its standard error on noise equals numpy.polyfit's."""
-    from analysis.growth import _late_rise
+    from filament_lab_analysis.growth import _late_rise
 
     t = np.linspace(0, 30, 31)
     s = np.where(t < 20, 2.0, 2.0 + 0.03 * (t - 20))
@@ -150,7 +150,7 @@ def test_the_record_and_the_defaults():
                       "s_0": fit.s_0, "k_T": fit.k_T, "late_rise": fit.late_rise}
     assert fit.k_T == pytest.approx(fit.k_eff * 100.0)
     assert fit(np.array([0.0]))[0] == pytest.approx(fit.s_0)
-    from analysis.growth import GrowthFit
+    from filament_lab_analysis.growth import GrowthFit
     plain = GrowthFit(s_L=2.0, s_L_err=0.1, k_eff=0.5, k_eff_err=0.01)  # the design's form
     assert (plain.s_0, plain.saturated, plain.reason, plain.late_rise) == (1.0, True, None, 0.0)
     assert plain.k_T == float("inf")
@@ -188,7 +188,7 @@ def test_a_falling_or_reversed_series_has_no_fit():
 
 
 def test_reasons_and_late_rise_exactly():
-    from analysis.growth import _late_rise
+    from filament_lab_analysis.growth import _late_rise
 
     s = 1.03 + 5 * -np.expm1(-T / 8) + 0.02 * T + NOISE
     fit = fit_growth(T, s)
@@ -230,7 +230,7 @@ def test_five_points_are_enough():
 
 
 def test_plateau_passes_only_a_saturated_fit():
-    from analysis.growth import plateau
+    from filament_lab_analysis.growth import plateau
 
     saturated = fit_growth(T, saturating(T, 6.5, 0.08, 1.03) + NOISE)
     still_rising = fit_growth(T, 1.03 + 7.5 * -np.expm1(-0.005 * T) + NOISE)
@@ -242,7 +242,7 @@ def test_plateau_passes_only_a_saturated_fit():
 def test_late_rise_windows_by_hand():
     """The last third of the span, t ≥ t_0 + 2/3 (t_end − t_0), as numpy's polyfit and scipy's
     linregress see it; three points are enough, fewer give (0, ∞)."""
-    from analysis.growth import _late_rise
+    from filament_lab_analysis.growth import _late_rise
     from scipy.stats import linregress
 
     t = 1.0 + np.array([0.0, 1, 2, 3, 4, 5.5, 5.9, 6.1, 7, 9])
@@ -273,7 +273,7 @@ def test_late_rise_windows_by_hand():
 def test_the_saturation_criterion_at_its_edges(args, reason):
     """docs/analysis.md: k_eff·T ≥ 3, s_L > 0 with s_L_err ≤ s_L/4, k_eff known to 25 % too,
     and a late rise at most a tenth of the fitted rise plus two of its standard errors."""
-    from analysis.growth import _verdict
+    from filament_lab_analysis.growth import _verdict
 
     got = _verdict(*args, k_eff=2.0, k_eff_err=0.5)
     vague_rate = _verdict(*args, k_eff=2.0, k_eff_err=0.5001)
@@ -344,7 +344,7 @@ def test_smoluchowski_defaults_to_no_shift():
     ([0, 0.5, 1, 1.5, 2], [100, 40, 30, 20, 10], [100, 10, 0, 0], (120, 0.5, 0.05)),
 ])
 def test_the_smoluchowski_start_by_hand(t, singles, first, start):
-    from analysis.growth import _smoluchowski_start
+    from filament_lab_analysis.growth import _smoluchowski_start
 
     c = np.array([[s, 15, 3, 1] for s in singles], dtype=float)
     c[0] = first
@@ -394,7 +394,7 @@ def test_smoluchowski_fit_of_exactly_one_single_and_t_max():
 
 
 def test_time_order_by_hand():
-    from analysis.growth import _in_time_order
+    from filament_lab_analysis.growth import _in_time_order
 
     assert _in_time_order(np.array([0.0, 0, 0, 0, 1]))
     assert _in_time_order(np.array([0.0, 1, 1, 1, 1]))
@@ -442,7 +442,7 @@ def test_smoluchowski_fit_below_one_cluster():
 def test_the_short_run_message_rounds_down_and_never_says_3_of_3(k_t, shown):
     """By hand: from one relaxation time up the count is cut to two decimals (2.996 would
     round to "3 of the 3", the number the run lacks), below it two significant figures."""
-    from analysis.growth import _verdict
+    from filament_lab_analysis.growth import _verdict
 
     reason = _verdict(k_t, 5.0, 0.1, 0.0, 0.1, 5.0, k_eff=0.01, k_eff_err=0.0001)
     assert reason == f"the run covers {shown} of the 3 relaxation times 1/k_eff needed"

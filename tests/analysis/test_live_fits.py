@@ -14,7 +14,7 @@ import time
 
 import numpy as np
 import pytest
-from bags.reader import BagFrames
+from filament_lab_bags.reader import BagFrames
 from ros_graph import Graph
 from support import read_with_rosbags, reprocessed, scipy_cluster_labels
 
@@ -68,7 +68,7 @@ def test_live_growth_fit_equals_reprocess(live):
     assert live_summary["forecast"]["source"] == summary["forecast"]["source"] == "⟨s⟩(t)"
     assert summary["s_L_forecast_low"] < summary["s_L_forecast"] < summary["s_L_forecast_high"]
     # One record, one set of names: every field of the live summary is summary.json's.
-    from analysis.summary import RunSummary
+    from filament_lab_analysis.summary import RunSummary
 
     live_record, offline_record = (RunSummary.from_dict(d) for d in (live_summary, summary))
     assert set(RunSummary.names()) <= set(live_summary) & set(summary)

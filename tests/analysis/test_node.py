@@ -4,8 +4,8 @@ import json
 
 import numpy as np
 import pytest
-from bags import cdr
-from bags.contract import Arena
+from filament_lab_bags import cdr
+from filament_lab_bags.contract import Arena
 from ros_graph import Graph
 
 pytest.importorskip("rclpy")

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
-from analysis.pipeline import TIMESERIES_COLUMNS, Pipeline
-from bags.contract import Arena
-from bags.frames import Frame
+from filament_lab_analysis.pipeline import TIMESERIES_COLUMNS, Pipeline
+from filament_lab_bags.contract import Arena
+from filament_lab_bags.frames import Frame
 
 ARENA = Arena(system="sim", arena_diameter_m=10.0, tracer_diameter_m=1.0, n_tracers=4,
               bead_diameter_m=1.0, n_beads=3, contour_length_m=2.0)
@@ -66,7 +66,7 @@ def test_mean_radius_references_by_hand():
 def _smoluchowski_rows(n_tot, tau_s, t0_s, t):
     """The cluster sizes at ``t``: Smoluchowski's s_n(t) clusters of each size 1…4 (rounded),
     the rest of the mass in clusters of 5."""
-    from analysis.growth import smoluchowski
+    from filament_lab_analysis.growth import smoluchowski
 
     rows = []
     for n in range(1, 5):
@@ -163,7 +163,7 @@ def test_each_p_of_s_window_is_fitted_to_its_own_counts():
     """Two regimes of cluster sizes (mostly singles for 50 s, then larger clusters): the
     summary's fit of each window is the fit of that window's counts, and the two differ (a
     summary that fitted one window's counts everywhere passed every other test)."""
-    from analysis.distribution import fit_power_law_cutoff
+    from filament_lab_analysis.distribution import fit_power_law_cutoff
 
     start = [1] * 16 + [2] * 6 + [3] * 2 + [4] + [6]
     late = [1] * 4 + [2] * 2 + [3] * 2 + [4] * 3 + [5, 6, 7]

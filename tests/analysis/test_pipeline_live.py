@@ -2,9 +2,9 @@
 
 import numpy as np
 import pytest
-from analysis.conformation import TangentCorrelation
-from analysis.pipeline import Pipeline
-from bags.reader import BagFrames
+from filament_lab_analysis.conformation import TangentCorrelation
+from filament_lab_analysis.pipeline import Pipeline
+from filament_lab_bags.reader import BagFrames
 from support import scipy_cluster_labels
 
 

@@ -1,7 +1,8 @@
-"""analysis.report: the HTML report's table says what the summary holds, open ends included
+"""filament_lab_analysis.report: the HTML report's table says what the summary holds, open ends
+included
 (the rest of the report is checked through `filament-lab reprocess` in test_reference_bags)."""
 
-from analysis.report import _value
+from filament_lab_analysis.report import _value
 
 
 def test_the_forecast_with_its_interval():

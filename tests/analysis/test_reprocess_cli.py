@@ -3,7 +3,7 @@
 import json
 
 import pytest
-from bags.reader import BagFrames
+from filament_lab_bags.reader import BagFrames
 from support import REFERENCE, assert_one_line_error, copy_bag
 
 
@@ -52,7 +52,7 @@ def test_bad_arena(cli_here, tmp_path, change, words):
 
 
 def _arena_of(path):
-    from bags import cdr
+    from filament_lab_bags import cdr
 
     for topic, data in BagFrames(path).messages():
         if topic == "/arena":
@@ -107,8 +107,8 @@ def test_an_arena_that_does_not_describe_the_frames_is_warned_about(cli, tmp_pat
     """/arena declares 1 000 tracers and 3 beads in a 1 m arena; the frames hold 11 tracers,
     10 beads, one tracer 5 m out and one NaN (an outside read: reprocess said nothing)."""
     import numpy as np
-    from bags.contract import Arena
-    from bags.writer import BagWriter
+    from filament_lab_bags.contract import Arena
+    from filament_lab_bags.writer import BagWriter
 
     arena = Arena(system="robot", arena_diameter_m=1.0, tracer_diameter_m=0.02, n_tracers=1000,
                   bead_diameter_m=0.03, n_beads=3, contour_length_m=0.3)
@@ -154,8 +154,8 @@ def test_an_arena_a_million_times_too_large_gives_no_W_and_says_so(cli, tmp_path
     t* = 3.5e9 s with no word). W cannot be resolved on a 4096-pixel raster of a 1e6 m arena,
     so it is null with its reason, and the misfit is a warning in summary.json."""
     import numpy as np
-    from bags.contract import Arena
-    from bags.writer import BagWriter
+    from filament_lab_bags.contract import Arena
+    from filament_lab_bags.writer import BagWriter
 
     arena = Arena(system="robot", arena_diameter_m=1e6, tracer_diameter_m=0.005, n_tracers=8,
                   bead_diameter_m=0.005, n_beads=5, contour_length_m=0.02)

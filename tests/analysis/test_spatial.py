@@ -1,6 +1,11 @@
 import numpy as np
 import pytest
-from analysis.spatial import CentreOfMassSpeed, centralised_radius_m, mean_radius, uniform_radius_m
+from filament_lab_analysis.spatial import (
+    CentreOfMassSpeed,
+    centralised_radius_m,
+    mean_radius,
+    uniform_radius_m,
+)
 
 
 def test_mean_radius_exact():
@@ -38,7 +43,7 @@ def _bounce(a=2.0, v=0.5, dt=0.01, t_end=200.0):
 
 def test_passage_transits_of_a_bounce_along_a_diameter():
     """From leaving r ≥ 0.9 a to reaching it on the far side: 1.8 a / v exactly, to a frame."""
-    from analysis.spatial import passage_t_star_s, passage_times
+    from filament_lab_analysis.spatial import passage_t_star_s, passage_times
 
     t, com = _bounce()
     transits = passage_times(t, com)
@@ -50,7 +55,7 @@ def test_passage_transits_of_a_bounce_along_a_diameter():
 def test_a_slide_along_the_wall_is_no_passage():
     """Round the circle r = a: always in the band, never through the disc: no transit. A
     centre of mass that goes in to 0.6 a and back out does not cross either."""
-    from analysis.spatial import passage_t_star_s, passage_times
+    from filament_lab_analysis.spatial import passage_t_star_s, passage_times
 
     t = np.arange(0.0, 100.0, 0.01)
     circle = np.column_stack([np.cos(t), np.sin(t)])
@@ -63,7 +68,7 @@ def test_a_slide_along_the_wall_is_no_passage():
 def test_contour_speed_of_a_gliding_chain_and_of_jitter():
     """A straight chain, head first, gliding at 3 m/s toward its head: v_∥ = 3 exactly, so
     t* = D / 3. Moving sideways it has no speed along the contour; backward, none forward."""
-    from analysis.spatial import ContourSpeed
+    from filament_lab_analysis.spatial import ContourSpeed
 
     chain = np.column_stack([np.arange(10)[::-1] * 1.0, np.zeros(10)])  # head at x = 9
     ahead, sideways, back = ContourSpeed(), ContourSpeed(), ContourSpeed()

@@ -1,7 +1,7 @@
 """The typed run record: read back from what each output writes, with its types."""
 
 import pytest
-from analysis.summary import RunSummary
+from filament_lab_analysis.summary import RunSummary
 
 
 def test_from_a_summary_json_a_live_summary_and_a_table_row():

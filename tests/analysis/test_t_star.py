@@ -6,7 +6,7 @@ consecutive frames, the old estimate, moves by a factor of three."""
 
 import numpy as np
 import pytest
-from analysis.spatial import CentreOfMassSpeed
+from filament_lab_analysis.spatial import CentreOfMassSpeed
 
 V, DIFF, TAU_R, DT = 0.25, 0.025, 20.0, 0.01
 

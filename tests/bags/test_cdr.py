@@ -2,9 +2,9 @@
 
 import numpy as np
 import pytest
-from bags import cdr
-from bags.contract import CHAIN_TOPIC, POSE_ARRAY, TRACERS_TOPIC
-from bags.reader import BagFrames
+from filament_lab_bags import cdr
+from filament_lab_bags.contract import CHAIN_TOPIC, POSE_ARRAY, TRACERS_TOPIC
+from filament_lab_bags.reader import BagFrames
 
 
 def _via_rosbags(data):
@@ -107,7 +107,7 @@ def test_frame_ids_keep_every_character(frame_id):
 
 
 def test_a_truncated_payload_is_a_contract_error():
-    from bags.errors import ContractError
+    from filament_lab_bags.errors import ContractError
 
     data = cdr.serialize_pose_array(1, np.zeros((10, 2)))
     with pytest.raises(ContractError, match="^PoseArray payload is shorter than its pose count$"):
@@ -124,7 +124,7 @@ def test_clock_encoding_against_rosbags(stamp):
 
 
 def test_a_corrupted_message_is_a_contract_error():
-    from bags.errors import ContractError
+    from filament_lab_bags.errors import ContractError
 
     with pytest.raises(ContractError, match="^malformed std_msgs/msg/String payload: "):
         cdr.deserialize(b"\x00\x01\x00\x00\xff\xff\xff\x7fabc", "std_msgs/msg/String")

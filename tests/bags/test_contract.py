@@ -1,8 +1,8 @@
 import json
 
 import pytest
-from bags.contract import Arena
-from bags.errors import ContractError
+from filament_lab_bags.contract import Arena
+from filament_lab_bags.errors import ContractError
 
 GOOD = {"system": "sim", "arena_diameter_m": 0.5, "tracer_diameter_m": 0.005, "n_tracers": 600,
         "bead_diameter_m": 0.01, "n_beads": 37, "contour_length_m": 0.36, "kappa": 1.0}

@@ -1,5 +1,5 @@
 import numpy as np
-from bags.frames import FrameAssembler
+from filament_lab_bags.frames import FrameAssembler
 
 A, B = np.zeros((1, 2)), np.ones((2, 2))
 

@@ -1,4 +1,5 @@
-"""bags.params: one row per node parameter, its check, its descriptor and its table row.
+"""filament_lab_bags.params: one row per node parameter, its check, its descriptor and its table
+row.
 
 The check is what both the start value and ``ros2 param set`` go through (the real
 ``ros2 param`` run in tests/test_ros2_cli.py); here each rule is pinned by a hand case.
@@ -7,8 +8,8 @@ The check is what both the start value and ``ros2 param set`` go through (the re
 import math
 
 import pytest
-from bags.params import STRING_ARRAY, Param, markdown_table
-from bags.values import range_words
+from filament_lab_bags.params import STRING_ARRAY, Param, markdown_table
+from filament_lab_bags.values import range_words
 
 
 @pytest.mark.parametrize("row,value,expected", [
@@ -107,13 +108,13 @@ def test_the_reference_table_row():
 
 def test_every_node_table_is_complete():
     """Every row of every node has a description, no name twice, and every number row of the
-    nodes' own a range (the engine's come from sim_node.model.RANGES)."""
+    nodes' own a range (the engine's come from filament_lab_sim.model.RANGES)."""
     pytest.importorskip("rclpy")
-    from analysis.node import PARAMETERS as ANALYSIS
-    from bags.recorder import PARAMETERS as RECORDER
-    from bags.replay import PARAMETERS as REPLAY
-    from sim_node.node import parameters
-    from tracker_node.node import PARAMETERS as TRACKER
+    from filament_lab_analysis.node import PARAMETERS as ANALYSIS
+    from filament_lab_bags.recorder import PARAMETERS as RECORDER
+    from filament_lab_bags.replay import PARAMETERS as REPLAY
+    from filament_lab_sim.node import parameters
+    from filament_lab_tracker.node import PARAMETERS as TRACKER
 
     for table in (ANALYSIS, RECORDER, REPLAY, TRACKER, parameters("paper"), parameters("robot")):
         names = [p.name for p in table]

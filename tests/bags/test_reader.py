@@ -1,10 +1,10 @@
 
 import numpy as np
 import pytest
-from bags.contract import Arena
-from bags.errors import BagError, ContractError, OutputExistsError
-from bags.reader import BagFrames, bag_files
-from bags.writer import BagWriter, chain_yaw
+from filament_lab_bags.contract import Arena
+from filament_lab_bags.errors import BagError, ContractError, OutputExistsError
+from filament_lab_bags.reader import BagFrames, bag_files
+from filament_lab_bags.writer import BagWriter, chain_yaw
 from support import copy_bag
 
 ARENA = Arena(system="sim", arena_diameter_m=1.0, tracer_diameter_m=0.01, n_tracers=3,

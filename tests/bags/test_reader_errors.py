@@ -9,11 +9,11 @@ import shutil
 import numpy as np
 import pytest
 import yaml
-from bags import cdr
-from bags.contract import Arena
-from bags.errors import BagError, ContractError
-from bags.reader import BagFrames, bag_files, torn
-from bags.writer import BagWriter, TopicWriter
+from filament_lab_bags import cdr
+from filament_lab_bags.contract import Arena
+from filament_lab_bags.errors import BagError, ContractError
+from filament_lab_bags.reader import BagFrames, bag_files, torn
+from filament_lab_bags.writer import BagWriter, TopicWriter
 from mcap.exceptions import EndOfFile
 
 ARENA = Arena(system="sim", arena_diameter_m=1.0, tracer_diameter_m=0.01, n_tracers=3,
@@ -34,7 +34,7 @@ def _bag(path, n=6, *, arena=True):
 def _raw_bag(path, messages, *, types=None, chunk_after=()):
     """A bag of (topic, stamp, CDR bytes) as given, through the project's topic writer, with
     a chunk closed after each message numbered in ``chunk_after``."""
-    from bags.contract import TOPIC_TYPES
+    from filament_lab_bags.contract import TOPIC_TYPES
 
     writer = TopicWriter(path, compress=False)
     writer.open()
@@ -117,7 +117,7 @@ def test_a_bag_without_a_contract_topic_names_it(tmp_path, drop, message):
 
 
 def test_a_contract_topic_of_another_type_is_refused(tmp_path):
-    from bags.contract import TOPIC_TYPES
+    from filament_lab_bags.contract import TOPIC_TYPES
 
     types = {**TOPIC_TYPES, "/chain": "std_msgs/msg/String"}
     bag = _raw_bag(tmp_path / "bag", [("/arena", 0, cdr.serialize_string(ARENA.to_json()))],

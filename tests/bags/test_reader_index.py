@@ -1,4 +1,5 @@
-"""Which files bags.reader reads through their index (in log-time order) and which in file
+"""Which files filament_lab_bags.reader reads through their index (in log-time order) and which in
+file
 order: a summary that does not describe its file is not trusted (an outside read found a
 valid bag refused, and damaged chunk indexes that lost half a bag or read a chunk twice)."""
 
@@ -9,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from bags.reader import BagFrames
+from filament_lab_bags.reader import BagFrames
 from support import REFERENCE
 
 GROWTH = REFERENCE / "growth.mcap"

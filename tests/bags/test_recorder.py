@@ -6,7 +6,7 @@ import signal
 import time
 
 import pytest
-from bags import cdr
+from filament_lab_bags import cdr
 from ros_graph import Graph
 from support import (
     assert_live_scalars_equal,

@@ -7,7 +7,7 @@ import time
 
 import numpy as np
 import pytest
-from bags import cdr
+from filament_lab_bags import cdr
 from ros_graph import Graph, executable
 from support import (
     LIVE_SCALARS,

@@ -1,4 +1,5 @@
-"""What every node shares (bags.rosnode): a parameter it does not declare is one line naming the
+"""What every node shares (filament_lab_bags.rosnode): a parameter it does not declare is one line
+naming the
 nearest declared one, never a silent default."""
 
 import os
@@ -72,7 +73,8 @@ def test_a_bad_value_is_refused_at_start(tmp_path, exe, args, words):
 
 
 def _catches_sigterm(pid: int) -> bool:
-    """Whether the process has a SIGTERM handler: Python installs none, bags.nodestart does."""
+    """Whether the process has a SIGTERM handler: Python installs none, filament_lab_bags.nodestart
+    does."""
     status = Path(f"/proc/{pid}/status").read_text()
     caught = int(next(line.split()[1] for line in status.splitlines()
                       if line.startswith("SigCgt:")), 16)
@@ -81,7 +83,7 @@ def _catches_sigterm(pid: int) -> bool:
 
 @pytest.mark.parametrize("after_s", [0.0, 0.05, 0.3, 0.7])
 def test_ctrl_c_while_a_node_is_still_importing_is_a_clean_exit(tmp_path, after_s):
-    """The handlers are installed before numpy, numba and rclpy load (bags.nodestart).
+    """The handlers are installed before numpy, numba and rclpy load (filament_lab_bags.nodestart).
 
     The delay counts from the handlers' installation: before it, the interpreter is still in
     ``site``, where a Ctrl-C is fatal to any Python program (CPython's init_import_site).

@@ -1,11 +1,12 @@
-"""bags.values: what every check of a user's number goes through, by hand: one rule for whole
+"""filament_lab_bags.values: what every check of a user's number goes through, by hand: one rule
+for whole
 numbers (``600`` or ``6e2``) in files and on the command line alike."""
 
 import argparse
 import math
 
 import pytest
-from bags.values import (
+from filament_lab_bags.values import (
     FLOAT_EXACT,
     is_real,
     is_whole,

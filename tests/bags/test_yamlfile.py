@@ -1,4 +1,5 @@
-"""bags.yamlfile: users' YAML read as YAML 1.2, checked against PyYAML and Python's float()."""
+"""filament_lab_bags.yamlfile: users' YAML read as YAML 1.2, checked against PyYAML and Python's
+float()."""
 
 from __future__ import annotations
 
@@ -7,8 +8,8 @@ import re
 
 import pytest
 import yaml
-from bags.errors import FilamentLabError
-from bags.yamlfile import MAX_VALUES, TooLargeError, load_yaml, parse_yaml
+from filament_lab_bags.errors import FilamentLabError
+from filament_lab_bags.yamlfile import MAX_VALUES, TooLargeError, load_yaml, parse_yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 

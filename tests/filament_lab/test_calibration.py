@@ -62,10 +62,10 @@ def test_interpolation_against_a_run_the_table_does_not_hold(tmp_path):
     """N = 18 at κ = 5.5 (between the table's 3 and 10), 600 τ̃ of the paper's system: the
     simulated ℓ_p/ℓ_c is within 25 % of the interpolated one (runs of this length scatter by
     about 10 %)."""
-    from analysis.reprocess import reprocess
-    from bags.writer import BagWriter
-    from sim_node.presets import preset
-    from sim_node.run import Simulation, record
+    from filament_lab_analysis.reprocess import reprocess
+    from filament_lab_bags.writer import BagWriter
+    from filament_lab_sim.presets import preset
+    from filament_lab_sim.run import Simulation, record
 
     params = preset("paper").with_updates({"n_beads": 18, "kappa": 5.5, "record_every": 1.0,
                                             "seed": 7})

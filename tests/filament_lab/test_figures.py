@@ -177,8 +177,8 @@ def _assert_close(found, expected, *, rel: float, at: str) -> None:
 
 def test_the_packaged_master_curve_is_the_committed_figures():
     """analysis_node and reprocess forecast from the curve the committed figures fitted."""
-    packaged = json.loads((ROOT / "analysis" / "analysis" / "data" / "master_curve.json")
-                          .read_text())
+    data = ROOT / "analysis" / "filament_lab_analysis" / "data"
+    packaged = json.loads((data / "master_curve.json").read_text())
     committed = json.loads((ROOT / "sweeps" / "figures" / "master_curve.json").read_text())
     assert packaged == committed and packaged["quantity"] == "s_norm_L"
 

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from analysis.summary import RunSummary
 from filament_lab.results import difference, group_points, power_law, seed_stats
+from filament_lab_analysis.summary import RunSummary
 
 from filament_lab import measure
 

@@ -13,7 +13,7 @@ import time
 import numpy as np
 import pytest
 import yaml
-from bags.reader import BagFrames
+from filament_lab_bags.reader import BagFrames
 from slurm_cluster import start
 from support import ROOT
 

@@ -35,7 +35,7 @@ def test_each_job_is_one_single_threaded_worker_that_retires_before_its_walltime
 
 
 def test_bad_sweep_files_are_refused_before_any_job(tmp_path, capsys):
-    from bags.errors import FilamentLabError
+    from filament_lab_bags.errors import FilamentLabError
 
     (tmp_path / "s.yaml").write_text("duration: 1\nout: x\ngrid: {kappa: [-1]}\n")
     with pytest.raises(FilamentLabError, match="kappa must be non-negative"):

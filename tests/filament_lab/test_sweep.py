@@ -6,8 +6,8 @@ import json
 
 import pytest
 import yaml
-from analysis.summary import RunSummary
 from filament_lab.sweep import SUMMARY_KEYS, SweepConfigError, expand, load_config
+from filament_lab_analysis.summary import RunSummary
 from support import ROOT
 
 CONFIG = """
@@ -128,7 +128,7 @@ def test_expand_and_bad_configs(tmp_path):
 def test_a_grid_over_presets_starts_each_run_from_its_own(tmp_path):
     """The design atlas (sweeps/atlas.yaml): each run's base is its preset, the other keys
     override it, and the preset is no override (run.json and the worker read it as base)."""
-    from sim_node.presets import preset
+    from filament_lab_sim.presets import preset
 
     path = tmp_path / "s.yaml"
     path.write_text("preset: paper\nduration: 1\nout: x\nreplicas: 2\nset: {record_every: 1}\n"
@@ -288,7 +288,7 @@ def test_dry_run_hours_add_up_from_its_own_speeds(tmp_path):
 
 
 def test_the_sweeping_model_sweeps_with_the_same_table(cli, tmp_path):
-    from sim_node.sweeping import run_sweeping
+    from filament_lab_sim.sweeping import run_sweeping
 
     (tmp_path / "s.yaml").write_text(
         f"model: sweeping\nduration: 2000\nout: {tmp_path / 'out'}\nreplicas: 2\n"

@@ -15,9 +15,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from bags.reader import BagFrames
 from filament_lab.sweep import expand, load_config
 from filament_lab.sweep_run import run_point
+from filament_lab_bags.reader import BagFrames
 
 CONFIG = """
 duration: {duration}
@@ -141,7 +141,7 @@ def test_ctrl_c_stops_cleanly_and_the_same_command_finishes(tmp_path):
 def test_until_plateau_goes_on_past_duration_until_s_L_is_known(tmp_path, monkeypatch):
     """The run is extended segment by segment and stops at the first check that finds the
     plateau, or at max_duration; the check itself asks for saturation and s_L to rel_err."""
-    from analysis.growth import GrowthFit
+    from filament_lab_analysis.growth import GrowthFit
 
     from filament_lab import sweep_run
 

@@ -4,10 +4,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from filament_lab_sim import engine, topology
+from filament_lab_sim.model import SimParams
+from filament_lab_sim.run import Simulation, SimulationError
 from scipy import integrate
-from sim_node import engine, topology
-from sim_node.model import SimParams
-from sim_node.run import Simulation, SimulationError
 from support import engine_forces, numeric_gradient, place
 
 
@@ -149,7 +149,7 @@ def test_sleeping_tracers_change_no_bit(tmp_path):
 def test_list_rebuilds_at_the_paper_preset():
     """docs/engine.md's rates: the beads' list is rebuilt every few tens of steps (the bead
     noise), the tracers' list every few thousand (only pushed tracers move); printed with -s."""
-    from sim_node.presets import preset
+    from filament_lab_sim.presets import preset
 
     sim = Simulation(preset("paper"))
     sim.run(2_000)
@@ -249,7 +249,7 @@ def test_default_preset_collects_tracers():
     fastest between 2 500 and 5 000 τ̃ and levels off at about 16 from 10 000 τ̃ on (fit
     s_L = 17.2, τ = 6 640 τ̃ = 29 t*).
     """
-    from analysis.clusters import Clusters
+    from filament_lab_analysis.clusters import Clusters
 
     sim = Simulation(SimParams(seed=0))
     clusters = Clusters(sim.params.tracer_diameter)
@@ -273,7 +273,7 @@ def test_default_preset_plateau_holds():
     ``test_free_active_chain_glides_at_f_p_over_gamma``, the active-force tests of
     ``test_forces.py`` and ``test_default_preset_collects_tracers`` (which fails with f_p = 0).
     """
-    from analysis.clusters import Clusters
+    from filament_lab_analysis.clusters import Clusters
 
     sim = Simulation.resume(Path(__file__).parent / "data" / "steady_paper_20000.npz")
     assert sim.params.kappa == 1.0 and sim.time == pytest.approx(20_000)

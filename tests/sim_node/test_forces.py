@@ -6,9 +6,9 @@ the active force on branched filaments. Fast, so mutation/run.py uses it for eng
 
 import numpy as np
 import pytest
-from sim_node import engine, topology
-from sim_node.model import SimParams
-from sim_node.run import Simulation
+from filament_lab_sim import engine, topology
+from filament_lab_sim.model import SimParams
+from filament_lab_sim.run import Simulation
 from support import engine_forces, numeric_gradient, place
 
 CUT = 2 ** (1 / 6)

@@ -6,7 +6,7 @@ import time
 
 import numpy as np
 import pytest
-from bags import cdr
+from filament_lab_bags import cdr
 from ros_graph import Graph, executable
 from support import assert_one_line_error
 

@@ -4,9 +4,9 @@ import json
 
 import numpy as np
 import pytest
-from bags.reader import BagFrames
-from sim_node.presets import PRESETS, paper_grid, preset
-from sim_node.run import Simulation
+from filament_lab_bags.reader import BagFrames
+from filament_lab_sim.presets import PRESETS, paper_grid, preset
+from filament_lab_sim.run import Simulation
 from support import assert_one_line_error
 
 

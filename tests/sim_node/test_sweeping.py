@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from sim_node.sweeping import SweepHalted, count_clusters, run_sweeping, sweep_once
+from filament_lab_sim.sweeping import SweepHalted, count_clusters, run_sweeping, sweep_once
 from support import periodic_cluster_sizes
 
 
@@ -219,7 +219,7 @@ def test_size_limits_at_their_edges(monkeypatch):
     """The limits that keep a mistyped number from asking for gigabytes, each refused one past
     its edge with its message and accepted at it (the model itself stubbed out: only the
     checks and the arrays are under test)."""
-    import sim_node.sweeping as sweeping
+    import filament_lab_sim.sweeping as sweeping
 
     def refused(message, **kwargs):
         args = dict(L=100, n_tracers=10, w=2, n_sweeps=1) | kwargs

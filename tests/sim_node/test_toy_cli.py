@@ -3,7 +3,7 @@ import json
 
 import numpy as np
 import pytest
-from bags.reader import BagFrames
+from filament_lab_bags.reader import BagFrames
 from scipy import ndimage
 from support import assert_one_line_error, periodic_cluster_sizes
 

@@ -5,8 +5,8 @@ import cv2
 import numpy as np
 import pytest
 import yaml
-from bags.reader import BagFrames
 from camera_conditions import BASE, measure
+from filament_lab_bags.reader import BagFrames
 from render_arena import render
 from render_camera import board_views, floor_board, variant
 from render_camera import render as render_camera

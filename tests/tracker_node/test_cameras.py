@@ -22,8 +22,8 @@ import re
 import numpy as np
 import pytest
 import yaml
-from bags.reader import BagFrames
 from camera_conditions import BASE, CONDITIONS, N_FRAMES, measure
+from filament_lab_bags.reader import BagFrames
 from render_camera import render, variant
 
 

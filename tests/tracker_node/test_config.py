@@ -2,10 +2,10 @@
 
 import pytest
 import yaml
-from bags.reader import BagFrames
+from filament_lab_bags.reader import BagFrames
+from filament_lab_tracker.config import TrackConfig, TrackConfigError
 from render_arena import render
 from support import run_cli
-from tracker_node.config import TrackConfig, TrackConfigError
 
 BASE = {"system": "robot", "arena_diameter_m": 1.2, "tracer_diameter_m": 0.02,
         "bead_diameter_m": 0.045, "n_beads": 4,

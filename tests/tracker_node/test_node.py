@@ -7,7 +7,7 @@ import subprocess
 import numpy as np
 import pytest
 import yaml
-from bags import cdr
+from filament_lab_bags import cdr
 from render_arena import render
 from ros_graph import Graph, executable
 from support import assert_one_line_error
@@ -140,7 +140,7 @@ class NoRate:
 
 
 OpenCV, cv2.VideoCapture = cv2.VideoCapture, NoRate
-from tracker_node.node import main
+from filament_lab_tracker.node import main
 
 sys.exit(main())
 """

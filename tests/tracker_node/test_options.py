@@ -8,10 +8,10 @@ import re
 import cv2
 import numpy as np
 import pytest
-from analysis.clusters import Clusters
-from tracker_node.arena import find_arena
-from tracker_node.config import TrackConfig
-from tracker_node.video import FrameTracker
+from filament_lab_analysis.clusters import Clusters
+from filament_lab_tracker.arena import find_arena
+from filament_lab_tracker.config import TrackConfig
+from filament_lab_tracker.video import FrameTracker
 
 SIZE, CENTRE, RADIUS, D_PX = 800, (400.0, 400.0), 360.0, 14.0
 M_PER_PX = 0.6 / RADIUS
@@ -151,7 +151,7 @@ def test_blur_px_rescues_a_noisy_camera(seed):
 def test_sizes_that_cannot_be_are_refused(change, words):
     """A billion midline points (which hung `track`), tracers wider than the arena, more tracers
     than fit: refused when the configuration is read."""
-    from tracker_node.config import TrackConfigError
+    from filament_lab_tracker.config import TrackConfigError
 
     with pytest.raises(TrackConfigError) as err:
         TrackConfig.from_dict({**BASE, **change})

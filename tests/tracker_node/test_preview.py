@@ -4,11 +4,11 @@ import cv2
 import numpy as np
 import pytest
 import yaml
-from bags.reader import BagFrames
 from camera_conditions import CONDITIONS, measure
+from filament_lab_bags.reader import BagFrames
+from filament_lab_tracker.config import TrackConfig
 from render_camera import board_views, project, render
 from support import assert_one_line_error
-from tracker_node.config import TrackConfig
 
 
 @pytest.mark.parametrize("name", ["discs", "squares at random rotations",
@@ -38,8 +38,8 @@ def test_suggested_bounds_track_as_well_as_a_labs(cli, tmp_path, name):
 def test_preview_draws_what_the_tracker_sees(cli, tmp_path):
     """One frame: the arena circle at the found radius, the tracer mask tinted green under
     every tracer, the filament's magenta, and the head's red dot at the true head."""
-    from tracker_node.arena import find_arena
-    from tracker_node.preview import ARENA_BGR, HEAD_BGR
+    from filament_lab_tracker.arena import find_arena
+    from filament_lab_tracker.preview import ARENA_BGR, HEAD_BGR
 
     scene = CONDITIONS["discs"][0]
     truth = render(tmp_path / "v.avi", scene, n_frames=12)

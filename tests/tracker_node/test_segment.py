@@ -1,10 +1,10 @@
-"""Counting helpers of tracker_node.segment, against hand cases and brute force."""
+"""Counting helpers of filament_lab_tracker.segment, against hand cases and brute force."""
 
 import itertools
 
 import numpy as np
 import pytest
-from tracker_node.segment import constrained_counts
+from filament_lab_tracker.segment import constrained_counts
 
 
 def test_rounding_to_a_total_by_hand():
@@ -47,7 +47,7 @@ def test_coverage_by_hand_clips_each_pixel_to_zero_and_one():
     blob at floor grey covers 0, and one ring pixel brighter than the floor (255) is clipped
     to 0 (unclipped −0.37). One tracer's worth more or less turns on each clip."""
     import cv2
-    from tracker_node.segment import blob_coverage
+    from filament_lab_tracker.segment import blob_coverage
 
     frame = np.full((20, 20, 3), 200, np.uint8)
     frame[8:12, 8:11] = 50
@@ -77,7 +77,7 @@ def _one_blob_frame(floor=200, core=50):
 
 
 def _cover(frame, labels, stats, *, chain=None, clear=None, floor=200.0, core=50.0, ks=(1,)):
-    from tracker_node.segment import blob_coverage
+    from filament_lab_tracker.segment import blob_coverage
 
     chain = np.zeros(labels.shape, np.uint8) if chain is None else chain
     clear = (labels == 0).astype(np.uint8) if clear is None else clear
@@ -137,7 +137,7 @@ def test_coverage_is_nan_without_contrast_and_uses_the_local_floor():
     ([74, 100, 150, 151, 100, 100], [1, 2, 4, 5]),        # −25 % … +50 % of the 20th percentile
 ])
 def test_single_tracers_by_hand(areas, expect):
-    from tracker_node.segment import single_tracers
+    from filament_lab_tracker.segment import single_tracers
 
     got = single_tracers(np.array(areas, float), 100.0)
     assert (got is None and expect is None) or got.tolist() == expect
@@ -183,7 +183,7 @@ def test_coverage_equals_a_second_implementation_on_coloured_frames(seed):
     size moves the local floor), pixel mixes beyond 0 and 1 (both clips): the kernel equals the
     whole-array reading of the same rule to 1e-9."""
     import cv2
-    from tracker_node.segment import blob_coverage
+    from filament_lab_tracker.segment import blob_coverage
 
     rng = np.random.default_rng(seed)
     height, width = 36, 44
@@ -221,7 +221,7 @@ def test_coverage_boundaries_by_hand():
     """Contrast of exactly 10 grey levels (|e|² = 100) is read (under 10 is not); a box with
     exactly 8 clear pixels takes its own floor (7 would take the frame's); a blob without
     contrast does not stop the blobs after it."""
-    from tracker_node.segment import blob_coverage
+    from filament_lab_tracker.segment import blob_coverage
 
     floor, core = np.array([100.0, 100.0, 100.0]), np.array([110.0, 100.0, 100.0])
     frame = np.full((30, 30, 3), 100, np.uint8)
@@ -266,7 +266,7 @@ def test_single_tracers_boundaries():
     """The speckle cut is at least 35 % of the nominal area (35 of 100 is real); the singles
     are 0.75 … 1.5 of the 20th percentile, both ends included; the 20th percentile, not the
     21st, sets them."""
-    from tracker_node.segment import single_tracers
+    from filament_lab_tracker.segment import single_tracers
 
     # Real (at least 35): 35, 40, 40, 60, 200, 200; the 20th percentile is the second, 40;
     # singles 30 … 60. 35 is exactly the cut, 60 exactly 1.5 × 40; 30 is speckle.

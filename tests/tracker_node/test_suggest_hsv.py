@@ -6,8 +6,8 @@ cubes' lit faces. The proposed bounds must track as exactly as typed ones."""
 
 import pytest
 import yaml
-from analysis.clusters import Clusters
-from bags.reader import BagFrames
+from filament_lab_analysis.clusters import Clusters
+from filament_lab_bags.reader import BagFrames
 from render_lit import SCENES, render
 
 N_FRAMES = 8

@@ -11,11 +11,11 @@ import cv2
 import numpy as np
 import pytest
 import yaml
-from analysis.clusters import Clusters
-from bags.reader import BagFrames
+from filament_lab_analysis.clusters import Clusters
+from filament_lab_bags.reader import BagFrames
+from filament_lab_tracker.arena import find_arena
 from render_arena import render
 from support import assert_one_line_error
-from tracker_node.arena import find_arena
 
 #: The two arenas of the README's table: renderer, tracer and filament width (m), frames.
 SCENES = {"robot": ("render", 0.020, 0.045, 40), "worm": ("render_worm", 0.0007, 0.0008, 30)}

@@ -3,10 +3,10 @@ frames of tests/render_arena.py (the tracking itself: tests/tracker_node/test_tr
 
 import cv2
 import pytest
+from filament_lab_tracker import video
+from filament_lab_tracker.arena import find_arena
+from filament_lab_tracker.config import TrackConfig
 from render_arena import render
-from tracker_node import video
-from tracker_node.arena import find_arena
-from tracker_node.config import TrackConfig
 
 
 def _frames(path, n):

@@ -3,7 +3,7 @@ import."""
 
 from pathlib import Path
 
-from bags import packaging
+from filament_lab_bags import packaging
 
 PACKAGE = Path(__file__).resolve().parents[1]
 

@@ -10,10 +10,10 @@
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <exec_depend>bags</exec_depend>
-  <exec_depend>analysis</exec_depend>
-  <exec_depend>sim_node</exec_depend>
-  <exec_depend>tracker_node</exec_depend>
+  <exec_depend>filament_lab_bags</exec_depend>
+  <exec_depend>filament_lab_analysis</exec_depend>
+  <exec_depend>filament_lab_sim</exec_depend>
+  <exec_depend>filament_lab_tracker</exec_depend>
 
   <test_depend>ament_index_python</test_depend>
   <test_depend>python3-pytest</test_depend>

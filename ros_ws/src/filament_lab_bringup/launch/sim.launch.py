@@ -39,7 +39,7 @@ def generate_launch_description() -> LaunchDescription:
     use_sim_time = LaunchConfiguration("use_sim_time")
 
     def sim(context: object) -> list[Node]:
-        return [Node(package="sim_node", executable="sim_node", name="sim_node",
+        return [Node(package="filament_lab_sim", executable="sim_node", name="sim_node",
                      output="screen", on_exit=Shutdown(),
                      parameters=[LaunchConfiguration("params_file"),
                                  {"preset": preset,
@@ -68,13 +68,13 @@ def generate_launch_description() -> LaunchDescription:
     ]
     return LaunchDescription(checked([
         *arguments,
-        Node(package="bags", executable="recorder", name="recorder", output="screen",
+        Node(package="filament_lab_bags", executable="recorder", name="recorder", output="screen",
              on_exit=Shutdown(),
              condition=IfCondition(LaunchConfiguration("record")),
              parameters=[PathJoinSubstitution([config, "recorder.yaml"]),
                          {"output": LaunchConfiguration("output"),
                           "use_sim_time": use_sim_time}]),
-        Node(package="analysis", executable="analysis_node", name="analysis_node",
+        Node(package="filament_lab_analysis", executable="analysis_node", name="analysis_node",
              output="screen", on_exit=Shutdown(),
              parameters=[PathJoinSubstitution([config, "analysis.yaml"]),
                          {"use_sim_time": use_sim_time,

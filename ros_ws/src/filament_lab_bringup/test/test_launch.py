@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 from ament_index_python.packages import get_package_prefix
-from bags import packaging
+from filament_lab_bags import packaging
 
 PACKAGE = Path(__file__).resolve().parents[1]
 LAUNCH = sorted((PACKAGE / "launch").glob("*.launch.py"))
