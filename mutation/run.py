@@ -46,6 +46,8 @@ MODULES: dict[str, tuple[str, list[str], tuple[str, ...] | None, bool]] = {
                      ["tests/analysis/test_conformation.py"], None, False),
     "forecast": ("analysis/filament_lab_analysis/forecast.py",
                  ["tests/analysis/test_forecast.py"], None, False),
+    "spatial": ("analysis/filament_lab_analysis/spatial.py",
+                ["tests/analysis/test_spatial.py", "tests/analysis/test_t_star.py"], None, False),
     "footprint": ("analysis/filament_lab_analysis/footprint.py",
                   ["tests/analysis/test_footprint.py"], None, True),
     # The JIT off, and without the two statistical tests (⟨s⟩ saturating, ⟨s⟩_L ∝ W²: 59 000
