@@ -1,6 +1,6 @@
-"""The forecast of s_L (filament_lab_analysis.forecast): the master curve against scipy and exact
-cases, its
-prediction interval against the process that generated the data, and the combination rules."""
+"""The forecast of s_L (filament_lab_analysis.forecast): the master curve against scipy and
+exact cases, its prediction interval against the process that generated the data, and the
+combination rules."""
 
 from __future__ import annotations
 
@@ -247,3 +247,96 @@ def test_a_start_up_transient_does_not_outweigh_the_curve():
     assert judged.series_weight == 0.0 and judged.source == "master curve"
     assert judged.s_L == pytest.approx(judged.curve_s_L, rel=1e-12)
     assert judged.s_L == pytest.approx(math.exp(curve.log_size(0.1)[0]) * 100, rel=1e-12)
+
+
+def _fields():
+    """A curve's fields as from_dict takes them, without the prefactor (so a field moved to a
+    bound is not refused for disagreeing with it)."""
+    return {k: v for k, v in _curve().to_dict().items() if k != "prefactor"}
+
+
+def test_the_curve_file_holds_every_field_by_name():
+    values = _curve().to_dict()
+    assert set(values) == {"exponent", "exponent_err", "log_centre", "log_size_at_centre",
+                           "log_size_at_centre_err", "residual_sd", "n_runs", "n_tracers",
+                           "W_over_D_min", "W_over_D_max", "quantity", "prefactor",
+                           "exponent_ci95", "reading"}
+    assert values["quantity"] == "s_norm_L" and values["prefactor"] == pytest.approx(0.3)
+    assert values["reading"] == ("ln(s_L / N_t) = log_size_at_centre + exponent·(ln(W/D) − "
+                                 "log_centre)")
+    assert values["exponent_ci95"] == list(_curve().exponent_ci95)
+
+
+@pytest.mark.parametrize("name, low, high", [
+    ("exponent", -20.0, 20.0), ("exponent_err", 0.0, 10.0), ("log_centre", -15.0, 15.0),
+    ("log_size_at_centre", -50.0, 50.0), ("log_size_at_centre_err", 0.0, 10.0),
+    ("residual_sd", 0.0, 10.0), ("n_runs", 3, 10**6), ("n_tracers", 1, 10**9),
+    ("W_over_D_min", 1e-6, 1e6), ("W_over_D_max", 1e-6, 1e6)])
+def test_each_field_is_taken_at_its_bounds_and_refused_past_them(name, low, high):
+    """Each field's range is closed: its bounds are read, a value past either is one line
+    naming the field, the value and the range."""
+    whole = name in ("n_runs", "n_tracers")
+    step = 1 if whole else (abs(low) or 1e-7) * 0.5 if low else 0.5
+    for value, ok in ((low, True), (high, True), (low - step, False),
+                      (high + (1 if whole else 0.5 * high or 0.5), False)):
+        values = {**_fields(), name: value}
+        if ok and name == "W_over_D_min":  # its partner follows, inside its own range
+            values["W_over_D_max"] = max(values["W_over_D_max"], value)
+        if ok and name == "W_over_D_max":
+            values["W_over_D_min"] = min(values["W_over_D_min"], value)
+        if ok:
+            curve = MasterCurve.from_dict(values)
+            assert getattr(curve, name) == value
+            assert type(getattr(curve, name)) is (int if whole else float)
+        else:
+            with pytest.raises(ValueError) as err:
+                MasterCurve.from_dict(values)
+            assert str(err.value) == (f"not a master curve: {name} = {value!r} lies outside "
+                                      f"{low:g}…{high:g}")
+
+
+def test_refusals_of_a_curve_file_word_for_word(tmp_path):
+    """What a user reads for each damaged file, whole."""
+    path = tmp_path / "curve.json"
+
+    def refusal(content=None, values=None):
+        if values is not None:
+            content = json.dumps(values).encode()
+        if content is not None:
+            path.write_bytes(content)
+        with pytest.raises(ValueError) as err:
+            MasterCurve.load(path)
+        return str(err.value)
+
+    assert refusal() == f"{path}: cannot be read (No such file or directory)"
+    assert refusal(b"\x89PNG\r\n\x1a\n\xff\x00") == f"{path}: not JSON (a binary file?)"
+    assert refusal(b"{") == f"{path}: not JSON"
+    assert refusal(b"[1, 2]") == f"{path}: not a master curve (a JSON object)"
+    assert refusal(values={**_fields(), "quantity": "ln(s_L+1)"}) == (
+        f"{path}: not a master curve of ⟨s̃⟩_L = s_L / N_t (\"quantity\": \"s_norm_L\" is "
+        "missing; a curve of ln(s_L + 1) from an older release? refit it with filament-lab "
+        "figures)")
+    fields = _fields()
+    del fields["residual_sd"]
+    assert refusal(values=fields) == f"{path}: not a master curve: residual_sd is missing"
+    assert refusal(values={**_fields(), "exponent": "1.5"}) == (
+        f"{path}: not a master curve: exponent is '1.5', not a number")
+    assert refusal(values={**_fields(), "n_tracers": 600.5}) == (
+        f"{path}: not a master curve: n_tracers is 600.5, not a whole number")
+    assert refusal(values={**_fields(), "n_runs": 5.5}) == (
+        f"{path}: not a master curve: n_runs is 5.5, not a whole number")
+    assert refusal(values={**_fields(), "W_over_D_min": 0.3, "W_over_D_max": 0.2}) == (
+        f"{path}: not a master curve: W_over_D_min is above W_over_D_max")
+    curve = _curve()
+    assert refusal(values={**curve.to_dict(), "prefactor": 0.31}) == (
+        f"{path}: not a master curve: prefactor 0.31 disagrees with exp(log_size_at_centre − "
+        f"exponent·log_centre) = {curve.prefactor:.6g}; the forecast reads the latter (edit "
+        "those)")
+    assert MasterCurve.from_dict({**curve.to_dict(), "prefactor": curve.prefactor * (1 + 9e-7)})
+    (tmp_path / "dir").mkdir()
+    with pytest.raises(ValueError) as err:
+        MasterCurve.load(tmp_path / "dir")
+    assert str(err.value) == f"{tmp_path / 'dir'}: not a file"
+    whole = MasterCurve.from_dict({**_fields(), "n_runs": 5.0, "W_over_D_min": 0.2,
+                                   "W_over_D_max": 0.2})
+    assert whole.n_runs == 5 and type(whole.n_runs) is int and type(whole.n_tracers) is int
