@@ -137,3 +137,50 @@ def test_the_msd_fit_takes_the_lags_up_to_one_past_the_steepest(monkeypatch):
     design = np.column_stack([lags[use], lags[use] ** 2.0]) / msd[use, None]
     coef = np.linalg.lstsq(design, np.ones(top + 2), rcond=None)[0]
     assert speed.speed_m_s == pytest.approx(np.sqrt(coef[1]), rel=1e-6)
+
+
+def test_mean_radius_of_five_tracers_by_hand():
+    """Radii 5, 1, 2, 10 and 0: ⟨r⟩ = 3.6 (every tracer counted, not the first two)."""
+    from filament_lab_analysis.spatial import mean_radius
+
+    xy = np.array([[3.0, 4.0], [0.0, 1.0], [-2.0, 0.0], [6.0, 8.0], [0.0, 0.0]])
+    assert mean_radius(xy) == pytest.approx(3.6, rel=1e-15)
+
+
+def test_path_speed_by_hand():
+    """The centre of mass from (0, 0) at 0 s to (3, 4) at 2 s to (3, 10) at 3 s: 11 m in
+    3 s. A frame that does not move time forward is ignored."""
+    from filament_lab_analysis.spatial import CentreOfMassSpeed
+
+    speed = CentreOfMassSpeed()
+    assert speed.path_speed_m_s is None
+    for t, com in ((0.0, (0.0, 0.0)), (2.0, (3.0, 4.0)), (2.0, (50.0, 50.0)),
+                   (3.0, (3.0, 10.0))):
+        speed.push(t, np.array([com]))
+    assert speed.path_speed_m_s == pytest.approx(11 / 3, rel=1e-15)
+    speed.push(1.0, np.array([[0.0, 0.0]]))  # back in time: ignored
+    assert speed.path_speed_m_s == pytest.approx(11 / 3, rel=1e-15)
+
+
+def test_contour_speed_of_a_bent_chain_by_hand():
+    """Four beads, head first, at (0, 3), (0, 2), (1, 1), (2, 1), all moved by (0, 0.5) in
+    0.5 s. Their head-ward tangents: (0, 1), (−1, 2)/√5, (−2, 1)/√5 and (−1, 0); the
+    projections 0.5, 1/√5, 0.5/√5 and 0 sum to 0.5 + 1.5/√5 over 4 beads × 0.5 s:
+    v_∥ = 0.25 + 0.75/√5 m/s, t* = D / v_∥."""
+    from filament_lab_analysis.spatial import ContourSpeed
+
+    chain = np.array([[0.0, 3.0], [0.0, 2.0], [1.0, 1.0], [2.0, 1.0]])
+    speed = ContourSpeed()
+    speed.push(0.0, chain)
+    assert speed.speed_m_s is None
+    speed.push(0.5, chain + [0.0, 0.5])
+    expected = 0.25 + 0.75 / np.sqrt(5)
+    assert speed.speed_m_s == pytest.approx(expected, rel=1e-14)
+    assert speed.t_star_s(2.0) == pytest.approx(2.0 / expected, rel=1e-14)
+    speed.push(0.6, chain[:1])  # one bead: no tangent, and the next frame pairs with none
+    speed.push(0.7, chain + [0.0, 100.0])
+    assert speed.speed_m_s == pytest.approx(expected, rel=1e-14)
+    backward = ContourSpeed()
+    backward.push(0.0, chain)
+    backward.push(1.0, chain - [0.0, 0.5])  # toward the tail: no forward speed
+    assert backward.speed_m_s is None and backward.t_star_s(2.0) is None
