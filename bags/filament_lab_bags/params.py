@@ -94,8 +94,12 @@ class Param:
             raise ValueError(f"parameter {self.name} must be {self.type_rule()}, got {value!r}")
         if kind == "str" and self.required and not converted:
             raise ValueError(f"parameter {self.name} is required: {self.description}")
-        if (converted not in self.choices if self.choices else kind in ("int", "float")
-                and not in_range(converted, self.minimum, self.maximum, positive=self.positive)):
+        if self.choices:
+            allowed = converted in self.choices
+        else:
+            allowed = kind not in ("int", "float") or in_range(
+                converted, self.minimum, self.maximum, positive=self.positive)
+        if not allowed:
             raise ValueError(f"parameter {self.name} must be {self.range_rule()}, got {value!r}")
         return converted
 

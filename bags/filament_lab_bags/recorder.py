@@ -53,7 +53,7 @@ class RecorderNode(rosnode.FilamentNode):
         # is named as such, and a bad value leaves no bag behind.
         super().__init__("recorder", PARAMETERS)
         param = self.param
-        self.wanted = {t if t.startswith("/") else "/" + t for t in param["topics"] if t}
+        self.wanted = rosnode.topic_names(param["topics"])
         self.output = Path(param["output"])
         self.depth = param["depth"]
         flush_every_s, discovery_period_s = param["flush_every_s"], param["discovery_period_s"]

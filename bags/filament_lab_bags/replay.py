@@ -78,7 +78,7 @@ class ReplayNode(rosnode.FilamentNode):
         super().__init__("replay", PARAMETERS)  # a typo (`bg:=`) is named before 'bag' is missed
         param = self.param
         self.rate = param["rate"]
-        self.wanted = {t if t.startswith("/") else "/" + t for t in param["topics"] if t}
+        self.wanted = rosnode.topic_names(param["topics"])
         self.recorded_analysis = param["recorded_analysis"]
         self._analysis_said = False
         self.files = bag_files(Path(param["bag"]))

@@ -353,6 +353,12 @@ def from_bag_qos(topic: str, offered: list[Any], *, depth: int = 10) -> QoSProfi
     return LATCHED if latched else reliable_qos(depth)
 
 
+def topic_names(names: Sequence[str]) -> set[str]:
+    """The topics a ``topics`` parameter names, each with its leading ``/`` (empty names
+    dropped; an empty set: every topic)."""
+    return {t if t.startswith("/") else "/" + t for t in names if t}
+
+
 class SubscriberGate:
     """A non-blocking wait, polled from a timer, for publishers to have ``count`` subscribers,
     so that a recorder or an analysis started beside a source misses nothing.
